@@ -1,0 +1,1 @@
+# Benchmarks (Google Benchmark micro-benchmarks and the quality/speed table) live here.

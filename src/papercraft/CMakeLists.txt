@@ -1,0 +1,3 @@
+# One folder and one library target per pipeline stage; the dependency graph is declared here
+# so that an include across a missing edge fails to link.
+add_subdirectory(core)

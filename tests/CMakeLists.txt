@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Shared meshes live beside the project (../shared/meshes); tests that need them skip, saying
+# so, when the folder is absent.
+set(PAPERCRAFT_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared folder with test meshes")
+
+add_library(papercraft_test_support STATIC support/test_paths.cpp)
+target_include_directories(papercraft_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(papercraft_test_support PUBLIC papercraft::core GTest::gtest)
+target_compile_definitions(papercraft_test_support PRIVATE
+  PAPERCRAFT_SHARED_DIR="${PAPERCRAFT_SHARED_DIR}"
+  PAPERCRAFT_BINARY_DIR="${CMAKE_BINARY_DIR}")
+
+# papercraft_add_test(NAME SOURCES ... DEPS ...): one GoogleTest executable, its tests
+# registered with CTest one by one.
+function(papercraft_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} papercraft_test_support GTest::gtest_main
+                        papercraft_warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+papercraft_add_test(core_test SOURCES core/topology_test.cpp core/output_dir_test.cpp
+  DEPS papercraft::core)
