@@ -24,3 +24,6 @@ endfunction()
 
 papercraft_add_test(core_test SOURCES core/topology_test.cpp core/output_dir_test.cpp
   DEPS papercraft::core)
+
+papercraft_add_test(cli_test SOURCES apps/cli_test.cpp DEPS nlohmann_json::nlohmann_json)
+add_dependencies(cli_test papercraft)

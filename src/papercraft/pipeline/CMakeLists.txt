@@ -1,0 +1,3 @@
+papercraft_add_library(pipeline
+  SOURCES options.cpp run.cpp
+  DEPS papercraft::core papercraft::io papercraft::preprocess papercraft::report)

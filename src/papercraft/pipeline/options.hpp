@@ -1,0 +1,69 @@
+#pragma once
+/// Options of a whole papercraft run (DESIGN §11), with their parsing from the user's words
+/// ("200mm", "a4", "210x297") and their validation.
+
+#include <filesystem>
+#include <optional>
+#include <set>
+#include <string>
+
+#include "papercraft/core/progress.hpp"
+
+namespace papercraft {
+
+/// A sheet of paper in millimetres (portrait: width ≤ height is not required).
+struct PaperSize {
+    std::string name = "a4";  ///< "a4", "letter", "a3" or "WxH" as given
+    double width_mm = 210.0;
+    double height_mm = 297.0;
+};
+
+enum class Instructions { Front, Back };
+enum class SymmetryMode { Off, Auto };
+
+/// Output formats that can be asked for with --formats.
+inline const std::set<std::string>& known_formats() {
+    static const std::set<std::string> formats = {"pdf", "svg", "png", "obj", "glb", "ply"};
+    return formats;
+}
+
+struct PipelineOptions {
+    std::filesystem::path input;       ///< mesh file (OBJ, OFF, PLY, STL)
+    std::filesystem::path output_dir;  ///< empty: ./<input stem>-papercraft/
+
+    double max_error = 0.05;  ///< bound on every part's largest vertex distance, fraction of L, (0, 1]
+    double lambda = 5.0;      ///< normal weight λ of eq. 5, ≥ 0
+    int parts = 0;            ///< target part count, 0 = as few as the bound allows
+    double size_mm = 200.0;   ///< printed length of the model's longest side, mm, > 0
+    PaperSize paper;          ///< page size
+    double margin_mm = 10.0;     ///< page margin, mm, ≥ 0 and < half the shorter page side
+    double tab_width_mm = 6.0;   ///< glue tab width, mm, (0, 50]
+    Instructions instructions = Instructions::Front;  ///< where numbers are printed
+    SymmetryMode symmetry = SymmetryMode::Off;        ///< reflection-symmetry preprocessing
+    int components = 0;          ///< meaningful components: 0 off, −1 auto, N > 0 exactly N
+    long long max_faces = 5'000'000;  ///< refuse larger meshes (advice: decimate), > 0
+    int threads = 0;             ///< worker threads, 0 = all cores
+    unsigned seed = 1;           ///< seed of every randomised step (results are deterministic)
+    std::set<std::string> formats = {"pdf", "svg", "obj", "ply"};  ///< outputs to write
+    double weld_tolerance = 1e-6;  ///< repair: merge vertices closer than this fraction of L
+
+    ProgressCallback progress;  ///< optional progress/cancellation callback
+
+    /// Throws InvalidOptionError naming the option and its valid range.
+    void validate() const;
+    /// The output folder after defaulting.
+    std::filesystem::path effective_output_dir() const;
+};
+
+/// Parses a length with a unit: "200mm", "20cm", "8in", "200" (mm). Returns millimetres.
+/// Throws InvalidOptionError.
+double parse_length_mm(const std::string& text);
+/// Parses "a4", "a3", "letter" (case-insensitive) or "WxH" (mm, or with units: "8.5inx11in").
+/// Throws InvalidOptionError.
+PaperSize parse_paper(const std::string& text);
+/// Parses "auto", "off" or a positive count for --components (auto = −1, off = 0).
+int parse_components(const std::string& text);
+/// Parses a comma-separated list of known formats. Throws InvalidOptionError.
+std::set<std::string> parse_formats(const std::string& text);
+
+}  // namespace papercraft

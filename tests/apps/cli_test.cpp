@@ -1,0 +1,173 @@
+// Runs the real papercraft binary: exit codes, one-line messages, report.json keys, and the
+// all-or-nothing output rule.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "support/test_paths.hpp"
+
+namespace fs = std::filesystem;
+
+namespace papercraft {
+namespace {
+
+struct Run {
+    int exit_code = -1;
+    std::string out;  // stdout and stderr together
+};
+
+Run run(const std::string& args) {
+    const std::string cmd = test::papercraft_binary().string() + " " + args + " 2>&1";
+    Run r;
+    FILE* pipe = ::popen(cmd.c_str(), "r");
+    if (!pipe) return r;
+    std::array<char, 4096> buf{};
+    size_t n;
+    while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+    const int status = ::pclose(pipe);
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
+}
+
+fs::path write_file(const fs::path& dir, const std::string& name, const std::string& text) {
+    const fs::path p = dir / name;
+    std::ofstream(p, std::ios::binary) << text;
+    return p;
+}
+
+const char* kTetraObj =
+    "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
+    "f 1 3 2\nf 1 2 4\nf 2 3 4\nf 1 4 3\n";
+
+int count_lines(const std::string& s) {
+    int n = 0;
+    for (char c : s) n += c == '\n';
+    return n;
+}
+
+TEST(Cli, HelpAndVersionExitZero) {
+    const Run help = run("--help");
+    EXPECT_EQ(help.exit_code, 0);
+    EXPECT_NE(help.out.find("--max-error"), std::string::npos);
+    EXPECT_NE(help.out.find("fraction"), std::string::npos);
+    const Run version = run("--version");
+    EXPECT_EQ(version.exit_code, 0);
+    EXPECT_NE(version.out.find("papercraft"), std::string::npos);
+}
+
+TEST(Cli, UsageErrorsExitTwo) {
+    const fs::path dir = test::temp_dir("cli-usage");
+    const fs::path mesh = write_file(dir, "t.obj", kTetraObj);
+    for (const std::string args :
+         {std::string(""), "--no-such-option " + mesh.string(), mesh.string() + " --max-error -1",
+          mesh.string() + " --size 20furlongs", mesh.string() + " --paper a9x",
+          mesh.string() + " --formats pdf,docx", mesh.string() + " --instructions sideways",
+          mesh.string() + " --components -3", mesh.string() + " --threads -1"}) {
+        const Run r = run(args + " -o " + (dir / "out").string());
+        EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.out;
+        EXPECT_FALSE(fs::exists(dir / "out" / "report.json")) << args;
+    }
+}
+
+TEST(Cli, BadInputExitsThreeWithOneLineNamingTheFile) {
+    const fs::path dir = test::temp_dir("cli-input");
+    struct Case {
+        std::string name, content, expect;
+    };
+    const std::vector<Case> cases = {
+        {"missing.obj", "", "missing.obj"},
+        {"mesh.xyz", "1 2 3\n", "mesh.xyz"},
+        {"bad.obj", "v 0 0 0\nv 1 0 zero\nv 0 1 0\nf 1 2 3\n", "bad.obj:2"},
+        {"nan.obj", "v 0 0 0\nv 1 0 nan\nv 0 1 0\nf 1 2 3\n", "nan.obj"},
+        {"range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n", "range.obj:4"},
+        {"empty.obj", "# nothing\n", "empty.obj"},
+        {"flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n", "flat.obj"},
+        {"short.stl", std::string(84, '\0').replace(80, 1, "\x05"), "short.stl"},
+    };
+    for (const Case& c : cases) {
+        if (c.name != "missing.obj") write_file(dir, c.name, c.content);
+        const Run r = run((dir / c.name).string() + " -o " + (dir / "out").string());
+        EXPECT_EQ(r.exit_code, 3) << c.name << "\n" << r.out;
+        EXPECT_NE(r.out.find(c.expect), std::string::npos) << c.name << "\n" << r.out;
+        EXPECT_EQ(count_lines(r.out), 1) << c.name << "\n" << r.out;
+        EXPECT_FALSE(fs::exists(dir / "out" / "report.json")) << c.name;
+        const Run info = run("info " + (dir / c.name).string());
+        EXPECT_EQ(info.exit_code, 3) << c.name << "\n" << info.out;
+    }
+}
+
+TEST(Cli, TooManyFacesIsRefusedWithAdvice) {
+    const fs::path dir = test::temp_dir("cli-maxfaces");
+    const fs::path mesh = write_file(dir, "t.obj", kTetraObj);
+    const Run r = run(mesh.string() + " --max-faces 3 -o " + (dir / "out").string());
+    EXPECT_EQ(r.exit_code, 3) << r.out;
+    EXPECT_NE(r.out.find("decimate"), std::string::npos) << r.out;
+}
+
+TEST(Cli, InfoPrintsWhatWasRead) {
+    const fs::path dir = test::temp_dir("cli-info");
+    const fs::path mesh = write_file(dir, "t.obj", kTetraObj);
+    const Run text = run("info " + mesh.string());
+    EXPECT_EQ(text.exit_code, 0) << text.out;
+    EXPECT_NE(text.out.find("4 faces"), std::string::npos) << text.out;
+    EXPECT_NE(text.out.find("1 component"), std::string::npos) << text.out;
+    EXPECT_NE(text.out.find("model size L"), std::string::npos) << text.out;
+
+    const Run js = run("info --json " + mesh.string());
+    ASSERT_EQ(js.exit_code, 0) << js.out;
+    const auto j = nlohmann::json::parse(js.out);
+    EXPECT_EQ(j["faces"], 4);
+    EXPECT_EQ(j["vertices"], 4);
+    EXPECT_EQ(j["components"], 1);
+    EXPECT_EQ(j["boundary_loops"], 0);
+    EXPECT_DOUBLE_EQ(j["model_size_abs"].get<double>(), 1.0);
+}
+
+TEST(Cli, RunWritesReportWithDocumentedKeysAndNoTemporaries) {
+    const fs::path dir = test::temp_dir("cli-run");
+    const fs::path mesh = write_file(dir, "t.obj", kTetraObj);
+    const fs::path out = dir / "kit";
+    const Run r = run(mesh.string() + " -o " + out.string() + " --quiet --size 15cm --paper letter");
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    std::ifstream in(out / "report.json");
+    const auto j = nlohmann::json::parse(in);
+    for (const char* key : {"version", "status", "message", "input", "options", "metrics",
+                            "timings_s", "peak_memory_mb"})
+        EXPECT_TRUE(j.contains(key)) << key;
+    EXPECT_EQ(j["version"], 1);
+    EXPECT_EQ(j["status"], "ok");
+    for (const char* key : {"path", "faces", "vertices", "components", "model_size_abs", "repairs"})
+        EXPECT_TRUE(j["input"].contains(key)) << key;
+    EXPECT_DOUBLE_EQ(j["options"]["size_mm"].get<double>(), 150.0);
+    EXPECT_EQ(j["options"]["paper"]["name"], "letter");
+    EXPECT_TRUE(j["timings_s"].contains("load"));
+    EXPECT_TRUE(j["timings_s"].contains("total"));
+    EXPECT_GT(j["peak_memory_mb"].get<double>(), 0.0);
+    for (const auto& e : fs::directory_iterator(out))
+        EXPECT_EQ(e.path().filename().string().rfind(".papercraft-tmp", 0), std::string::npos)
+            << e.path();
+}
+
+TEST(Cli, FailedRunKeepsEarlierOutputs) {
+    const fs::path dir = test::temp_dir("cli-keep");
+    const fs::path out = dir / "kit";
+    fs::create_directories(out);
+    write_file(out, "report.json", "{\"earlier\": true}\n");
+    const fs::path bad = write_file(dir, "bad.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n");
+    const Run r = run(bad.string() + " -o " + out.string());
+    EXPECT_EQ(r.exit_code, 3) << r.out;
+    std::ifstream in(out / "report.json");
+    EXPECT_EQ(nlohmann::json::parse(in)["earlier"], true);
+    int entries = 0;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator(out)) ++entries;
+    EXPECT_EQ(entries, 1);
+}
+
+}  // namespace
+}  // namespace papercraft
