@@ -2,6 +2,7 @@
 /// The indexed triangle mesh every stage reads, and the small geometric value types.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 #include <vector>

@@ -1,3 +1,5 @@
+find_package(CGAL REQUIRED)
 papercraft_add_library(report
-  SOURCES report.cpp
-  DEPS papercraft::core nlohmann_json::nlohmann_json)
+  SOURCES report.cpp metro.cpp
+  DEPS papercraft::core nlohmann_json::nlohmann_json
+  PRIVATE_DEPS CGAL::CGAL TBB::tbb)

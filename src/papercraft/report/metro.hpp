@@ -1,0 +1,50 @@
+#pragma once
+/// Distance between two surfaces the way Metro measures it (Cignoni et al. 1998): points
+/// sampled uniformly by area on one surface, their distance to the closest point of the other,
+/// in both directions (DESIGN §10).
+
+#include <vector>
+
+#include "papercraft/core/mesh.hpp"
+
+namespace papercraft {
+
+struct MetroOptions {
+    /// Samples on each surface: about this many per unit of (area / total area), at least one per
+    /// face and every vertex. Range [1000, 1e8].
+    long long samples = 200'000;
+
+    /// Throws InvalidOptionError when out of range.
+    void validate() const;
+};
+
+/// Distances from the samples of one surface to the other (absolute units).
+struct OneSidedDistance {
+    double rms = 0.0;
+    double mean = 0.0;
+    double max = 0.0;
+    long long samples = 0;
+};
+
+struct SurfaceDistance {
+    OneSidedDistance a_to_b;
+    OneSidedDistance b_to_a;
+    double rms = 0.0;        ///< max of the two one-sided RMS (the conservative two-sided figure)
+    double mean = 0.0;       ///< max of the two one-sided means
+    double hausdorff = 0.0;  ///< max of the two one-sided maxima
+};
+
+/// Samples a and b and measures both directions with an AABB tree (CGAL). Deterministic:
+/// samples are placed by a fixed low-discrepancy rule, queries run in parallel into fixed slots.
+/// Throws InvalidInputError if either mesh has no face of positive area.
+SurfaceDistance metro_distance(const TriMesh& a, const TriMesh& b, const MetroOptions& options = {});
+
+/// The sample points of a surface: every vertex, plus about `target` points spread uniformly by
+/// area (each face gets its area's share, fractions carried to the next face).
+std::vector<Vec3> sample_surface(const TriMesh& mesh, long long target);
+
+/// The one-sided distance from the samples of `from` to the surface `to`.
+OneSidedDistance one_sided_distance(const TriMesh& from, const TriMesh& to,
+                                    const MetroOptions& options = {});
+
+}  // namespace papercraft
