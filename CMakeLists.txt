@@ -24,6 +24,7 @@ include(cmake/papercraft_targets.cmake)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(TBB REQUIRED)
 
 add_subdirectory(src/papercraft)
 add_subdirectory(apps/papercraft)

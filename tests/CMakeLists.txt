@@ -27,3 +27,5 @@ papercraft_add_test(core_test SOURCES core/topology_test.cpp core/output_dir_tes
 
 papercraft_add_test(cli_test SOURCES apps/cli_test.cpp DEPS nlohmann_json::nlohmann_json)
 add_dependencies(cli_test papercraft)
+
+papercraft_add_test(report_test SOURCES report/metro_test.cpp DEPS papercraft::report)
