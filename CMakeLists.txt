@@ -25,6 +25,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(TBB REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(CGAL REQUIRED)
 
 add_subdirectory(src/papercraft)
 add_subdirectory(apps/papercraft)

@@ -7,6 +7,15 @@
 #include "papercraft/core/output_dir.hpp"
 #include "papercraft/core/resources.hpp"
 #include "papercraft/core/topology.hpp"
+#include "papercraft/render/write_mesh.hpp"
+#include "papercraft/seams/refine.hpp"
+#include "papercraft/seams/seams.hpp"
+#include "papercraft/segment/segmentation.hpp"
+#include "papercraft/report/metro.hpp"
+#include "papercraft/unfold/unfold.hpp"
+
+#include <tbb/global_control.h>
+#include <tbb/info.h>
 
 namespace papercraft {
 
@@ -14,9 +23,7 @@ namespace {
 
 // Stages of DESIGN §1 that this build does not have yet, in pipeline order.
 const std::vector<std::string>& missing_stages() {
-    static const std::vector<std::string> stages = {"preprocess", "initial", "iterative",
-                                                    "refine",     "seams",   "unfold",
-                                                    "layout",     "render"};
+    static const std::vector<std::string> stages = {"preprocess", "layout", "render"};
     return stages;
 }
 
@@ -28,6 +35,47 @@ std::string format_name(MeshFormat f) {
         case MeshFormat::Stl: return "stl";
     }
     return "?";
+}
+
+nlohmann::json vec_json(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+// The `parts` list of report.json: lengths as fractions of L, conic in input units.
+nlohmann::json parts_json(const Segmentation& seg, double L) {
+    nlohmann::json parts = nlohmann::json::array();
+    for (size_t i = 0; i < seg.parts.size(); ++i) {
+        const Part& p = seg.parts[i];
+        parts.push_back({
+            {"id", i},
+            {"surface", to_string(p.kind)},
+            {"faces", p.faces.size()},
+            {"area_abs", p.area},
+            {"max_error", p.max_error / L},
+            {"rms_error", p.rms_error / L},
+            {"neighbors", p.neighbors},
+            {"conic", {{"axis", vec_json(p.conic.axis)},
+                       {"center", vec_json(p.conic.center)},
+                       {"offset_abs", p.conic.offset},
+                       {"angle", p.conic.angle}}},
+        });
+    }
+    return parts;
+}
+
+// The `seams` list of report.json.
+nlohmann::json seams_json(const SeamGraph& graph, double L) {
+    nlohmann::json seams = nlohmann::json::array();
+    for (size_t i = 0; i < graph.seams.size(); ++i) {
+        const Seam& s = graph.seams[i];
+        seams.push_back({
+            {"id", i},
+            {"parts", s.part_b >= 0 ? nlohmann::json{s.part_a, s.part_b} : nlohmann::json{s.part_a}},
+            {"closed", s.closed},
+            {"length_abs", s.length},
+            {"max_residual", std::max(s.residual_a, s.residual_b) / L},
+            {"points", s.points.size()},
+        });
+    }
+    return seams;
 }
 
 }  // namespace
@@ -101,15 +149,109 @@ RunResult run_pipeline(const PipelineOptions& options) {
     report.timings_s.emplace_back("load", clock.seconds());
     report.input = in.summary;
 
+    const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+    const tbb::global_control thread_limit(tbb::global_control::max_allowed_parallelism, threads);
+
+    const TriMesh& mesh = in.repaired.mesh;
+    const double L = in.summary.model_size;
+    const MeshTopology topology(mesh);
+    SegmentResult seg = segment(mesh, topology,
+                                {.max_error = options.max_error,
+                                 .lambda = options.lambda,
+                                 .target_parts = options.parts,
+                                 .threads = threads,
+                                 .progress = options.progress});
+    report.timings_s.emplace_back("initial", seg.initial_seconds);
+    report.timings_s.emplace_back("iterative", seg.iterative_seconds);
+    {
+        std::map<std::string, int> by_kind = {{"plane", 0}, {"cylinder", 0}, {"cone", 0}};
+        double max_error = 0.0;
+        for (const Part& p : seg.segmentation.parts) {
+            ++by_kind[to_string(p.kind)];
+            max_error = std::max(max_error, p.max_error);
+        }
+        report.metrics["parts"] = seg.segmentation.parts.size();
+        report.metrics["parts_by_surface"] = by_kind;
+        report.metrics["segmentation_rms_error"] = seg.rms_error / L;
+        report.metrics["segmentation_max_error"] = max_error / L;
+        report.metrics["initial_segments"] = seg.initial_segments;
+    }
+    if (seg.status == SegmentStatus::TargetNotReached) report.message = seg.message + ". ";
+
+    // The seam spacing follows the print scale: 0.25 mm on paper.
+    const double spacing = std::clamp(0.25 / options.size_mm, 1e-5, 0.1);
+    const RefineResult refined =
+        refine_boundaries(mesh, topology, seg.segmentation,
+                          {.lambda = options.lambda, .progress = options.progress});
+    report.timings_s.emplace_back("refine", refined.seconds);
+    report.parts = parts_json(refined.segmentation, L);
+    report.metrics["boundary_gap_before"] = {{"mean", refined.gap_before.mean / L},
+                                             {"max", refined.gap_before.max / L}};
+    report.metrics["boundary_gap_after"] = {{"mean", refined.gap_after.mean / L},
+                                            {"max", refined.gap_after.max / L}};
+    report.metrics["refined_rms_error"] = refined.rms_after / L;
+    report.metrics["refine_rounds"] = refined.rounds;
+
+    const SeamResult seams = extract_seams(mesh, topology, refined.segmentation,
+                                           {.spacing = spacing, .progress = options.progress});
+    report.timings_s.emplace_back("seams", seams.seconds);
+    report.seams = seams_json(seams.graph, L);
+    report.metrics["seams"] = seams.graph.seams.size();
+    report.metrics["branch_points"] = seams.graph.branches.size();
+    report.metrics["seam_max_residual"] = seams.max_residual / L;
+    report.metrics["seam_points_off_intersection"] = seams.pulled_back;
+
+    const UnfoldResult unfolded =
+        unfold(mesh, refined.segmentation, seams.graph, {.progress = options.progress});
+    {
+        const Stopwatch metro_clock;
+        const SurfaceDistance d = metro_distance(mesh, unfolded.model.mesh);
+        report.metrics["rms_error"] = d.rms / L;
+        report.metrics["mean_error"] = d.mean / L;
+        report.metrics["max_error"] = d.hausdorff / L;
+        report.metrics["hausdorff"] = d.hausdorff / L;
+        report.metrics["distance_input_to_model"] = {{"rms", d.a_to_b.rms / L}, {"max", d.a_to_b.max / L}};
+        report.metrics["distance_model_to_input"] = {{"rms", d.b_to_a.rms / L}, {"max", d.b_to_a.max / L}};
+        report.metrics["rms_error_abs"] = d.rms;
+        report.metrics["hausdorff_abs"] = d.hausdorff;
+        report.timings_s.emplace_back("unfold", unfolded.seconds + metro_clock.seconds());
+    }
+    report.metrics["seam_mismatch_max"] = unfolded.seam_mismatch_max;
+    report.metrics["overlaps_in_parts"] = unfolded.overlapping_parts;
+    report.metrics["ring_cuts"] = unfolded.ring_cuts;
+    report.metrics["model_edge_change_max"] = unfolded.model.max_edge_change;
+    for (size_t i = 0; i < report.seams.size(); ++i)
+        report.seams[i]["flat_length_abs"] = {unfolded.seam_lengths[i][0], unfolded.seam_lengths[i][1]};
+
     report.skipped_stages = missing_stages();
     report.timings_s.emplace_back("total", total.seconds());
     report.peak_memory_mb = peak_memory_mb();
-    report.message = "stages not built yet, skipped: ";
+    report.message += "stages not built yet, skipped: ";
     for (size_t i = 0; i < report.skipped_stages.size(); ++i)
         report.message += (i ? ", " : "") + report.skipped_stages[i];
 
     result.output_dir = options.effective_output_dir();
     OutputDir out(result.output_dir);
+    const std::string stem = options.input.stem().string();
+    if (options.formats.count("ply"))
+        out.write(stem + "-segments.ply", [&](std::ostream& os) {
+            write_segments_ply(os, mesh, seg.segmentation.face_part);
+        });
+    if (options.formats.count("obj")) {
+        out.write(stem + "-model.obj", [&](std::ostream& os) {
+            write_parts_obj(os, unfolded.model.mesh, unfolded.model.face_part);
+        });
+        std::vector<std::vector<Vec3>> lines;
+        std::vector<std::string> names;
+        for (size_t i = 0; i < seams.graph.seams.size(); ++i) {
+            const Seam& sm = seams.graph.seams[i];
+            lines.push_back(sm.points);
+            names.push_back("seam-" + std::to_string(i) + "-parts-" + std::to_string(sm.part_a) +
+                            "-" + (sm.part_b >= 0 ? std::to_string(sm.part_b) : "border"));
+        }
+        out.write(stem + "-seams.obj",
+                  [&](std::ostream& os) { write_polylines_obj(os, lines, names); });
+    }
     out.write("report.json", [&](std::ostream& os) { os << to_json(report).dump(2) << '\n'; });
     out.commit();
     result.written = out.names();

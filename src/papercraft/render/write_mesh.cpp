@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <ostream>
 #include <string>
 
@@ -50,6 +51,23 @@ void write_segments_ply(std::ostream& out, const TriMesh& mesh, const std::vecto
         const auto c = part_color(face_part[f]);
         out << "3 " << mesh.F[f][0] << ' ' << mesh.F[f][1] << ' ' << mesh.F[f][2] << ' '
             << int(c[0]) << ' ' << int(c[1]) << ' ' << int(c[2]) << ' ' << face_part[f] << '\n';
+    }
+}
+
+void write_parts_obj(std::ostream& out, const TriMesh& mesh, const std::vector<int>& face_part) {
+    out << "# papercraft paper model: one group per part\n";
+    for (const Vec3& p : mesh.V) out << "v " << fmt(p.x()) << ' ' << fmt(p.y()) << ' ' << fmt(p.z()) << '\n';
+    std::vector<int> order(mesh.F.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return face_part[a] < face_part[b]; });
+    int current = -1;
+    for (int f : order) {
+        if (face_part[f] != current) {
+            current = face_part[f];
+            out << "g part-" << current << '\n';
+        }
+        out << "f " << mesh.F[f][0] + 1 << ' ' << mesh.F[f][1] + 1 << ' ' << mesh.F[f][2] + 1 << '\n';
     }
 }
 

@@ -1,4 +1,3 @@
-find_package(CGAL REQUIRED)
 papercraft_add_library(report
   SOURCES report.cpp metro.cpp
   DEPS papercraft::core nlohmann_json::nlohmann_json

@@ -1,0 +1,371 @@
+// Boundary refinement (paper §4, eq. 7–8; DESIGN §6).
+//
+// One sparse Ceres problem holds every part's conic as four parameter blocks (axis on the unit
+// sphere, centre, offset d, angle θ). Residuals:
+//   - fit (eq. 6): per face f of part p, for each vertex v: √n_p · ω(f) · NormDiff(f) · s_p(v),
+//     ω(f) = area share of f in p; the constant √n_p (faces in the part's residual set) turns
+//     each part's sum into a mean so that it is on the scale of the gap term;
+//   - gap (eq. 7): per boundary vertex u of parts i and k: √(β / n_ik) · ω̄(u) · (u_i −
+//     Proj_i(u_k)), with u_i = Proj_i(u), u_k = Proj_k(u) and ω̄(u) = 1 / (|n_i × n_k| + ε)
+//     from the normals at the start of the round (eq. 8: flat boundaries move a lot when a
+//     surface moves a little, so they get more weight);
+//   - gauge: a weak pull of c towards the part's centroid along the directions that do not
+//     change the surface (along the axis; within the plane for planes).
+// Planes keep θ = 0 and cylinders θ = π/2 (constant blocks); cones keep θ inside (0, π/2).
+// β grows by beta_step per round, each round warm-started from the last, until the mean gap is
+// small; a round that lets the RMS vertex error grow beyond max_rms_growth is undone.
+// Large parts and long boundaries are subsampled with a fixed stride (deterministic); Ceres runs
+// single-threaded so that results are bit-identical whatever the machine.
+#include "papercraft/seams/refine.hpp"
+
+#include <ceres/ceres.h>
+#include <ceres/manifold.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+
+#include "papercraft/core/error.hpp"
+#include "papercraft/core/geometry.hpp"
+#include "papercraft/core/resources.hpp"
+
+namespace papercraft {
+
+void RefineOptions::validate() const {
+    auto fail = [](const std::string& m) { throw InvalidOptionError(m); };
+    if (!(lambda >= 0.0 && lambda <= 1000.0)) fail("refine lambda must be in [0, 1000]");
+    if (!(beta_step > 0.0 && beta_step <= 10.0)) fail("beta_step must be in (0, 10]");
+    if (max_rounds < 0 || max_rounds > 200) fail("max_rounds must be in [0, 200]");
+    if (!(target_gap >= 0.0 && target_gap <= 1.0)) fail("target_gap must be in [0, 1]");
+    if (!(max_rms_growth >= 1.0 && max_rms_growth <= 10.0)) fail("max_rms_growth must be in [1, 10]");
+    if (!(flat_epsilon > 0.0 && flat_epsilon <= 1.0)) fail("flat_epsilon must be in (0, 1]");
+    if (max_faces_per_part < 16) fail("max_faces_per_part must be ≥ 16");
+    if (max_vertices_per_boundary < 4) fail("max_vertices_per_boundary must be ≥ 4");
+    if (threads < 1) fail("threads must be ≥ 1");
+}
+
+namespace {
+
+// s(x) and N(x) of the conic (n, c, d, θ) (DESIGN §2), with r = sqrt(|w|² + eps²) so that the
+// derivatives stay finite on the axis.
+template <typename T>
+T conic_eval(const T* n, const T* c, const T* d, const T* theta, const T* x, double eps2, T* N) {
+    T w[3] = {x[0] - c[0], x[1] - c[1], x[2] - c[2]};
+    const T h = w[0] * n[0] + w[1] * n[1] + w[2] * n[2];
+    for (int i = 0; i < 3; ++i) w[i] -= h * n[i];
+    const T r = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2] + T(eps2));
+    const T st = sin(theta[0]), ct = cos(theta[0]);
+    for (int i = 0; i < 3; ++i) N[i] = w[i] / r * st + n[i] * ct;
+    return r * st + h * ct - d[0];
+}
+
+template <typename T>
+void project(const T* n, const T* c, const T* d, const T* theta, const T* x, double eps2, T* out) {
+    T N[3];
+    const T s = conic_eval(n, c, d, theta, x, eps2, N);
+    for (int i = 0; i < 3; ++i) out[i] = x[i] - s * N[i];
+}
+
+struct FitResidual {
+    Vec3 v[3];
+    Vec3 face_normal;
+    double weight, lambda, eps2;
+
+    template <typename T>
+    bool operator()(const T* n, const T* c, const T* d, const T* theta, T* res) const {
+        T s[3];
+        T norm_diff = T(1.0);
+        for (int k = 0; k < 3; ++k) {
+            const T x[3] = {T(v[k].x()), T(v[k].y()), T(v[k].z())};
+            T N[3];
+            s[k] = conic_eval(n, c, d, theta, x, eps2, N);
+            const T dot = N[0] * face_normal.x() + N[1] * face_normal.y() + N[2] * face_normal.z();
+            norm_diff += T(lambda) * (T(1.0) - abs(dot));
+        }
+        for (int k = 0; k < 3; ++k) res[k] = T(weight) * norm_diff * s[k];
+        return true;
+    }
+};
+
+struct GapResidual {
+    Vec3 u;
+    double weight, eps2;
+
+    template <typename T>
+    bool operator()(const T* ni, const T* ci, const T* di, const T* ti, const T* nk, const T* ck,
+                    const T* dk, const T* tk, T* res) const {
+        const T x[3] = {T(u.x()), T(u.y()), T(u.z())};
+        T ui[3], uk[3], back[3];
+        project(ni, ci, di, ti, x, eps2, ui);
+        project(nk, ck, dk, tk, x, eps2, uk);
+        project(ni, ci, di, ti, uk, eps2, back);
+        for (int i = 0; i < 3; ++i) res[i] = T(weight) * (ui[i] - back[i]);
+        return true;
+    }
+};
+
+// Pull of c towards g along the axis (curved kinds) or within the plane (planes).
+struct GaugeResidual {
+    Vec3 g;
+    double weight;
+    bool plane;
+
+    template <typename T>
+    bool operator()(const T* n, const T* c, T* res) const {
+        const T w[3] = {c[0] - g.x(), c[1] - g.y(), c[2] - g.z()};
+        const T along = w[0] * n[0] + w[1] * n[1] + w[2] * n[2];
+        if (plane) {
+            for (int i = 0; i < 3; ++i) res[i] = T(weight) * (w[i] - along * n[i]);
+        } else {
+            res[0] = T(weight) * along;
+            res[1] = res[2] = T(0.0);
+        }
+        return true;
+    }
+};
+
+struct Params {
+    double n[3], c[3], d[1], theta[1];
+
+    static Params of(const Conic& k) {
+        return {{k.axis.x(), k.axis.y(), k.axis.z()},
+                {k.center.x(), k.center.y(), k.center.z()},
+                {k.offset},
+                {k.angle}};
+    }
+    Conic conic() const {
+        Conic k;
+        k.axis = Vec3(n[0], n[1], n[2]);
+        k.center = Vec3(c[0], c[1], c[2]);
+        k.offset = d[0];
+        k.angle = theta[0];
+        return k;
+    }
+};
+
+struct BoundaryVertex {
+    int vertex, i, k;  // i < k
+};
+
+std::vector<BoundaryVertex> boundary_vertices(const TriMesh& mesh, const MeshTopology& topo,
+                                              const std::vector<int>& fp) {
+    std::vector<BoundaryVertex> out;
+    for (int f = 0; f < mesh.num_faces(); ++f)
+        for (int j = 0; j < 3; ++j) {
+            const int g = topo.neighbor(f, j);
+            if (g < 0 || fp[g] == fp[f]) continue;
+            const int i = std::min(fp[f], fp[g]), k = std::max(fp[f], fp[g]);
+            out.push_back({mesh.F[f][j], i, k});
+            out.push_back({mesh.F[f][(j + 1) % 3], i, k});
+        }
+    std::sort(out.begin(), out.end(), [](const BoundaryVertex& a, const BoundaryVertex& b) {
+        return std::tie(a.i, a.k, a.vertex) < std::tie(b.i, b.k, b.vertex);
+    });
+    out.erase(std::unique(out.begin(), out.end(),
+                          [](const BoundaryVertex& a, const BoundaryVertex& b) {
+                              return a.i == b.i && a.k == b.k && a.vertex == b.vertex;
+                          }),
+              out.end());
+    return out;
+}
+
+double proj_error(const Conic& ci, const Conic& ck, const Vec3& u) {
+    const Vec3 ui = ci.project(u);
+    const Vec3 uk = ck.project(u);
+    return (ui - ci.project(uk)).norm();
+}
+
+// RMS of s(v) over every vertex–part incidence, and the per-part errors.
+double update_errors(const TriMesh& mesh, Segmentation& seg) {
+    double total = 0.0;
+    long long count = 0;
+    for (Part& p : seg.parts) {
+        std::vector<int> vs;
+        for (int f : p.faces)
+            for (int v : mesh.F[f]) vs.push_back(v);
+        std::sort(vs.begin(), vs.end());
+        vs.erase(std::unique(vs.begin(), vs.end()), vs.end());
+        double sq = 0.0, mx = 0.0;
+        for (int v : vs) {
+            const double s = p.conic.signed_distance(mesh.V[v]);
+            sq += s * s;
+            mx = std::max(mx, std::abs(s));
+        }
+        p.sq_error = sq;
+        p.max_error = mx;
+        p.rms_error = vs.empty() ? 0.0 : std::sqrt(sq / vs.size());
+        total += sq;
+        count += static_cast<long long>(vs.size());
+    }
+    return count > 0 ? std::sqrt(total / count) : 0.0;
+}
+
+}  // namespace
+
+BoundaryGap boundary_gap(const TriMesh& mesh, const MeshTopology& topology,
+                         const Segmentation& seg) {
+    BoundaryGap gap;
+    double sum = 0.0;
+    for (const BoundaryVertex& b : boundary_vertices(mesh, topology, seg.face_part)) {
+        const double e = proj_error(seg.parts[b.i].conic, seg.parts[b.k].conic, mesh.V[b.vertex]);
+        sum += e;
+        gap.max = std::max(gap.max, e);
+        ++gap.vertices;
+    }
+    gap.mean = gap.vertices > 0 ? sum / gap.vertices : 0.0;
+    return gap;
+}
+
+RefineResult refine_boundaries(const TriMesh& mesh, const MeshTopology& topology,
+                               const Segmentation& input, const RefineOptions& options) {
+    options.validate();
+    const Stopwatch clock;
+    RefineResult result;
+    result.segmentation = input;
+    Segmentation& seg = result.segmentation;
+    const int np = static_cast<int>(seg.parts.size());
+    const double L = std::max(bounding_box(mesh).longest_side(), 1e-300);
+    const double eps2 = std::pow(1e-9 * L, 2);
+
+    result.rms_before = update_errors(mesh, seg);
+    result.gap_before = boundary_gap(mesh, topology, seg);
+    result.gap_after = result.gap_before;
+    result.rms_after = result.rms_before;
+
+    const std::vector<BoundaryVertex> boundary = boundary_vertices(mesh, topology, seg.face_part);
+    if (np < 2 || boundary.empty() || options.max_rounds == 0) {
+        result.seconds = clock.seconds();
+        return result;
+    }
+    // Boundary vertices per pair, subsampled.
+    std::vector<std::pair<size_t, size_t>> pair_ranges;  // [begin, end) into boundary
+    for (size_t b = 0; b < boundary.size();) {
+        size_t e = b;
+        while (e < boundary.size() && boundary[e].i == boundary[b].i && boundary[e].k == boundary[b].k) ++e;
+        pair_ranges.emplace_back(b, e);
+        b = e;
+    }
+    // Faces per part (subsampled) and centroids.
+    std::vector<std::vector<int>> fit_faces(np);
+    std::vector<Vec3> centroid(np, Vec3::Zero());
+    std::vector<double> sample_area(np, 0.0);
+    for (int p = 0; p < np; ++p) {
+        const std::vector<int>& faces = seg.parts[p].faces;
+        double area = 0.0;
+        for (int f : faces) {
+            const double a = face_area(mesh, f);
+            centroid[p] += a * face_centroid(mesh, f);
+            area += a;
+        }
+        centroid[p] = area > 0.0 ? Vec3(centroid[p] / area) : face_centroid(mesh, faces.front());
+        const size_t want = static_cast<size_t>(options.max_faces_per_part);
+        const double stride = faces.size() > want ? static_cast<double>(faces.size()) / want : 1.0;
+        for (double x = 0.0; x < faces.size(); x += stride) fit_faces[p].push_back(faces[static_cast<size_t>(x)]);
+        for (int f : fit_faces[p]) sample_area[p] += face_area(mesh, f);
+    }
+
+    std::vector<Params> params(np);
+    for (int p = 0; p < np; ++p) params[p] = Params::of(seg.parts[p].conic);
+    const double half_pi = std::numbers::pi / 2;
+
+    for (int round = 1; round <= options.max_rounds; ++round) {
+        report_progress(options.progress, "refine", static_cast<double>(round - 1) / options.max_rounds);
+        const double beta = round * options.beta_step;
+        const std::vector<Params> saved = params;
+
+        ceres::Problem::Options po;
+        po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+        ceres::Problem problem(po);
+        ceres::SphereManifold<3> sphere;
+        for (int p = 0; p < np; ++p) {
+            Params& q = params[p];
+            const SurfaceKind kind = seg.parts[p].kind;
+            const double n_faces = static_cast<double>(fit_faces[p].size());
+            for (int f : fit_faces[p]) {
+                const Face& t = mesh.F[f];
+                auto* cost = new ceres::AutoDiffCostFunction<FitResidual, 3, 3, 3, 1, 1>(
+                    new FitResidual{{mesh.V[t[0]], mesh.V[t[1]], mesh.V[t[2]]},
+                                    face_normal(mesh, f),
+                                    std::sqrt(n_faces) * face_area(mesh, f) / std::max(sample_area[p], 1e-300),
+                                    options.lambda,
+                                    eps2});
+                problem.AddResidualBlock(cost, nullptr, q.n, q.c, q.d, q.theta);
+            }
+            problem.AddResidualBlock(
+                new ceres::AutoDiffCostFunction<GaugeResidual, 3, 3, 3>(
+                    new GaugeResidual{centroid[p], 1e-3, kind == SurfaceKind::Plane}),
+                nullptr, q.n, q.c);
+            problem.SetManifold(q.n, &sphere);
+            if (kind == SurfaceKind::Plane) {
+                problem.SetParameterBlockConstant(q.theta);
+                problem.SetParameterBlockConstant(q.d);
+            } else if (kind == SurfaceKind::Cylinder) {
+                problem.SetParameterBlockConstant(q.theta);
+            } else {
+                problem.SetParameterLowerBound(q.theta, 0, 1e-3);
+                problem.SetParameterUpperBound(q.theta, 0, half_pi - 1e-3);
+            }
+        }
+        for (auto [b, e] : pair_ranges) {
+            const int i = boundary[b].i, k = boundary[b].k;
+            const Conic ci = params[i].conic(), ck = params[k].conic();
+            const size_t count = e - b;
+            const size_t want = static_cast<size_t>(options.max_vertices_per_boundary);
+            const double stride = count > want ? static_cast<double>(count) / want : 1.0;
+            const double n_used = std::ceil(count / stride);
+            for (double x = 0.0; x < count; x += stride) {
+                const Vec3& u = mesh.V[boundary[b + static_cast<size_t>(x)].vertex];
+                const double cross = ci.normal_at(u).cross(ck.normal_at(u)).norm();
+                const double w = std::sqrt(beta / n_used) / (cross + options.flat_epsilon);
+                auto* cost = new ceres::AutoDiffCostFunction<GapResidual, 3, 3, 3, 1, 1, 3, 3, 1, 1>(
+                    new GapResidual{u, w, eps2});
+                problem.AddResidualBlock(cost, nullptr, params[i].n, params[i].c, params[i].d,
+                                         params[i].theta, params[k].n, params[k].c, params[k].d,
+                                         params[k].theta);
+            }
+        }
+        ceres::Solver::Options so;
+        so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+        so.max_num_iterations = 25;
+        so.num_threads = 1;
+        so.function_tolerance = 1e-8;
+        so.parameter_tolerance = 1e-10;
+        so.logging_type = ceres::SILENT;
+        ceres::Solver::Summary summary;
+        ceres::Solve(so, &problem, &summary);
+
+        Segmentation trial = seg;
+        bool finite = summary.IsSolutionUsable();
+        for (int p = 0; p < np && finite; ++p) {
+            Conic k = params[p].conic();
+            for (double v : {k.axis.x(), k.axis.y(), k.axis.z(), k.center.x(), k.center.y(),
+                             k.center.z(), k.offset, k.angle})
+                finite &= std::isfinite(v);
+            if (!finite) break;
+            k.canonicalize();
+            k.fix_gauge(centroid[p]);
+            if (seg.parts[p].kind == SurfaceKind::Plane) k.angle = 0.0;
+            if (seg.parts[p].kind == SurfaceKind::Cylinder) k.angle = half_pi;
+            trial.parts[p].conic = k;
+        }
+        const double rms = finite ? update_errors(mesh, trial) : 0.0;
+        if (!finite || rms > options.max_rms_growth * result.rms_before) {
+            params = saved;
+            break;
+        }
+        seg = std::move(trial);
+        for (int p = 0; p < np; ++p) params[p] = Params::of(seg.parts[p].conic);
+        result.rms_after = rms;
+        result.rounds = round;
+        result.final_beta = beta;
+        result.gap_after = boundary_gap(mesh, topology, seg);
+        if (result.gap_after.mean <= options.target_gap * L) break;
+    }
+    update_errors(mesh, seg);
+    result.seconds = clock.seconds();
+    report_progress(options.progress, "refine", 1.0);
+    return result;
+}
+
+}  // namespace papercraft

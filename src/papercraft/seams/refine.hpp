@@ -1,0 +1,60 @@
+#pragma once
+/// Stage 3 (paper §4, DESIGN §6): boundary refinement. The segmentation is fixed; all surfaces
+/// are refit jointly so that neighbouring surfaces meet near the mesh boundary between their
+/// parts (paper eq. 7), with more weight on flat boundaries (eq. 8).
+
+#include "papercraft/core/mesh.hpp"
+#include "papercraft/core/progress.hpp"
+#include "papercraft/core/topology.hpp"
+#include "papercraft/segment/segmentation.hpp"
+
+namespace papercraft {
+
+struct RefineOptions {
+    double lambda = 5.0;     ///< normal weight λ of eq. 5, ≥ 0
+    double beta_step = 0.1;  ///< β grows by this per round from 0 (paper: 0.1), (0, 10]
+    int max_rounds = 20;     ///< rounds at most (paper: 10–20), [0, 200]
+    /// Stop when the mean boundary gap is below this fraction of L. [0, 1]
+    double target_gap = 1e-4;
+    /// A round that raises the RMS vertex error above this factor of its value before the
+    /// refinement is undone and ends the stage. [1, 10]
+    double max_rms_growth = 1.1;
+    double flat_epsilon = 0.05;  ///< ε of the flat-boundary weight 1/(|n_i × n_k| + ε), (0, 1]
+    int max_faces_per_part = 600;         ///< fit residuals per part (deterministic subsample), ≥ 16
+    int max_vertices_per_boundary = 200;  ///< gap residuals per neighbouring pair, ≥ 4
+    int threads = 1;                      ///< Ceres threads (results do not depend on it), ≥ 1
+    ProgressCallback progress;
+
+    /// Throws InvalidOptionError.
+    void validate() const;
+};
+
+/// Gap between neighbouring surfaces over the boundary vertices: ProjError(u) = |u_i −
+/// Proj_i(u_k)| with u_i = Proj_i(u), u_k = Proj_k(u), for every vertex u on the boundary of
+/// two parts i and k (each pair at vertices where more meet). Absolute units.
+struct BoundaryGap {
+    double mean = 0.0;
+    double max = 0.0;
+    int vertices = 0;
+};
+
+BoundaryGap boundary_gap(const TriMesh& mesh, const MeshTopology& topology,
+                         const Segmentation& segmentation);
+
+struct RefineResult {
+    Segmentation segmentation;  ///< the same parts with moved surfaces and updated errors
+    BoundaryGap gap_before;
+    BoundaryGap gap_after;
+    double rms_before = 0.0;  ///< RMS vertex error over vertex–part incidences, absolute
+    double rms_after = 0.0;
+    int rounds = 0;
+    double final_beta = 0.0;
+    double seconds = 0.0;
+};
+
+/// Runs the refinement. Plane parts stay planes and cylinders cylinders; cones keep
+/// θ ∈ (0, π/2). Throws InvalidOptionError.
+RefineResult refine_boundaries(const TriMesh& mesh, const MeshTopology& topology,
+                               const Segmentation& segmentation, const RefineOptions& options = {});
+
+}  // namespace papercraft

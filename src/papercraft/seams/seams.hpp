@@ -1,0 +1,94 @@
+#pragma once
+/// Stage 4 (paper §5, DESIGN §7): the seams between neighbouring parts as smooth curves lying
+/// on both parts' surfaces, the branch points where three or more parts meet, and every part's
+/// outline as closed loops of seams.
+
+#include <string>
+#include <vector>
+
+#include "papercraft/core/mesh.hpp"
+#include "papercraft/core/progress.hpp"
+#include "papercraft/core/topology.hpp"
+#include "papercraft/segment/segmentation.hpp"
+
+namespace papercraft {
+
+struct SeamOptions {
+    /// Spacing of the resampled seam points, fraction of L, (0, 0.1]. The pipeline sets it from
+    /// the print scale so that points are well under a millimetre apart on paper.
+    double spacing = 1.0 / 400.0;
+    /// Alternating projection + smoothing rounds (paper §5 steps a–c). Range [0, 1000].
+    int smoothing_rounds = 30;
+    /// A seam point whose exact intersection lies farther than this (fraction of L) from where
+    /// smoothing left it keeps the smoothed point (a flat boundary must not run away).
+    /// Range (0, 1].
+    double max_pull = 0.02;
+    ProgressCallback progress;
+
+    /// Throws InvalidOptionError.
+    void validate() const;
+};
+
+/// A point where three or more parts (or two parts and the mesh border) meet.
+struct BranchPoint {
+    Vec3 position;
+    std::vector<int> parts;  ///< ascending
+    int mesh_vertex = -1;    ///< the mesh vertex it was solved from
+    double residual = 0.0;   ///< largest |s_i(position)| over its parts, absolute
+};
+
+/// A seam: the curve between two parts (part_b = −1 for a seam along the mesh border of
+/// part_a). Its points run from branch point `start` to branch point `end`; a closed ring has
+/// start = end = −1 and its last point equals its first.
+struct Seam {
+    int part_a = -1;
+    int part_b = -1;
+    std::vector<Vec3> points;
+    int start = -1;
+    int end = -1;
+    bool closed = false;
+    double length = 0.0;        ///< absolute
+    double residual_a = 0.0;    ///< largest |s_a| over its points, absolute
+    double residual_b = 0.0;    ///< largest |s_b| over its points (0 for a border seam)
+    int pulled_back = 0;        ///< points kept off the exact intersection (flat boundary)
+};
+
+/// One seam of a loop, in the direction the loop runs (the part on the left, seen from the
+/// outside of the surface).
+struct SeamUse {
+    int seam = -1;
+    bool reversed = false;
+};
+
+/// A part's outline: closed loops of seams, the outer loop first (the longest).
+struct PartOutline {
+    std::vector<std::vector<SeamUse>> loops;
+};
+
+/// What stage 4 hands the unfolding.
+struct SeamGraph {
+    std::vector<BranchPoint> branches;
+    std::vector<Seam> seams;
+    std::vector<PartOutline> outlines;  ///< one per part
+
+    /// The 3D polyline of a loop, closed (last point = first), in loop direction.
+    std::vector<Vec3> loop_points(int part, int loop) const;
+};
+
+struct SeamResult {
+    SeamGraph graph;
+    double max_residual = 0.0;  ///< largest distance of a seam point from either of its surfaces, absolute
+    int pulled_back = 0;        ///< seam points kept off the exact intersection
+    double seconds = 0.0;
+};
+
+/// Extracts branch points, seams and outlines from a segmentation whose surfaces have been
+/// refined (stage 3). Throws InvalidOptionError.
+SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topology,
+                         const Segmentation& segmentation, const SeamOptions& options = {});
+
+/// Checks the graph's topology: every loop closed, consecutive seams meeting at the same point,
+/// every seam between two parts used once by each. Empty string when it holds.
+std::string check_seam_graph(const SeamGraph& graph, int num_parts);
+
+}  // namespace papercraft

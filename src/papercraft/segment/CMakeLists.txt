@@ -1,0 +1,4 @@
+papercraft_add_library(segment
+  SOURCES segmentation.cpp
+  DEPS papercraft::core papercraft::surface
+  PRIVATE_DEPS TBB::tbb)

@@ -1,0 +1,638 @@
+// Stages 1 and 2 of the paper (DESIGN §4–§5).
+//
+// Stage 1 is a dual-edge collapse: every face starts as its own planar segment; the pair of
+// adjacent segments whose union's plane fit (from summed area moments, O(1)) raises the
+// integrated squared distance least is merged, while the union's RMS plane distance stays under
+// the initial bound and its faces stay within an angle of the plane. Stale queue entries are
+// re-evaluated when popped (lazy), so a merge costs O(log F) and the stage O(F log F).
+//
+// Stage 2 runs error levels ε_1 < ε_2 < … ≤ ε_max (doubling). At each level the faces are
+// redistributed by a flood from one seed per part, in order of eq. 5 distance, preferring
+// parts whose surface holds the face's vertices within the bound; every part is refit; a round
+// that leaves any part outside the bound is undone. Then adjacent parts are merged, cheapest rise
+// of eq. 4 first, while the merged part's largest vertex distance stays within the bound.
+// Candidate fits use a deterministic subsample of the faces and warm-start from the larger
+// part's surface; the accepted surface is checked on every vertex. Fits run in parallel (TBB)
+// into fixed slots, so results do not depend on the thread count.
+#include "papercraft/segment/segmentation.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <queue>
+#include <span>
+
+#include "papercraft/core/error.hpp"
+#include "papercraft/core/geometry.hpp"
+#include "papercraft/core/resources.hpp"
+#include "papercraft/surface/fit.hpp"
+#include "papercraft/surface/plane_moments.hpp"
+
+namespace papercraft {
+
+void SegmentOptions::validate() const {
+    auto fail = [](const std::string& m) { throw InvalidOptionError(m); };
+    if (!(max_error > 0.0 && max_error <= 1.0)) fail("max_error must be in (0, 1]");
+    if (!(lambda >= 0.0 && lambda <= 1000.0)) fail("lambda must be in [0, 1000]");
+    if (target_parts < 0) fail("target_parts must be ≥ 0");
+    if (!(initial_error >= 0.0 && initial_error <= max_error))
+        fail("initial_error must be in [0, max_error]");
+    if (!(initial_max_angle > 0.0 && initial_max_angle <= M_PI / 2))
+        fail("initial_max_angle must be in (0, π/2]");
+    if (max_rounds < 0 || max_rounds > 100) fail("max_rounds must be in [0, 100]");
+    if (ranking_sample_faces < 16) fail("ranking_sample_faces must be ≥ 16");
+    if (threads < 0) fail("threads must be ≥ 0");
+}
+
+namespace {
+
+// Working state of one part.
+struct Seg {
+    std::vector<int> faces;
+    Conic conic;
+    SurfaceKind kind = SurfaceKind::Plane;
+    double sq_error = 0.0;
+    double max_error = 0.0;
+    int version = 0;
+    bool alive = true;
+};
+
+struct ErrorStats {
+    double sq = 0.0;
+    double max = 0.0;
+    int vertices = 0;
+};
+
+// Sorted unique vertex ids of a face set.
+std::vector<int> unique_vertices(const TriMesh& mesh, std::span<const int> faces) {
+    std::vector<int> vs;
+    vs.reserve(faces.size() * 3);
+    for (int f : faces)
+        for (int v : mesh.F[f]) vs.push_back(v);
+    std::sort(vs.begin(), vs.end());
+    vs.erase(std::unique(vs.begin(), vs.end()), vs.end());
+    return vs;
+}
+
+ErrorStats vertex_errors(const TriMesh& mesh, const Conic& conic, std::span<const int> faces) {
+    ErrorStats e;
+    for (int v : unique_vertices(mesh, faces)) {
+        const double s = conic.signed_distance(mesh.V[v]);
+        e.sq += s * s;
+        e.max = std::max(e.max, std::abs(s));
+        ++e.vertices;
+    }
+    return e;
+}
+
+struct Candidate {
+    double delta = 0.0;
+    int a = -1, b = -1;
+    int va = 0, vb = 0;
+    bool valid = false;
+    Conic conic;
+    SurfaceKind kind = SurfaceKind::Plane;
+    double sq = 0.0, max = 0.0;
+};
+
+struct CandidateOrder {
+    bool operator()(const Candidate& x, const Candidate& y) const {
+        if (x.delta != y.delta) return x.delta > y.delta;
+        if (x.a != y.a) return x.a > y.a;
+        return x.b > y.b;
+    }
+};
+
+}  // namespace
+
+struct Segmenter::State {
+    const TriMesh& mesh;
+    const MeshTopology& topo;
+    SegmentOptions opt;
+    double L = 1.0;
+    std::vector<int> face_part;
+    std::vector<Seg> segs;
+    int initial_segments = 0;
+    int levels = 0;
+    int merges = 0;
+    int rejected_rounds = 0;
+    double initial_seconds = 0.0;
+
+    State(const TriMesh& m, const MeshTopology& t, const SegmentOptions& o)
+        : mesh(m), topo(t), opt(o) {
+        L = bounding_box(mesh).longest_side();
+        if (!(L > 0.0)) L = 1.0;
+        face_part.assign(mesh.num_faces(), 0);
+    }
+
+    int alive_count() const {
+        int n = 0;
+        for (const Seg& s : segs) n += s.alive;
+        return n;
+    }
+
+    FitResult fit_faces(std::span<const int> faces, const Conic* warm, bool subsample) const {
+        std::vector<int> sample;
+        if (subsample && static_cast<int>(faces.size()) > opt.ranking_sample_faces) {
+            const double stride = static_cast<double>(faces.size()) / opt.ranking_sample_faces;
+            sample.reserve(opt.ranking_sample_faces);
+            for (int i = 0; i < opt.ranking_sample_faces; ++i)
+                sample.push_back(faces[static_cast<size_t>(i * stride)]);
+            faces = sample;
+        }
+        FitOptions fo;
+        fo.lambda = opt.lambda;
+        fo.warm_start = warm;
+        return fit_surface(mesh, faces, fo);
+    }
+
+    // Drops dead segments and renumbers the rest by their smallest face (a deterministic order).
+    void compact() {
+        std::vector<Seg> alive;
+        for (Seg& s : segs)
+            if (s.alive) {
+                std::sort(s.faces.begin(), s.faces.end());
+                alive.push_back(std::move(s));
+            }
+        std::sort(alive.begin(), alive.end(),
+                  [](const Seg& x, const Seg& y) { return x.faces.front() < y.faces.front(); });
+        segs = std::move(alive);
+        for (int i = 0; i < static_cast<int>(segs.size()); ++i)
+            for (int f : segs[i].faces) face_part[f] = i;
+    }
+
+    // Adjacent part pairs (a < b), sorted.
+    std::vector<std::pair<int, int>> adjacent_pairs() const {
+        std::vector<std::pair<int, int>> pairs;
+        for (int f = 0; f < mesh.num_faces(); ++f)
+            for (int g : topo.neighbors(f))
+                if (g > f && face_part[g] != face_part[f])
+                    pairs.emplace_back(std::min(face_part[f], face_part[g]),
+                                       std::max(face_part[f], face_part[g]));
+        std::sort(pairs.begin(), pairs.end());
+        pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+        return pairs;
+    }
+
+    std::vector<std::vector<int>> neighbor_lists() const {
+        std::vector<std::vector<int>> nb(segs.size());
+        for (auto [a, b] : adjacent_pairs()) {
+            nb[a].push_back(b);
+            nb[b].push_back(a);
+        }
+        for (auto& n : nb) std::sort(n.begin(), n.end());
+        return nb;
+    }
+
+    Candidate evaluate(int a, int b, double bound) const {
+        const Seg& sa = segs[a];
+        const Seg& sb = segs[b];
+        Candidate c;
+        c.a = a;
+        c.b = b;
+        c.va = sa.version;
+        c.vb = sb.version;
+        std::vector<int> faces;
+        faces.reserve(sa.faces.size() + sb.faces.size());
+        faces.insert(faces.end(), sa.faces.begin(), sa.faces.end());
+        faces.insert(faces.end(), sb.faces.begin(), sb.faces.end());
+        std::sort(faces.begin(), faces.end());
+        const Seg& larger = sa.faces.size() >= sb.faces.size() ? sa : sb;
+        const FitResult fr = fit_faces(faces, &larger.conic, true);
+        const ErrorStats e = vertex_errors(mesh, fr.conic, faces);
+        c.conic = fr.conic;
+        c.kind = fr.kind;
+        c.sq = e.sq;
+        c.max = e.max;
+        c.valid = std::isfinite(e.sq) && e.max <= bound;
+        c.delta = e.sq - sa.sq_error - sb.sq_error;
+        return c;
+    }
+
+    void refresh_errors(Seg& s) const {
+        const ErrorStats e = vertex_errors(mesh, s.conic, s.faces);
+        s.sq_error = e.sq;
+        s.max_error = e.max;
+    }
+
+    double total_sq_error() const {
+        double t = 0.0;
+        for (const Seg& s : segs)
+            if (s.alive) t += s.sq_error;
+        return t;
+    }
+};
+
+Segmenter::Segmenter(const TriMesh& mesh, const MeshTopology& topology,
+                     const SegmentOptions& options)
+    : state_(std::make_unique<State>(mesh, topology, options)) {
+    options.validate();
+    PAPERCRAFT_ASSERT(topology.num_faces() == mesh.num_faces(), "topology of another mesh");
+}
+
+Segmenter::~Segmenter() = default;
+
+int Segmenter::num_parts() const { return state_->alive_count(); }
+
+void Segmenter::initial() {
+    State& st = *state_;
+    const Stopwatch clock;
+    const TriMesh& mesh = st.mesh;
+    const int nf = mesh.num_faces();
+    const double eps = (st.opt.initial_error > 0.0 ? st.opt.initial_error
+                                                   : std::min(0.002, st.opt.max_error / 8.0)) *
+                       st.L;
+    const double min_cos2 = std::pow(std::cos(st.opt.initial_max_angle), 2);
+
+    // Per root: area moments for the plane fit, and Σ A n nᵀ to bound how far the face normals
+    // stray from the fitted plane's normal.
+    const BoundingBox box = bounding_box(mesh);
+    const Vec3 origin = 0.5 * (box.min + box.max);
+    std::vector<PlaneMoments> moments(nf, PlaneMoments(origin));
+    std::vector<Mat3> normal_moments(nf);
+    std::vector<double> sq(nf, 0.0);
+    std::vector<int> parent(nf), version(nf, 0);
+    std::iota(parent.begin(), parent.end(), 0);
+    for (int f = 0; f < nf; ++f) {
+        moments[f].add(mesh, f);
+        const Vec3 n = face_normal(mesh, f);
+        normal_moments[f] = face_area(mesh, f) * n * n.transpose();
+    }
+    auto find = [&](int x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+    };
+
+    struct Entry {
+        double delta;
+        int a, b, va, vb;
+        bool operator<(const Entry& o) const {  // min-heap through std::priority_queue
+            if (delta != o.delta) return delta > o.delta;
+            if (a != o.a) return a > o.a;
+            return b > o.b;
+        }
+    };
+    // Evaluates the union of roots a and b: pushes it if it is within the bound.
+    std::priority_queue<Entry> heap;
+    auto consider = [&](int a, int b) {
+        if (a > b) std::swap(a, b);
+        PlaneMoments m = moments[a];
+        m += moments[b];
+        const PlaneFit plane = m.fit();
+        if (!(plane.rms_distance <= eps)) return;
+        const double area = m.area();
+        if (area > 0.0) {
+            const Mat3 nm = normal_moments[a] + normal_moments[b];
+            if (plane.normal.dot(nm * plane.normal) < min_cos2 * area) return;
+        }
+        heap.push({m.area() * plane.eigenvalues[0] - sq[a] - sq[b], a, b, version[a], version[b]});
+    };
+    for (int f = 0; f < nf; ++f)
+        for (int g : st.topo.neighbors(f))
+            if (g > f) consider(f, g);
+
+    size_t popped = 0;
+    while (!heap.empty()) {
+        const Entry e = heap.top();
+        heap.pop();
+        if ((++popped & 0xffff) == 0) report_progress(st.opt.progress, "initial", 0.5);
+        const int ra = find(e.a), rb = find(e.b);
+        if (ra == rb) continue;
+        if (ra != e.a || rb != e.b || version[ra] != e.va || version[rb] != e.vb) {
+            consider(ra, rb);  // stale: re-evaluate the current roots
+            continue;
+        }
+        // Merge rb into ra (keep the smaller index as the root: deterministic).
+        const int root = std::min(ra, rb), other = std::max(ra, rb);
+        parent[other] = root;
+        moments[root] += moments[other];
+        normal_moments[root] += normal_moments[other];
+        sq[root] = moments[root].area() * moments[root].fit().eigenvalues[0];
+        ++version[root];
+    }
+
+    // Build the segments.
+    std::vector<int> seg_of_root(nf, -1);
+    st.segs.clear();
+    for (int f = 0; f < nf; ++f) {
+        const int r = find(f);
+        if (seg_of_root[r] < 0) {
+            seg_of_root[r] = static_cast<int>(st.segs.size());
+            st.segs.emplace_back();
+        }
+        st.segs[seg_of_root[r]].faces.push_back(f);
+    }
+    for (int f = 0; f < nf; ++f) st.face_part[f] = seg_of_root[find(f)];
+    for (int f = 0; f < nf; ++f) {
+        const int r = find(f);
+        if (r != f) continue;
+        Seg& s = st.segs[seg_of_root[r]];
+        const PlaneFit plane = moments[r].fit();
+        s.conic = Conic::plane(plane.normal, plane.point);
+        s.conic.fix_gauge(plane.point);
+        s.kind = SurfaceKind::Plane;
+    }
+    tbb::parallel_for(size_t{0}, st.segs.size(), [&](size_t i) { st.refresh_errors(st.segs[i]); });
+    st.initial_segments = static_cast<int>(st.segs.size());
+    st.initial_seconds = clock.seconds();
+    report_progress(st.opt.progress, "initial", 1.0);
+}
+
+void Segmenter::assign(double bound) {
+    State& st = *state_;
+    const TriMesh& mesh = st.mesh;
+    const int nf = mesh.num_faces();
+    const int ns = static_cast<int>(st.segs.size());
+    const double lambda = st.opt.lambda;
+
+    // Seeds: the face of each part nearest its surface.
+    std::vector<int> seed(ns, -1);
+    tbb::parallel_for(0, ns, [&](int s) {
+        double best = std::numeric_limits<double>::infinity();
+        for (int f : st.segs[s].faces) {
+            const double d = face_distance(st.segs[s].conic, mesh, f, lambda);
+            if (d < best || seed[s] < 0) best = d, seed[s] = f;
+        }
+    });
+
+    // Flood: a global queue ordered by (outside the bound, eq. 5 distance, face, part).
+    struct Entry {
+        bool outside;
+        double cost;
+        int face, part;
+        bool operator<(const Entry& o) const {
+            if (outside != o.outside) return outside;  // false first
+            if (cost != o.cost) return cost > o.cost;
+            if (face != o.face) return face > o.face;
+            return part > o.part;
+        }
+    };
+    auto entry = [&](int f, int s) {
+        const Conic& c = st.segs[s].conic;
+        bool outside = false;
+        for (int v : mesh.F[f]) outside |= std::abs(c.signed_distance(mesh.V[v])) > bound;
+        return Entry{outside, face_distance(c, mesh, f, lambda), f, s};
+    };
+    std::vector<int> assigned(nf, -1);
+    std::priority_queue<Entry> heap;
+    for (int s = 0; s < ns; ++s) heap.push({false, -1.0, seed[s], s});
+    while (!heap.empty()) {
+        const Entry e = heap.top();
+        heap.pop();
+        if (assigned[e.face] >= 0) continue;
+        assigned[e.face] = e.part;
+        for (int g : st.topo.neighbors(e.face))
+            if (g >= 0 && assigned[g] < 0) heap.push(entry(g, e.part));
+    }
+    for (Seg& s : st.segs) s.faces.clear();
+    for (int f = 0; f < nf; ++f) {
+        PAPERCRAFT_ASSERT(assigned[f] >= 0, "flood left a face unassigned");
+        st.face_part[f] = assigned[f];
+        st.segs[assigned[f]].faces.push_back(f);
+    }
+    tbb::parallel_for(size_t{0}, st.segs.size(), [&](size_t i) { st.refresh_errors(st.segs[i]); });
+}
+
+void Segmenter::fit(double bound) {
+    State& st = *state_;
+    tbb::parallel_for(size_t{0}, st.segs.size(), [&](size_t i) {
+        Seg& s = st.segs[i];
+        const FitResult fr = st.fit_faces(s.faces, &s.conic, false);
+        const ErrorStats e = vertex_errors(st.mesh, fr.conic, s.faces);
+        // The new surface replaces the old one when it is within the bound and lowers eq. 4, or
+        // when the old one is outside the bound and the new one is less so.
+        const bool new_ok = e.max <= bound, old_ok = s.max_error <= bound;
+        const bool better = (new_ok && (!old_ok || e.sq <= s.sq_error)) ||
+                            (!new_ok && !old_ok && e.max < s.max_error);
+        if (std::isfinite(e.sq) && better) {
+            s.conic = fr.conic;
+            s.kind = fr.kind;
+            s.sq_error = e.sq;
+            s.max_error = e.max;
+        }
+    });
+}
+
+int Segmenter::merge(double bound) {
+    State& st = *state_;
+    const int target = st.opt.target_parts;
+    int alive = st.alive_count();
+    if (target > 0 && alive <= target) return 0;
+
+    std::vector<std::vector<int>> nb = st.neighbor_lists();
+    const std::vector<std::pair<int, int>> pairs = st.adjacent_pairs();
+    std::vector<Candidate> initial(pairs.size());
+    tbb::parallel_for(size_t{0}, pairs.size(), [&](size_t i) {
+        initial[i] = st.evaluate(pairs[i].first, pairs[i].second, bound);
+    });
+    std::priority_queue<Candidate, std::vector<Candidate>, CandidateOrder> heap;
+    for (Candidate& c : initial)
+        if (c.valid) heap.push(std::move(c));
+
+    int merges = 0;
+    while (!heap.empty() && (target == 0 || alive > target)) {
+        Candidate c = heap.top();
+        heap.pop();
+        Seg& a = st.segs[c.a];
+        Seg& b = st.segs[c.b];
+        if (!a.alive || !b.alive) continue;
+        if (a.version != c.va || b.version != c.vb) {
+            Candidate fresh = st.evaluate(c.a, c.b, bound);
+            if (fresh.valid) heap.push(std::move(fresh));
+            continue;
+        }
+        // a absorbs b.
+        a.faces.insert(a.faces.end(), b.faces.begin(), b.faces.end());
+        for (int f : b.faces) st.face_part[f] = c.a;
+        b.faces.clear();
+        b.alive = false;
+        a.conic = c.conic;
+        a.kind = c.kind;
+        a.sq_error = c.sq;
+        a.max_error = c.max;
+        ++a.version;
+        ++b.version;
+        --alive;
+        ++merges;
+        // Neighbours of the union; entries naming b are dropped when popped (b is dead), so the
+        // union's pairs are evaluated afresh.
+        std::vector<int> un;
+        std::set_union(nb[c.a].begin(), nb[c.a].end(), nb[c.b].begin(), nb[c.b].end(),
+                       std::back_inserter(un));
+        un.erase(std::remove_if(un.begin(), un.end(),
+                                [&](int n) { return n == c.a || n == c.b || !st.segs[n].alive; }),
+                 un.end());
+        nb[c.a] = un;
+        for (int n : un) {
+            auto& l = nb[n];
+            l.erase(std::remove(l.begin(), l.end(), c.b), l.end());
+            if (!std::binary_search(l.begin(), l.end(), c.a))
+                l.insert(std::lower_bound(l.begin(), l.end(), c.a), c.a);
+        }
+        std::vector<Candidate> fresh(un.size());
+        tbb::parallel_for(size_t{0}, un.size(), [&](size_t i) {
+            fresh[i] = st.evaluate(std::min(c.a, un[i]), std::max(c.a, un[i]), bound);
+        });
+        for (Candidate& f : fresh)
+            if (f.valid) heap.push(std::move(f));
+        if ((merges & 63) == 0) report_progress(st.opt.progress, "iterative", 0.5);
+    }
+    st.compact();
+    st.merges += merges;
+    return merges;
+}
+
+void Segmenter::step(double bound) {
+    State& st = *state_;
+    ++st.levels;
+    double previous = st.total_sq_error();
+    for (int round = 0; round < st.opt.max_rounds; ++round) {
+        const std::vector<int> saved_part = st.face_part;
+        const std::vector<Seg> saved = st.segs;
+        assign(bound);
+        fit(bound);
+        bool within = true;
+        for (const Seg& s : st.segs) within &= s.max_error <= bound;
+        if (!within) {
+            st.face_part = saved_part;
+            st.segs = saved;
+            ++st.rejected_rounds;
+            break;
+        }
+        const double now = st.total_sq_error();
+        const bool settled = std::abs(previous - now) <= 1e-3 * std::max(previous, 1e-300);
+        previous = now;
+        if (settled) break;
+    }
+    merge(bound);
+}
+
+SegmentResult Segmenter::run() {
+    State& st = *state_;
+    SegmentResult result;
+    initial();
+    const Stopwatch clock;
+    const double eps0 =
+        st.opt.initial_error > 0.0 ? st.opt.initial_error : std::min(0.002, st.opt.max_error / 8.0);
+    std::vector<double> levels;
+    for (double e = 2.0 * eps0; e < st.opt.max_error; e *= 2.0) levels.push_back(e);
+    levels.push_back(st.opt.max_error);
+    for (size_t i = 0; i < levels.size(); ++i) {
+        report_progress(st.opt.progress, "iterative", static_cast<double>(i) / levels.size());
+        step(levels[i] * st.L);
+        if (st.opt.target_parts > 0 && num_parts() <= st.opt.target_parts) break;
+    }
+    // A last redistribution and refit at the final bound smooths the boundaries of the merges.
+    {
+        const double bound = st.opt.max_error * st.L;
+        const std::vector<int> saved_part = st.face_part;
+        const std::vector<Seg> saved = st.segs;
+        assign(bound);
+        fit(bound);
+        bool within = true;
+        for (const Seg& s : st.segs) within &= s.max_error <= bound;
+        if (!within) {
+            st.face_part = saved_part;
+            st.segs = saved;
+            ++st.rejected_rounds;
+        }
+    }
+    report_progress(st.opt.progress, "iterative", 1.0);
+
+    result.segmentation = segmentation();
+    result.initial_segments = st.initial_segments;
+    result.levels = st.levels;
+    result.merges = st.merges;
+    result.rejected_rounds = st.rejected_rounds;
+    result.initial_seconds = st.initial_seconds;
+    result.iterative_seconds = clock.seconds();
+    long long incidences = 0;
+    for (const Seg& s : st.segs) {
+        result.total_sq_error += s.sq_error;
+        incidences += static_cast<long long>(unique_vertices(st.mesh, s.faces).size());
+    }
+    result.rms_error = incidences > 0 ? std::sqrt(result.total_sq_error / incidences) : 0.0;
+    if (st.opt.target_parts > 0 && num_parts() > st.opt.target_parts) {
+        result.status = SegmentStatus::TargetNotReached;
+        result.message = std::to_string(num_parts()) + " parts: the error bound " +
+                         std::to_string(st.opt.max_error) + " allows no fewer than that (asked " +
+                         std::to_string(st.opt.target_parts) + "); raise --max-error for fewer";
+    }
+    return result;
+}
+
+Segmentation Segmenter::segmentation() const {
+    const State& st = *state_;
+    Segmentation seg;
+    seg.face_part = st.face_part;
+    std::vector<std::vector<int>> nb = st.neighbor_lists();
+    for (size_t i = 0; i < st.segs.size(); ++i) {
+        const Seg& s = st.segs[i];
+        Part p;
+        p.faces = s.faces;
+        std::sort(p.faces.begin(), p.faces.end());
+        p.conic = s.conic;
+        p.kind = s.kind;
+        for (int f : p.faces) p.area += face_area(st.mesh, f);
+        const ErrorStats e = vertex_errors(st.mesh, s.conic, p.faces);
+        p.max_error = e.max;
+        p.sq_error = e.sq;
+        p.rms_error = e.vertices > 0 ? std::sqrt(e.sq / e.vertices) : 0.0;
+        p.neighbors = nb[i];
+        seg.parts.push_back(std::move(p));
+    }
+    return seg;
+}
+
+SegmentResult segment(const TriMesh& mesh, const MeshTopology& topology,
+                      const SegmentOptions& options) {
+    Segmenter segmenter(mesh, topology, options);
+    return segmenter.run();
+}
+
+std::string check_segmentation(const TriMesh& mesh, const MeshTopology& topology,
+                               const Segmentation& seg, double bound_abs) {
+    const int nf = mesh.num_faces();
+    if (static_cast<int>(seg.face_part.size()) != nf) return "face_part has the wrong size";
+    std::vector<int> seen(nf, 0);
+    for (size_t p = 0; p < seg.parts.size(); ++p) {
+        const Part& part = seg.parts[p];
+        if (part.faces.empty()) return "part " + std::to_string(p) + " is empty";
+        for (int f : part.faces) {
+            if (f < 0 || f >= nf) return "part " + std::to_string(p) + " has a bad face id";
+            if (seg.face_part[f] != static_cast<int>(p))
+                return "face " + std::to_string(f) + " is listed in part " + std::to_string(p) +
+                       " but face_part says " + std::to_string(seg.face_part[f]);
+            ++seen[f];
+        }
+        // Connectivity by a flood inside the part.
+        std::vector<int> stack = {part.faces.front()};
+        std::vector<char> reached(nf, 0);
+        reached[part.faces.front()] = 1;
+        size_t count = 1;
+        while (!stack.empty()) {
+            const int f = stack.back();
+            stack.pop_back();
+            for (int g : topology.neighbors(f))
+                if (g >= 0 && !reached[g] && seg.face_part[g] == static_cast<int>(p)) {
+                    reached[g] = 1;
+                    ++count;
+                    stack.push_back(g);
+                }
+        }
+        if (count != part.faces.size())
+            return "part " + std::to_string(p) + " is not connected";
+        const ErrorStats e = vertex_errors(mesh, part.conic, part.faces);
+        if (e.max > bound_abs * (1.0 + 1e-9))
+            return "part " + std::to_string(p) + " has a vertex " + std::to_string(e.max) +
+                   " from its surface, over the bound " + std::to_string(bound_abs);
+    }
+    for (int f = 0; f < nf; ++f)
+        if (seen[f] != 1) return "face " + std::to_string(f) + " is in " +
+                                 std::to_string(seen[f]) + " parts";
+    return {};
+}
+
+}  // namespace papercraft

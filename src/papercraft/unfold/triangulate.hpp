@@ -1,0 +1,27 @@
+#pragma once
+/// Constrained Delaunay triangulation of a flat outline, refined until every triangle is
+/// small and keeps its edge lengths when rolled onto its surface (CGAL's 2D mesher).
+
+#include <array>
+#include <functional>
+#include <vector>
+
+#include "papercraft/core/mesh.hpp"
+
+namespace papercraft {
+
+struct FlatTriangulation {
+    std::vector<Vec2> vertices;
+    std::vector<std::array<int, 3>> triangles;  ///< counter-clockwise
+};
+
+/// Triangulates the region bounded by `loops` (outer boundary and holes, any orientation; the
+/// region is where the nesting level is odd). Triangles are refined until each edge is at most
+/// `max_edge` long and `edge_change(a, b)` — the relative length change of the edge when rolled
+/// onto the surface — is at most `max_change` for each of its edges. Outline vertices are kept
+/// (constraint edges may be split). Never throws on degenerate input: it may return no triangle.
+FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loops, double max_edge,
+                                      double max_change,
+                                      const std::function<double(const Vec2&, const Vec2&)>& edge_change);
+
+}  // namespace papercraft

@@ -1,0 +1,424 @@
+// Unfolding (DESIGN §8).
+//
+// For each part, the 3D outline loops (from the seam graph) are developed with the part's
+// surface's development map. The printed side is the outside: when the surface normal N points
+// into the model (area-weighted disagreement with the face normals) the map is mirrored, so the
+// outline always runs counter-clockwise around the part on paper.
+//
+// Curved parts: the angle φ of every outline point about the axis is measured. A loop whose φ
+// winds once round the axis makes the part a ring, which is cut along the generator at φ0 (in
+// the largest gap of the other loops' angles): the two winding loops are joined by the two
+// copies of the cut, or, for a cone cap around its apex, the one winding loop is joined to the
+// apex. Otherwise φ0 goes in the middle of the largest gap of all the outline's angles.
+//
+// The flat outline is triangulated (triangulate.hpp) and rolled back onto the surface: that is
+// the 3D paper model, so model and print come from one polygon.
+#include "papercraft/unfold/unfold.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "papercraft/core/error.hpp"
+#include "papercraft/core/geometry.hpp"
+#include "papercraft/core/resources.hpp"
+#include "papercraft/surface/development.hpp"
+#include "papercraft/unfold/triangulate.hpp"
+
+namespace papercraft {
+
+void UnfoldOptions::validate() const {
+    if (!(max_edge_change > 0.0 && max_edge_change <= 0.1))
+        throw InvalidOptionError("max_edge_change must be in (0, 0.1]");
+    if (!(max_edge > 0.0 && max_edge <= 1.0)) throw InvalidOptionError("max_edge must be in (0, 1]");
+}
+
+double signed_area(const std::vector<Vec2>& p) {
+    double a = 0.0;
+    for (size_t i = 0; i < p.size(); ++i) {
+        const Vec2& u = p[i];
+        const Vec2& v = p[(i + 1) % p.size()];
+        a += u.x() * v.y() - u.y() * v.x();
+    }
+    return 0.5 * a;
+}
+
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+bool segments_intersect(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& q2) {
+    const double d1 = cross2(p2 - p1, q1 - p1), d2 = cross2(p2 - p1, q2 - p1);
+    const double d3 = cross2(q2 - q1, p1 - q1), d4 = cross2(q2 - q1, p2 - q1);
+    if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
+        return true;
+    return false;  // touching and collinear cases are not counted as crossings
+}
+
+// A stretch of 3D outline belonging to one seam (seam −1: a ring cut), with both end points.
+struct Piece3 {
+    int seam = -1;
+    bool reversed = false;
+    std::vector<Vec3> points;
+};
+
+// Middle of the largest gap between the sorted angles (in (−π, π]); 0 when there are none.
+double largest_gap_middle(std::vector<double> angles) {
+    if (angles.empty()) return 0.0;
+    std::sort(angles.begin(), angles.end());
+    double best_gap = angles.front() + kTwoPi - angles.back(), best_mid = angles.back() + 0.5 * best_gap;
+    for (size_t i = 1; i < angles.size(); ++i) {
+        const double gap = angles[i] - angles[i - 1];
+        if (gap > best_gap) best_gap = gap, best_mid = angles[i - 1] + 0.5 * gap;
+    }
+    return best_mid;
+}
+
+double wrap_pi(double x) {
+    x = std::fmod(x + std::numbers::pi, kTwoPi);
+    if (x < 0) x += kTwoPi;
+    return x - std::numbers::pi;
+}
+
+// Total turn of a closed loop about the axis, in turns (rounded).
+int winding(const Development& dev, const std::vector<Vec3>& loop) {
+    double total = 0.0;
+    for (size_t i = 0; i < loop.size(); ++i)
+        total += wrap_pi(dev.angle_of(loop[(i + 1) % loop.size()]) - dev.angle_of(loop[i]));
+    return static_cast<int>(std::lround(total / kTwoPi));
+}
+
+// The 3D pieces of one loop of a part, and its points (closed: no repeated last point).
+std::vector<Piece3> loop_pieces(const SeamGraph& graph, const std::vector<SeamUse>& loop) {
+    std::vector<Piece3> pieces;
+    for (const SeamUse& use : loop) {
+        Piece3 p;
+        p.seam = use.seam;
+        p.reversed = use.reversed;
+        p.points = graph.seams[use.seam].points;
+        if (use.reversed) std::reverse(p.points.begin(), p.points.end());
+        pieces.push_back(std::move(p));
+    }
+    return pieces;
+}
+
+std::vector<Vec3> pieces_points(const std::vector<Piece3>& pieces) {
+    std::vector<Vec3> pts;
+    for (const Piece3& p : pieces)
+        for (size_t k = 0; k + 1 < p.points.size(); ++k) pts.push_back(p.points[k]);
+    return pts;
+}
+
+// Rotates a winding loop so that it starts where it crosses the generator at ψ = 0 (φ = φ0),
+// splitting the piece there. Returns false if no crossing is found.
+bool start_at_cut(const Development& dev, std::vector<Piece3>& pieces) {
+    const double phi0 = dev.options().angle_origin;
+    for (size_t pi = 0; pi < pieces.size(); ++pi) {
+        const std::vector<Vec3>& pts = pieces[pi].points;
+        for (size_t k = 0; k + 1 < pts.size(); ++k) {
+            const double a = wrap_pi(dev.angle_of(pts[k]) - phi0);
+            const double b = wrap_pi(dev.angle_of(pts[k + 1]) - phi0);
+            // Crossing of ψ = 0 (not of ±π): a and b on both sides of 0, close to each other.
+            if (!((a <= 0.0 && b > 0.0) || (a >= 0.0 && b < 0.0)) || std::abs(a - b) > 1.0)
+                continue;
+            const double t = a == b ? 0.0 : a / (a - b);
+            const Vec3 x = pts[k] + t * (pts[k + 1] - pts[k]);
+            Piece3 head = pieces[pi], tail = pieces[pi];
+            head.points.assign(pts.begin(), pts.begin() + static_cast<long>(k) + 1);
+            head.points.push_back(x);
+            tail.points.assign(pts.begin() + static_cast<long>(k) + 1, pts.end());
+            tail.points.insert(tail.points.begin(), x);
+            std::vector<Piece3> rotated;
+            rotated.push_back(tail);
+            for (size_t j = pi + 1; j < pieces.size(); ++j) rotated.push_back(pieces[j]);
+            for (size_t j = 0; j < pi; ++j) rotated.push_back(pieces[j]);
+            rotated.push_back(head);
+            // Drop pieces degenerated to a point by the split.
+            rotated.erase(std::remove_if(rotated.begin(), rotated.end(),
+                                         [](const Piece3& p) {
+                                             return p.points.size() < 2 ||
+                                                    (p.points.size() == 2 &&
+                                                     (p.points[0] - p.points[1]).norm() == 0.0);
+                                         }),
+                          rotated.end());
+            pieces = std::move(rotated);
+            return true;
+        }
+    }
+    return false;
+}
+
+// A flat piece: 2D points with both ends.
+struct Piece2 {
+    int seam = -1;
+    bool reversed = false;
+    std::vector<Vec2> points;
+};
+
+// Develops pieces with continuous (unwrapped) angles starting from ψ_start.
+std::vector<Piece2> develop_pieces(const Development& dev, const std::vector<Piece3>& pieces,
+                                   double psi_start) {
+    std::vector<Piece2> out;
+    const double phi0 = dev.options().angle_origin;
+    double psi = psi_start;
+    double last_phi = 0.0;
+    bool first = true;
+    for (const Piece3& p : pieces) {
+        Piece2 q{p.seam, p.reversed, {}};
+        for (size_t k = 0; k < p.points.size(); ++k) {
+            const double phi = dev.angle_of(p.points[k]);
+            if (first) {
+                first = false;
+            } else if (!(k == 0)) {
+                psi += wrap_pi(phi - last_phi);
+            }
+            last_phi = phi;
+            q.points.push_back(dev.develop(p.points[k], psi));
+        }
+        out.push_back(std::move(q));
+    }
+    (void)phi0;
+    return out;
+}
+
+// Joins flat pieces into one closed loop (dropping each piece's last point, shared with the
+// next) and records the pieces.
+void append_loop(FlatPart& fp, const std::vector<Piece2>& pieces) {
+    const int loop = static_cast<int>(fp.loops.size());
+    std::vector<Vec2> pts;
+    for (const Piece2& p : pieces) {
+        FlatSeamPiece piece;
+        piece.seam = p.seam;
+        piece.loop = loop;
+        piece.begin = static_cast<int>(pts.size());
+        piece.count = static_cast<int>(p.points.size());
+        piece.reversed = p.reversed;
+        fp.pieces.push_back(piece);
+        for (size_t k = 0; k + 1 < p.points.size(); ++k) pts.push_back(p.points[k]);
+    }
+    fp.loops.push_back(std::move(pts));
+}
+
+}  // namespace
+
+bool polygons_self_intersect(const std::vector<std::vector<Vec2>>& loops) {
+    struct Seg {
+        Vec2 a, b;
+        int loop, index, n;
+    };
+    std::vector<Seg> segs;
+    for (size_t l = 0; l < loops.size(); ++l) {
+        const int n = static_cast<int>(loops[l].size());
+        for (int i = 0; i < n; ++i)
+            segs.push_back({loops[l][i], loops[l][(i + 1) % n], static_cast<int>(l), i, n});
+    }
+    // Sweep over x: sort by min x, test against active segments.
+    std::vector<int> order(segs.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+    std::sort(order.begin(), order.end(), [&](int x, int y) {
+        return std::min(segs[x].a.x(), segs[x].b.x()) < std::min(segs[y].a.x(), segs[y].b.x());
+    });
+    std::vector<int> active;
+    for (int i : order) {
+        const Seg& s = segs[i];
+        const double xmin = std::min(s.a.x(), s.b.x());
+        active.erase(std::remove_if(active.begin(), active.end(),
+                                    [&](int j) { return std::max(segs[j].a.x(), segs[j].b.x()) < xmin; }),
+                     active.end());
+        for (int j : active) {
+            const Seg& t = segs[j];
+            if (s.loop == t.loop) {
+                const int d = std::abs(s.index - t.index);
+                if (d <= 1 || d == s.n - 1) continue;  // adjacent edges share a vertex
+            }
+            if (segments_intersect(s.a, s.b, t.a, t.b)) return true;
+        }
+        active.push_back(i);
+    }
+    return false;
+}
+
+UnfoldResult unfold(const TriMesh& mesh, const Segmentation& seg, const SeamGraph& graph,
+                    const UnfoldOptions& options) {
+    options.validate();
+    const Stopwatch clock;
+    UnfoldResult result;
+    const int np = static_cast<int>(seg.parts.size());
+    const double L = std::max(bounding_box(mesh).longest_side(), 1e-300);
+    result.seam_lengths.assign(graph.seams.size(), {0.0, 0.0});
+
+    for (int p = 0; p < np; ++p) {
+        const Part& part = seg.parts[p];
+        FlatPart fp;
+        fp.part = p;
+        fp.kind = part.kind;
+        // Printed side out: mirror when N points into the model.
+        double agree = 0.0;
+        for (int f : part.faces)
+            agree += face_area(mesh, f) *
+                     part.conic.normal_at(face_centroid(mesh, f)).dot(face_normal(mesh, f));
+        const bool mirror = agree < 0.0;
+
+        std::vector<std::vector<Piece3>> loops3;
+        for (const auto& loop : graph.outlines[p].loops) loops3.push_back(loop_pieces(graph, loop));
+
+        Development probe(part.conic);
+        std::vector<int> windings;
+        for (const auto& l : loops3)
+            windings.push_back(part.kind == SurfaceKind::Plane ? 0 : winding(probe, pieces_points(l)));
+        std::vector<int> winding_loops, other_loops;
+        for (size_t l = 0; l < loops3.size(); ++l)
+            (windings[l] != 0 ? winding_loops : other_loops).push_back(static_cast<int>(l));
+
+        double phi0 = 0.0;
+        {
+            std::vector<double> angles;
+            const std::vector<int>& gap_loops = winding_loops.empty() ? std::vector<int>() : other_loops;
+            const bool all = winding_loops.empty();
+            for (size_t l = 0; l < loops3.size(); ++l) {
+                if (!all && std::find(gap_loops.begin(), gap_loops.end(), static_cast<int>(l)) == gap_loops.end())
+                    continue;
+                for (const Vec3& x : pieces_points(loops3[l])) angles.push_back(probe.angle_of(x));
+            }
+            if (part.kind != SurfaceKind::Plane) phi0 = largest_gap_middle(angles);
+        }
+        const Development dev(part.conic, {.angle_origin = phi0, .mirror = mirror});
+
+        const bool ring = !winding_loops.empty() &&
+                          ((winding_loops.size() == 2 && windings[winding_loops[0]] == -windings[winding_loops[1]]) ||
+                           (winding_loops.size() == 1 && dev.apex_2d().has_value()));
+        if (ring) {
+            fp.ring_cut = true;
+            ++result.ring_cuts;
+            // The loop whose angle increases runs ψ from 0 to 2π; the other from 2π back to 0.
+            std::vector<Piece2> joined;
+            int first_cut = -1;
+            std::vector<int> order = winding_loops;
+            std::sort(order.begin(), order.end(),
+                      [&](int a, int b) { return windings[a] > windings[b]; });
+            bool ok = true;
+            std::vector<std::vector<Piece2>> flat;
+            for (int l : order) {
+                std::vector<Piece3> pieces = loops3[l];
+                ok &= start_at_cut(dev, pieces);
+                flat.push_back(develop_pieces(dev, pieces, windings[l] > 0 ? 0.0 : kTwoPi));
+            }
+            if (ok) {
+                auto cut_piece = [&](const Vec2& a, const Vec2& b) {
+                    Piece2 c;
+                    c.points = {a, b};
+                    return c;
+                };
+                std::vector<Piece2> all;
+                const Vec2 a_start = flat[0].front().points.front();
+                const Vec2 a_end = flat[0].back().points.back();
+                all.insert(all.end(), flat[0].begin(), flat[0].end());
+                if (flat.size() == 2) {
+                    const Vec2 b_start = flat[1].front().points.front();
+                    const Vec2 b_end = flat[1].back().points.back();
+                    all.push_back(cut_piece(a_end, b_start));
+                    first_cut = static_cast<int>(all.size()) - 1;
+                    all.insert(all.end(), flat[1].begin(), flat[1].end());
+                    all.push_back(cut_piece(b_end, a_start));
+                } else {
+                    const Vec2 apex = *dev.apex_2d();
+                    all.push_back(cut_piece(a_end, apex));
+                    first_cut = static_cast<int>(all.size()) - 1;
+                    all.push_back(cut_piece(apex, a_start));
+                }
+                const size_t before = fp.pieces.size();
+                append_loop(fp, all);
+                // Pair the two cut copies.
+                const int c1 = static_cast<int>(before) + first_cut;
+                const int c2 = static_cast<int>(fp.pieces.size()) - 1;
+                fp.pieces[c1].cut_twin = c2;
+                fp.pieces[c2].cut_twin = c1;
+                for (int l : other_loops) {
+                    std::vector<Piece2> pieces = develop_pieces(
+                        dev, loops3[l],
+                        std::fmod(dev.angle_of(loops3[l].front().points.front()) - phi0 + 2 * kTwoPi, kTwoPi));
+                    append_loop(fp, pieces);
+                }
+            } else {
+                fp.ring_cut = false;
+                fp.overlaps = true;  // could not cut: flagged, developed as is below
+            }
+            (void)joined;
+        }
+        if (!fp.ring_cut) {
+            fp.loops.clear();
+            fp.pieces.clear();
+            for (const auto& l : loops3) {
+                const double psi0 = std::fmod(dev.angle_of(l.front().points.front()) - phi0 + 2 * kTwoPi, kTwoPi);
+                append_loop(fp, develop_pieces(dev, l, psi0));
+            }
+        }
+
+        // Outer loop first and counter-clockwise; holes clockwise.
+        if (!fp.loops.empty()) {
+            size_t outer = 0;
+            for (size_t l = 1; l < fp.loops.size(); ++l)
+                if (std::abs(signed_area(fp.loops[l])) > std::abs(signed_area(fp.loops[outer]))) outer = l;
+            if (outer != 0) {
+                std::swap(fp.loops[0], fp.loops[outer]);
+                for (FlatSeamPiece& piece : fp.pieces)
+                    if (piece.loop == 0) piece.loop = static_cast<int>(outer);
+                    else if (piece.loop == static_cast<int>(outer)) piece.loop = 0;
+            }
+            fp.area = signed_area(fp.loops[0]);
+            for (size_t l = 1; l < fp.loops.size(); ++l) fp.area += signed_area(fp.loops[l]);
+        }
+        if (!fp.overlaps) fp.overlaps = polygons_self_intersect(fp.loops);
+        if (fp.overlaps) ++result.overlapping_parts;
+
+        // Seam lengths on this part.
+        for (const FlatSeamPiece& piece : fp.pieces) {
+            if (piece.seam < 0) continue;
+            const std::vector<Vec2>& loop = fp.loops[piece.loop];
+            double len = 0.0;
+            for (int k = 0; k + 1 < piece.count; ++k)
+                len += (loop[(piece.begin + k + 1) % loop.size()] - loop[(piece.begin + k) % loop.size()]).norm();
+            const Seam& s = graph.seams[piece.seam];
+            result.seam_lengths[piece.seam][s.part_a == p && !piece.reversed ? 0 : 1] += len;
+        }
+
+        // Paper model: triangulate and roll back.
+        auto change = [&](const Vec2& a, const Vec2& b) {
+            const double flat = (a - b).norm();
+            return flat > 0.0 ? std::abs((dev.roll(a) - dev.roll(b)).norm() / flat - 1.0) : 0.0;
+        };
+        const FlatTriangulation tri = triangulate_outline(
+            fp.loops, options.max_edge * L, options.max_edge_change,
+            part.kind == SurfaceKind::Plane ? std::function<double(const Vec2&, const Vec2&)>()
+                                            : std::function<double(const Vec2&, const Vec2&)>(change));
+        const int base = result.model.mesh.num_vertices();
+        for (const Vec2& v : tri.vertices) {
+            result.model.mesh.V.push_back(dev.roll(v));
+            result.model.flat_vertices.push_back(v);
+        }
+        for (const auto& t : tri.triangles) {
+            result.model.mesh.F.push_back({base + t[0], base + t[1], base + t[2]});
+            result.model.face_part.push_back(p);
+            for (int i = 0; i < 3; ++i) {
+                const Vec2& a = tri.vertices[t[i]];
+                const Vec2& b = tri.vertices[t[(i + 1) % 3]];
+                result.model.max_edge_change = std::max(result.model.max_edge_change, change(a, b));
+            }
+        }
+        result.parts.push_back(std::move(fp));
+        report_progress(options.progress, "unfold", static_cast<double>(p + 1) / np);
+    }
+
+    for (size_t s = 0; s < graph.seams.size(); ++s) {
+        if (graph.seams[s].part_b < 0) continue;
+        const auto [a, b] = result.seam_lengths[s];
+        const double m = std::max(a, b);
+        if (m > 0.0) result.seam_mismatch_max = std::max(result.seam_mismatch_max, std::abs(a - b) / m);
+    }
+    result.seconds = clock.seconds();
+    return result;
+}
+
+}  // namespace papercraft

@@ -1,0 +1,81 @@
+#pragma once
+/// Stage 5a (DESIGN §8): every part's outline developed onto the plane by its surface's exact
+/// development map, rings cut open along a generator, and the 3D paper model made by rolling a
+/// triangulation of each flat outline back onto its surface.
+
+#include <string>
+#include <vector>
+
+#include "papercraft/core/mesh.hpp"
+#include "papercraft/core/progress.hpp"
+#include "papercraft/seams/seams.hpp"
+#include "papercraft/segment/segmentation.hpp"
+
+namespace papercraft {
+
+struct UnfoldOptions {
+    /// Largest relative length change allowed between a paper-model edge and its flat twin;
+    /// the triangulation is refined until every triangle keeps it. Range (0, 0.1].
+    double max_edge_change = 5e-4;
+    /// Largest flat triangle edge, fraction of L (keeps the paper model close to the surface on
+    /// planes too, for the distance measure). Range (0, 1].
+    double max_edge = 0.05;
+    ProgressCallback progress;
+
+    /// Throws InvalidOptionError.
+    void validate() const;
+};
+
+/// A stretch of a flat loop that belongs to one seam (or to the ring cut).
+struct FlatSeamPiece {
+    int seam = -1;         ///< index into SeamGraph::seams; −1 for a ring cut
+    int loop = 0;          ///< which loop of the flat part
+    int begin = 0;         ///< first point index in the loop
+    int count = 0;         ///< points in the piece (≥ 2), consecutive modulo the loop size
+    bool reversed = false; ///< runs against the seam's own direction
+    int cut_twin = -1;     ///< for a ring-cut piece, the index of the other copy of the cut
+};
+
+/// One part, developed. Loops are closed polygons without a repeated last point; the outer loop
+/// comes first and runs counter-clockwise (seen with the printed side up), holes clockwise.
+struct FlatPart {
+    int part = -1;
+    SurfaceKind kind = SurfaceKind::Plane;
+    std::vector<std::vector<Vec2>> loops;
+    std::vector<FlatSeamPiece> pieces;
+    bool ring_cut = false;   ///< cut open along a generator
+    bool overlaps = false;   ///< the developed outline crosses itself
+    double area = 0.0;       ///< flat area, absolute
+};
+
+/// The 3D paper model: one triangle mesh per part (vertices not shared across parts).
+struct PaperModel {
+    TriMesh mesh;
+    std::vector<int> face_part;
+    /// Largest relative difference between a 3D edge length and its flat length.
+    double max_edge_change = 0.0;
+    /// Flat triangles (2D) with the same indices as mesh.F, for the layout.
+    std::vector<Vec2> flat_vertices;
+};
+
+struct UnfoldResult {
+    std::vector<FlatPart> parts;  ///< one per part, same order
+    PaperModel model;
+    /// Per seam, the flat length on part_a and on part_b (absolute; part_b's is 0 for borders).
+    std::vector<std::array<double, 2>> seam_lengths;
+    double seam_mismatch_max = 0.0;  ///< largest |l_a − l_b| / max(l_a, l_b)
+    int overlapping_parts = 0;
+    int ring_cuts = 0;
+    double seconds = 0.0;
+};
+
+/// Develops every part. Throws InvalidOptionError.
+UnfoldResult unfold(const TriMesh& mesh, const Segmentation& segmentation, const SeamGraph& seams,
+                    const UnfoldOptions& options = {});
+
+/// Signed area of a closed polygon (no repeated last point); positive counter-clockwise.
+double signed_area(const std::vector<Vec2>& polygon);
+/// True if any two non-adjacent edges of the polygons cross or touch.
+bool polygons_self_intersect(const std::vector<std::vector<Vec2>>& loops);
+
+}  // namespace papercraft
