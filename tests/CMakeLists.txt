@@ -5,7 +5,7 @@ include(GoogleTest)
 # so, when the folder is absent.
 set(PAPERCRAFT_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared folder with test meshes")
 
-add_library(papercraft_test_support STATIC support/test_paths.cpp)
+add_library(papercraft_test_support STATIC support/test_paths.cpp support/mesh_checks.cpp)
 target_include_directories(papercraft_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(papercraft_test_support PUBLIC papercraft::core GTest::gtest)
 target_compile_definitions(papercraft_test_support PRIVATE
@@ -24,3 +24,13 @@ endfunction()
 
 papercraft_add_test(core_test SOURCES core/topology_test.cpp core/output_dir_test.cpp
   DEPS papercraft::core)
+
+papercraft_add_test(io_test
+  SOURCES io/read_mesh_test.cpp io/read_errors_test.cpp io/fuzz_regression_test.cpp
+  DEPS papercraft::io papercraft::preprocess)
+target_compile_definitions(io_test PRIVATE
+  PAPERCRAFT_FUZZ_REGRESSIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/fuzz-regressions")
+
+papercraft_add_test(preprocess_test
+  SOURCES preprocess/repair_test.cpp preprocess/shared_meshes_test.cpp
+  DEPS papercraft::preprocess papercraft::io)

@@ -2,6 +2,7 @@
 /// The indexed triangle mesh every stage reads, and the small geometric value types.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // Vec3::cross is defined here, not in Core
 #include <array>
 #include <cstdint>
 #include <vector>

@@ -1,0 +1,3 @@
+papercraft_add_library(preprocess
+  SOURCES repair.cpp
+  DEPS papercraft::core)
