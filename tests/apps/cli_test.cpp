@@ -16,14 +16,14 @@ namespace fs = std::filesystem;
 namespace papercraft {
 namespace {
 
-struct Run {
+struct CliRun {
     int exit_code = -1;
     std::string out;  // stdout and stderr together
 };
 
-Run run(const std::string& args) {
+CliRun run(const std::string& args) {
     const std::string cmd = test::papercraft_binary().string() + " " + args + " 2>&1";
-    Run r;
+    CliRun r;
     FILE* pipe = ::popen(cmd.c_str(), "r");
     if (!pipe) return r;
     std::array<char, 4096> buf{};
@@ -51,11 +51,11 @@ int count_lines(const std::string& s) {
 }
 
 TEST(Cli, HelpAndVersionExitZero) {
-    const Run help = run("--help");
+    const CliRun help = run("--help");
     EXPECT_EQ(help.exit_code, 0);
     EXPECT_NE(help.out.find("--max-error"), std::string::npos);
     EXPECT_NE(help.out.find("fraction"), std::string::npos);
-    const Run version = run("--version");
+    const CliRun version = run("--version");
     EXPECT_EQ(version.exit_code, 0);
     EXPECT_NE(version.out.find("papercraft"), std::string::npos);
 }
@@ -68,7 +68,7 @@ TEST(Cli, UsageErrorsExitTwo) {
           mesh.string() + " --size 20furlongs", mesh.string() + " --paper a9x",
           mesh.string() + " --formats pdf,docx", mesh.string() + " --instructions sideways",
           mesh.string() + " --components -3", mesh.string() + " --threads -1"}) {
-        const Run r = run(args + " -o " + (dir / "out").string());
+        const CliRun r = run(args + " -o " + (dir / "out").string());
         EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.out;
         EXPECT_FALSE(fs::exists(dir / "out" / "report.json")) << args;
     }
@@ -91,12 +91,12 @@ TEST(Cli, BadInputExitsThreeWithOneLineNamingTheFile) {
     };
     for (const Case& c : cases) {
         if (c.name != "missing.obj") write_file(dir, c.name, c.content);
-        const Run r = run((dir / c.name).string() + " -o " + (dir / "out").string());
+        const CliRun r = run((dir / c.name).string() + " -o " + (dir / "out").string());
         EXPECT_EQ(r.exit_code, 3) << c.name << "\n" << r.out;
         EXPECT_NE(r.out.find(c.expect), std::string::npos) << c.name << "\n" << r.out;
         EXPECT_EQ(count_lines(r.out), 1) << c.name << "\n" << r.out;
         EXPECT_FALSE(fs::exists(dir / "out" / "report.json")) << c.name;
-        const Run info = run("info " + (dir / c.name).string());
+        const CliRun info = run("info " + (dir / c.name).string());
         EXPECT_EQ(info.exit_code, 3) << c.name << "\n" << info.out;
     }
 }
@@ -104,7 +104,7 @@ TEST(Cli, BadInputExitsThreeWithOneLineNamingTheFile) {
 TEST(Cli, TooManyFacesIsRefusedWithAdvice) {
     const fs::path dir = test::temp_dir("cli-maxfaces");
     const fs::path mesh = write_file(dir, "t.obj", kTetraObj);
-    const Run r = run(mesh.string() + " --max-faces 3 -o " + (dir / "out").string());
+    const CliRun r = run(mesh.string() + " --max-faces 3 -o " + (dir / "out").string());
     EXPECT_EQ(r.exit_code, 3) << r.out;
     EXPECT_NE(r.out.find("decimate"), std::string::npos) << r.out;
 }
@@ -112,13 +112,13 @@ TEST(Cli, TooManyFacesIsRefusedWithAdvice) {
 TEST(Cli, InfoPrintsWhatWasRead) {
     const fs::path dir = test::temp_dir("cli-info");
     const fs::path mesh = write_file(dir, "t.obj", kTetraObj);
-    const Run text = run("info " + mesh.string());
+    const CliRun text = run("info " + mesh.string());
     EXPECT_EQ(text.exit_code, 0) << text.out;
     EXPECT_NE(text.out.find("4 faces"), std::string::npos) << text.out;
     EXPECT_NE(text.out.find("1 component"), std::string::npos) << text.out;
     EXPECT_NE(text.out.find("model size L"), std::string::npos) << text.out;
 
-    const Run js = run("info --json " + mesh.string());
+    const CliRun js = run("info --json " + mesh.string());
     ASSERT_EQ(js.exit_code, 0) << js.out;
     const auto j = nlohmann::json::parse(js.out);
     EXPECT_EQ(j["faces"], 4);
@@ -132,7 +132,7 @@ TEST(Cli, RunWritesReportWithDocumentedKeysAndNoTemporaries) {
     const fs::path dir = test::temp_dir("cli-run");
     const fs::path mesh = write_file(dir, "t.obj", kTetraObj);
     const fs::path out = dir / "kit";
-    const Run r = run(mesh.string() + " -o " + out.string() + " --quiet --size 15cm --paper letter");
+    const CliRun r = run(mesh.string() + " -o " + out.string() + " --quiet --size 15cm --paper letter");
     ASSERT_EQ(r.exit_code, 0) << r.out;
     EXPECT_TRUE(r.out.empty()) << r.out;
     std::ifstream in(out / "report.json");
@@ -160,7 +160,7 @@ TEST(Cli, FailedRunKeepsEarlierOutputs) {
     fs::create_directories(out);
     write_file(out, "report.json", "{\"earlier\": true}\n");
     const fs::path bad = write_file(dir, "bad.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n");
-    const Run r = run(bad.string() + " -o " + out.string());
+    const CliRun r = run(bad.string() + " -o " + out.string());
     EXPECT_EQ(r.exit_code, 3) << r.out;
     std::ifstream in(out / "report.json");
     EXPECT_EQ(nlohmann::json::parse(in)["earlier"], true);

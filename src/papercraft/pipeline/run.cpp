@@ -175,6 +175,12 @@ RunResult run_pipeline(const PipelineOptions& options) {
         report.metrics["segmentation_rms_error"] = seg.rms_error / L;
         report.metrics["segmentation_max_error"] = max_error / L;
         report.metrics["initial_segments"] = seg.initial_segments;
+        report.metrics["segmentation_stats"] = {
+            {"levels", seg.levels},           {"merges", seg.merges},
+            {"ranking_fits", seg.ranking_fits}, {"plane_shortcuts", seg.plane_shortcuts},
+            {"refits", seg.refits},           {"rejected_rounds", seg.rejected_rounds},
+            {"assign_s", seg.assign_seconds}, {"fit_s", seg.fit_seconds},
+            {"merge_s", seg.merge_seconds}};
     }
     if (seg.status == SegmentStatus::TargetNotReached) report.message = seg.message + ". ";
 

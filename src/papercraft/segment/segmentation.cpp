@@ -19,6 +19,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numeric>
 #include <queue>
@@ -43,6 +44,8 @@ void SegmentOptions::validate() const {
         fail("initial_max_angle must be in (0, π/2]");
     if (max_rounds < 0 || max_rounds > 100) fail("max_rounds must be in [0, 100]");
     if (ranking_sample_faces < 16) fail("ranking_sample_faces must be ≥ 16");
+    if (!(plane_shortcut >= 0.0 && plane_shortcut <= 1.0)) fail("plane_shortcut must be in [0, 1]");
+    if (!(settle_tolerance > 0.0 && settle_tolerance < 1.0)) fail("settle_tolerance must be in (0, 1)");
     if (threads < 0) fail("threads must be ≥ 0");
 }
 
@@ -51,6 +54,7 @@ namespace {
 // Working state of one part.
 struct Seg {
     std::vector<int> faces;
+    PlaneMoments moments;  // of the faces, for O(1) plane fits of unions
     Conic conic;
     SurfaceKind kind = SurfaceKind::Plane;
     double sq_error = 0.0;
@@ -119,18 +123,46 @@ struct Segmenter::State {
     int merges = 0;
     int rejected_rounds = 0;
     double initial_seconds = 0.0;
+    Vec3 origin = Vec3::Zero();  // moments are taken about the bounding-box centre
+    mutable std::atomic<long long> ranking_fits{0}, plane_shortcuts{0}, refits{0};
+    double assign_seconds = 0.0, fit_seconds = 0.0, merge_seconds = 0.0;
+
+    // Faces of every closed component (0 for components with a border): a part may not cover a
+    // whole closed component, which could not be unrolled without a cut.
+    std::vector<int> closed_component_faces;
 
     State(const TriMesh& m, const MeshTopology& t, const SegmentOptions& o)
         : mesh(m), topo(t), opt(o) {
-        L = bounding_box(mesh).longest_side();
+        const BoundingBox box = bounding_box(mesh);
+        L = box.longest_side();
         if (!(L > 0.0)) L = 1.0;
+        origin = 0.5 * (box.min + box.max);
         face_part.assign(mesh.num_faces(), 0);
+        const std::vector<int>& comp = topo.face_component();
+        closed_component_faces.assign(topo.num_components(), 0);
+        std::vector<char> open(topo.num_components(), 0);
+        for (int f = 0; f < mesh.num_faces(); ++f) {
+            ++closed_component_faces[comp[f]];
+            for (int g : topo.neighbors(f)) open[comp[f]] |= g < 0;
+        }
+        for (int c = 0; c < topo.num_components(); ++c)
+            if (open[c]) closed_component_faces[c] = 0;
+    }
+
+    bool covers_closed_component(size_t faces, int any_face) const {
+        return closed_component_faces[topo.face_component()[any_face]] == static_cast<int>(faces);
     }
 
     int alive_count() const {
         int n = 0;
         for (const Seg& s : segs) n += s.alive;
         return n;
+    }
+
+    PlaneMoments moments_of(std::span<const int> faces) const {
+        PlaneMoments m(origin);
+        for (int f : faces) m.add(mesh, f);
+        return m;
     }
 
     FitResult fit_faces(std::span<const int> faces, const Conic* warm, bool subsample) const {
@@ -199,6 +231,29 @@ struct Segmenter::State {
         faces.insert(faces.end(), sa.faces.begin(), sa.faces.end());
         faces.insert(faces.end(), sb.faces.begin(), sb.faces.end());
         std::sort(faces.begin(), faces.end());
+        if (covers_closed_component(faces.size(), faces.front())) return c;  // invalid
+        // A union whose least-squares plane (from the summed moments, O(1)) is already far inside
+        // the bound stays a plane: no conic could be "clearly better" where it matters, and
+        // planes are the easiest parts to build.
+        PlaneMoments m = sa.moments;
+        m += sb.moments;
+        const PlaneFit plane = m.fit();
+        if (!plane.degenerate) {
+            Conic pc = Conic::plane(plane.normal, plane.point);
+            pc.fix_gauge(plane.point);
+            const ErrorStats e = vertex_errors(mesh, pc, faces);
+            if (e.max <= opt.plane_shortcut * bound) {
+                ++plane_shortcuts;
+                c.conic = pc;
+                c.kind = SurfaceKind::Plane;
+                c.sq = e.sq;
+                c.max = e.max;
+                c.valid = true;
+                c.delta = e.sq - sa.sq_error - sb.sq_error;
+                return c;
+            }
+        }
+        ++ranking_fits;
         const Seg& larger = sa.faces.size() >= sb.faces.size() ? sa : sb;
         const FitResult fr = fit_faces(faces, &larger.conic, true);
         const ErrorStats e = vertex_errors(mesh, fr.conic, faces);
@@ -253,7 +308,7 @@ void Segmenter::initial() {
     std::vector<PlaneMoments> moments(nf, PlaneMoments(origin));
     std::vector<Mat3> normal_moments(nf);
     std::vector<double> sq(nf, 0.0);
-    std::vector<int> parent(nf), version(nf, 0);
+    std::vector<int> parent(nf), version(nf, 0), count(nf, 1);
     std::iota(parent.begin(), parent.end(), 0);
     for (int f = 0; f < nf; ++f) {
         moments[f].add(mesh, f);
@@ -278,6 +333,7 @@ void Segmenter::initial() {
     std::priority_queue<Entry> heap;
     auto consider = [&](int a, int b) {
         if (a > b) std::swap(a, b);
+        if (st.covers_closed_component(count[a] + count[b], a)) return;
         PlaneMoments m = moments[a];
         m += moments[b];
         const PlaneFit plane = m.fit();
@@ -308,6 +364,7 @@ void Segmenter::initial() {
         const int root = std::min(ra, rb), other = std::max(ra, rb);
         parent[other] = root;
         moments[root] += moments[other];
+        count[root] += count[other];
         normal_moments[root] += normal_moments[other];
         sq[root] = moments[root].area() * moments[root].fit().eigenvalues[0];
         ++version[root];
@@ -329,6 +386,7 @@ void Segmenter::initial() {
         const int r = find(f);
         if (r != f) continue;
         Seg& s = st.segs[seg_of_root[r]];
+        s.moments = moments[r];
         const PlaneFit plane = moments[r].fit();
         s.conic = Conic::plane(plane.normal, plane.point);
         s.conic.fix_gauge(plane.point);
@@ -392,13 +450,17 @@ void Segmenter::assign(double bound) {
         st.face_part[f] = assigned[f];
         st.segs[assigned[f]].faces.push_back(f);
     }
-    tbb::parallel_for(size_t{0}, st.segs.size(), [&](size_t i) { st.refresh_errors(st.segs[i]); });
+    tbb::parallel_for(size_t{0}, st.segs.size(), [&](size_t i) {
+        st.segs[i].moments = st.moments_of(st.segs[i].faces);
+        st.refresh_errors(st.segs[i]);
+    });
 }
 
 void Segmenter::fit(double bound) {
     State& st = *state_;
     tbb::parallel_for(size_t{0}, st.segs.size(), [&](size_t i) {
         Seg& s = st.segs[i];
+        ++st.refits;
         const FitResult fr = st.fit_faces(s.faces, &s.conic, false);
         const ErrorStats e = vertex_errors(st.mesh, fr.conic, s.faces);
         // The new surface replaces the old one when it is within the bound and lowers eq. 4, or
@@ -446,6 +508,7 @@ int Segmenter::merge(double bound) {
         // a absorbs b.
         a.faces.insert(a.faces.end(), b.faces.begin(), b.faces.end());
         for (int f : b.faces) st.face_part[f] = c.a;
+        a.moments += b.moments;
         b.faces.clear();
         b.alive = false;
         a.conic = c.conic;
@@ -491,8 +554,12 @@ void Segmenter::step(double bound) {
     for (int round = 0; round < st.opt.max_rounds; ++round) {
         const std::vector<int> saved_part = st.face_part;
         const std::vector<Seg> saved = st.segs;
+        Stopwatch phase;
         assign(bound);
+        st.assign_seconds += phase.seconds();
+        phase = Stopwatch();
         fit(bound);
+        st.fit_seconds += phase.seconds();
         bool within = true;
         for (const Seg& s : st.segs) within &= s.max_error <= bound;
         if (!within) {
@@ -502,11 +569,14 @@ void Segmenter::step(double bound) {
             break;
         }
         const double now = st.total_sq_error();
-        const bool settled = std::abs(previous - now) <= 1e-3 * std::max(previous, 1e-300);
+        const bool settled =
+            std::abs(previous - now) <= st.opt.settle_tolerance * std::max(previous, 1e-300);
         previous = now;
         if (settled) break;
     }
+    Stopwatch phase;
     merge(bound);
+    st.merge_seconds += phase.seconds();
 }
 
 SegmentResult Segmenter::run() {
@@ -547,6 +617,12 @@ SegmentResult Segmenter::run() {
     result.merges = st.merges;
     result.rejected_rounds = st.rejected_rounds;
     result.initial_seconds = st.initial_seconds;
+    result.ranking_fits = st.ranking_fits;
+    result.plane_shortcuts = st.plane_shortcuts;
+    result.refits = st.refits;
+    result.assign_seconds = st.assign_seconds;
+    result.fit_seconds = st.fit_seconds;
+    result.merge_seconds = st.merge_seconds;
     result.iterative_seconds = clock.seconds();
     long long incidences = 0;
     for (const Seg& s : st.segs) {

@@ -34,6 +34,12 @@ struct SegmentOptions {
     /// Faces used to fit a candidate merge when ranking it (the accepted merge is checked on
     /// every vertex). Range [16, ∞).
     int ranking_sample_faces = 384;
+    /// A candidate merge whose least-squares plane keeps every vertex within this fraction of
+    /// the current bound is taken as a plane without fitting a conic. Range [0, 1].
+    double plane_shortcut = 0.25;
+    /// A level's redistribute/refit rounds stop when eq. 4 changes by less than this relative
+    /// amount. Range (0, 1).
+    double settle_tolerance = 0.01;
     /// Worker threads; 0 = all cores. Results do not depend on it.
     int threads = 0;
     /// Progress and cancellation.
@@ -78,6 +84,12 @@ struct SegmentResult {
     double rms_error = 0.0;        ///< over all vertex-part incidences, absolute
     double initial_seconds = 0.0;  ///< stage 1
     double iterative_seconds = 0.0;  ///< stage 2
+    long long ranking_fits = 0;     ///< candidate merges fitted
+    long long plane_shortcuts = 0;  ///< candidate merges taken as planes from moments
+    long long refits = 0;           ///< part refits in redistribution rounds
+    double assign_seconds = 0.0;    ///< of stage 2: redistribution
+    double fit_seconds = 0.0;       ///< of stage 2: refits
+    double merge_seconds = 0.0;     ///< of stage 2: merging
 };
 
 /// The iterative loop as verbs. Holds references to the mesh and topology: they must outlive it.

@@ -24,7 +24,9 @@ using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Vb = CGAL::Delaunay_mesh_vertex_base_2<K>;
 using Fb = CGAL::Delaunay_mesh_face_base_2<K>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
-using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>;
+// Constraints that cross are refused (an exception), not resolved: a crossing outline is a
+// defect the caller reports.
+using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constraint_intersection_tag>;
 using Point = K::Point_2;
 
 // Size and roll-up criteria on top of CGAL's angle criterion.
@@ -102,17 +104,23 @@ private:
 
 FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loops, double max_edge,
                                       double max_change,
-                                      const std::function<double(const Vec2&, const Vec2&)>& edge_change) {
+                                      const std::function<double(const Vec2&, const Vec2&)>& edge_change,
+                                      size_t max_vertices) {
     FlatTriangulation out;
     CDT cdt;
-    for (const std::vector<Vec2>& loop : loops) {
-        if (loop.size() < 3) continue;
-        std::vector<CDT::Vertex_handle> vh;
-        for (const Vec2& p : loop) vh.push_back(cdt.insert(Point(p.x(), p.y())));
-        for (size_t i = 0; i < vh.size(); ++i) {
-            const auto a = vh[i], b = vh[(i + 1) % vh.size()];
-            if (a != b) cdt.insert_constraint(a, b);
+    try {
+        for (const std::vector<Vec2>& loop : loops) {
+            if (loop.size() < 3) continue;
+            std::vector<CDT::Vertex_handle> vh;
+            for (const Vec2& p : loop) vh.push_back(cdt.insert(Point(p.x(), p.y())));
+            for (size_t i = 0; i < vh.size(); ++i) {
+                const auto a = vh[i], b = vh[(i + 1) % vh.size()];
+                if (a != b) cdt.insert_constraint(a, b);
+            }
         }
+    } catch (const CDT::Intersection_of_constraints_exception&) {
+        out.crossing = true;
+        return out;
     }
     if (cdt.dimension() < 2) return out;
 
@@ -148,8 +156,19 @@ FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loop
     const std::function<double(const Vec2&, const Vec2&)> change = edge_change;
     RollCriteria criteria(max_edge, max_change, &change);
     CGAL::Delaunay_mesher_2<CDT, RollCriteria> mesher(cdt, criteria);
-    mesher.init(true);
-    mesher.refine_mesh();
+    try {
+        mesher.init(true);
+        while (!mesher.is_refinement_done()) {
+            if (cdt.number_of_vertices() >= max_vertices) {
+                out.budget_reached = true;
+                break;
+            }
+            mesher.step_by_step_refine_mesh();
+        }
+    } catch (const CDT::Intersection_of_constraints_exception&) {
+        out.crossing = true;
+        return out;
+    }
 
     std::map<CDT::Vertex_handle, int> index;
     for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {

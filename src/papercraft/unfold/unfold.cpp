@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 
 #include "papercraft/core/error.hpp"
@@ -371,7 +372,8 @@ UnfoldResult unfold(const TriMesh& mesh, const Segmentation& seg, const SeamGrap
             for (size_t l = 1; l < fp.loops.size(); ++l) fp.area += signed_area(fp.loops[l]);
         }
         if (!fp.overlaps) fp.overlaps = polygons_self_intersect(fp.loops);
-        if (fp.overlaps) ++result.overlapping_parts;
+        const bool counted_overlap = fp.overlaps;
+        if (counted_overlap) ++result.overlapping_parts;
 
         // Seam lengths on this part.
         for (const FlatSeamPiece& piece : fp.pieces) {
@@ -394,6 +396,26 @@ UnfoldResult unfold(const TriMesh& mesh, const Segmentation& seg, const SeamGrap
             part.kind == SurfaceKind::Plane ? std::function<double(const Vec2&, const Vec2&)>()
                                             : std::function<double(const Vec2&, const Vec2&)>(change));
         const int base = result.model.mesh.num_vertices();
+        if (tri.crossing || tri.triangles.empty()) {
+            // No flat triangulation: the part's own faces, projected onto its surface, stand in
+            // for it in the 3D model so the distance measure still sees the part.
+            if (!counted_overlap) ++result.overlapping_parts;
+            fp.overlaps = true;
+            std::map<int, int> local;
+            for (int f : part.faces)
+                for (int v : mesh.F[f])
+                    if (local.emplace(v, base + static_cast<int>(local.size())).second) {
+                        result.model.mesh.V.push_back(part.conic.project(mesh.V[v]));
+                        result.model.flat_vertices.push_back(dev.develop(mesh.V[v]));
+                    }
+            for (int f : part.faces) {
+                const Face& t = mesh.F[f];
+                result.model.mesh.F.push_back({local[t[0]], local[t[1]], local[t[2]]});
+                result.model.face_part.push_back(p);
+            }
+            result.parts.push_back(std::move(fp));
+            continue;
+        }
         for (const Vec2& v : tri.vertices) {
             result.model.mesh.V.push_back(dev.roll(v));
             result.model.flat_vertices.push_back(v);
