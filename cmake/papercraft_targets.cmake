@@ -2,7 +2,8 @@
 
 add_library(papercraft_warnings INTERFACE)
 target_compile_options(papercraft_warnings INTERFACE
-  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow=local -Wno-unused-parameter>)
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wno-unused-parameter>
+  $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>)  # clang has no -Wshadow=local
 if(PAPERCRAFT_WERROR)
   target_compile_options(papercraft_warnings INTERFACE -Werror)
 endif()

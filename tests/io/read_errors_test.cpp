@@ -165,6 +165,10 @@ TEST(ReadErrors, PlyBody) {
                    "b.ply:12: ", "non-finite");
     EXPECT_REFUSED(kPlyHead + "0 0 0\n1 0 0\n0 1 0\n200 0 1 2\n", kPly, "b.ply",
                    "b.ply:13: ", "runs past the end");
+    EXPECT_REFUSED(kPlyHead + "0 0 0\n1 0 0\n0 1 0\n1e300 0 1 2\n", kPly, "b.ply",
+                   "b.ply:13: ", "a list of 1.0000000000000001e+300 items");
+    EXPECT_REFUSED(kPlyHead + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2.5\n", kPly, "b.ply",
+                   "b.ply:13: ", "vertex index 2.5 in element 'face' out of range");
     EXPECT_REFUSED(
         "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
         "property float z\nend_header\n0 0 0\n1 0 0\n0 1 0\n",

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -106,6 +107,39 @@ TEST(ReadObj, ConcavePolygonInATiltedPlane) {
         total += face_area(m, f);
     }
     EXPECT_NEAR(total, area, 1e-4);
+}
+
+TEST(ReadObj, LargeCombPolygonIsEarClipped) {
+    // A comb with 20 teeth (81 corners): a fan would leave the polygon, ear clipping must not.
+    std::vector<Vec2> pts;
+    const int teeth = 20;
+    for (int i = 0; i < teeth; ++i) {
+        pts.emplace_back(2 * i, 0);
+        pts.emplace_back(2 * i + 1, 0);
+        pts.emplace_back(2 * i + 1, 1);
+        pts.emplace_back(2 * i + 2, 1);
+    }
+    pts.emplace_back(2 * teeth, 0);
+    pts.emplace_back(2 * teeth, -1);
+    pts.emplace_back(0, -1);
+    std::reverse(pts.begin(), pts.end());           // counter-clockwise
+    const double area = 2 * teeth * 1 + teeth * 1;  // the base plus the teeth
+    std::string obj;
+    for (const Vec2& p : pts) {
+        obj += "v ";  // appended piecewise: GCC 12 warns falsely (-Wrestrict) on "v " + ...
+        obj += std::to_string(p.x()) + " " + std::to_string(p.y()) + " 0\n";
+    }
+    obj += "f";
+    for (size_t i = 0; i < pts.size(); ++i) {
+        obj += ' ';
+        obj += std::to_string(i + 1);
+    }
+    obj += "\n";
+    const TriMesh m = read(obj, MeshFormat::Obj);
+    ASSERT_EQ(m.num_faces(), static_cast<int>(pts.size()) - 2);
+    for (int f = 0; f < m.num_faces(); ++f) EXPECT_GE(face_cross(m, f).z(), 0.0) << f;
+    EXPECT_NEAR(projected_area_z(m), area, 1e-9);
+    EXPECT_NEAR(surface_area(m), area, 1e-9);
 }
 
 TEST(ReadObj, ClockwisePolygonKeepsItsWinding) {
@@ -339,6 +373,26 @@ TEST(ReadStl, AsciiWithSeveralSolidsAndUppercase) {
     EXPECT_EQ(m.num_faces(), 2);
     EXPECT_EQ(m.num_vertices(), 4);
     EXPECT_EQ(m.F[1], (Face{1, 3, 2}));
+}
+
+TEST(ReadStl, AsciiWhoseSizeLooksBinaryIsStillAscii) {
+    // An ASCII STL whose bytes 80..83 (on its "solid" line, which the ASCII reader skips)
+    // spell a triangle count n, padded with blanks to exactly 84 + 50·n bytes: the size test
+    // alone would take it for binary.
+    const std::string facet =
+        "facet normal 0 0 1\nouter loop\nvertex 1 0 0\nvertex 1 1 0\nvertex 0 1 0\n"
+        "endloop\nendfacet\n";
+    const std::uint32_t n = 3;
+    std::string ascii = "solid pad" + std::string(71, ' ') +
+                        std::string(reinterpret_cast<const char*>(&n), 4) + "\n" + facet +
+                        "endsolid pad\n";
+    ASSERT_LT(ascii.size(), 84 + 50 * n);
+    ascii.insert(ascii.size() - 1, std::string(84 + 50 * n - ascii.size(), ' '));
+    ASSERT_EQ(ascii.size(), 84 + 50 * n);
+    ReadStats stats;
+    const TriMesh m = read(ascii, MeshFormat::Stl, "pad.stl", &stats);
+    EXPECT_FALSE(stats.binary);
+    EXPECT_EQ(m.num_faces(), 1);
 }
 
 TEST(ReadMesh, ReadsFilesByExtension) {

@@ -31,6 +31,8 @@ TriMesh read_mesh(const fs::path& path, ReadStats* stats) {
     const MeshFormat format = format_from_extension(path);
     std::error_code ec;
     const fs::file_status status = fs::status(path, ec);
+    if (ec && ec != std::errc::no_such_file_or_directory)
+        io_detail::fail(name, "cannot access: " + ec.message());
     if (!fs::exists(status)) io_detail::fail(name, "no such file");
     if (fs::is_directory(status)) io_detail::fail(name, "is a directory, not a mesh file");
     std::ifstream in(path, std::ios::binary);

@@ -11,6 +11,7 @@
 // are known, because nothing in the format puts the vertex element first. Counts from the
 // header are never trusted for allocation: a binary list is checked against the bytes left.
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <optional>
 
@@ -153,6 +154,14 @@ double read_value(BinarySource& src, PlyType t, const char* element) {
     return src.value(t, element);
 }
 
+/// A value read from the file, for a message: whole numbers without a decimal point, and no
+/// conversion to an integer type that could overflow.
+std::string format_number(double v) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.17g", v);
+    return buffer;
+}
+
 /// Faces as read: flat corner lists, triangulated once the vertices are known.
 struct Polygons {
     std::vector<int> corners;
@@ -219,11 +228,10 @@ void read_body(Source& src, const std::vector<PlyElement>& elements, std::int64_
                 }
                 const double count = read_value(src, prop.count_type, ename);
                 if (!(count >= 0) || count != std::floor(count))
-                    src.error("bad list length " + std::to_string(count) + " in element '" +
+                    src.error("bad list length " + format_number(count) + " in element '" +
                               element.name + "'");
                 if (count > static_cast<double>(src.max_items(prop.type)))
-                    src.error("truncated PLY: a list of " +
-                              std::to_string(static_cast<std::int64_t>(count)) +
+                    src.error("truncated PLY: a list of " + format_number(count) +
                               " items in element '" + element.name + "' runs past the end");
                 const auto n = static_cast<std::int64_t>(count);
                 if (k != roles.indices) {
@@ -241,7 +249,7 @@ void read_body(Source& src, const std::vector<PlyElement>& elements, std::int64_
                         continue;
                     }
                     if (!(v >= 0 && v < static_cast<double>(nv)) || v != std::floor(v))
-                        src.error("vertex index " + std::to_string(v) + " in element '" +
+                        src.error("vertex index " + format_number(v) + " in element '" +
                                   element.name + "' out of range (" + std::to_string(nv) +
                                   " vertices)");
                     strip.push_back(static_cast<int>(v));

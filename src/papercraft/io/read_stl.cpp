@@ -4,9 +4,10 @@
 //
 // Binary or ASCII: many binary files start their 80-byte header with "solid" (the shared
 // plate_holes.STL does), so the test is the size: a file of exactly 84 + 50·n bytes, n being
-// the triangle count at byte 80, is binary. Otherwise a file starting with "solid" is ASCII
-// (and, should that fail to parse, binary with trailing bytes if it is long enough); any
-// other file is binary and must hold at least its n triangles.
+// the triangle count at byte 80, is binary, unless it starts with "solid" and the word
+// "vertex" follows within 1 KB after byte 84 (an ASCII file of an unlucky size). Otherwise a
+// file starting with "solid" is ASCII (and, should that fail to parse, binary with trailing
+// bytes if it is long enough); any other file is binary and must hold its n triangles.
 #include <array>
 #include <bit>
 #include <cmath>
@@ -158,6 +159,15 @@ bool starts_with_solid(std::string_view bytes) {
     return iequals(bytes.substr(i, 5), "solid");
 }
 
+/// True if an ASCII STL keyword follows the 84 bytes a binary header would take: an ASCII
+/// file whose size happens to be 84 + 50·n is still read as ASCII.
+bool ascii_after_header(std::string_view bytes) {
+    const std::string_view window = bytes.substr(84, 1024);
+    for (size_t i = 0; i + 6 <= window.size(); ++i)
+        if (iequals(window.substr(i, 6), "vertex")) return true;
+    return false;
+}
+
 }  // namespace
 
 TriMesh read_stl(std::string_view bytes, const std::string& name, ReadStats* stats) {
@@ -167,8 +177,10 @@ TriMesh read_stl(std::string_view bytes, const std::string& name, ReadStats* sta
             ? 84 + 50 * static_cast<std::uint64_t>(load<std::uint32_t>(
                             reinterpret_cast<const unsigned char*>(bytes.data()) + 80, false))
             : 0;
-    if (long_enough && binary_size == bytes.size()) return read_binary(bytes, name, stats);
-    if (starts_with_solid(skip_bom(bytes))) {
+    const bool solid = starts_with_solid(skip_bom(bytes));
+    if (long_enough && binary_size == bytes.size() && !(solid && ascii_after_header(bytes)))
+        return read_binary(bytes, name, stats);
+    if (solid) {
         try {
             return read_ascii(skip_bom(bytes), name, stats);
         } catch (const InvalidInputError&) {
