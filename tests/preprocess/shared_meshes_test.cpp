@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <optional>
+#include <ostream>
 
 #include "papercraft/core/resources.hpp"
 #include "papercraft/core/topology.hpp"
@@ -48,6 +49,9 @@ const Expected kMeshes[] = {
     {"beetle.obj", 1148, 2053, false, {}, {}, {}},
     {"ogre.obj", 62194, 124008, false, {}, {}, {}},
 };
+
+/// Names the mesh in test listings (instead of a byte dump).
+void PrintTo(const Expected& e, std::ostream* os) { *os << e.file; }
 
 class SharedMesh : public ::testing::TestWithParam<Expected> {};
 

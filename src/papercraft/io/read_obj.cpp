@@ -31,18 +31,13 @@ TriMesh read_obj(std::string_view bytes, const std::string& name, ReadStats* sta
     std::string_view raw;
     while (lines.next(raw)) {
         const int line_no = lines.line();
-        std::string_view line = raw;
-        if (const size_t hash = line.find('#'); hash != std::string_view::npos)
-            line = line.substr(0, hash);
-        line = trim(line);
+        std::string_view line = strip_comment(raw);
         if (!line.empty() && line.back() == '\\') {
             joined.assign(line.substr(0, line.size() - 1));
             std::string_view more;
             bool continues = true;
             while (continues && lines.next(more)) {
-                if (const size_t hash = more.find('#'); hash != std::string_view::npos)
-                    more = more.substr(0, hash);
-                more = trim(more);
+                more = strip_comment(more);
                 continues = !more.empty() && more.back() == '\\';
                 joined += ' ';
                 joined.append(continues ? more.substr(0, more.size() - 1) : more);

@@ -54,9 +54,7 @@ std::optional<OffHeader> parse_keyword(std::string_view kw) {
 bool next_content(LineScanner& lines, std::string_view& line) {
     std::string_view raw;
     while (lines.next(raw)) {
-        if (const size_t hash = raw.find('#'); hash != std::string_view::npos)
-            raw = raw.substr(0, hash);
-        line = trim(raw);
+        line = strip_comment(raw);
         if (!line.empty()) return true;
     }
     return false;
@@ -175,16 +173,22 @@ TriMesh parse_binary(std::string_view data, const OffHeader& header, BinaryLayou
     const auto* p = reinterpret_cast<const unsigned char*>(data.data());
     const size_t size = data.size();
     size_t pos = 0;
-    auto read_int = [&](const char* where) {
-        if (size - pos < 4) fail(name, std::string("truncated binary OFF: file ends in ") + where);
+    std::int32_t nf = 0;
+    // Where reading is, for messages: the header (face < 0) or a face.
+    auto where = [&](std::int32_t face) {
+        return face < 0 ? std::string("the header")
+                        : "face " + std::to_string(face) + " of " + std::to_string(nf);
+    };
+    auto read_int = [&](std::int32_t face) {
+        if (size - pos < 4) fail(name, "truncated binary OFF: file ends in " + where(face));
         const auto v = load<std::int32_t>(p + pos, layout.big_endian);
         pos += 4;
         progress = pos;
         return v;
     };
-    const std::int32_t nv = read_int("the header");
-    const std::int32_t nf = read_int("the header");
-    read_int("the header");  // edges
+    const std::int32_t nv = read_int(-1);
+    nf = read_int(-1);
+    read_int(-1);  // edges
     if (nv < 0 || nf < 0) fail(name, "bad vertex or face count in binary OFF header");
     const size_t floats = (header.homogeneous ? 4 : 3) + (header.normals ? 3 : 0) +
                           (header.colour ? 4 : 0) + (header.texture ? 2 : 0);
@@ -215,25 +219,25 @@ TriMesh parse_binary(std::string_view data, const OffHeader& header, BinaryLayou
     progress = pos;
     std::vector<int> corners;
     for (std::int32_t i = 0; i < nf; ++i) {
-        const std::string where = "face " + std::to_string(i) + " of " + std::to_string(nf);
-        const std::int32_t n = read_int(where.c_str());
-        if (n < 3) fail(name, where + " has " + std::to_string(n) + " corners (needs at least 3)");
+        const std::int32_t n = read_int(i);
+        if (n < 3)
+            fail(name, where(i) + " has " + std::to_string(n) + " corners (needs at least 3)");
         if (static_cast<size_t>(n) > (size - pos) / 4)
-            fail(name, "truncated binary OFF: file ends in " + where);
+            fail(name, "truncated binary OFF: file ends in " + where(i));
         corners.clear();
         for (std::int32_t k = 0; k < n; ++k) {
-            const std::int32_t index = read_int(where.c_str());
+            const std::int32_t index = read_int(i);
             if (index < 0 || index >= nv)
-                fail(name, where + ": vertex index " + std::to_string(index) + " out of range (" +
-                               std::to_string(nv) + " vertices)");
+                fail(name, where(i) + ": vertex index " + std::to_string(index) +
+                               " out of range (" + std::to_string(nv) + " vertices)");
             corners.push_back(index);
         }
         if (layout.colour_count) {
-            const std::int32_t ncolours = read_int(where.c_str());
+            const std::int32_t ncolours = read_int(i);
             if (ncolours < 0 || ncolours > 4)
-                fail(name, where + ": bad colour count " + std::to_string(ncolours));
+                fail(name, where(i) + ": bad colour count " + std::to_string(ncolours));
             if (static_cast<size_t>(ncolours) * 4 > size - pos)
-                fail(name, "truncated binary OFF: file ends in " + where);
+                fail(name, "truncated binary OFF: file ends in " + where(i));
             pos += 4 * static_cast<size_t>(ncolours);
         }
         builder.add_polygon(corners);

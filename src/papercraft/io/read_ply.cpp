@@ -77,7 +77,7 @@ class AsciiSource {
     AsciiSource(std::string_view text, int first_line, const std::string& name)
         : tokens_(text, first_line), name_(name) {}
 
-    double value(const char* element) {
+    double value(PlyType, const char* element) {
         const std::string_view token = tokens_.next();
         if (token.empty())
             fail_at(name_, tokens_.line(), std::string("file ends in element '") + element + "'");
@@ -149,11 +149,6 @@ class BinarySource {
     const std::string& name_;
 };
 
-double read_value(AsciiSource& src, PlyType, const char* element) { return src.value(element); }
-double read_value(BinarySource& src, PlyType t, const char* element) {
-    return src.value(t, element);
-}
-
 /// A value read from the file, for a message: whole numbers without a decimal point, and no
 /// conversion to an integer type that could overflow.
 std::string format_number(double v) {
@@ -170,6 +165,25 @@ struct Polygons {
     void close() { ends.push_back(corners.size()); }
 };
 
+/// Appends the triangles of a `tristrips` list (strips separated by -1): triangle k of a strip
+/// is (s[k], s[k+1], s[k+2]) with the first two swapped for odd k, so that all keep the
+/// strip's winding; triangles with a repeated index (the joints of a strip) are skipped.
+void append_strips(const std::vector<int>& list, Polygons& polygons) {
+    size_t start = 0;
+    for (size_t end = 0; end <= list.size(); ++end) {
+        if (end < list.size() && list[end] != -1) continue;
+        for (size_t k = start; k + 2 < end; ++k) {
+            int a = list[k], b = list[k + 1];
+            const int c = list[k + 2];
+            if ((k - start) % 2 == 1) std::swap(a, b);
+            if (a == b || b == c || a == c) continue;
+            polygons.corners.insert(polygons.corners.end(), {a, b, c});
+            polygons.close();
+        }
+        start = end + 1;
+    }
+}
+
 struct Roles {
     int x = -1, y = -1, z = -1;  // vertex property indices
     int indices = -1;            // face / tristrips list property index
@@ -178,7 +192,7 @@ struct Roles {
 template <class Source>
 void read_body(Source& src, const std::vector<PlyElement>& elements, std::int64_t nv, TriMesh& mesh,
                Polygons& polygons) {
-    std::vector<int> strip;
+    std::vector<int> list;  // the index list being read
     for (const PlyElement& element : elements) {
         const char* ename = element.name.c_str();
         const bool is_vertex = element.name == "vertex";
@@ -220,13 +234,13 @@ void read_body(Source& src, const std::vector<PlyElement>& elements, std::int64_
             for (int k = 0; k < static_cast<int>(element.properties.size()); ++k) {
                 const PlyProperty& prop = element.properties[k];
                 if (!prop.list) {
-                    const double v = read_value(src, prop.type, ename);
+                    const double v = src.value(prop.type, ename);
                     if (k == roles.x) xyz[0] = v;
                     if (k == roles.y) xyz[1] = v;
                     if (k == roles.z) xyz[2] = v;
                     continue;
                 }
-                const double count = read_value(src, prop.count_type, ename);
+                const double count = src.value(prop.count_type, ename);
                 if (!(count >= 0) || count != std::floor(count))
                     src.error("bad list length " + format_number(count) + " in element '" +
                               element.name + "'");
@@ -235,44 +249,31 @@ void read_body(Source& src, const std::vector<PlyElement>& elements, std::int64_
                               " items in element '" + element.name + "' runs past the end");
                 const auto n = static_cast<std::int64_t>(count);
                 if (k != roles.indices) {
-                    for (std::int64_t i = 0; i < n; ++i) read_value(src, prop.type, ename);
+                    for (std::int64_t i = 0; i < n; ++i) src.value(prop.type, ename);
                     continue;
                 }
                 if (is_face && n < 3)
                     src.error("face " + std::to_string(r) + " with " + std::to_string(n) +
                               " corners (needs at least 3)");
-                strip.clear();
+                list.clear();
                 for (std::int64_t i = 0; i < n; ++i) {
-                    const double v = read_value(src, prop.type, ename);
+                    const double v = src.value(prop.type, ename);
                     if (is_strips && v == -1.0) {
-                        strip.push_back(-1);
+                        list.push_back(-1);
                         continue;
                     }
                     if (!(v >= 0 && v < static_cast<double>(nv)) || v != std::floor(v))
                         src.error("vertex index " + format_number(v) + " in element '" +
                                   element.name + "' out of range (" + std::to_string(nv) +
                                   " vertices)");
-                    strip.push_back(static_cast<int>(v));
+                    list.push_back(static_cast<int>(v));
                 }
                 if (is_face) {
-                    polygons.corners.insert(polygons.corners.end(), strip.begin(), strip.end());
+                    polygons.corners.insert(polygons.corners.end(), list.begin(), list.end());
                     polygons.close();
                     continue;
                 }
-                strip.push_back(-1);
-                size_t start = 0;
-                for (size_t e = 0; e < strip.size(); ++e) {
-                    if (strip[e] != -1) continue;
-                    for (size_t k3 = start; k3 + 2 < e; ++k3) {
-                        int a = strip[k3], b = strip[k3 + 1];
-                        const int c = strip[k3 + 2];
-                        if ((k3 - start) % 2 == 1) std::swap(a, b);
-                        if (a == b || b == c || a == c) continue;
-                        polygons.corners.insert(polygons.corners.end(), {a, b, c});
-                        polygons.close();
-                    }
-                    start = e + 1;
-                }
+                append_strips(list, polygons);
             }
             if (is_vertex) {
                 const Vec3 p(xyz[0], xyz[1], xyz[2]);

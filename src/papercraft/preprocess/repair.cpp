@@ -312,12 +312,13 @@ RepairedMesh repair(const TriMesh& input, const RepairOptions& options) {
     if (faces.empty())
         throw InvalidInputError("repair: no faces left: all " + std::to_string(input.F.size()) +
                                 " faces are degenerate or duplicates");
+    std::vector<char> kept_vertex(nv, 0);
+    for (const Face& t : faces)
+        for (int v : t) kept_vertex[v] = 1;
     std::vector<int> compact(nv, -1);
     std::vector<Vec3> V;
-    for (const Face& t : faces)
-        for (int v : t) compact[v] = 0;
     for (int v = 0; v < nv; ++v)
-        if (compact[v] == 0) {
+        if (kept_vertex[v]) {
             compact[v] = static_cast<int>(V.size());
             V.push_back(input.V[v]);
         }

@@ -84,6 +84,10 @@ std::string_view trim(std::string_view s) {
     return s;
 }
 
+std::string_view strip_comment(std::string_view line) {
+    return trim(line.substr(0, line.find('#')));
+}
+
 std::string_view skip_bom(std::string_view bytes) {
     if (bytes.size() >= 3 && bytes.substr(0, 3) == "\xEF\xBB\xBF") bytes.remove_prefix(3);
     return bytes;

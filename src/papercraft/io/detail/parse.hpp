@@ -37,6 +37,8 @@ inline bool is_space(char c) {
 
 /// Removes leading and trailing blanks (not newlines: lines have none).
 std::string_view trim(std::string_view s);
+/// The part of a line before '#', trimmed.
+std::string_view strip_comment(std::string_view line);
 
 /// Splits the next blank-separated token off the front of `rest`; empty at the end.
 inline std::string_view next_token(std::string_view& rest) {
