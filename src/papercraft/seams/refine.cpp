@@ -327,7 +327,7 @@ RefineResult refine_boundaries(const TriMesh& mesh, const MeshTopology& topology
         }
         ceres::Solver::Options so;
         so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-        so.max_num_iterations = 25;
+        so.max_num_iterations = 15;
         so.num_threads = 1;
         so.function_tolerance = 1e-8;
         so.parameter_tolerance = 1e-10;

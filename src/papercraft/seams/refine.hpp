@@ -13,15 +13,15 @@ namespace papercraft {
 struct RefineOptions {
     double lambda = 5.0;     ///< normal weight λ of eq. 5, ≥ 0
     double beta_step = 0.1;  ///< β grows by this per round from 0 (paper: 0.1), (0, 10]
-    int max_rounds = 20;     ///< rounds at most (paper: 10–20), [0, 200]
+    int max_rounds = 10;     ///< rounds at most (paper: 10–20), [0, 200]
     /// Stop when the mean boundary gap is below this fraction of L. [0, 1]
     double target_gap = 1e-4;
     /// A round that raises the RMS vertex error above this factor of its value before the
     /// refinement is undone and ends the stage. [1, 10]
     double max_rms_growth = 1.1;
     double flat_epsilon = 0.05;  ///< ε of the flat-boundary weight 1/(|n_i × n_k| + ε), (0, 1]
-    int max_faces_per_part = 600;         ///< fit residuals per part (deterministic subsample), ≥ 16
-    int max_vertices_per_boundary = 200;  ///< gap residuals per neighbouring pair, ≥ 4
+    int max_faces_per_part = 250;         ///< fit residuals per part (deterministic subsample), ≥ 16
+    int max_vertices_per_boundary = 80;   ///< gap residuals per neighbouring pair, ≥ 4
     int threads = 1;                      ///< Ceres threads (results do not depend on it), ≥ 1
     ProgressCallback progress;
 

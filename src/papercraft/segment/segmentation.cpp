@@ -177,6 +177,13 @@ struct Segmenter::State {
         FitOptions fo;
         fo.lambda = opt.lambda;
         fo.warm_start = warm;
+        if (subsample) {
+            // Ranking a candidate needs its error, not the last digit of its parameters.
+            fo.axis_candidates = 4;
+            fo.max_iterations = 15;
+            fo.function_tolerance = 1e-6;
+            fo.parameter_tolerance = 1e-8;
+        }
         return fit_surface(mesh, faces, fo);
     }
 
