@@ -29,3 +29,11 @@ papercraft_add_test(cli_test SOURCES apps/cli_test.cpp DEPS nlohmann_json::nlohm
 add_dependencies(cli_test papercraft)
 
 papercraft_add_test(report_test SOURCES report/metro_test.cpp DEPS papercraft::report)
+
+papercraft_add_test(layout_test
+  SOURCES layout/layout_test.cpp layout/detail_test.cpp
+  DEPS papercraft::layout)
+
+papercraft_add_test(render_test
+  SOURCES render/pages_test.cpp
+  DEPS papercraft::render nlohmann_json::nlohmann_json)

@@ -1,0 +1,147 @@
+// Label placement. Every test is exact on Clipper's grid: a label must lie inside the part
+// shrunk by the inset, and must not meet another label grown by the clearance.
+//
+// Part number: the pole of inaccessibility is the centre of the largest inscribed circle; the
+// number is tried there horizontally at sizes from part_max_mm down by 15 % steps, first inside
+// the part shrunk by the band the seam labels need, then (small parts) inside the part shrunk by
+// the inset only.
+//
+// Edge labels: at the arc-length positions 50, 35, 65, 20, 80 % of the edge, the label's box is
+// laid along the chord of the edge under it, lifted off the edge by the gap plus however far the
+// edge bulges into the part under the box. Each text variant at the nominal size, then 80 % and
+// 65 % and the minimum, is tried at each position before the next size.
+#include "papercraft/layout/detail/labels.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "papercraft/layout/text_metrics.hpp"
+
+namespace papercraft::layout_detail {
+
+namespace {
+
+Loop box_loop(const TextBox& b) {
+    const std::array<Vec2, 4> c = b.corners();
+    return Loop(c.begin(), c.end());
+}
+
+// Point at arc length s along the polyline (clamped), with cumulative lengths `cum`.
+Vec2 point_at(const std::vector<Vec2>& pts, const std::vector<double>& cum, double s) {
+    s = std::clamp(s, 0.0, cum.back());
+    const auto it = std::upper_bound(cum.begin(), cum.end(), s);
+    size_t k = static_cast<size_t>(std::max<long>(1, it - cum.begin())) - 1;
+    if (k + 1 >= pts.size()) return pts.back();
+    const double seg = cum[k + 1] - cum[k];
+    const double t = seg > 0.0 ? (s - cum[k]) / seg : 0.0;
+    return pts[k] + t * (pts[k + 1] - pts[k]);
+}
+
+}  // namespace
+
+std::array<Vec2, 4> TextBox::corners() const {
+    const Vec2 u = dir * (width / 2.0);
+    const Vec2 v = Vec2(-dir.y(), dir.x()) * (height / 2.0);
+    return {center - u - v, center + u - v, center + u + v, center - u + v};
+}
+
+Vec2 text_box_size(const std::string& text, double size) {
+    return {(text_width_em(text) + 2.0 * kLabelPadEm) * size,
+            (kTextTopEm + kTextBottomEm + 2.0 * kLabelPadEm) * size};
+}
+
+PartLabels place_labels(const Loops& part, const std::string& number,
+                        const std::vector<EdgeLabelRequest>& edges, const LabelParams& p) {
+    PartLabels out;
+    out.edge_labels.resize(edges.size());
+    const Region inner(offset(part, -p.inset_mm));
+    Region taken;
+
+    auto free = [&](const TextBox& b) {
+        const Loop loop = box_loop(b);
+        if (inner.area_outside({loop}) > 0.0) return false;
+        if (taken.intersection_area(offset({loop}, p.clearance_mm)) > 0.0) return false;
+        return true;
+    };
+
+    // Part number.
+    const double band = p.gap_mm + text_box_size("0", p.seam_size_mm).y() + p.inset_mm;
+    const Pole pole = pole_of_inaccessibility(part, 0.1);
+    const Region banded(offset(part, -band));
+    for (int pass = 0; pass < 2 && !out.has_part_label; ++pass) {
+        for (double s = p.part_max_mm; s >= p.part_min_mm * 0.999; s *= 0.85) {
+            TextBox b;
+            b.text = number;
+            b.center = pole.center;
+            b.size_mm = s;
+            const Vec2 wh = text_box_size(number, s);
+            b.width = wh.x();
+            b.height = wh.y();
+            const Loop loop = box_loop(b);
+            const bool inside = pass == 0 ? banded.area_outside({loop}) <= 0.0
+                                          : inner.area_outside({loop}) <= 0.0;
+            if (inside) {
+                out.part_label = b;
+                out.has_part_label = true;
+                taken.add({loop});
+                break;
+            }
+            if (s * 0.85 < p.part_min_mm && s > p.part_min_mm) s = p.part_min_mm / 0.85;
+        }
+    }
+
+    // Edge labels.
+    const double fractions[] = {0.5, 0.35, 0.65, 0.2, 0.8};
+    std::vector<double> sizes = {p.seam_size_mm, 0.8 * p.seam_size_mm, 0.65 * p.seam_size_mm,
+                                 p.seam_min_mm};
+    sizes.erase(std::remove_if(sizes.begin(), sizes.end(),
+                               [&](double s) { return s < p.seam_min_mm * 0.999; }),
+                sizes.end());
+    if (sizes.empty() || sizes.back() > p.seam_min_mm) sizes.push_back(p.seam_min_mm);
+
+    for (size_t e = 0; e < edges.size(); ++e) {
+        const std::vector<Vec2>& pts = edges[e].points;
+        if (pts.size() < 2) continue;
+        std::vector<double> cum(pts.size(), 0.0);
+        for (size_t k = 1; k < pts.size(); ++k) cum[k] = cum[k - 1] + (pts[k] - pts[k - 1]).norm();
+        const double total = cum.back();
+        bool done = false;
+        for (size_t ti = 0; ti < edges[e].texts.size() && !done; ++ti) {
+            const std::string& text = edges[e].texts[ti];
+            for (size_t si = 0; si < sizes.size() && !done; ++si) {
+                const Vec2 wh = text_box_size(text, sizes[si]);
+                if (wh.x() > total) continue;
+                for (double f : fractions) {
+                    double s0 = f * total - wh.x() / 2.0;
+                    s0 = std::clamp(s0, 0.0, total - wh.x());
+                    const double s1 = s0 + wh.x();
+                    const Vec2 a = point_at(pts, cum, s0), b = point_at(pts, cum, s1);
+                    if ((b - a).norm() < 1e-9) continue;
+                    const Vec2 d = (b - a).normalized();
+                    const Vec2 nu(-d.y(), d.x());  // into the part
+                    const Vec2 q = (a + b) / 2.0;
+                    double lift = 0.0;
+                    for (size_t k = 0; k < pts.size(); ++k)
+                        if (cum[k] > s0 && cum[k] < s1) lift = std::max(lift, (pts[k] - q).dot(nu));
+                    TextBox box;
+                    box.text = text;
+                    box.size_mm = sizes[si];
+                    box.width = wh.x();
+                    box.height = wh.y();
+                    box.center = q + nu * (lift + p.gap_mm + wh.y() / 2.0);
+                    // Readable: never reading right-to-left, vertical text reads upwards.
+                    box.dir = (d.x() < -1e-9 || (std::abs(d.x()) <= 1e-9 && d.y() < 0)) ? Vec2(-d) : d;
+                    if (!free(box)) continue;
+                    taken.add({box_loop(box)});
+                    out.edge_labels[e] = box;
+                    if (ti > 0 || si > 0) ++out.shrunk;
+                    done = true;
+                    break;
+                }
+            }
+        }
+    }
+    return out;
+}
+
+}  // namespace papercraft::layout_detail

@@ -1,0 +1,42 @@
+#pragma once
+/// Packing of true shapes onto pages: first-fit decreasing over pages, bottom-left-style
+/// placement on a conservative raster (a cell is occupied when the shape grown by half the gap
+/// could touch it), several rotations per shape. Deterministic. Coordinates: millimetres, y up,
+/// origin at the page's bottom-left corner.
+
+#include <vector>
+
+#include "papercraft/layout/detail/polygon.hpp"
+
+namespace papercraft::layout_detail {
+
+struct PackParams {
+    double page_width_mm = 210.0;
+    double page_height_mm = 297.0;
+    double margin_mm = 10.0;
+    double gap_mm = 2.0;         ///< shapes on a page end up at least this far apart
+    double resolution_mm = 0.5;  ///< raster cell size
+};
+
+struct PackItem {
+    Loops shape;                   ///< the region to place (part and tabs), any position
+    std::vector<double> rotations; ///< counter-clockwise, radians; tried in this order
+};
+
+/// Where an item went: its points p go to rotate(p, rotation) + translation on page `page`.
+struct Placement {
+    int page = -1;
+    double rotation = 0.0;
+    Vec2 translation = Vec2::Zero();
+};
+
+/// Places every item. Precondition: each item fits an empty page in one of its rotations
+/// (checked by the caller); asserts otherwise. Items are placed largest area first (ties by
+/// index); each goes on the first page where it fits, at the lowest position (in page terms:
+/// its bottom edge as high up as possible), then leftmost, over its rotations.
+std::vector<Placement> pack(const std::vector<PackItem>& items, const PackParams& params);
+
+/// True if `shape` rotated by `rotation` fits in the printable area (its bounding box does).
+bool fits_page(const Loops& shape, double rotation, const PackParams& params);
+
+}  // namespace papercraft::layout_detail

@@ -1,0 +1,624 @@
+// Stage 5b: tabs, packing, labels (DESIGN §9).
+//
+// Order of work, all deterministic:
+// 1. Every part is scaled to millimetres (y up, in its own frame).
+// 2. Tabs: glued seams in id order, then ring cuts in part order. For each, the strip is built
+//    on both candidate edges against that part's outline and its tabs so far; the edge keeping
+//    more of its nominal tab area wins, ties going to the part with fewer tabs so far, then to
+//    part_a. A strip that loses trapezoids is counted (shortened / dropped), never silent.
+// 3. The fit test: a part whose shape (outline + tabs) fits the printable area in none of its
+//    orientations (nor at any half-degree) fails the stage with a message saying which --size
+//    or --paper would do.
+// 4. Packing of the shapes (detail/pack): tabs are packed with their part, so they cannot
+//    meet another part; the raster keeps `gap_mm` between shapes.
+// 5. Labels are placed per part in page orientation (the part number horizontal, seam labels
+//    readable), then everything is turned into page coordinates (y down).
+// 6. Metrics, with overlaps re-measured by check_layout().
+#include "papercraft/layout/layout.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include "papercraft/core/error.hpp"
+#include "papercraft/core/resources.hpp"
+#include "papercraft/layout/detail/labels.hpp"
+#include "papercraft/layout/detail/pack.hpp"
+#include "papercraft/layout/detail/polygon.hpp"
+#include "papercraft/layout/detail/tabs.hpp"
+
+namespace papercraft {
+
+using namespace layout_detail;
+
+void LayoutOptions::validate() const {
+    auto fail = [](const std::string& what) { throw InvalidOptionError("layout: " + what); };
+    if (!(scale_mm_per_unit > 0.0) || !std::isfinite(scale_mm_per_unit))
+        fail("scale_mm_per_unit must be > 0");
+    if (!(size_mm >= 0.0)) fail("size_mm must be ≥ 0");
+    if (!(page_width_mm > 0.0) || !(page_height_mm > 0.0)) fail("page size must be > 0");
+    if (!(margin_mm >= 0.0 && 2.0 * margin_mm < std::min(page_width_mm, page_height_mm)))
+        fail("margin_mm must be ≥ 0 and less than half the shorter page side");
+    if (!(tab_width_mm > 0.0 && tab_width_mm <= 50.0)) fail("tab_width_mm must be in (0, 50]");
+    if (!(tab_angle >= std::numbers::pi / 8 && tab_angle < std::numbers::pi / 2))
+        fail("tab_angle must be in [π/8, π/2)");
+    if (!(tab_max_sagitta_mm > 0.0 && tab_max_sagitta_mm <= 2.0))
+        fail("tab_max_sagitta_mm must be in (0, 2]");
+    if (!(gap_mm >= 0.0 && gap_mm <= 20.0)) fail("gap_mm must be in [0, 20]");
+    if (!(seam_label_min_mm > 0.0 && seam_label_min_mm <= seam_label_mm && seam_label_mm <= 20.0))
+        fail("seam label sizes must satisfy 0 < seam_label_min_mm ≤ seam_label_mm ≤ 20");
+    if (!(part_label_min_mm > 0.0 && part_label_min_mm <= part_label_max_mm &&
+          part_label_max_mm <= 100.0))
+        fail("part label sizes must satisfy 0 < part_label_min_mm ≤ part_label_max_mm ≤ 100");
+    if (!(label_gap_mm >= 0.0 && label_gap_mm <= 5.0)) fail("label_gap_mm must be in [0, 5]");
+    if (!(label_inset_mm >= 0.0 && label_inset_mm <= 2.0)) fail("label_inset_mm must be in [0, 2]");
+    if (!(pack_resolution_mm >= 0.1 && pack_resolution_mm <= 5.0))
+        fail("pack_resolution_mm must be in [0.1, 5]");
+    if (!(rotations >= 1 && rotations <= 72)) fail("rotations must be in [1, 72]");
+}
+
+int pdf_page_count(const LayoutResult& layout) {
+    return layout.metrics.pages * (layout.instructions == InstructionSide::Back ? 2 : 1);
+}
+
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+// A tab of the work in progress, in the part's frame.
+struct WorkTab {
+    int seam;
+    int piece;
+    LocalTab tab;  // first/last index into the piece's points
+};
+
+struct WorkPart {
+    Loops loops;  // mm, y up, part frame
+    Region blocked;
+    std::vector<WorkTab> tabs;
+    std::vector<char> piece_has_tab;
+    double tab_area = 0.0;
+};
+
+std::vector<Vec2> piece_points(const Loops& loops, const OutlinePiece& pc) {
+    const Loop& loop = loops[pc.loop];
+    std::vector<Vec2> pts;
+    pts.reserve(pc.count);
+    for (int t = 0; t < pc.count; ++t) pts.push_back(loop[(pc.begin + t) % loop.size()]);
+    return pts;
+}
+
+void check_input(const LayoutInput& in) {
+    auto bad = [](const std::string& what) { throw InvalidInputError("layout input: " + what); };
+    std::set<int> ids;
+    for (const FlatOutline& p : in.parts) {
+        const std::string name = "part " + std::to_string(p.id);
+        if (p.id < 0) bad("negative part id");
+        if (!ids.insert(p.id).second) bad("duplicate part id " + std::to_string(p.id));
+        if (p.loops.empty() || p.loops[0].size() < 3) bad(name + " has no outline");
+        for (const Loop& l : p.loops) {
+            if (l.size() < 3) bad(name + " has a loop with fewer than 3 points");
+            for (const Vec2& v : l)
+                if (!v.allFinite()) bad(name + " has a non-finite point");
+        }
+        std::vector<long> covered(p.loops.size(), 0);
+        for (size_t k = 0; k < p.pieces.size(); ++k) {
+            const OutlinePiece& pc = p.pieces[k];
+            if (pc.loop < 0 || pc.loop >= static_cast<int>(p.loops.size()))
+                bad(name + ": piece " + std::to_string(k) + " names a missing loop");
+            const int n = static_cast<int>(p.loops[pc.loop].size());
+            if (pc.count < 2 || pc.begin < 0 || pc.begin >= n)
+                bad(name + ": piece " + std::to_string(k) + " has a bad range");
+            covered[pc.loop] += pc.count - 1;
+            if (pc.seam >= static_cast<int>(in.seams.size()))
+                bad(name + ": piece " + std::to_string(k) + " names unknown seam " +
+                    std::to_string(pc.seam));
+            if (pc.seam < 0) {
+                if (pc.cut_twin < 0 || pc.cut_twin >= static_cast<int>(p.pieces.size()) ||
+                    p.pieces[pc.cut_twin].seam >= 0 || p.pieces[pc.cut_twin].cut_twin != static_cast<int>(k))
+                    bad(name + ": ring-cut piece " + std::to_string(k) + " has no twin");
+            } else {
+                const LayoutSeam& s = in.seams[pc.seam];
+                if (s.part_a != p.id && s.part_b != p.id)
+                    bad(name + " uses seam " + std::to_string(pc.seam) + " of other parts");
+                const int other = s.part_b < 0 ? -1 : (s.part_a == p.id ? s.part_b : s.part_a);
+                if (pc.neighbor != other)
+                    bad(name + ": piece " + std::to_string(k) + " of seam " +
+                        std::to_string(pc.seam) + " names neighbour " + std::to_string(pc.neighbor) +
+                        ", the seam says " + std::to_string(other));
+            }
+        }
+        for (size_t l = 0; l < p.loops.size(); ++l)
+            if (covered[l] != static_cast<long>(p.loops[l].size()))
+                bad(name + ": the pieces do not cover loop " + std::to_string(l) + " exactly");
+    }
+    for (size_t s = 0; s < in.seams.size(); ++s)
+        if (in.seams[s].id != static_cast<int>(s)) bad("seam ids must equal their index");
+}
+
+// Which copy wins: the one keeping more of its tab, then the one of the part with fewer tabs.
+bool prefer_first(const Strip& a, const Strip& b, size_t tabs_a, size_t tabs_b) {
+    const double ka = a.kept(), kb = b.kept();
+    if (std::abs(ka - kb) > 0.02) return ka > kb;
+    if (tabs_a != tabs_b) return tabs_a < tabs_b;
+    return true;
+}
+
+std::string fmt_mm(double v) {
+    std::ostringstream s;
+    s.setf(std::ios::fixed);
+    s.precision(0);
+    s << v;
+    return s.str();
+}
+
+Loops transformed(const Loops& loops, double rot, const Vec2& t) {
+    Loops out;
+    for (const Loop& l : loops) {
+        Loop q;
+        q.reserve(l.size());
+        for (const Vec2& v : l) q.push_back(rotate(v, rot) + t);
+        out.push_back(std::move(q));
+    }
+    return out;
+}
+
+}  // namespace
+
+LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
+    o.validate();
+    check_input(in);
+    const Stopwatch clock;
+    report_progress(o.progress, "layout", 0.0);
+
+    LayoutResult res;
+    res.scale_mm_per_unit = o.scale_mm_per_unit;
+    res.page_width_mm = o.page_width_mm;
+    res.page_height_mm = o.page_height_mm;
+    res.margin_mm = o.margin_mm;
+    res.instructions = o.instructions;
+
+    const int np = static_cast<int>(in.parts.size());
+    std::map<int, int> index_of;  // part id → index
+    for (int i = 0; i < np; ++i) index_of[in.parts[i].id] = i;
+
+    // 1. Parts in millimetres.
+    std::vector<WorkPart> work(np);
+    for (int i = 0; i < np; ++i) {
+        for (const Loop& l : in.parts[i].loops) {
+            Loop q;
+            q.reserve(l.size());
+            for (const Vec2& v : l) q.push_back(v * o.scale_mm_per_unit);
+            work[i].loops.push_back(std::move(q));
+        }
+        work[i].blocked = Region(work[i].loops);
+        work[i].piece_has_tab.assign(in.parts[i].pieces.size(), 0);
+    }
+
+    // 2. Tabs.
+    const TabParams tp{.width_mm = o.tab_width_mm,
+                       .angle = o.tab_angle,
+                       .max_sagitta_mm = o.tab_max_sagitta_mm,
+                       .min_hinge_mm = 1.0};
+    struct Side {
+        std::vector<std::pair<int, int>> pieces;  // (part index, piece index)
+    };
+    std::vector<std::array<Side, 2>> sides(in.seams.size());
+    for (int i = 0; i < np; ++i)
+        for (size_t k = 0; k < in.parts[i].pieces.size(); ++k) {
+            const OutlinePiece& pc = in.parts[i].pieces[k];
+            if (pc.seam < 0) continue;
+            const LayoutSeam& s = in.seams[pc.seam];
+            const int id = in.parts[i].id;
+            const bool on_a = s.part_a == id && (s.part_b != id || !pc.reversed);
+            sides[pc.seam][on_a ? 0 : 1].pieces.emplace_back(i, static_cast<int>(k));
+        }
+    int strips_made = 0, strips_shortened = 0, strips_dropped = 0, trapezoids = 0;
+    auto build_side = [&](const Side& side) {
+        std::vector<Strip> strips;
+        Strip total;
+        // The pieces of one side are all on one part (two pieces when a ring cut splits it).
+        for (const auto& [pi, k] : side.pieces) {
+            Strip s = build_strip(piece_points(work[pi].loops, in.parts[pi].pieces[k]),
+                                  work[pi].blocked, tp);
+            total.nominal_area += s.nominal_area;
+            total.area += s.area;
+            total.missing += s.missing;
+            total.reduced += s.reduced;
+            total.stretches += s.stretches;
+            strips.push_back(std::move(s));
+        }
+        return std::make_pair(total, strips);
+    };
+    auto commit = [&](int seam, const Side& side, std::vector<Strip>& strips, const Strip& total,
+                      const std::string& what) {
+        const int pi = side.pieces.front().first;
+        int made = 0;
+        for (size_t m = 0; m < side.pieces.size(); ++m) {
+            const int k = side.pieces[m].second;
+            for (LocalTab& t : strips[m].tabs) {
+                work[pi].blocked.add({t.polygon});
+                work[pi].tab_area += std::abs(signed_area(t.polygon));
+                work[pi].tabs.push_back({seam, k, std::move(t)});
+                work[pi].piece_has_tab[k] = 1;
+                ++made;
+            }
+        }
+        trapezoids += made;
+        const int id = in.parts[pi].id;
+        if (made == 0) {
+            ++strips_dropped;
+            res.tab_issues.push_back(
+                {seam, id, true,
+                 total.nominal_area > 0.0
+                     ? what + ": no room for a tab on either side (" +
+                           std::to_string(total.stretches) + " stretch(es), all blocked)"
+                     : what + ": the edge is too short for a tab (hinges under 1 mm)"});
+            return;
+        }
+        ++strips_made;
+        if (total.missing > 0 || total.reduced > 0) {
+            ++strips_shortened;
+            res.tab_issues.push_back({seam, id, false,
+                                      what + ": " + std::to_string(total.reduced) + " trapezoid(s) narrowed, " +
+                                          std::to_string(total.missing) + " left out (no room)"});
+        }
+    };
+
+    res.seams.resize(in.seams.size());
+    for (size_t s = 0; s < in.seams.size(); ++s) {
+        SeamEdges& se = res.seams[s];
+        se.id = static_cast<int>(s);
+        se.part_a = in.seams[s].part_a;
+        se.part_b = in.seams[s].part_b;
+        if (in.seams[s].part_b < 0) continue;  // mesh border: no tab
+        const std::string what = "seam " + std::to_string(s);
+        Side& A = sides[s][0];
+        Side& B = sides[s][1];
+        if (A.pieces.empty() || B.pieces.empty()) {
+            ++strips_dropped;
+            res.tab_issues.push_back({static_cast<int>(s), -1, true,
+                                      what + " is printed on one part only: no tab"});
+            continue;
+        }
+        auto [ta, sa] = build_side(A);
+        auto [tb, sb] = build_side(B);
+        const size_t na = work[A.pieces.front().first].tabs.size();
+        const size_t nb = work[B.pieces.front().first].tabs.size();
+        if (prefer_first(ta, tb, na, nb)) {
+            commit(static_cast<int>(s), A, sa, ta, what);
+            if (ta.area > 0.0) se.tab_part = se.part_a;
+        } else {
+            commit(static_cast<int>(s), B, sb, tb, what);
+            if (tb.area > 0.0) se.tab_part = se.part_b;
+        }
+    }
+    for (int i = 0; i < np; ++i)
+        for (size_t k = 0; k < in.parts[i].pieces.size(); ++k) {
+            const OutlinePiece& pc = in.parts[i].pieces[k];
+            if (pc.seam >= 0 || pc.cut_twin < static_cast<int>(k)) continue;
+            Side A, B;
+            A.pieces.emplace_back(i, static_cast<int>(k));
+            B.pieces.emplace_back(i, pc.cut_twin);
+            auto [ta, sa] = build_side(A);
+            auto [tb, sb] = build_side(B);
+            const std::string what = "ring cut of part " + std::to_string(in.parts[i].id);
+            if (prefer_first(ta, tb, 0, 0))
+                commit(-1, A, sa, ta, what);
+            else
+                commit(-1, B, sb, tb, what);
+        }
+    report_progress(o.progress, "layout", 0.3);
+
+    // 3. Shapes and the fit test.
+    const PackParams pp{.page_width_mm = o.page_width_mm,
+                        .page_height_mm = o.page_height_mm,
+                        .margin_mm = o.margin_mm,
+                        .gap_mm = o.gap_mm,
+                        .resolution_mm = o.pack_resolution_mm};
+    const double pw = o.page_width_mm - 2 * o.margin_mm, ph = o.page_height_mm - 2 * o.margin_mm;
+    std::vector<PackItem> items(np);
+    std::vector<std::string> too_big;
+    double best_shrink = 1.0;  // smallest factor of --size making every too-big part fit
+    std::vector<std::array<double, 2>> too_big_extent;
+    for (int i = 0; i < np; ++i) {
+        std::vector<Loops> regions = {work[i].loops};
+        for (const WorkTab& t : work[i].tabs) regions.push_back({t.tab.polygon});
+        items[i].shape = unite(regions);
+        std::vector<Vec2> all;
+        for (const Loop& l : items[i].shape) all.insert(all.end(), l.begin(), l.end());
+        const Loop hull = convex_hull(all);
+        std::vector<double> rots;
+        for (int r = 0; r < o.rotations; ++r) rots.push_back(kTwoPi * r / o.rotations);
+        const std::vector<double> edges = hull_edge_rotations(hull);
+        if (!edges.empty())
+            for (int q = 0; q < 4; ++q) rots.push_back(edges.front() + q * std::numbers::pi / 2);
+        auto norm_angle = [](double a) {
+            a = std::fmod(a, kTwoPi);
+            return a < 0 ? a + kTwoPi : a;
+        };
+        for (double& a : rots) a = norm_angle(a);
+        std::vector<double> uniq;
+        for (double a : rots)
+            if (std::none_of(uniq.begin(), uniq.end(), [&](double b) {
+                    const double d = std::abs(a - b);
+                    return std::min(d, kTwoPi - d) < 1e-6;
+                }))
+                uniq.push_back(a);
+        const bool fits = std::any_of(uniq.begin(), uniq.end(),
+                                      [&](double a) { return fits_page(items[i].shape, a, pp); });
+        if (!fits) {
+            // Any orientation at all? Try every hull edge and every half degree.
+            std::vector<double> probe = edges;
+            for (int d = 0; d < 360; ++d) probe.push_back(d * std::numbers::pi / 360.0);
+            bool found = false;
+            for (double a : probe) {
+                for (double b : {a, a + std::numbers::pi / 2}) {
+                    if (!found && fits_page(items[i].shape, b, pp)) {
+                        uniq.push_back(norm_angle(b));
+                        uniq.push_back(norm_angle(b + std::numbers::pi));
+                        found = true;
+                    }
+                }
+                if (found) break;
+            }
+        }
+        items[i].rotations = uniq;
+        if (std::none_of(uniq.begin(), uniq.end(), [&](double a) { return fits_page(items[i].shape, a, pp); })) {
+            // What would fit: the outline scales with --size, the tabs do not.
+            std::vector<Vec2> outline_pts;
+            for (const Loop& l : work[i].loops) outline_pts.insert(outline_pts.end(), l.begin(), l.end());
+            const Loop ohull = convex_hull(outline_pts);
+            std::vector<double> probe = hull_edge_rotations(ohull);
+            for (int d = 0; d < 360; ++d) probe.push_back(d * std::numbers::pi / 360.0);
+            double f = 0.0;
+            const double room_w = pw - 2 * o.tab_width_mm - o.gap_mm, room_h = ph - 2 * o.tab_width_mm - o.gap_mm;
+            for (double a : probe) {
+                Box b;
+                for (const Vec2& v : ohull) b.add(rotate(v, a));
+                if (b.width() > 0 && b.height() > 0 && room_w > 0 && room_h > 0)
+                    f = std::max(f, std::min(room_w / b.width(), room_h / b.height()));
+            }
+            best_shrink = std::min(best_shrink, f);
+            // Its extent with tabs, in the orientation with the smallest box.
+            Box best;
+            for (double a : probe) {
+                Box b;
+                for (const Loop& l : items[i].shape)
+                    for (const Vec2& v : l) b.add(rotate(v, a));
+                if (best.empty() || b.width() * b.height() < best.width() * best.height()) best = b;
+            }
+            double w = best.width(), h = best.height();
+            if (w > h) std::swap(w, h);
+            too_big_extent.push_back({w, h});
+            too_big.push_back("part " + std::to_string(in.parts[i].id) + " (" + fmt_mm(w) + " × " +
+                              fmt_mm(h) + " mm with its tabs)");
+        }
+    }
+    if (!too_big.empty()) {
+        res.status = LayoutStatus::PartTooBig;
+        std::ostringstream m;
+        for (size_t k = 0; k < too_big.size(); ++k) m << (k ? ", " : "") << too_big[k];
+        m << (too_big.size() == 1 ? " does" : " do") << " not fit the " << fmt_mm(pw) << " × "
+          << fmt_mm(ph) << " mm printable area of " << o.paper_name << " paper with "
+          << fmt_mm(o.margin_mm) << " mm margins, even rotated";
+        if (o.size_mm > 0) m << ", at --size " << fmt_mm(o.size_mm) << "mm";
+        m << ". ";
+        if (o.size_mm > 0 && best_shrink > 0)
+            m << "Use --size " << static_cast<int>(std::floor(o.size_mm * best_shrink * 0.98))
+              << "mm or less";
+        else if (best_shrink > 0)
+            m << "Scale the model down to " << static_cast<int>(std::floor(best_shrink * 98)) << " %";
+        // Larger paper at this size.
+        double need_w = 0, need_h = 0;
+        for (const auto& e : too_big_extent) {
+            need_w = std::max(need_w, e[0]);
+            need_h = std::max(need_h, e[1]);
+        }
+        need_w += 2 * o.margin_mm + 1;
+        need_h += 2 * o.margin_mm + 1;
+        if (need_w <= 297 && need_h <= 420 && o.page_width_mm * o.page_height_mm < 297.0 * 420.0)
+            m << ", or --paper a3";
+        else
+            m << ", or a paper of at least --paper " << static_cast<int>(std::ceil(need_w)) << "x"
+              << static_cast<int>(std::ceil(need_h));
+        m << ".";
+        res.message = m.str();
+        res.seconds = clock.seconds();
+        return res;
+    }
+    report_progress(o.progress, "layout", 0.4);
+
+    // 4. Packing.
+    const std::vector<Placement> places = pack(items, pp);
+    report_progress(o.progress, "layout", 0.8);
+
+    // 5. Placed parts, labels, page coordinates.
+    const double H = o.page_height_mm;
+    auto to_page = [&](const Vec2& p) { return Vec2(p.x(), H - p.y()); };
+    auto to_page_dir_angle = [](const Vec2& d) { return std::atan2(-d.y(), d.x()); };
+    // Seams each pair of parts shares, to drop the seam id where it is unambiguous.
+    std::map<std::pair<int, int>, int> shared;
+    for (const LayoutSeam& s : in.seams)
+        if (s.part_b >= 0) ++shared[{std::min(s.part_a, s.part_b), std::max(s.part_a, s.part_b)}];
+    const LabelParams lp{.seam_size_mm = o.seam_label_mm,
+                         .seam_min_mm = o.seam_label_min_mm,
+                         .part_max_mm = o.part_label_max_mm,
+                         .part_min_mm = o.part_label_min_mm,
+                         .gap_mm = o.label_gap_mm,
+                         .inset_mm = o.label_inset_mm};
+    int labels_placed = 0, labels_skipped = 0, labels_shrunk = 0;
+    res.parts.resize(np);
+    for (int i = 0; i < np; ++i) {
+        const FlatOutline& part = in.parts[i];
+        const Placement& pl = places[i];
+        PlacedPart& out = res.parts[i];
+        out.id = part.id;
+        out.page = pl.page;
+        out.rotation = -pl.rotation;
+        const Loops sheet = transformed(work[i].loops, pl.rotation, pl.translation);
+        auto sheet_pt = [&](const Vec2& p) { return rotate(p, pl.rotation) + pl.translation; };
+
+        // Labels (sheet frame, y up).
+        std::vector<EdgeLabelRequest> requests;
+        std::vector<int> request_piece;
+        for (size_t k = 0; k < part.pieces.size(); ++k) {
+            const OutlinePiece& pc = part.pieces[k];
+            if (pc.neighbor < 0 && pc.seam >= 0) continue;  // mesh border
+            EdgeLabelRequest r;
+            for (const Vec2& v : piece_points(sheet, pc)) r.points.push_back(v);
+            const std::string arrow = "\u2192";
+            if (pc.seam >= 0) {
+                r.texts.push_back(arrow + std::to_string(pc.neighbor) + " s" + std::to_string(pc.seam));
+                if (shared[{std::min(part.id, pc.neighbor), std::max(part.id, pc.neighbor)}] == 1)
+                    r.texts.push_back(arrow + std::to_string(pc.neighbor));
+            } else {
+                r.texts.push_back(arrow + std::to_string(part.id) + " c");
+            }
+            requests.push_back(std::move(r));
+            request_piece.push_back(static_cast<int>(k));
+        }
+        const PartLabels labels = place_labels(sheet, std::to_string(part.id), requests, lp);
+        labels_shrunk += labels.shrunk;
+        auto emit = [&](LabelKind kind, int seam, const TextBox& b) {
+            Label L;
+            L.kind = kind;
+            L.text = b.text;
+            L.seam = seam;
+            L.center = to_page(b.center);
+            L.angle = to_page_dir_angle(b.dir);
+            L.size_mm = b.size_mm;
+            const std::array<Vec2, 4> c = b.corners();
+            Box box;
+            for (int q = 0; q < 4; ++q) {
+                L.corners[q] = to_page(c[q]);
+                box.add(L.corners[q]);
+            }
+            L.box = {box.x0, box.y0, box.x1, box.y1};
+            out.labels.push_back(std::move(L));
+        };
+        if (labels.has_part_label) {
+            emit(LabelKind::Part, -1, labels.part_label);
+            ++labels_placed;
+        } else {
+            ++labels_skipped;
+        }
+        for (size_t r = 0; r < requests.size(); ++r) {
+            if (labels.edge_labels[r].size_mm > 0.0) {
+                emit(LabelKind::Seam, part.pieces[request_piece[r]].seam, labels.edge_labels[r]);
+                ++labels_placed;
+            } else {
+                ++labels_skipped;
+            }
+        }
+
+        // Outline, tabs, edges in page coordinates.
+        for (const Loop& l : sheet) {
+            Loop q;
+            for (const Vec2& v : l) q.push_back(to_page(v));
+            out.loops.push_back(std::move(q));
+        }
+        for (size_t k = 0; k < part.pieces.size(); ++k) {
+            const OutlinePiece& pc = part.pieces[k];
+            PlacedEdge e;
+            e.seam = pc.seam;
+            e.piece = static_cast<int>(k);
+            e.neighbor = pc.seam < 0 ? part.id : pc.neighbor;
+            for (const Vec2& v : piece_points(sheet, pc)) e.points.push_back(to_page(v));
+            e.has_tab = work[i].piece_has_tab[k] != 0;
+            out.edges.push_back(std::move(e));
+        }
+        // Tabs, and for the cut contours: at which loop index a tab starts and what it splices in.
+        std::vector<std::map<int, std::pair<int, std::array<Vec2, 2>>>> splice(part.loops.size());
+        int last_fold_piece = -1;
+        for (const WorkTab& wt : work[i].tabs) {
+            Tab t;
+            t.seam = wt.seam;
+            t.piece = wt.piece;
+            t.reduced = wt.tab.reduced;
+            t.hinge_points = wt.tab.last - wt.tab.first + 1;
+            for (const Vec2& v : wt.tab.polygon) t.polygon.push_back(to_page(sheet_pt(v)));
+            const OutlinePiece& pc = part.pieces[wt.piece];
+            const int n = static_cast<int>(part.loops[pc.loop].size());
+            const int start = (pc.begin + wt.tab.first) % n;
+            const size_t m = t.polygon.size();
+            // polygon = hinge..., far corner (near the hinge's end), near corner (its start)
+            splice[pc.loop][start] = {wt.tab.last - wt.tab.first, {t.polygon[m - 1], t.polygon[m - 2]}};
+            // Fold line: the hinge, joined to the previous one when they meet.
+            std::vector<Vec2> hinge(t.polygon.begin(), t.polygon.begin() + t.hinge_points);
+            if (!out.fold_lines.empty() && wt.piece == last_fold_piece &&
+                (out.fold_lines.back().back() - hinge.front()).norm() == 0.0)
+                out.fold_lines.back().insert(out.fold_lines.back().end(), hinge.begin() + 1, hinge.end());
+            else
+                out.fold_lines.push_back(std::move(hinge));
+            last_fold_piece = wt.piece;
+            out.tabs.push_back(std::move(t));
+        }
+        for (size_t l = 0; l < out.loops.size(); ++l) {
+            const Loop& loop = out.loops[l];
+            const int n = static_cast<int>(loop.size());
+            int start = 0;  // a piece boundary: never inside a hinge
+            for (const OutlinePiece& pc : part.pieces)
+                if (pc.loop == static_cast<int>(l)) {
+                    start = pc.begin;
+                    break;
+                }
+            Loop contour;
+            int walked = 0;
+            int k = start;
+            while (walked < n) {
+                contour.push_back(loop[k]);
+                const auto it = splice[l].find(k);
+                if (it != splice[l].end()) {
+                    contour.push_back(it->second.second[0]);
+                    contour.push_back(it->second.second[1]);
+                    const int step = it->second.first;  // hinge length in points − 1, ≥ 1
+                    walked += step;
+                    k = (k + step) % n;
+                } else {
+                    ++walked;
+                    k = (k + 1) % n;
+                }
+            }
+            out.cut_contours.push_back(std::move(contour));
+        }
+    }
+
+    // Seam edges on both parts.
+    for (int i = 0; i < np; ++i)
+        for (const PlacedEdge& e : res.parts[i].edges) {
+            if (e.seam < 0) continue;
+            SeamEdges& se = res.seams[e.seam];
+            const OutlinePiece& pc = in.parts[i].pieces[e.piece];
+            const bool on_a = se.part_a == res.parts[i].id && (se.part_b != se.part_a || !pc.reversed);
+            std::vector<Vec2>& dst = on_a ? se.on_a : se.on_b;
+            double& len = se.length_mm[on_a ? 0 : 1];
+            dst.insert(dst.end(), e.points.begin(), e.points.end());
+            for (size_t k = 1; k < e.points.size(); ++k) len += (e.points[k] - e.points[k - 1]).norm();
+        }
+
+    // 6. Metrics.
+    LayoutMetrics& m = res.metrics;
+    for (const PlacedPart& p : res.parts) m.pages = std::max(m.pages, p.page + 1);
+    double used = 0.0;
+    for (int i = 0; i < np; ++i) used += region_area(work[i].loops) + work[i].tab_area;
+    m.paper_used = m.pages > 0 ? used / (m.pages * o.page_width_mm * o.page_height_mm) : 0.0;
+    m.tabs = strips_made;
+    m.tab_pieces = trapezoids;
+    m.tabs_shortened = strips_shortened;
+    m.tabs_dropped = strips_dropped;
+    m.labels_placed = labels_placed;
+    m.labels_skipped = labels_skipped;
+    m.labels_shrunk = labels_shrunk;
+    const LayoutCheck check = check_layout(res);
+    m.overlaps = check.overlaps + check.labels_outside;
+    m.outside_margins = check.outside_margins;
+    report_progress(o.progress, "layout", 1.0);
+    res.seconds = clock.seconds();
+    return res;
+}
+
+}  // namespace papercraft

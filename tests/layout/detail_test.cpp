@@ -1,0 +1,197 @@
+// The layout's steps on their own: polygon helpers, tab strips, label placement, packing.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "papercraft/layout/detail/labels.hpp"
+#include "papercraft/layout/detail/pack.hpp"
+#include "papercraft/layout/detail/polygon.hpp"
+#include "papercraft/layout/detail/tabs.hpp"
+#include "papercraft/layout/text_metrics.hpp"
+
+namespace papercraft::layout_detail {
+namespace {
+
+Loop rect(double x0, double y0, double x1, double y1) { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
+
+TEST(Polygon, AreasOnTheGrid) {
+    const Loops a = {rect(0, 0, 10, 10)};
+    const Loops b = {rect(5, 5, 15, 15)};
+    const Loops c = {rect(10, 0, 20, 10)};  // touches a along an edge
+    EXPECT_NEAR(region_area(a), 100.0, 1e-9);
+    EXPECT_NEAR(intersection_area(a, b), 25.0, 1e-9);
+    EXPECT_EQ(intersection_area(a, c), 0.0);
+    EXPECT_NEAR(difference_area(a, b), 75.0, 1e-9);
+    // Orientation does not matter.
+    Loop rev = a[0];
+    std::reverse(rev.begin(), rev.end());
+    EXPECT_NEAR(intersection_area({rev}, b), 25.0, 1e-9);
+    // A hole is not part of the region.
+    const Loops frame = {rect(0, 0, 30, 30), rect(10, 10, 20, 20)};
+    EXPECT_NEAR(region_area(frame), 800.0, 1e-9);
+    EXPECT_EQ(intersection_area(frame, {rect(11, 11, 19, 19)}), 0.0);
+    EXPECT_NEAR(region_area(offset(a, 1.0)), 144.0, 1e-6);
+    EXPECT_NEAR(region_area(offset(a, -1.0)), 64.0, 1e-6);
+}
+
+TEST(Polygon, PoleOfInaccessibility) {
+    const Pole sq = pole_of_inaccessibility({rect(0, 0, 10, 10)}, 0.01);
+    EXPECT_NEAR(sq.center.x(), 5.0, 0.02);
+    EXPECT_NEAR(sq.center.y(), 5.0, 0.02);
+    EXPECT_NEAR(sq.radius, 5.0, 0.02);
+    // An L: the pole is in the corner square's middle region, radius ≈ half the arm width.
+    const Loops L = {{{0, 0}, {30, 0}, {30, 10}, {10, 10}, {10, 30}, {0, 30}}};
+    const Pole pl = pole_of_inaccessibility(L, 0.01);
+    EXPECT_TRUE(contains(L, pl.center));
+    EXPECT_GT(pl.radius, 5.0 - 0.02);
+    EXPECT_LT(pl.radius, 10.0 * std::sqrt(2.0) / (1 + std::sqrt(2.0)) * 2);
+    // A frame: the pole is in the ring, not in the hole.
+    const Loops frame = {rect(0, 0, 30, 30), rect(10, 10, 20, 20)};
+    const Pole pf = pole_of_inaccessibility(frame, 0.01);
+    EXPECT_TRUE(contains(frame, pf.center));
+    // On the diagonal of a corner: d = (10 − d)·√2 from the outer edges and the hole's corner.
+    EXPECT_NEAR(pf.radius, 10.0 * std::sqrt(2.0) / (1.0 + std::sqrt(2.0)), 0.05);
+}
+
+TEST(Polygon, HullAndRotations) {
+    const Loop hull = convex_hull({{0, 0}, {2, 0}, {1, 0.5}, {2, 1}, {0, 1}, {1, 0}});
+    EXPECT_EQ(hull.size(), 4u);
+    EXPECT_GT(signed_area(hull), 0.0);
+    // A rectangle tilted by 30°: the tightest box turns it back.
+    Loop tilted;
+    for (const Vec2& p : rect(0, 0, 4, 1)) tilted.push_back(rotate(p, std::numbers::pi / 6));
+    const std::vector<double> rots = hull_edge_rotations(convex_hull(tilted));
+    ASSERT_FALSE(rots.empty());
+    Box b;
+    for (const Vec2& p : tilted) b.add(rotate(p, rots.front()));
+    EXPECT_NEAR(b.width() * b.height(), 4.0, 1e-9);
+}
+
+TEST(Tabs, StretchesOfACircleStayWithinTheSagitta) {
+    std::vector<Vec2> arc;
+    const double R = 30.0;
+    for (int k = 0; k <= 200; ++k) {
+        const double a = std::numbers::pi * k / 200;
+        arc.emplace_back(R * std::cos(a), R * std::sin(a));
+    }
+    const auto st = split_stretches(arc, 0.25);
+    // Chord with sagitta s on radius R: length 2·sqrt(2Rs − s²) ≈ 7.7 mm; half circle ≈ 94 mm.
+    EXPECT_GE(st.size(), 12u);
+    EXPECT_LE(st.size(), 16u);
+    EXPECT_EQ(st.front().first, 0);
+    EXPECT_EQ(st.back().second, 200);
+    for (size_t k = 1; k < st.size(); ++k) EXPECT_EQ(st[k].first, st[k - 1].second);
+    // A straight polyline is one stretch.
+    std::vector<Vec2> line;
+    for (int k = 0; k <= 10; ++k) line.emplace_back(k * 3.0, 0.0);
+    EXPECT_EQ(split_stretches(line, 0.25).size(), 1u);
+}
+
+TEST(Tabs, StripNarrowsWhereThePartIsInTheWay) {
+    // The part above the edge (0,0)→(20,0) and something else 4 mm below it: the nominal 6 mm
+    // tab does not fit, a narrower one does.
+    Region blocked({rect(0, 0, 20, 10)});
+    blocked.add({rect(-5, -10, 25, -4)});
+    const Strip s = build_strip({{0, 0}, {20, 0}}, blocked, {.width_mm = 6.0});
+    ASSERT_EQ(s.tabs.size(), 1u);
+    EXPECT_TRUE(s.tabs[0].reduced);
+    EXPECT_EQ(blocked.intersection_area({s.tabs[0].polygon}), 0.0);
+    // Tab outside the part: below y = 0.
+    for (const Vec2& p : s.tabs[0].polygon) EXPECT_LE(p.y(), 1e-12);
+    // With room, it is nominal.
+    const Strip free = build_strip({{0, 0}, {20, 0}}, Region({rect(0, 0, 20, 10)}), {.width_mm = 6.0});
+    ASSERT_EQ(free.tabs.size(), 1u);
+    EXPECT_FALSE(free.tabs[0].reduced);
+    EXPECT_NEAR(free.kept(), 1.0, 1e-12);
+}
+
+TEST(Labels, TextWidthsAreDejaVuSans) {
+    EXPECT_NEAR(text_width_em("0123456789"), 10 * 1303.0 / 2048, 1e-12);
+    EXPECT_NEAR(text_width_em("\u219212 s34"), 8646.0 / 2048, 1e-12);  // Cairo's measure
+}
+
+TEST(Labels, EdgeLabelsSitInsideAlongTheirEdgeAndReadUpright) {
+    const Loops sq = {rect(0, 0, 40, 40)};
+    std::vector<EdgeLabelRequest> req;
+    const Loop& l = sq[0];
+    for (int k = 0; k < 4; ++k) req.push_back({{l[k], l[(k + 1) % 4]}, {"\u2192" + std::to_string(k) + " s1"}});
+    const PartLabels pl = place_labels(sq, "7", req, {});
+    ASSERT_TRUE(pl.has_part_label);
+    const Region inner(offset(sq, -0.3));
+    for (int k = 0; k < 4; ++k) {
+        const TextBox& b = pl.edge_labels[k];
+        ASSERT_GT(b.size_mm, 0.0) << k;
+        const auto c = b.corners();
+        EXPECT_EQ(inner.area_outside({Loop(c.begin(), c.end())}), 0.0);
+        // Near its edge: within gap + box height.
+        const Vec2 mid = (l[k] + l[(k + 1) % 4]) / 2;
+        EXPECT_LT((b.center - mid).norm(), 0.7 + b.height / 2 + 1e-9 + 1.0);
+        // Upright: never reading right to left.
+        EXPECT_TRUE(b.dir.x() > 1e-9 || (std::abs(b.dir.x()) <= 1e-9 && b.dir.y() > 0));
+    }
+    // No two boxes overlap.
+    std::vector<Loop> boxes;
+    auto add = [&](const TextBox& b) {
+        const auto c = b.corners();
+        boxes.emplace_back(c.begin(), c.end());
+    };
+    add(pl.part_label);
+    for (const TextBox& b : pl.edge_labels) add(b);
+    for (size_t i = 0; i < boxes.size(); ++i)
+        for (size_t j = i + 1; j < boxes.size(); ++j) EXPECT_EQ(intersection_area({boxes[i]}, {boxes[j]}), 0.0);
+}
+
+TEST(Labels, TooShortEdgeIsSkipped) {
+    const Loops sq = {rect(0, 0, 40, 40)};
+    const PartLabels pl = place_labels(sq, "1", {{{{0, 0}, {2, 0}}, {"\u219299 s999"}}}, {});
+    EXPECT_EQ(pl.edge_labels[0].size_mm, 0.0);
+}
+
+TEST(Pack, RectanglesFillPagesInOrder) {
+    // 12 rectangles of 60 × 40 on a page with a 180 × 180 printable area and no gap: 3 × 4 fit
+    // per page, exactly.
+    std::vector<PackItem> items;
+    for (int k = 0; k < 12; ++k) items.push_back({{rect(0, 0, 60, 45)}, {0.0, std::numbers::pi / 2}});
+    const PackParams p{.page_width_mm = 200, .page_height_mm = 200, .margin_mm = 10, .gap_mm = 0,
+                       .resolution_mm = 0.5};
+    const std::vector<Placement> pl = pack(items, p);
+    int max_page = 0;
+    for (const Placement& x : pl) max_page = std::max(max_page, x.page);
+    // The raster is conservative by about a cell per side, so 180 mm hold two 60 mm widths plus
+    // change; what matters: no overlaps, inside, and not one page per item.
+    EXPECT_LE(max_page + 1, 4);
+    for (size_t a = 0; a < items.size(); ++a) {
+        Loops A = {Loop()};
+        for (const Vec2& v : items[a].shape[0]) A[0].push_back(rotate(v, pl[a].rotation) + pl[a].translation);
+        const Box b = bounds(A);
+        EXPECT_GE(b.x0, 10 - 1e-9);
+        EXPECT_GE(b.y0, 10 - 1e-9);
+        EXPECT_LE(b.x1, 190 + 1e-9);
+        EXPECT_LE(b.y1, 190 + 1e-9);
+        for (size_t c = a + 1; c < items.size(); ++c) {
+            if (pl[c].page != pl[a].page) continue;
+            Loops C = {Loop()};
+            for (const Vec2& v : items[c].shape[0]) C[0].push_back(rotate(v, pl[c].rotation) + pl[c].translation);
+            EXPECT_EQ(intersection_area(A, C), 0.0);
+        }
+    }
+}
+
+TEST(Pack, ShapesInterlockByTrueShape) {
+    // Two L shapes whose bounding boxes cannot both fit side by side or stacked, but which nest.
+    const Loop L = {{0, 0}, {100, 0}, {100, 30}, {30, 30}, {30, 100}, {0, 100}};
+    std::vector<PackItem> items;
+    std::vector<double> rots;
+    for (int k = 0; k < 4; ++k) rots.push_back(k * std::numbers::pi / 2);
+    items.push_back({{L}, rots});
+    items.push_back({{L}, rots});
+    const PackParams p{.page_width_mm = 150, .page_height_mm = 150, .margin_mm = 5, .gap_mm = 1,
+                       .resolution_mm = 0.5};
+    const std::vector<Placement> pl = pack(items, p);
+    EXPECT_EQ(pl[0].page, 0);
+    EXPECT_EQ(pl[1].page, 0);  // 140 × 140 area: two 100 × 100 boxes do not fit, the Ls do
+}
+
+}  // namespace
+}  // namespace papercraft::layout_detail

@@ -1,0 +1,375 @@
+// Layout: known answers on generated nets, the oracles (no overlaps, inside the margins, both
+// printed edges of a seam equally long, every glued seam has a tab or is counted), determinism,
+// the part-too-big failure and bad input.
+#include "papercraft/layout/layout.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "papercraft/core/error.hpp"
+#include "papercraft/layout/detail/polygon.hpp"
+#include "support/flat_shapes.hpp"
+
+namespace papercraft {
+namespace {
+
+using layout_detail::Box;
+using layout_detail::bounds;
+
+// Every oracle that holds for any successful layout.
+void expect_valid(const LayoutInput& in, const LayoutResult& L) {
+    ASSERT_EQ(L.status, LayoutStatus::Ok) << L.message;
+    const LayoutCheck c = check_layout(L);
+    EXPECT_EQ(c.overlaps, 0);
+    EXPECT_EQ(c.outside_margins, 0);
+    EXPECT_EQ(c.labels_outside, 0);
+    for (const std::string& p : c.problems) ADD_FAILURE() << p;
+    EXPECT_EQ(L.metrics.overlaps, 0);
+    EXPECT_EQ(L.metrics.outside_margins, 0);
+
+    // Every part placed once, on an existing page.
+    ASSERT_EQ(L.parts.size(), in.parts.size());
+    for (const PlacedPart& p : L.parts) {
+        EXPECT_GE(p.page, 0);
+        EXPECT_LT(p.page, L.metrics.pages);
+    }
+    // Both printed edges of each seam have the same length (rigid motions only).
+    for (const SeamEdges& s : L.seams) {
+        if (s.part_b < 0) continue;
+        EXPECT_NEAR(s.length_mm[0], s.length_mm[1], 1e-3 * std::max(s.length_mm[0], s.length_mm[1]))
+            << "seam " << s.id;
+        EXPECT_GT(s.length_mm[0], 0.0);
+    }
+    // Every glued seam has a tab, or is counted as dropped with a reason.
+    int glued = 0, with_tab = 0;
+    std::set<int> dropped;
+    for (const TabIssue& t : L.tab_issues)
+        if (t.dropped) {
+            EXPECT_FALSE(t.reason.empty());
+            dropped.insert(t.seam);
+        }
+    for (const SeamEdges& s : L.seams) {
+        if (s.part_b < 0) {
+            EXPECT_EQ(s.tab_part, -1);
+            continue;
+        }
+        ++glued;
+        if (s.tab_part >= 0) {
+            ++with_tab;
+            EXPECT_TRUE(s.tab_part == s.part_a || s.tab_part == s.part_b);
+            // That part really carries tabs on this seam, the other none.
+            int on_tab_part = 0, on_other = 0;
+            for (const PlacedPart& p : L.parts)
+                for (const Tab& t : p.tabs)
+                    if (t.seam == s.id) (p.id == s.tab_part ? on_tab_part : on_other)++;
+            EXPECT_GT(on_tab_part, 0) << "seam " << s.id;
+            EXPECT_EQ(on_other, 0) << "seam " << s.id;
+        } else {
+            EXPECT_TRUE(dropped.count(s.id)) << "seam " << s.id << " has no tab and no reason";
+        }
+    }
+    const int dropped_seams = static_cast<int>(dropped.size()) - static_cast<int>(dropped.count(-1));
+    EXPECT_EQ(with_tab + dropped_seams, glued);
+    // Counts agree with what is there.
+    int trapezoids = 0;
+    for (const PlacedPart& p : L.parts) trapezoids += static_cast<int>(p.tabs.size());
+    EXPECT_EQ(trapezoids, L.metrics.tab_pieces);
+    int labels = 0;
+    for (const PlacedPart& p : L.parts) labels += static_cast<int>(p.labels.size());
+    EXPECT_EQ(labels, L.metrics.labels_placed);
+    EXPECT_GT(L.metrics.paper_used, 0.0);
+    EXPECT_LE(L.metrics.paper_used, 1.0);
+}
+
+LayoutOptions options(double scale) {
+    LayoutOptions o;
+    o.scale_mm_per_unit = scale;
+    o.size_mm = 200.0;
+    return o;
+}
+
+TEST(Layout, LoneSquareHasOnlyItsNumberAndOneCutLine) {
+    const LayoutInput in = test::lone_square();
+    const LayoutResult L = lay_out(in, options(50.0));
+    expect_valid(in, L);
+    EXPECT_EQ(L.metrics.pages, 1);
+    EXPECT_EQ(L.metrics.tabs, 0);
+    EXPECT_EQ(L.metrics.tab_pieces, 0);
+    const PlacedPart& p = L.parts[0];
+    ASSERT_EQ(p.labels.size(), 1u);
+    EXPECT_EQ(p.labels[0].kind, LabelKind::Part);
+    EXPECT_EQ(p.labels[0].text, "0");
+    EXPECT_NEAR(p.labels[0].size_mm, 12.0, 1e-9);  // a 50 mm square takes the largest number
+    ASSERT_EQ(p.cut_contours.size(), 1u);
+    EXPECT_EQ(p.cut_contours[0].size(), 4u);
+    EXPECT_TRUE(p.fold_lines.empty());
+    // The number sits in the middle of the square, horizontally.
+    const Box b = bounds(p.loops);
+    EXPECT_NEAR(p.labels[0].center.x(), (b.x0 + b.x1) / 2, 0.2);
+    EXPECT_NEAR(p.labels[0].center.y(), (b.y0 + b.y1) / 2, 0.2);
+    EXPECT_NEAR(std::sin(p.labels[0].angle), 0.0, 1e-9);
+    EXPECT_GT(std::cos(p.labels[0].angle), 0.0);
+    // Square stays square: 50 mm sides.
+    EXPECT_NEAR(b.width(), 50.0, 1e-6);
+    EXPECT_NEAR(b.height(), 50.0, 1e-6);
+}
+
+TEST(Layout, CubeNetGetsTwelveTabsAndAllLabels) {
+    const LayoutInput in = test::cube_net();
+    const LayoutResult L = lay_out(in, options(40.0));
+    expect_valid(in, L);
+    EXPECT_EQ(L.metrics.pages, 1);
+    EXPECT_EQ(L.metrics.tabs, 12);
+    EXPECT_EQ(L.metrics.tab_pieces, 12);  // straight edges: one trapezoid each
+    EXPECT_EQ(L.metrics.tabs_dropped, 0);
+    EXPECT_EQ(L.metrics.labels_placed, 6 + 24);
+    EXPECT_EQ(L.metrics.labels_skipped, 0);
+    int folds = 0, cuts = 0;
+    for (const PlacedPart& p : L.parts) {
+        folds += static_cast<int>(p.fold_lines.size());
+        cuts += static_cast<int>(p.cut_contours.size());
+        // The seam labels name the neighbour and the seam, the same seam id on both edges.
+        for (const Label& l : p.labels) {
+            if (l.kind != LabelKind::Seam) continue;
+            const LayoutSeam& s = in.seams[l.seam];
+            const int other = s.part_a == p.id ? s.part_b : s.part_a;
+            EXPECT_EQ(l.text, "\u2192" + std::to_string(other) + " s" + std::to_string(l.seam));
+        }
+    }
+    EXPECT_EQ(folds, 12);
+    EXPECT_EQ(cuts, 6);
+    // Tab geometry: the nominal tab is 6 mm high with 55° sides.
+    for (const PlacedPart& p : L.parts)
+        for (const Tab& t : p.tabs) {
+            ASSERT_EQ(t.polygon.size(), 4u);
+            ASSERT_EQ(t.hinge_points, 2);
+            if (t.reduced) continue;
+            const Vec2 a = t.polygon[0], b = t.polygon[1];
+            const Vec2 d = (b - a).normalized();
+            const double h = std::abs(d.x() * (t.polygon[2] - a).y() - d.y() * (t.polygon[2] - a).x());
+            EXPECT_NEAR(h, 6.0, 1e-6);
+            const double top = (t.polygon[2] - t.polygon[3]).norm();
+            EXPECT_NEAR(top, 40.0 - 2 * 6.0 / std::tan(0.96), 1e-6);
+        }
+}
+
+TEST(Layout, TabsAlternateBetweenPartsWhenBothSidesHaveRoom) {
+    const LayoutInput in = test::cube_net();
+    const LayoutResult L = lay_out(in, options(40.0));
+    std::vector<int> per_part(6, 0);
+    for (const SeamEdges& s : L.seams) {
+        ASSERT_GE(s.tab_part, 0);
+        per_part[s.tab_part]++;
+    }
+    // 12 tabs over 6 faces, roughly balanced (the choice is greedy, in seam order).
+    for (int n : per_part) {
+        EXPECT_GE(n, 1);
+        EXPECT_LE(n, 3);
+    }
+}
+
+TEST(Layout, LPrismInnerCornerTabsAreReducedNotOverlapping) {
+    const LayoutInput in = test::l_prism_net(0.5);
+    const LayoutResult L = lay_out(in, options(40.0));
+    expect_valid(in, L);
+    EXPECT_EQ(L.metrics.tabs + L.metrics.tabs_dropped, 18);
+    EXPECT_EQ(L.metrics.tabs_dropped, 0);
+}
+
+TEST(Layout, NarrowLPartReducesTabsAtItsInnerCorner) {
+    // An L with arms 6 mm wide at scale: tabs on the inner edges meet in the corner.
+    LayoutInput in;
+    FlatOutline p;
+    p.id = 0;
+    p.loops = {{{0, 0}, {5, 0}, {5, 1}, {1, 1}, {1, 5}, {0, 5}}};
+    for (int k = 0; k < 6; ++k) {
+        in.seams.push_back({k, 0, 1 + k});
+        p.pieces.push_back({.seam = k, .loop = 0, .begin = k, .count = 2, .neighbor = 1 + k});
+    }
+    in.parts.push_back(p);
+    // Neighbours: rectangles with the matching edge, 1 unit deep, every other edge border.
+    for (int k = 0; k < 6; ++k) {
+        const Vec2 a = p.loops[0][k], b = p.loops[0][(k + 1) % 6];
+        const double len = (b - a).norm();
+        FlatOutline r;
+        r.id = 1 + k;
+        r.loops = {{{0, 0}, {len, 0}, {len, 1}, {0, 1}}};
+        const int base = static_cast<int>(in.seams.size());
+        r.pieces.push_back({.seam = k, .loop = 0, .begin = 0, .count = 2, .neighbor = 0, .reversed = true});
+        for (int e = 1; e < 4; ++e) {
+            in.seams.push_back({base + e - 1, 1 + k, -1});
+            r.pieces.push_back({.seam = base + e - 1, .loop = 0, .begin = e, .count = 2, .neighbor = -1});
+        }
+        in.parts.push_back(r);
+    }
+    LayoutOptions o = options(10.0);
+    o.tab_width_mm = 8.0;
+    const LayoutResult L = lay_out(in, o);
+    expect_valid(in, L);
+    EXPECT_EQ(L.metrics.tabs + L.metrics.tabs_dropped, 6);
+}
+
+TEST(Layout, RingCutGetsOneTabOnOneCopy) {
+    const LayoutInput in = test::cut_cylinder(1.0, 1.5, 48);
+    const LayoutResult L = lay_out(in, options(15.0));
+    expect_valid(in, L);
+    EXPECT_EQ(L.metrics.tabs, 3);  // bottom ring, top ring, the cut
+    int cut_tabs = 0;
+    std::set<int> pieces;
+    for (const Tab& t : L.parts[0].tabs)
+        if (t.seam < 0) {
+            ++cut_tabs;
+            pieces.insert(t.piece);
+        }
+    EXPECT_EQ(cut_tabs, 1);
+    ASSERT_EQ(pieces.size(), 1u);
+    EXPECT_TRUE(*pieces.begin() == 1 || *pieces.begin() == 3);
+    // Both copies of the cut carry the cut label.
+    int cut_labels = 0;
+    for (const Label& l : L.parts[0].labels)
+        if (l.text == "\u21920 c") ++cut_labels;
+    EXPECT_EQ(cut_labels, 2);
+    // A tab on a cap's curved edge is a row of short trapezoids; on the straight edge, one.
+    for (const SeamEdges& s : L.seams) {
+        int n = 0;
+        for (const PlacedPart& p : L.parts)
+            for (const Tab& t : p.tabs) n += t.seam == s.id;
+        if (s.tab_part == 0) EXPECT_EQ(n, 1);
+        else EXPECT_GT(n, 8);
+    }
+}
+
+TEST(Layout, CurvedSeamTrapezoidsFollowTheCurve) {
+    // Force the tabs onto the caps by giving the side no room (tabs wider than... no: just check
+    // any cap tab): each cap trapezoid's hinge is within the sagitta of its chord.
+    const LayoutInput in = test::cut_cylinder(1.0, 1.5, 96);
+    const LayoutResult L = lay_out(in, options(20.0));
+    expect_valid(in, L);
+    for (const PlacedPart& p : L.parts)
+        for (const Tab& t : p.tabs) {
+            const Vec2 a = t.polygon[0], b = t.polygon[t.hinge_points - 1];
+            const Vec2 d = (b - a).normalized();
+            for (int k = 0; k < t.hinge_points; ++k) {
+                const Vec2 q = t.polygon[k] - a;
+                EXPECT_LE(std::abs(d.x() * q.y() - d.y() * q.x()), 0.25 + 1e-9);
+            }
+        }
+}
+
+TEST(Layout, FrameHoleTabsGoIntoTheHole) {
+    const LayoutInput in = test::frame_and_plug();
+    const LayoutResult L = lay_out(in, options(30.0));
+    expect_valid(in, L);
+    EXPECT_EQ(L.metrics.tabs, 4);
+}
+
+TEST(Layout, ManyPartsFillSeveralPagesWithoutOverlap) {
+    // 12 nets of cubes (72 squares of 45 mm): more than a page.
+    LayoutInput in;
+    for (int c = 0; c < 12; ++c) {
+        LayoutInput cube = test::cube_net();
+        const int part_base = static_cast<int>(in.parts.size());
+        const int seam_base = static_cast<int>(in.seams.size());
+        for (LayoutSeam s : cube.seams) {
+            s.id += seam_base;
+            s.part_a += part_base;
+            if (s.part_b >= 0) s.part_b += part_base;
+            in.seams.push_back(s);
+        }
+        for (FlatOutline p : cube.parts) {
+            p.id += part_base;
+            for (OutlinePiece& pc : p.pieces) {
+                pc.seam += seam_base;
+                if (pc.neighbor >= 0) pc.neighbor += part_base;
+            }
+            in.parts.push_back(p);
+        }
+    }
+    const LayoutResult L = lay_out(in, options(45.0));
+    expect_valid(in, L);
+    // Lower bound from area: 72 squares with tabs of about 45×45 + 2×(6×(45−8.4)) mm².
+    const double area = 72 * (45.0 * 45.0 + 2 * 6.0 * (45.0 - 6.0 / std::tan(0.96)));
+    const double printable = 190.0 * 277.0;
+    EXPECT_GE(L.metrics.pages, static_cast<int>(std::ceil(area / printable)));
+    EXPECT_LE(L.metrics.pages, static_cast<int>(std::ceil(area / printable)) + 3);
+    EXPECT_GT(L.metrics.paper_used, 0.35);
+}
+
+TEST(Layout, SameInputSameLayout) {
+    const LayoutInput in = test::l_prism_net(0.7);
+    const LayoutResult a = lay_out(in, options(35.0));
+    const LayoutResult b = lay_out(in, options(35.0));
+    ASSERT_EQ(a.parts.size(), b.parts.size());
+    for (size_t i = 0; i < a.parts.size(); ++i) {
+        EXPECT_EQ(a.parts[i].page, b.parts[i].page);
+        EXPECT_EQ(a.parts[i].rotation, b.parts[i].rotation);
+        ASSERT_EQ(a.parts[i].loops, b.parts[i].loops);
+        ASSERT_EQ(a.parts[i].tabs.size(), b.parts[i].tabs.size());
+        for (size_t t = 0; t < a.parts[i].tabs.size(); ++t)
+            EXPECT_EQ(a.parts[i].tabs[t].polygon, b.parts[i].tabs[t].polygon);
+        ASSERT_EQ(a.parts[i].labels.size(), b.parts[i].labels.size());
+        for (size_t l = 0; l < a.parts[i].labels.size(); ++l)
+            EXPECT_EQ(a.parts[i].labels[l].center, b.parts[i].labels[l].center);
+    }
+}
+
+TEST(Layout, PartTooBigFailsNamingThePartAndASizeThatFits) {
+    const LayoutInput in = test::lone_square();
+    LayoutOptions o = options(400.0);
+    o.size_mm = 400.0;
+    const LayoutResult L = lay_out(in, o);
+    EXPECT_EQ(L.status, LayoutStatus::PartTooBig);
+    EXPECT_NE(L.message.find("part 0"), std::string::npos) << L.message;
+    EXPECT_NE(L.message.find("400 × 400 mm"), std::string::npos) << L.message;
+    EXPECT_NE(L.message.find("--size "), std::string::npos) << L.message;
+    EXPECT_NE(L.message.find("--paper"), std::string::npos) << L.message;
+    // The suggested size works.
+    const size_t at = L.message.find("Use --size ");
+    ASSERT_NE(at, std::string::npos);
+    const double suggested = std::stod(L.message.substr(at + 11));
+    LayoutOptions o2 = options(suggested);  // L = 1 unit: size = scale
+    o2.size_mm = suggested;
+    EXPECT_EQ(lay_out(in, o2).status, LayoutStatus::Ok) << "suggested " << suggested;
+}
+
+TEST(Layout, DiagonalFitIsFound) {
+    // A 300 × 20 mm strip only fits an A4 page (190 × 277 printable) diagonally.
+    LayoutInput in;
+    FlatOutline p;
+    p.id = 0;
+    p.loops = {{{0, 0}, {300, 0}, {300, 12}, {0, 12}}};
+    for (int k = 0; k < 4; ++k) {
+        in.seams.push_back({k, 0, -1});
+        p.pieces.push_back({.seam = k, .loop = 0, .begin = k, .count = 2, .neighbor = -1});
+    }
+    in.parts.push_back(p);
+    const LayoutResult L = lay_out(in, options(1.0));
+    expect_valid(in, L);
+}
+
+TEST(Layout, BadInputIsRejected) {
+    LayoutInput in = test::cube_net();
+    in.parts[2].pieces.pop_back();
+    EXPECT_THROW(lay_out(in, options(40.0)), InvalidInputError);
+    in = test::cube_net();
+    in.parts[1].id = 0;
+    EXPECT_THROW(lay_out(in, options(40.0)), InvalidInputError);
+    in = test::cube_net();
+    in.parts[0].pieces[0].neighbor = 5;
+    EXPECT_THROW(lay_out(in, options(40.0)), InvalidInputError);
+    EXPECT_THROW(lay_out(test::cube_net(), options(0.0)), InvalidOptionError);
+    LayoutOptions o = options(40.0);
+    o.margin_mm = 200.0;
+    EXPECT_THROW(lay_out(test::cube_net(), o), InvalidOptionError);
+}
+
+TEST(Layout, EmptyInputGivesNoPages) {
+    const LayoutResult L = lay_out({}, options(1.0));
+    EXPECT_EQ(L.status, LayoutStatus::Ok);
+    EXPECT_EQ(L.metrics.pages, 0);
+}
+
+}  // namespace
+}  // namespace papercraft

@@ -1,0 +1,172 @@
+#pragma once
+/// Generated flat parts for the layout and render tests: nets of polyhedra (each face a part,
+/// each edge a seam, both printed edges exactly the same length), a lone square, an open
+/// cylinder cut open along a generator with its two caps, a frame with a hole.
+
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <utility>
+#include <vector>
+
+#include "papercraft/layout/layout.hpp"
+
+namespace papercraft::test {
+
+/// Each face (vertex indices, counter-clockwise seen from outside) becomes a part developed in
+/// its own plane; each edge a seam (id by first appearance), part_a the first face using it.
+/// An edge used by one face only is a mesh border.
+inline LayoutInput polyhedron_net(const std::vector<Vec3>& V, const std::vector<std::vector<int>>& faces) {
+    LayoutInput in;
+    std::map<std::pair<int, int>, int> seam_of;
+    for (size_t f = 0; f < faces.size(); ++f) {
+        const auto& face = faces[f];
+        for (size_t k = 0; k < face.size(); ++k) {
+            const int a = face[k], b = face[(k + 1) % face.size()];
+            const auto key = std::make_pair(std::min(a, b), std::max(a, b));
+            auto it = seam_of.find(key);
+            if (it == seam_of.end()) {
+                seam_of[key] = static_cast<int>(in.seams.size());
+                in.seams.push_back({static_cast<int>(in.seams.size()), static_cast<int>(f), -1});
+            } else {
+                in.seams[it->second].part_b = static_cast<int>(f);
+            }
+        }
+    }
+    for (size_t f = 0; f < faces.size(); ++f) {
+        const auto& face = faces[f];
+        const Vec3 o = V[face[0]];
+        const Vec3 u = (V[face[1]] - o).normalized();
+        Vec3 n = Vec3::Zero();
+        for (size_t k = 0; k < face.size(); ++k)
+            n += V[face[k]].cross(V[face[(k + 1) % face.size()]]);
+        n.normalize();
+        const Vec3 v = n.cross(u);
+        FlatOutline part;
+        part.id = static_cast<int>(f);
+        std::vector<Vec2> loop;
+        for (int i : face) loop.emplace_back((V[i] - o).dot(u), (V[i] - o).dot(v));
+        part.loops.push_back(loop);
+        for (size_t k = 0; k < face.size(); ++k) {
+            const int a = face[k], b = face[(k + 1) % face.size()];
+            const int s = seam_of.at({std::min(a, b), std::max(a, b)});
+            OutlinePiece pc;
+            pc.seam = s;
+            pc.loop = 0;
+            pc.begin = static_cast<int>(k);
+            pc.count = 2;
+            pc.reversed = a > b;
+            const LayoutSeam& seam = in.seams[s];
+            pc.neighbor = seam.part_b < 0 ? -1 : (seam.part_a == part.id ? seam.part_b : seam.part_a);
+            part.pieces.push_back(pc);
+        }
+        in.parts.push_back(std::move(part));
+    }
+    return in;
+}
+
+/// The unit cube: 6 square parts, 12 seams.
+inline LayoutInput cube_net(double side = 1.0) {
+    std::vector<Vec3> V;
+    for (int i = 0; i < 8; ++i) V.emplace_back(side * (i & 1), side * ((i >> 1) & 1), side * ((i >> 2) & 1));
+    const std::vector<std::vector<int>> F = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                                             {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+    return polyhedron_net(V, F);
+}
+
+/// An L-shaped prism (the L of arms 2 and 1, height h): 2 L faces and 6 rectangles, 18 seams.
+inline LayoutInput l_prism_net(double h = 1.0) {
+    const std::vector<Vec2> L = {{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};
+    std::vector<Vec3> V;
+    for (const Vec2& p : L) V.emplace_back(p.x(), p.y(), 0.0);
+    for (const Vec2& p : L) V.emplace_back(p.x(), p.y(), h);
+    std::vector<std::vector<int>> F;
+    F.push_back({5, 4, 3, 2, 1, 0});      // bottom, seen from below
+    F.push_back({6, 7, 8, 9, 10, 11});    // top
+    for (int k = 0; k < 6; ++k) {
+        const int a = k, b = (k + 1) % 6;
+        F.push_back({a, b, b + 6, a + 6});
+    }
+    return polyhedron_net(V, F);
+}
+
+/// One square part, every edge on the mesh border.
+inline LayoutInput lone_square(double side = 1.0) {
+    LayoutInput in;
+    FlatOutline p;
+    p.id = 0;
+    p.loops = {{{0, 0}, {side, 0}, {side, side}, {0, side}}};
+    for (int k = 0; k < 4; ++k) {
+        in.seams.push_back({k, 0, -1});
+        p.pieces.push_back({.seam = k, .loop = 0, .begin = k, .count = 2, .neighbor = -1});
+    }
+    in.parts.push_back(p);
+    return in;
+}
+
+/// An open cylinder of radius r and height h unrolled to a 2πr × h rectangle (part 0; its
+/// bottom and top edges sampled at n points, its two vertical edges the copies of the ring cut)
+/// and its two caps, n-gons of the same perimeter (parts 1 and 2). Seam 0: bottom ring, seam 1:
+/// top ring, each a whole loop of its cap.
+inline LayoutInput cut_cylinder(double r = 1.0, double h = 1.5, int n = 48) {
+    LayoutInput in;
+    in.seams = {{0, 0, 1}, {1, 0, 2}};
+    const double w = 2.0 * std::numbers::pi * r;
+    FlatOutline side;
+    side.id = 0;
+    std::vector<Vec2> loop;
+    for (int k = 0; k < n; ++k) loop.emplace_back(w * k / n, 0.0);  // bottom, left to right
+    loop.emplace_back(w, 0.0);
+    for (int k = 0; k < n; ++k) loop.emplace_back(w - w * k / n, h);  // top, right to left
+    loop.emplace_back(0.0, h);
+    side.loops = {loop};
+    // pieces: bottom [0..n], cut right [n..n+1], top [n+1..2n+1], cut left [2n+1..0]
+    side.pieces.push_back({.seam = 0, .loop = 0, .begin = 0, .count = n + 1, .neighbor = 1});
+    side.pieces.push_back({.seam = -1, .loop = 0, .begin = n, .count = 2, .neighbor = 0, .cut_twin = 3});
+    side.pieces.push_back({.seam = 1, .loop = 0, .begin = n + 1, .count = n + 1, .neighbor = 2});
+    side.pieces.push_back({.seam = -1, .loop = 0, .begin = 2 * n + 1, .count = 2, .neighbor = 0, .cut_twin = 1});
+    in.parts.push_back(side);
+    // Caps: regular n-gons with side w / n, counter-clockwise.
+    const double R = (w / n) / (2.0 * std::sin(std::numbers::pi / n));
+    for (int c = 0; c < 2; ++c) {
+        FlatOutline cap;
+        cap.id = 1 + c;
+        std::vector<Vec2> poly;
+        for (int k = 0; k < n; ++k) {
+            const double a = 2.0 * std::numbers::pi * k / n;
+            poly.emplace_back(R * std::cos(a), R * std::sin(a));
+        }
+        cap.loops = {poly};
+        cap.pieces.push_back({.seam = c, .loop = 0, .begin = 0, .count = n + 1, .neighbor = 0, .reversed = true});
+        in.parts.push_back(cap);
+    }
+    return in;
+}
+
+/// A square frame (outer side 3, hole side 1) and the unit square that fills its hole; the hole's
+/// four edges are seams 0–3 between them, the frame's outer edges the mesh border (4–7).
+inline LayoutInput frame_and_plug() {
+    LayoutInput in;
+    for (int k = 0; k < 4; ++k) in.seams.push_back({k, 0, 1});
+    for (int k = 0; k < 4; ++k) in.seams.push_back({4 + k, 0, -1});
+    FlatOutline frame;
+    frame.id = 0;
+    frame.loops = {{{0, 0}, {3, 0}, {3, 3}, {0, 3}}, {{1, 1}, {1, 2}, {2, 2}, {2, 1}}};
+    for (int k = 0; k < 4; ++k)
+        frame.pieces.push_back({.seam = 4 + k, .loop = 0, .begin = k, .count = 2, .neighbor = -1});
+    for (int k = 0; k < 4; ++k)
+        frame.pieces.push_back({.seam = k, .loop = 1, .begin = k, .count = 2, .neighbor = 1});
+    in.parts.push_back(frame);
+    FlatOutline plug;
+    plug.id = 1;
+    plug.loops = {{{0, 0}, {1, 0}, {1, 1}, {0, 1}}};
+    // hole edges: (1,1)→(1,2) left, (1,2)→(2,2) top, (2,2)→(2,1) right, (2,1)→(1,1) bottom
+    const int seam_of_edge[4] = {3, 2, 1, 0};  // plug edges bottom, right, top, left
+    for (int k = 0; k < 4; ++k)
+        plug.pieces.push_back({.seam = seam_of_edge[k], .loop = 0, .begin = k, .count = 2, .neighbor = 0,
+                               .reversed = true});
+    in.parts.push_back(plug);
+    return in;
+}
+
+}  // namespace papercraft::test
