@@ -37,3 +37,7 @@ papercraft_add_test(layout_test
 papercraft_add_test(render_test
   SOURCES render/pages_test.cpp
   DEPS papercraft::render nlohmann_json::nlohmann_json)
+
+# A sample kit for looking at the pages and timing the layout (not a test).
+add_executable(kit_demo render/kit_demo.cpp)
+target_link_libraries(kit_demo PRIVATE papercraft::render papercraft_test_support papercraft_warnings)

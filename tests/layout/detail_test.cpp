@@ -128,7 +128,7 @@ TEST(Labels, EdgeLabelsSitInsideAlongTheirEdgeAndReadUpright) {
         const Vec2 mid = (l[k] + l[(k + 1) % 4]) / 2;
         EXPECT_LT((b.center - mid).norm(), 0.7 + b.height / 2 + 1e-9 + 1.0);
         // Upright: never reading right to left.
-        EXPECT_TRUE(b.dir.x() > 1e-9 || (std::abs(b.dir.x()) <= 1e-9 && b.dir.y() > 0));
+        EXPECT_TRUE(b.dir.x() > 0.05 || (std::abs(b.dir.x()) <= 0.05 && b.dir.y() > 0));
     }
     // No two boxes overlap.
     std::vector<Loop> boxes;

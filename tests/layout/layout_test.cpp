@@ -297,6 +297,37 @@ TEST(Layout, ManyPartsFillSeveralPagesWithoutOverlap) {
     EXPECT_GT(L.metrics.paper_used, 0.35);
 }
 
+TEST(Layout, LampAndIcosahedronKit) {
+    // Curved seams against straight and polygonal edges, two ring cuts, 24 parts.
+    LayoutInput in = test::lamp_kit();
+    test::append_input(in, test::icosahedron_net(0.6));
+    for (double scale : {60.0, 25.0}) {
+        const LayoutResult L = lay_out(in, options(scale));
+        expect_valid(in, L);
+        EXPECT_EQ(L.metrics.tabs, 3 + 2 + 30);
+        EXPECT_EQ(L.metrics.tabs_dropped, 0);
+        // Every label is placed or counted.
+        int wanted = static_cast<int>(in.parts.size());
+        for (const FlatOutline& p : in.parts)
+            for (const OutlinePiece& pc : p.pieces) wanted += pc.neighbor >= 0;
+        EXPECT_EQ(L.metrics.labels_placed + L.metrics.labels_skipped, wanted);
+        // Labels never read right to left.
+        for (const PlacedPart& p : L.parts)
+            for (const Label& l : p.labels) {
+                const double c = std::cos(l.angle), s = std::sin(l.angle);
+                EXPECT_TRUE(c > 0.05 || (std::abs(c) <= 0.05 && s < 0.0)) << l.text;
+            }
+    }
+}
+
+TEST(Layout, TinyPartsSkipLabelsAndCountThem) {
+    const LayoutInput in = test::icosahedron_net(0.6);
+    const LayoutResult L = lay_out(in, options(8.0));  // 8 mm triangles
+    expect_valid(in, L);
+    EXPECT_GT(L.metrics.labels_skipped, 0);
+    EXPECT_EQ(L.metrics.labels_placed + L.metrics.labels_skipped, 20 + 60);
+}
+
 TEST(Layout, SameInputSameLayout) {
     const LayoutInput in = test::l_prism_net(0.7);
     const LayoutResult a = lay_out(in, options(35.0));

@@ -143,7 +143,9 @@ TEST(Pages, InstructionsOnTheBackAreMirroredForLongEdgeDuplex) {
             EXPECT_EQ(t.text, l.text);
             EXPECT_NEAR(t.center.x(), 210.0 - l.center.x(), 1e-9);
             EXPECT_NEAR(t.center.y(), l.center.y(), 1e-9);
-            EXPECT_GT(std::cos(t.angle) + (std::abs(std::cos(t.angle)) < 1e-9 ? 1.0 : 0.0), 0.0);
+            // Readable: left to right, or upwards when vertical.
+            const double c = std::cos(t.angle), s = std::sin(t.angle);
+            EXPECT_TRUE(c > 0.05 || (std::abs(c) <= 0.05 && s < 0.0)) << t.text;
         }
 }
 

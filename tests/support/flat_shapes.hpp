@@ -3,6 +3,7 @@
 /// each edge a seam, both printed edges exactly the same length), a lone square, an open
 /// cylinder cut open along a generator with its two caps, a frame with a hole.
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -166,6 +167,110 @@ inline LayoutInput frame_and_plug() {
         plug.pieces.push_back({.seam = seam_of_edge[k], .loop = 0, .begin = k, .count = 2, .neighbor = 0,
                                .reversed = true});
     in.parts.push_back(plug);
+    return in;
+}
+
+/// Appends `b` to `a`, renumbering b's parts and seams after a's.
+inline void append_input(LayoutInput& a, const LayoutInput& b) {
+    int part_base = 0;
+    for (const FlatOutline& p : a.parts) part_base = std::max(part_base, p.id + 1);
+    const int seam_base = static_cast<int>(a.seams.size());
+    for (LayoutSeam s : b.seams) {
+        s.id += seam_base;
+        s.part_a += part_base;
+        if (s.part_b >= 0) s.part_b += part_base;
+        a.seams.push_back(s);
+    }
+    for (FlatOutline p : b.parts) {
+        p.id += part_base;
+        for (OutlinePiece& pc : p.pieces) {
+            if (pc.seam >= 0) pc.seam += seam_base;
+            if (pc.neighbor >= 0) pc.neighbor += part_base;
+        }
+        a.parts.push_back(std::move(p));
+    }
+}
+
+/// The regular icosahedron of circumradius r: 20 triangles, 30 seams.
+inline LayoutInput icosahedron_net(double r = 1.0) {
+    const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+    std::vector<Vec3> V = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                           {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+    for (Vec3& v : V) v = v.normalized() * r;
+    const std::vector<std::vector<int>> F = {
+        {0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+        {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
+        {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+    return polyhedron_net(V, F);
+}
+
+/// A lamp: a cylinder (radius r1, height hc; part 0, cut open) standing on a disc (part 2),
+/// topped by a cone frustum (radius r1 to r2 over height hf; part 1, an annulus sector, cut
+/// open) closed by a smaller disc (part 3). Every ring is sampled at n segments of equal chord,
+/// so both printed edges of each seam have exactly the same length. Seams: 0 cylinder–bottom
+/// disc, 1 cylinder–frustum, 2 frustum–top disc.
+inline LayoutInput lamp_kit(double r1 = 0.5, double r2 = 0.3, double hc = 1.0, double hf = 0.6,
+                            int n = 64) {
+    const double pi = std::numbers::pi;
+    const double P1 = 2 * pi * r1, P2 = 2 * pi * r2;
+    LayoutInput in;
+    in.seams = {{0, 0, 2}, {1, 0, 1}, {2, 1, 3}};
+    // Cylinder: bottom edge left to right (seam 0), right cut, top edge right to left (seam 1),
+    // left cut.
+    {
+        FlatOutline c;
+        c.id = 0;
+        std::vector<Vec2> loop;
+        for (int k = 0; k <= n; ++k) loop.emplace_back(P1 * k / n, 0.0);
+        for (int k = 0; k <= n; ++k) loop.emplace_back(P1 - P1 * k / n, hc);
+        c.loops = {loop};
+        c.pieces.push_back({.seam = 0, .loop = 0, .begin = 0, .count = n + 1, .neighbor = 2});
+        c.pieces.push_back({.seam = -1, .loop = 0, .begin = n, .count = 2, .neighbor = 0, .cut_twin = 3});
+        c.pieces.push_back({.seam = 1, .loop = 0, .begin = n + 1, .count = n + 1, .neighbor = 1});
+        c.pieces.push_back({.seam = -1, .loop = 0, .begin = 2 * n + 1, .count = 2, .neighbor = 0, .cut_twin = 1});
+        in.parts.push_back(c);
+    }
+    // Frustum: slant s, apex distances rho1 > rho2, sector angle by equal chords P/n.
+    {
+        const double s = std::hypot(hf, r1 - r2);
+        const double rho1 = r1 * s / (r1 - r2), rho2 = r2 * s / (r1 - r2);
+        const double delta = 2.0 * std::asin((P1 / n) / (2.0 * rho1));
+        const double theta0 = pi / 2 - n * delta / 2;
+        FlatOutline f;
+        f.id = 1;
+        std::vector<Vec2> loop;
+        // Outer arc counter-clockwise (seam 1), cut, inner arc clockwise (seam 2), cut.
+        for (int k = 0; k <= n; ++k) {
+            const double a = theta0 + k * delta;
+            loop.emplace_back(rho1 * std::cos(a), rho1 * std::sin(a));
+        }
+        for (int k = n; k >= 0; --k) {
+            const double a = theta0 + k * delta;
+            loop.emplace_back(rho2 * std::cos(a), rho2 * std::sin(a));
+        }
+        f.loops = {loop};
+        f.pieces.push_back({.seam = 1, .loop = 0, .begin = 0, .count = n + 1, .neighbor = 0, .reversed = true});
+        f.pieces.push_back({.seam = -1, .loop = 0, .begin = n, .count = 2, .neighbor = 1, .cut_twin = 3});
+        f.pieces.push_back({.seam = 2, .loop = 0, .begin = n + 1, .count = n + 1, .neighbor = 3});
+        f.pieces.push_back({.seam = -1, .loop = 0, .begin = 2 * n + 1, .count = 2, .neighbor = 1, .cut_twin = 1});
+        in.parts.push_back(f);
+    }
+    // Discs: regular n-gons with side P/n.
+    for (int d = 0; d < 2; ++d) {
+        const double P = d == 0 ? P1 : P2;
+        const double R = (P / n) / (2.0 * std::sin(pi / n));
+        FlatOutline disc;
+        disc.id = 2 + d;
+        std::vector<Vec2> poly;
+        for (int k = 0; k < n; ++k) {
+            const double a = 2.0 * pi * k / n;
+            poly.emplace_back(R * std::cos(a), R * std::sin(a));
+        }
+        disc.loops = {poly};
+        disc.pieces.push_back({.seam = d == 0 ? 0 : 2, .loop = 0, .begin = 0, .count = n + 1,
+                               .neighbor = d == 0 ? 0 : 1, .reversed = true});
+        in.parts.push_back(disc);
+    }
     return in;
 }
 

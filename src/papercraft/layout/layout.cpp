@@ -325,9 +325,10 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
     double best_shrink = 1.0;  // smallest factor of --size making every too-big part fit
     std::vector<std::array<double, 2>> too_big_extent;
     for (int i = 0; i < np; ++i) {
-        std::vector<Loops> regions = {work[i].loops};
-        for (const WorkTab& t : work[i].tabs) regions.push_back({t.tab.polygon});
-        items[i].shape = unite(regions);
+        // The exact loops (not a Clipper union, whose 1 µm rounding could push a shape placed
+        // against the margin past it): the part and its tabs only touch, so even-odd is right.
+        items[i].shape = work[i].loops;
+        for (const WorkTab& t : work[i].tabs) items[i].shape.push_back(t.tab.polygon);
         std::vector<Vec2> all;
         for (const Loop& l : items[i].shape) all.insert(all.end(), l.begin(), l.end());
         const Loop hull = convex_hull(all);
@@ -460,7 +461,7 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         out.page = pl.page;
         out.rotation = -pl.rotation;
         const Loops sheet = transformed(work[i].loops, pl.rotation, pl.translation);
-        auto sheet_pt = [&](const Vec2& p) { return rotate(p, pl.rotation) + pl.translation; };
+        auto sheet_pt = [&](const Vec2& p) -> Vec2 { return rotate(p, pl.rotation) + pl.translation; };
 
         // Labels (sheet frame, y up).
         std::vector<EdgeLabelRequest> requests;

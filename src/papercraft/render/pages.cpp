@@ -37,10 +37,10 @@ std::string page_file_name(const std::string& stem, int pdf_page, const std::str
 
 namespace {
 
-// A readable text direction: never right to left; vertical text reads upwards (y down).
+// A readable text direction (y down): never right to left; vertical text reads upwards.
 double upright(double angle) {
     double c = std::cos(angle), s = std::sin(angle);
-    if (c < -1e-9 || (std::abs(c) <= 1e-9 && s > 0.0)) {
+    if (c < -0.05 || (std::abs(c) <= 0.05 && s > 0.0)) {  // within 3° of vertical: upwards
         c = -c;
         s = -s;
     }
@@ -127,8 +127,12 @@ std::string escape(const std::string& s) {
 
 std::string path_data(const std::vector<Vec2>& pts, bool closed) {
     std::string d;
-    for (size_t k = 0; k < pts.size(); ++k)
-        d += (k ? " L" : "M") + num(pts[k].x()) + " " + num(pts[k].y());
+    for (size_t k = 0; k < pts.size(); ++k) {
+        d += k ? " L" : "M";
+        d += num(pts[k].x());
+        d += ' ';
+        d += num(pts[k].y());
+    }
     if (closed) d += " Z";
     return d;
 }
@@ -149,7 +153,10 @@ public:
              "\" stroke-width=\"" + num(pen.width_mm) + "\" stroke-linejoin=\"round\"";
         if (!pen.dash_mm.empty()) {
             g += " stroke-dasharray=\"";
-            for (size_t k = 0; k < pen.dash_mm.size(); ++k) g += (k ? " " : "") + num(pen.dash_mm[k]);
+            for (size_t k = 0; k < pen.dash_mm.size(); ++k) {
+                if (k) g += ' ';
+                g += num(pen.dash_mm[k]);
+            }
             g += "\"";
         }
         g += "/>\n";
@@ -157,7 +164,10 @@ public:
     void fill(Layer layer, const std::vector<std::vector<Vec2>>& loops, const Rgb& c) override {
         std::string d;
         for (const auto& l : loops)
-            if (l.size() >= 3) d += (d.empty() ? "" : " ") + path_data(l, true);
+            if (l.size() >= 3) {
+                if (!d.empty()) d += ' ';
+                d += path_data(l, true);
+            }
         if (d.empty()) return;
         groups_[static_cast<int>(layer)] += "<path d=\"" + d + "\" fill=\"" + color(c) +
                                             "\" fill-rule=\"evenodd\" stroke=\"none\"/>\n";

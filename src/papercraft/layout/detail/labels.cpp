@@ -52,96 +52,113 @@ Vec2 text_box_size(const std::string& text, double size) {
 
 PartLabels place_labels(const Loops& part, const std::string& number,
                         const std::vector<EdgeLabelRequest>& edges, const LabelParams& p) {
-    PartLabels out;
-    out.edge_labels.resize(edges.size());
     const Region inner(offset(part, -p.inset_mm));
-    Region taken;
-
-    auto free = [&](const TextBox& b) {
-        const Loop loop = box_loop(b);
-        if (inner.area_outside({loop}) > 0.0) return false;
-        if (taken.intersection_area(offset({loop}, p.clearance_mm)) > 0.0) return false;
-        return true;
-    };
-
-    // Part number.
     const double band = p.gap_mm + text_box_size("0", p.seam_size_mm).y() + p.inset_mm;
     const Pole pole = pole_of_inaccessibility(part, 0.1);
     const Region banded(offset(part, -band));
-    for (int pass = 0; pass < 2 && !out.has_part_label; ++pass) {
-        for (double s = p.part_max_mm; s >= p.part_min_mm * 0.999; s *= 0.85) {
-            TextBox b;
-            b.text = number;
-            b.center = pole.center;
-            b.size_mm = s;
-            const Vec2 wh = text_box_size(number, s);
-            b.width = wh.x();
-            b.height = wh.y();
-            const Loop loop = box_loop(b);
-            const bool inside = pass == 0 ? banded.area_outside({loop}) <= 0.0
-                                          : inner.area_outside({loop}) <= 0.0;
-            if (inside) {
+
+    std::vector<double> part_sizes;
+    for (double s = p.part_max_mm; s > p.part_min_mm; s *= 0.85) part_sizes.push_back(s);
+    part_sizes.push_back(p.part_min_mm);
+    std::vector<double> seam_sizes = {p.seam_size_mm, 0.8 * p.seam_size_mm, 0.65 * p.seam_size_mm};
+    seam_sizes.erase(std::remove_if(seam_sizes.begin(), seam_sizes.end(),
+                                    [&](double s) { return s <= p.seam_min_mm; }),
+                     seam_sizes.end());
+    seam_sizes.push_back(p.seam_min_mm);
+    const double fractions[] = {0.5, 0.35, 0.65, 0.2, 0.8};
+
+    // One attempt with the part number no larger than part_sizes[first].
+    auto attempt = [&](size_t first) {
+        PartLabels out;
+        out.edge_labels.resize(edges.size());
+        Region taken;
+        for (int pass = 0; pass < 2 && !out.has_part_label; ++pass) {
+            for (size_t k = first; k < part_sizes.size(); ++k) {
+                TextBox b;
+                b.text = number;
+                b.center = pole.center;
+                b.size_mm = part_sizes[k];
+                const Vec2 wh = text_box_size(number, b.size_mm);
+                b.width = wh.x();
+                b.height = wh.y();
+                const Loop loop = box_loop(b);
+                if ((pass == 0 ? banded : inner).area_outside({loop}) > 0.0) continue;
                 out.part_label = b;
                 out.has_part_label = true;
                 taken.add({loop});
                 break;
             }
-            if (s * 0.85 < p.part_min_mm && s > p.part_min_mm) s = p.part_min_mm / 0.85;
         }
-    }
-
-    // Edge labels.
-    const double fractions[] = {0.5, 0.35, 0.65, 0.2, 0.8};
-    std::vector<double> sizes = {p.seam_size_mm, 0.8 * p.seam_size_mm, 0.65 * p.seam_size_mm,
-                                 p.seam_min_mm};
-    sizes.erase(std::remove_if(sizes.begin(), sizes.end(),
-                               [&](double s) { return s < p.seam_min_mm * 0.999; }),
-                sizes.end());
-    if (sizes.empty() || sizes.back() > p.seam_min_mm) sizes.push_back(p.seam_min_mm);
-
-    for (size_t e = 0; e < edges.size(); ++e) {
-        const std::vector<Vec2>& pts = edges[e].points;
-        if (pts.size() < 2) continue;
-        std::vector<double> cum(pts.size(), 0.0);
-        for (size_t k = 1; k < pts.size(); ++k) cum[k] = cum[k - 1] + (pts[k] - pts[k - 1]).norm();
-        const double total = cum.back();
-        bool done = false;
-        for (size_t ti = 0; ti < edges[e].texts.size() && !done; ++ti) {
-            const std::string& text = edges[e].texts[ti];
-            for (size_t si = 0; si < sizes.size() && !done; ++si) {
-                const Vec2 wh = text_box_size(text, sizes[si]);
-                if (wh.x() > total) continue;
-                for (double f : fractions) {
-                    double s0 = f * total - wh.x() / 2.0;
-                    s0 = std::clamp(s0, 0.0, total - wh.x());
-                    const double s1 = s0 + wh.x();
-                    const Vec2 a = point_at(pts, cum, s0), b = point_at(pts, cum, s1);
-                    if ((b - a).norm() < 1e-9) continue;
-                    const Vec2 d = (b - a).normalized();
-                    const Vec2 nu(-d.y(), d.x());  // into the part
-                    const Vec2 q = (a + b) / 2.0;
-                    double lift = 0.0;
-                    for (size_t k = 0; k < pts.size(); ++k)
-                        if (cum[k] > s0 && cum[k] < s1) lift = std::max(lift, (pts[k] - q).dot(nu));
-                    TextBox box;
-                    box.text = text;
-                    box.size_mm = sizes[si];
-                    box.width = wh.x();
-                    box.height = wh.y();
-                    box.center = q + nu * (lift + p.gap_mm + wh.y() / 2.0);
-                    // Readable: never reading right-to-left, vertical text reads upwards.
-                    box.dir = (d.x() < -1e-9 || (std::abs(d.x()) <= 1e-9 && d.y() < 0)) ? Vec2(-d) : d;
-                    if (!free(box)) continue;
-                    taken.add({box_loop(box)});
-                    out.edge_labels[e] = box;
-                    if (ti > 0 || si > 0) ++out.shrunk;
-                    done = true;
-                    break;
+        auto free = [&](const TextBox& b) {
+            const Loop loop = box_loop(b);
+            if (inner.area_outside({loop}) > 0.0) return false;
+            if (taken.intersection_area(offset({loop}, p.clearance_mm)) > 0.0) return false;
+            return true;
+        };
+        for (size_t e = 0; e < edges.size(); ++e) {
+            const std::vector<Vec2>& pts = edges[e].points;
+            if (pts.size() < 2) continue;
+            std::vector<double> cum(pts.size(), 0.0);
+            for (size_t k = 1; k < pts.size(); ++k) cum[k] = cum[k - 1] + (pts[k] - pts[k - 1]).norm();
+            const double total = cum.back();
+            bool done = false;
+            for (size_t ti = 0; ti < edges[e].texts.size() && !done; ++ti) {
+                const std::string& text = edges[e].texts[ti];
+                for (size_t si = 0; si < seam_sizes.size() && !done; ++si) {
+                    const Vec2 wh = text_box_size(text, seam_sizes[si]);
+                    if (wh.x() > total) continue;
+                    for (double f : fractions) {
+                        const double s0 = std::clamp(f * total - wh.x() / 2.0, 0.0, total - wh.x());
+                        const double s1 = s0 + wh.x();
+                        const Vec2 a = point_at(pts, cum, s0), b = point_at(pts, cum, s1);
+                        if ((b - a).norm() < 1e-9) continue;
+                        const Vec2 d = (b - a).normalized();
+                        const Vec2 nu(-d.y(), d.x());  // into the part
+                        const Vec2 q = (a + b) / 2.0;
+                        double lift = 0.0;
+                        for (size_t k = 0; k < pts.size(); ++k)
+                            if (cum[k] > s0 && cum[k] < s1) lift = std::max(lift, (pts[k] - q).dot(nu));
+                        TextBox box;
+                        box.text = text;
+                        box.size_mm = seam_sizes[si];
+                        box.width = wh.x();
+                        box.height = wh.y();
+                        box.center = q + nu * (lift + p.gap_mm + wh.y() / 2.0);
+                        // Readable: never right to left; vertical text reads upwards.
+                        // (Within 3° of vertical counts as vertical.)
+                        box.dir = (d.x() < -0.05 || (std::abs(d.x()) <= 0.05 && d.y() < 0)) ? Vec2(-d) : d;
+                        if (!free(box)) continue;
+                        taken.add({box_loop(box)});
+                        out.edge_labels[e] = box;
+                        if (ti > 0 || si > 0) ++out.shrunk;
+                        done = true;
+                        break;
+                    }
                 }
             }
         }
+        return out;
+    };
+    auto placed = [](const PartLabels& l) {
+        int n = l.has_part_label ? 1 : 0;
+        for (const TextBox& b : l.edge_labels) n += b.size_mm > 0.0;
+        return n;
+    };
+
+    // The largest part number that leaves room for every edge label; else the attempt placing
+    // the most labels (the larger number on ties).
+    PartLabels best = attempt(0);
+    PartLabels last = best;
+    const int all = static_cast<int>(edges.size()) + 1;
+    size_t first = 0;
+    while (placed(last) < all && last.has_part_label) {
+        // Restart just below the size the number got last time.
+        while (first < part_sizes.size() && part_sizes[first] >= last.part_label.size_mm) ++first;
+        if (first >= part_sizes.size()) break;
+        last = attempt(first);
+        if (placed(last) > placed(best)) best = last;
     }
-    return out;
+    return best;
 }
 
 }  // namespace papercraft::layout_detail

@@ -19,7 +19,9 @@ struct PackParams {
 };
 
 struct PackItem {
-    Loops shape;                   ///< the region to place (part and tabs), any position
+    /// The region to place, any position: loops filled even-odd (a part, its holes and its tabs,
+    /// which only touch it); its exact points bound it on the page.
+    Loops shape;
     std::vector<double> rotations; ///< counter-clockwise, radians; tried in this order
 };
 
