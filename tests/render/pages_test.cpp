@@ -51,8 +51,9 @@ TEST(Pages, SquareDrawsOneCutLineAndItsNumber) {
     EXPECT_EQ(p.count(Layer::Cut), 1);
     EXPECT_EQ(p.count(Layer::Fold), 0);
     EXPECT_TRUE(p.fills.empty());
-    ASSERT_EQ(p.texts.size(), 1u);
-    EXPECT_EQ(p.texts[0].text, "0");
+    ASSERT_EQ(p.texts.size(), 2u);  // the number and the legend
+    EXPECT_EQ(p.texts[0].text.rfind("Sheet 1/1", 0), 0u);
+    EXPECT_EQ(p.texts[1].text, "0");
     EXPECT_TRUE(p.polylines[0].closed);
     EXPECT_TRUE(p.polylines[0].pen.dash_mm.empty());
 }
@@ -79,11 +80,12 @@ TEST(Pages, CubeNetPrimitives) {
     for (const auto& pl : p.polylines)
         if (pl.layer == Layer::Cut) cut_points += static_cast<int>(pl.points.size());
     EXPECT_EQ(cut_points, 6 * 4 + 12 * 2);
-    // 6 part numbers and 24 seam labels naming every seam twice.
-    ASSERT_EQ(p.texts.size(), 30u);
+    // The legend, 6 part numbers and 24 seam labels naming every seam twice.
+    ASSERT_EQ(p.texts.size(), 31u);
     std::map<std::string, int> seam_ids;
     int numbers = 0;
     for (const auto& t : p.texts) {
+        if (t.text.rfind("Sheet", 0) == 0) continue;
         const size_t s = t.text.find(" s");
         if (s == std::string::npos) {
             ++numbers;
@@ -117,7 +119,7 @@ TEST(Pages, LPrismAndCylinderPrimitivesMatchTheLayout) {
         EXPECT_EQ(folds, fold_lines);
         EXPECT_GE(folds, L.metrics.tabs);
         EXPECT_EQ(fills, L.metrics.tab_pieces);
-        EXPECT_EQ(texts, L.metrics.labels_placed);
+        EXPECT_EQ(texts, L.metrics.labels_placed + L.metrics.pages);  // + one legend per sheet
     }
 }
 
@@ -134,9 +136,10 @@ TEST(Pages, InstructionsOnTheBackAreMirroredForLongEdgeDuplex) {
     EXPECT_TRUE(front.texts.empty());
     EXPECT_TRUE(front.fills.empty());
     EXPECT_TRUE(back.polylines.empty());
-    ASSERT_EQ(back.texts.size(), 30u);
+    ASSERT_EQ(back.texts.size(), 31u);
+    EXPECT_NE(back.texts[0].text.find("back"), std::string::npos);
     // Each number lands behind its place on the front: x mirrored about the page's centre.
-    size_t k = 0;
+    size_t k = 1;
     for (const PlacedPart& p : L.parts)
         for (const Label& l : p.labels) {
             const auto& t = back.texts[k++];
@@ -144,8 +147,8 @@ TEST(Pages, InstructionsOnTheBackAreMirroredForLongEdgeDuplex) {
             EXPECT_NEAR(t.center.x(), 210.0 - l.center.x(), 1e-9);
             EXPECT_NEAR(t.center.y(), l.center.y(), 1e-9);
             // Readable: left to right, or upwards when vertical.
-            const double c = std::cos(t.angle), s = std::sin(t.angle);
-            EXPECT_TRUE(c > 0.05 || (std::abs(c) <= 0.05 && s < 0.0)) << t.text;
+            const double cs = std::cos(t.angle), sn = std::sin(t.angle);
+            EXPECT_TRUE(cs > 0.05 || (std::abs(cs) <= 0.05 && sn < 0.0)) << t.text;
         }
 }
 
@@ -176,7 +179,7 @@ TEST(Pages, SvgHasTheNamedGroups) {
     EXPECT_EQ(count(cut_group, "<path"), 6);
     EXPECT_EQ(count(fold_group, "<path"), 12);
     EXPECT_EQ(count(fold_group, "stroke-dasharray"), 12);
-    EXPECT_EQ(count(print_group, "<text"), 30);
+    EXPECT_EQ(count(print_group, "<text"), 31);
     EXPECT_EQ(count(print_group, "<path"), 12);
     EXPECT_NE(svg.find("\u2192"), std::string::npos);
 }
@@ -238,7 +241,7 @@ TEST(Pages, LayoutJsonFollowsTheContract) {
             EXPECT_LT(b[0].get<double>(), b[2].get<double>());
             EXPECT_LT(b[1].get<double>(), b[3].get<double>());
             EXPECT_GE(b[0].get<double>(), 10.0);
-            EXPECT_LE(b[3].get<double>(), 287.0);
+            EXPECT_LE(b[3].get<double>(), 287.0 - 5.0);  // above the legend strip
         }
     }
     EXPECT_EQ(tabs, 12u);

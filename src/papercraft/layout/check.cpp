@@ -46,7 +46,8 @@ LayoutCheck check_layout(const LayoutResult& L) {
     int pages = 0;
     for (const PlacedPart& p : L.parts) pages = std::max(pages, p.page + 1);
     const double x0 = L.margin_mm, y0 = L.margin_mm;
-    const double x1 = L.page_width_mm - L.margin_mm, y1 = L.page_height_mm - L.margin_mm;
+    const double x1 = L.page_width_mm - L.margin_mm;
+    const double y1 = L.page_height_mm - L.margin_mm - L.legend_mm;
     constexpr double kTol = 1e-6;
 
     for (int page = 0; page < pages; ++page) {

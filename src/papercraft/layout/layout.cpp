@@ -58,6 +58,9 @@ void LayoutOptions::validate() const {
     if (!(pack_resolution_mm >= 0.1 && pack_resolution_mm <= 5.0))
         fail("pack_resolution_mm must be in [0.1, 5]");
     if (!(rotations >= 1 && rotations <= 72)) fail("rotations must be in [1, 72]");
+    if (!(legend_mm >= 0.0 && legend_mm <= 30.0)) fail("legend_mm must be in [0, 30]");
+    if (!(page_height_mm - 2.0 * margin_mm - legend_mm > 0.0))
+        fail("no room left on the page for parts (margins and legend)");
 }
 
 int pdf_page_count(const LayoutResult& layout) {
@@ -179,6 +182,7 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
     res.page_width_mm = o.page_width_mm;
     res.page_height_mm = o.page_height_mm;
     res.margin_mm = o.margin_mm;
+    res.legend_mm = o.legend_mm;
     res.instructions = o.instructions;
 
     const int np = static_cast<int>(in.parts.size());
@@ -318,8 +322,10 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
                         .page_height_mm = o.page_height_mm,
                         .margin_mm = o.margin_mm,
                         .gap_mm = o.gap_mm,
-                        .resolution_mm = o.pack_resolution_mm};
-    const double pw = o.page_width_mm - 2 * o.margin_mm, ph = o.page_height_mm - 2 * o.margin_mm;
+                        .resolution_mm = o.pack_resolution_mm,
+                        .reserve_bottom_mm = o.legend_mm};
+    const double pw = o.page_width_mm - 2 * o.margin_mm;
+    const double ph = o.page_height_mm - 2 * o.margin_mm - o.legend_mm;
     std::vector<PackItem> items(np);
     std::vector<std::string> too_big;
     double best_shrink = 1.0;  // smallest factor of --size making every too-big part fit
@@ -404,8 +410,8 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         std::ostringstream m;
         for (size_t k = 0; k < too_big.size(); ++k) m << (k ? ", " : "") << too_big[k];
         m << (too_big.size() == 1 ? " does" : " do") << " not fit the " << fmt_mm(pw) << " × "
-          << fmt_mm(ph) << " mm printable area of " << o.paper_name << " paper with "
-          << fmt_mm(o.margin_mm) << " mm margins, even rotated";
+          << fmt_mm(ph) << " mm free on a page of " << o.paper_name << " paper (" << fmt_mm(o.margin_mm)
+          << " mm margins" << (o.legend_mm > 0 ? ", legend strip" : "") << "), even rotated";
         if (o.size_mm > 0) m << ", at --size " << fmt_mm(o.size_mm) << "mm";
         m << ". ";
         if (o.size_mm > 0 && best_shrink > 0)
@@ -420,7 +426,7 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
             need_h = std::max(need_h, e[1]);
         }
         need_w += 2 * o.margin_mm + 1;
-        need_h += 2 * o.margin_mm + 1;
+        need_h += 2 * o.margin_mm + o.legend_mm + 1;
         if (need_w <= 297 && need_h <= 420 && o.page_width_mm * o.page_height_mm < 297.0 * 420.0)
             m << ", or --paper a3";
         else

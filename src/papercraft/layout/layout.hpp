@@ -91,9 +91,6 @@ struct LayoutOptions {
     /// A trapezoid's hinge (a stretch of the seam) stays within this distance of its chord, so it
     /// folds like a straight line, mm, (0, 2].
     double tab_max_sagitta_mm = 0.25;
-    /// Trapezoids are no longer than this along a seam (long straight seams get one tab per
-    /// this length), mm, ≥ 5.
-    double tab_max_length_mm = 60.0;
     /// Clearance between the shapes (part plus tabs) of different parts on a page, mm, [0, 20].
     double gap_mm = 2.0;
     /// Nominal and smallest font size (cap height ≈ 0.73 × size) of the seam labels, mm,
@@ -108,6 +105,9 @@ struct LayoutOptions {
     /// Labels keep at least this distance from the cut line, mm, [0, 2].
     double label_inset_mm = 0.3;
     InstructionSide instructions = InstructionSide::Front;
+    /// Height of a strip kept free at the bottom of the printable area for the page legend
+    /// (sheet number, how to read the labels), mm, [0, 30]; 0 = no legend.
+    double legend_mm = 5.0;
     /// Cell size of the packing raster, mm, [0.1, 5]. Smaller packs tighter and slower.
     double pack_resolution_mm = 0.5;
     /// Orientations tried per part: multiples of 360°/rotations, plus the four orientations of
@@ -218,6 +218,7 @@ struct LayoutResult {
     std::string message;  ///< empty when Ok; else what failed and what to change
     double scale_mm_per_unit = 1.0;
     double page_width_mm = 210.0, page_height_mm = 297.0, margin_mm = 10.0;
+    double legend_mm = 0.0;  ///< legend strip at the bottom of the printable area
     InstructionSide instructions = InstructionSide::Front;
     std::vector<PlacedPart> parts;  ///< in input order
     std::vector<SeamEdges> seams;   ///< indexed by seam id
@@ -237,7 +238,8 @@ struct LayoutCheck {
     /// Pairs on a page with an intersection of positive area among: two parts, a tab and a
     /// part or another tab, a label and a tab, another part or another label.
     int overlaps = 0;
-    int outside_margins = 0;  ///< parts, tabs or labels not inside the printable area
+    int outside_margins = 0;  ///< parts, tabs or labels not inside the printable area (the
+                              ///< legend strip excluded)
     int labels_outside = 0;   ///< labels not inside their own part
     std::vector<std::string> problems;  ///< one line per finding (at most 50)
 };

@@ -37,28 +37,21 @@ char32_t next_code_point(std::string_view text, size_t& i) {
     return cp;
 }
 
+// Printable ASCII, U+0020 to U+007E.
+constexpr int kAscii[95] = {
+        651, 821, 942, 1716, 1303, 1946, 1597, 563, 799, 799, 1024, 1716, 651, 739, 651, 690,
+        1303, 1303, 1303, 1303, 1303, 1303, 1303, 1303, 1303, 1303, 690, 690, 1716, 1716, 1716, 1087,
+        2048, 1401, 1405, 1430, 1577, 1294, 1178, 1587, 1540, 604, 604, 1343, 1141, 1767, 1532, 1612,
+        1235, 1612, 1423, 1300, 1251, 1499, 1401, 2025, 1403, 1251, 1403, 799, 690, 799, 1716, 1024,
+        1024, 1255, 1300, 1126, 1300, 1260, 721, 1300, 1298, 569, 569, 1186, 569, 1995, 1298, 1253,
+        1300, 1300, 842, 1067, 803, 1298, 1212, 1675, 1212, 1212, 1075, 1303, 690, 1303, 1716};
+
 int advance_units(char32_t c) {
-    if (c >= U'0' && c <= U'9') return 1303;
+    if (c >= 0x20 && c <= 0x7E) return kAscii[c - 0x20];
     switch (c) {
-        case U' ': return 651;
-        case U's': return 1067;
-        case U'c': return 1126;
-        case U'a': return 1255;
-        case U'b': return 1300;
-        case U'p': return 1300;
-        case U'x': return 1212;
-        case U'S': return 1300;
-        case U'C': return 1430;
-        case U'.': return 651;
-        case U'-': return 739;
-        case U'/': return 690;
-        case U':': return 690;
-        case U'(': return 799;
-        case U')': return 799;
-        case U'#': return 1716;
-        case U'?': return 1087;
         case U'\u00B7': return 651;   // middle dot
         case U'\u2192': return 1716;  // rightwards arrow
+        case U'\u2014': return 2048;  // em dash
         default: return 2048;
     }
 }

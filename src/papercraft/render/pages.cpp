@@ -70,6 +70,23 @@ void draw_page(const LayoutResult& L, int pdf_page, Canvas& canvas, const PageSt
             if (p.page == sheet)
                 for (const auto& c : p.cut_contours) canvas.polyline(Layer::Cut, c, true, style.cut);
     }
+    if ((!duplex || back) && L.legend_mm > 0.0) {
+        const std::string sheet_name =
+            "Sheet " + std::to_string(sheet + 1) + "/" + std::to_string(L.metrics.pages);
+        const std::string text =
+            (back ? sheet_name + ", back (print long-edge duplex)" : sheet_name) +
+            "  \u00B7  \u219212 s34: glue to part 12 along edge s34  \u00B7  \u21925 c: close "
+            "part 5 along its cut  \u00B7  " +
+            (back ? std::string("tabs: fold back on the dashed lines, glue under the neighbour")
+                  : std::string("grey: glue tabs, fold back on the dashed lines, glue under the "
+                                "neighbour"));
+        const double room = L.page_width_mm - 2.0 * L.margin_mm;
+        const double size = std::min({style.legend_size_mm, 0.9 * L.legend_mm,
+                                      room / std::max(text_width_em(text), 1e-9)});
+        canvas.text(Layer::Print, text,
+                    Vec2(L.page_width_mm / 2.0, L.page_height_mm - L.margin_mm - L.legend_mm / 2.0),
+                    0.0, size, style.legend);
+    }
     if (!duplex || back) {
         for (const PlacedPart& p : L.parts) {
             if (p.page != sheet) continue;

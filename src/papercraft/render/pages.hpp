@@ -5,8 +5,10 @@
 /// Pages: with instructions on the front, one page per sheet; with instructions on the back,
 /// each sheet's front (cut and fold lines only) is followed by its reverse (the numbers,
 /// mirrored so that they land behind their parts when printed long-edge duplex). NN counts PDF
-/// pages from 01. Every writer takes the path to write (the pipeline passes a staging path),
-/// writes the same bytes for the same layout, and throws IoError when writing fails.
+/// pages from 01. A page with numbers also carries a one-line legend in the strip the layout
+/// kept free at the bottom (LayoutResult::legend_mm). Every writer takes the path to write (the
+/// pipeline passes a staging path), writes the same bytes for the same layout, and throws
+/// IoError when writing fails.
 
 #include <filesystem>
 #include <iosfwd>
@@ -28,6 +30,8 @@ struct PageStyle {
     bool fill_tabs = true;
     Rgb part_number{0.35, 0.35, 0.35};
     Rgb seam_label{0.0, 0.0, 0.0};
+    Rgb legend{0.35, 0.35, 0.35};
+    double legend_size_mm = 2.2;  ///< largest legend font size (it shrinks to fit the width)
     double png_dpi = 100.0;  ///< PNG previews, (10, 1200]
 
     /// Throws InvalidOptionError.

@@ -163,13 +163,15 @@ bool fits_page(const Loops& shape, double rotation, const PackParams& p) {
     for (const Loop& l : shape)
         for (const Vec2& v : l) b.add(rotate(v, rotation));
     return b.width() <= p.page_width_mm - 2 * p.margin_mm &&
-           b.height() <= p.page_height_mm - 2 * p.margin_mm;
+           b.height() <= p.page_height_mm - 2 * p.margin_mm - p.reserve_bottom_mm;
 }
 
 std::vector<Placement> pack(const std::vector<PackItem>& items, const PackParams& p) {
     const double res = p.resolution_mm;
     const int pad = static_cast<int>(std::ceil((p.gap_mm / 2.0 + res * std::sqrt(0.5)) / res)) + 1;
-    const double pw = p.page_width_mm - 2 * p.margin_mm, ph = p.page_height_mm - 2 * p.margin_mm;
+    const double pw = p.page_width_mm - 2 * p.margin_mm;
+    const double ph = p.page_height_mm - 2 * p.margin_mm - p.reserve_bottom_mm;
+    const double y0 = p.margin_mm + p.reserve_bottom_mm;  // bottom of the packing area, y up
     const int cols = static_cast<int>(std::ceil(pw / res)) + 2 * pad + 2;
     const int rows = static_cast<int>(std::ceil(ph / res)) + 2 * pad + 2;
 
@@ -231,7 +233,7 @@ std::vector<Placement> pack(const std::vector<PackItem>& items, const PackParams
         Placement& pl = out[k];
         pl.page = page_index;
         pl.rotation = r.rotation;
-        pl.translation = Vec2(p.margin_mm + spot.i * res - r.box.x0, p.margin_mm + spot.j * res - r.box.y0);
+        pl.translation = Vec2(p.margin_mm + spot.i * res - r.box.x0, y0 + spot.j * res - r.box.y0);
     }
     return out;
 }

@@ -16,6 +16,7 @@ struct PackParams {
     double margin_mm = 10.0;
     double gap_mm = 2.0;         ///< shapes on a page end up at least this far apart
     double resolution_mm = 0.5;  ///< raster cell size
+    double reserve_bottom_mm = 0.0;  ///< kept free at the bottom of the printable area
 };
 
 struct PackItem {
