@@ -41,3 +41,8 @@ papercraft_add_test(render_test
 # A sample kit for looking at the pages and timing the layout (not a test).
 add_executable(kit_demo render/kit_demo.cpp)
 target_link_libraries(kit_demo PRIVATE papercraft::render papercraft_test_support papercraft_warnings)
+
+# The adapter from UnfoldResult/SeamGraph: needs the unfold library (io and surface merged).
+papercraft_add_test(layout_unfold_test
+  SOURCES layout/from_unfold_test.cpp
+  DEPS papercraft::layout_unfold)

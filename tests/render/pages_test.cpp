@@ -17,6 +17,10 @@
 
 namespace fs = std::filesystem;
 
+// Fontconfig (under Cairo's toy text API) keeps its configuration allocated until exit;
+// LeakSanitizer would fail the asan build on it. Unused in builds without the sanitizer.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libfontconfig.so\n"; }
+
 namespace papercraft {
 namespace {
 
