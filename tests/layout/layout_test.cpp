@@ -320,6 +320,17 @@ TEST(Layout, LampAndIcosahedronKit) {
     }
 }
 
+TEST(Layout, JigsawWavySeams) {
+    // Concave and convex curved seams sampled every 0.45 mm on paper.
+    const LayoutInput in = test::jigsaw(4, 3, 1.0, 0.12, 0.01);
+    const LayoutResult L = lay_out(in, options(45.0));
+    expect_valid(in, L);
+    EXPECT_EQ(L.metrics.tabs + L.metrics.tabs_dropped, 3 * 3 + 4 * 2);
+    EXPECT_EQ(L.metrics.tabs_dropped, 0);
+    EXPECT_GT(L.metrics.tab_pieces, 5 * L.metrics.tabs);  // rows of short trapezoids
+    EXPECT_EQ(L.metrics.labels_skipped, 0);
+}
+
 TEST(Layout, TinyPartsSkipLabelsAndCountThem) {
     const LayoutInput in = test::icosahedron_net(0.6);
     const LayoutResult L = lay_out(in, options(8.0));  // 8 mm triangles

@@ -1,6 +1,6 @@
 // Writes a sample kit (a lamp of a cylinder, a cone frustum and two discs, plus an icosahedron)
 // to a folder, and prints the layout's metrics: for looking at the pages and timing the layout.
-//   kit_demo OUTDIR [--back] [--size-scale MM_PER_UNIT] [--copies N]
+//   kit_demo OUTDIR [--back] [--scale MM_PER_UNIT] [--copies N] [--jigsaw]
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -21,13 +21,19 @@ int main(int argc, char** argv) {
     LayoutOptions o;
     o.scale_mm_per_unit = 60.0;
     int copies = 1;
+    bool jig = false;
     for (int k = 2; k < argc; ++k) {
         if (!std::strcmp(argv[k], "--back")) o.instructions = InstructionSide::Back;
         else if (!std::strcmp(argv[k], "--scale") && k + 1 < argc) o.scale_mm_per_unit = std::stod(argv[++k]);
         else if (!std::strcmp(argv[k], "--copies") && k + 1 < argc) copies = std::stoi(argv[++k]);
+        else if (!std::strcmp(argv[k], "--jigsaw")) jig = true;
     }
     LayoutInput in;
     for (int c = 0; c < copies; ++c) {
+        if (jig) {
+            test::append_input(in, test::jigsaw());
+            continue;
+        }
         test::append_input(in, test::lamp_kit());
         test::append_input(in, test::icosahedron_net(0.6));
     }

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <tuple>
 #include <numbers>
 #include <utility>
 #include <vector>
@@ -167,6 +168,90 @@ inline LayoutInput frame_and_plug() {
         plug.pieces.push_back({.seam = seam_of_edge[k], .loop = 0, .begin = k, .count = 2, .neighbor = 0,
                                .reversed = true});
     in.parts.push_back(plug);
+    return in;
+}
+
+/// A jigsaw: an nx × ny grid of square cells of side `cell`, every inner edge a wavy curve
+/// (one sine period of amplitude `amp`, sampled every `step`) shared by its two cells, the
+/// outer edges straight mesh borders. Parts are numbered row by row; seams: vertical inner edges
+/// first, then horizontal ones, then the borders.
+inline LayoutInput jigsaw(int nx = 4, int ny = 3, double cell = 1.0, double amp = 0.12,
+                          double step = 0.01) {
+    LayoutInput in;
+    const int samples = std::max(2, static_cast<int>(std::ceil(cell / step)));
+    // Points of an edge from a to b, waving sideways (to the left of a→b) when wavy.
+    auto edge = [&](const Vec2& a, const Vec2& b, bool wavy) {
+        std::vector<Vec2> pts;
+        const Vec2 d = b - a;
+        const Vec2 n(-d.y() / d.norm(), d.x() / d.norm());
+        const int m = wavy ? samples : 1;
+        for (int k = 0; k <= m; ++k) {
+            const double t = static_cast<double>(k) / m;
+            pts.push_back(a + t * d + (wavy ? amp * std::sin(2.0 * std::numbers::pi * t) : 0.0) * n);
+        }
+        return pts;
+    };
+    auto part_id = [&](int i, int j) { return j * nx + i; };
+    // Seam ids.
+    std::map<std::tuple<int, int, int>, int> seam;  // (kind 0 vertical / 1 horizontal, i, j)
+    for (int j = 0; j < ny; ++j)
+        for (int i = 1; i < nx; ++i) {
+            seam[{0, i, j}] = static_cast<int>(in.seams.size());
+            in.seams.push_back({static_cast<int>(in.seams.size()), part_id(i - 1, j), part_id(i, j)});
+        }
+    for (int j = 1; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+            seam[{1, i, j}] = static_cast<int>(in.seams.size());
+            in.seams.push_back({static_cast<int>(in.seams.size()), part_id(i, j - 1), part_id(i, j)});
+        }
+    for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+            FlatOutline p;
+            p.id = part_id(i, j);
+            const Vec2 c00(i * cell, j * cell), c10((i + 1) * cell, j * cell),
+                c11((i + 1) * cell, (j + 1) * cell), c01(i * cell, (j + 1) * cell);
+            // Each side in counter-clockwise order, generated in a canonical direction (left to
+            // right, bottom to top) so both cells of a seam get the same points, reversed as
+            // needed.
+            struct Side {
+                Vec2 a, b;
+                bool reversed;
+                int seam;
+                int neighbor;
+            };
+            std::vector<Side> sides;
+            auto add_side = [&](Vec2 a, Vec2 b, bool rev, std::tuple<int, int, int> key, bool inner,
+                                int nb) {
+                int id;
+                if (inner) {
+                    id = seam.at(key);
+                } else {
+                    id = static_cast<int>(in.seams.size());
+                    in.seams.push_back({id, p.id, -1});
+                }
+                sides.push_back({a, b, rev, id, inner ? nb : -1});
+            };
+            add_side(c00, c10, false, {1, i, j}, j > 0, j > 0 ? part_id(i, j - 1) : -1);
+            add_side(c10, c11, false, {0, i + 1, j}, i + 1 < nx, i + 1 < nx ? part_id(i + 1, j) : -1);
+            add_side(c01, c11, true, {1, i, j + 1}, j + 1 < ny, j + 1 < ny ? part_id(i, j + 1) : -1);
+            add_side(c00, c01, true, {0, i, j}, i > 0, i > 0 ? part_id(i - 1, j) : -1);
+            std::vector<Vec2> loop;
+            for (const Side& sd : sides) {
+                std::vector<Vec2> pts = edge(sd.a, sd.b, sd.neighbor >= 0);
+                if (sd.reversed) std::reverse(pts.begin(), pts.end());
+                OutlinePiece pc;
+                pc.seam = sd.seam;
+                pc.loop = 0;
+                pc.begin = static_cast<int>(loop.size());
+                pc.count = static_cast<int>(pts.size());
+                pc.neighbor = sd.neighbor;
+                pc.reversed = sd.reversed;
+                p.pieces.push_back(pc);
+                loop.insert(loop.end(), pts.begin(), pts.end() - 1);
+            }
+            p.loops = {loop};
+            in.parts.push_back(std::move(p));
+        }
     return in;
 }
 
