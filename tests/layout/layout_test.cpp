@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <set>
 
 #include "papercraft/core/error.hpp"
@@ -239,6 +240,24 @@ TEST(Layout, RingCutGetsOneTabOnOneCopy) {
         if (s.tab_part == 0) EXPECT_EQ(n, 1);
         else EXPECT_GT(n, 8);
     }
+}
+
+TEST(Layout, SeamSplitByTheRingCutIsOneSeam) {
+    // The cut crosses the bottom ring: seam 0 is two pieces on the cylinder, one on its cap.
+    LayoutInput in = test::cut_cylinder(1.0, 1.5, 48);
+    FlatOutline& side = in.parts[0];
+    OutlinePiece head = side.pieces[0], tail = side.pieces[0];
+    head.count = 21;             // points 0..20
+    tail.begin = 20;
+    tail.count = 48 + 1 - 20;    // points 20..48
+    side.pieces.erase(side.pieces.begin());
+    side.pieces.insert(side.pieces.begin(), {head, tail});
+    for (OutlinePiece& pc : side.pieces)
+        if (pc.cut_twin >= 0) pc.cut_twin += 1;
+    const LayoutResult L = lay_out(in, options(15.0));
+    expect_valid(in, L);
+    EXPECT_EQ(L.metrics.tabs, 3);
+    EXPECT_NEAR(L.seams[0].length_mm[0], 2 * std::numbers::pi * 15.0, 1e-9);
 }
 
 TEST(Layout, CurvedSeamTrapezoidsFollowTheCurve) {

@@ -224,10 +224,12 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
     auto build_side = [&](const Side& side) {
         std::vector<Strip> strips;
         Strip total;
-        // The pieces of one side are all on one part (two pieces when a ring cut splits it).
+        // The pieces of one side are all on one part (two pieces when a ring cut splits it);
+        // each piece's strip also keeps clear of the strips of the side's earlier pieces.
+        Region blocked = work[side.pieces.front().first].blocked;
         for (const auto& [pi, k] : side.pieces) {
-            Strip s = build_strip(piece_points(work[pi].loops, in.parts[pi].pieces[k]),
-                                  work[pi].blocked, tp);
+            Strip s = build_strip(piece_points(work[pi].loops, in.parts[pi].pieces[k]), blocked, tp);
+            for (const LocalTab& t : s.tabs) blocked.add({t.polygon});
             total.nominal_area += s.nominal_area;
             total.area += s.area;
             total.missing += s.missing;
