@@ -13,7 +13,9 @@
 namespace papercraft::layout_detail {
 namespace {
 
-Loop rect(double x0, double y0, double x1, double y1) { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
+Loop rect(double x0, double y0, double x1, double y1) {
+    return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+}
 
 TEST(Polygon, AreasOnTheGrid) {
     const Loops a = {rect(0, 0, 10, 10)};
@@ -100,7 +102,8 @@ TEST(Tabs, StripNarrowsWhereThePartIsInTheWay) {
     // Tab outside the part: below y = 0.
     for (const Vec2& p : s.tabs[0].polygon) EXPECT_LE(p.y(), 1e-12);
     // With room, it is nominal.
-    const Strip free = build_strip({{0, 0}, {20, 0}}, Region({rect(0, 0, 20, 10)}), {.width_mm = 6.0});
+    const Strip free =
+        build_strip({{0, 0}, {20, 0}}, Region({rect(0, 0, 20, 10)}), {.width_mm = 6.0});
     ASSERT_EQ(free.tabs.size(), 1u);
     EXPECT_FALSE(free.tabs[0].reduced);
     EXPECT_NEAR(free.kept(), 1.0, 1e-12);
@@ -115,7 +118,8 @@ TEST(Labels, EdgeLabelsSitInsideAlongTheirEdgeAndReadUpright) {
     const Loops sq = {rect(0, 0, 40, 40)};
     std::vector<EdgeLabelRequest> req;
     const Loop& l = sq[0];
-    for (int k = 0; k < 4; ++k) req.push_back({{l[k], l[(k + 1) % 4]}, {"\u2192" + std::to_string(k) + " s1"}});
+    for (int k = 0; k < 4; ++k)
+        req.push_back({{l[k], l[(k + 1) % 4]}, {"\u2192" + std::to_string(k) + " s1"}});
     const PartLabels pl = place_labels(sq, "7", req, {});
     ASSERT_TRUE(pl.has_part_label);
     const Region inner(offset(sq, -0.3));
@@ -139,7 +143,8 @@ TEST(Labels, EdgeLabelsSitInsideAlongTheirEdgeAndReadUpright) {
     add(pl.part_label);
     for (const TextBox& b : pl.edge_labels) add(b);
     for (size_t i = 0; i < boxes.size(); ++i)
-        for (size_t j = i + 1; j < boxes.size(); ++j) EXPECT_EQ(intersection_area({boxes[i]}, {boxes[j]}), 0.0);
+        for (size_t j = i + 1; j < boxes.size(); ++j)
+            EXPECT_EQ(intersection_area({boxes[i]}, {boxes[j]}), 0.0);
 }
 
 TEST(Labels, TooShortEdgeIsSkipped) {
@@ -152,8 +157,12 @@ TEST(Pack, RectanglesFillPagesInOrder) {
     // 12 rectangles of 60 × 40 on a page with a 180 × 180 printable area and no gap: 3 × 4 fit
     // per page, exactly.
     std::vector<PackItem> items;
-    for (int k = 0; k < 12; ++k) items.push_back({{rect(0, 0, 60, 45)}, {0.0, std::numbers::pi / 2}});
-    const PackParams p{.page_width_mm = 200, .page_height_mm = 200, .margin_mm = 10, .gap_mm = 0,
+    for (int k = 0; k < 12; ++k)
+        items.push_back({{rect(0, 0, 60, 45)}, {0.0, std::numbers::pi / 2}});
+    const PackParams p{.page_width_mm = 200,
+                       .page_height_mm = 200,
+                       .margin_mm = 10,
+                       .gap_mm = 0,
                        .resolution_mm = 0.5};
     const std::vector<Placement> pl = pack(items, p);
     int max_page = 0;
@@ -163,7 +172,8 @@ TEST(Pack, RectanglesFillPagesInOrder) {
     EXPECT_LE(max_page + 1, 4);
     for (size_t a = 0; a < items.size(); ++a) {
         Loops A = {Loop()};
-        for (const Vec2& v : items[a].shape[0]) A[0].push_back(rotate(v, pl[a].rotation) + pl[a].translation);
+        for (const Vec2& v : items[a].shape[0])
+            A[0].push_back(rotate(v, pl[a].rotation) + pl[a].translation);
         const Box b = bounds(A);
         EXPECT_GE(b.x0, 10 - 1e-9);
         EXPECT_GE(b.y0, 10 - 1e-9);
@@ -172,7 +182,8 @@ TEST(Pack, RectanglesFillPagesInOrder) {
         for (size_t c = a + 1; c < items.size(); ++c) {
             if (pl[c].page != pl[a].page) continue;
             Loops C = {Loop()};
-            for (const Vec2& v : items[c].shape[0]) C[0].push_back(rotate(v, pl[c].rotation) + pl[c].translation);
+            for (const Vec2& v : items[c].shape[0])
+                C[0].push_back(rotate(v, pl[c].rotation) + pl[c].translation);
             EXPECT_EQ(intersection_area(A, C), 0.0);
         }
     }
@@ -186,7 +197,10 @@ TEST(Pack, ShapesInterlockByTrueShape) {
     for (int k = 0; k < 4; ++k) rots.push_back(k * std::numbers::pi / 2);
     items.push_back({{L}, rots});
     items.push_back({{L}, rots});
-    const PackParams p{.page_width_mm = 150, .page_height_mm = 150, .margin_mm = 5, .gap_mm = 1,
+    const PackParams p{.page_width_mm = 150,
+                       .page_height_mm = 150,
+                       .margin_mm = 5,
+                       .gap_mm = 1,
                        .resolution_mm = 0.5};
     const std::vector<Placement> pl = pack(items, p);
     EXPECT_EQ(pl[0].page, 0);

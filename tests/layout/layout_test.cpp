@@ -16,8 +16,8 @@
 namespace papercraft {
 namespace {
 
-using layout_detail::Box;
 using layout_detail::bounds;
+using layout_detail::Box;
 
 // Every oracle that holds for any successful layout.
 void expect_valid(const LayoutInput& in, const LayoutResult& L) {
@@ -71,7 +71,8 @@ void expect_valid(const LayoutInput& in, const LayoutResult& L) {
             EXPECT_TRUE(dropped.count(s.id)) << "seam " << s.id << " has no tab and no reason";
         }
     }
-    const int dropped_seams = static_cast<int>(dropped.size()) - static_cast<int>(dropped.count(-1));
+    const int dropped_seams =
+        static_cast<int>(dropped.size()) - static_cast<int>(dropped.count(-1));
     EXPECT_EQ(with_tab + dropped_seams, glued);
     // Counts agree with what is there.
     int trapezoids = 0;
@@ -149,7 +150,8 @@ TEST(Layout, CubeNetGetsTwelveTabsAndAllLabels) {
             if (t.reduced) continue;
             const Vec2 a = t.polygon[0], b = t.polygon[1];
             const Vec2 d = (b - a).normalized();
-            const double h = std::abs(d.x() * (t.polygon[2] - a).y() - d.y() * (t.polygon[2] - a).x());
+            const double h =
+                std::abs(d.x() * (t.polygon[2] - a).y() - d.y() * (t.polygon[2] - a).x());
             EXPECT_NEAR(h, 6.0, 1e-6);
             const double top = (t.polygon[2] - t.polygon[3]).norm();
             EXPECT_NEAR(top, 40.0 - 2 * 6.0 / std::tan(0.96), 1e-6);
@@ -198,10 +200,12 @@ TEST(Layout, NarrowLPartReducesTabsAtItsInnerCorner) {
         r.id = 1 + k;
         r.loops = {{{0, 0}, {len, 0}, {len, 1}, {0, 1}}};
         const int base = static_cast<int>(in.seams.size());
-        r.pieces.push_back({.seam = k, .loop = 0, .begin = 0, .count = 2, .neighbor = 0, .reversed = true});
+        r.pieces.push_back(
+            {.seam = k, .loop = 0, .begin = 0, .count = 2, .neighbor = 0, .reversed = true});
         for (int e = 1; e < 4; ++e) {
             in.seams.push_back({base + e - 1, 1 + k, -1});
-            r.pieces.push_back({.seam = base + e - 1, .loop = 0, .begin = e, .count = 2, .neighbor = -1});
+            r.pieces.push_back(
+                {.seam = base + e - 1, .loop = 0, .begin = e, .count = 2, .neighbor = -1});
         }
         in.parts.push_back(r);
     }
@@ -237,8 +241,10 @@ TEST(Layout, RingCutGetsOneTabOnOneCopy) {
         int n = 0;
         for (const PlacedPart& p : L.parts)
             for (const Tab& t : p.tabs) n += t.seam == s.id;
-        if (s.tab_part == 0) EXPECT_EQ(n, 1);
-        else EXPECT_GT(n, 8);
+        if (s.tab_part == 0)
+            EXPECT_EQ(n, 1);
+        else
+            EXPECT_GT(n, 8);
     }
 }
 
@@ -247,9 +253,9 @@ TEST(Layout, SeamSplitByTheRingCutIsOneSeam) {
     LayoutInput in = test::cut_cylinder(1.0, 1.5, 48);
     FlatOutline& side = in.parts[0];
     OutlinePiece head = side.pieces[0], tail = side.pieces[0];
-    head.count = 21;             // points 0..20
+    head.count = 21;  // points 0..20
     tail.begin = 20;
-    tail.count = 48 + 1 - 20;    // points 20..48
+    tail.count = 48 + 1 - 20;  // points 20..48
     side.pieces.erase(side.pieces.begin());
     side.pieces.insert(side.pieces.begin(), {head, tail});
     for (OutlinePiece& pc : side.pieces)

@@ -13,7 +13,8 @@
 int main(int argc, char** argv) {
     using namespace papercraft;
     if (argc < 2) {
-        std::fprintf(stderr, "usage: kit_demo OUTDIR [--back] [--scale MM_PER_UNIT] [--copies N]\n");
+        std::fprintf(stderr,
+                     "usage: kit_demo OUTDIR [--back] [--scale MM_PER_UNIT] [--copies N]\n");
         return 2;
     }
     const std::filesystem::path dir = argv[1];
@@ -23,10 +24,14 @@ int main(int argc, char** argv) {
     int copies = 1;
     bool jig = false;
     for (int k = 2; k < argc; ++k) {
-        if (!std::strcmp(argv[k], "--back")) o.instructions = InstructionSide::Back;
-        else if (!std::strcmp(argv[k], "--scale") && k + 1 < argc) o.scale_mm_per_unit = std::stod(argv[++k]);
-        else if (!std::strcmp(argv[k], "--copies") && k + 1 < argc) copies = std::stoi(argv[++k]);
-        else if (!std::strcmp(argv[k], "--jigsaw")) jig = true;
+        if (!std::strcmp(argv[k], "--back"))
+            o.instructions = InstructionSide::Back;
+        else if (!std::strcmp(argv[k], "--scale") && k + 1 < argc)
+            o.scale_mm_per_unit = std::stod(argv[++k]);
+        else if (!std::strcmp(argv[k], "--copies") && k + 1 < argc)
+            copies = std::stoi(argv[++k]);
+        else if (!std::strcmp(argv[k], "--jigsaw"))
+            jig = true;
     }
     LayoutInput in;
     for (int c = 0; c < copies; ++c) {
@@ -54,9 +59,11 @@ int main(int argc, char** argv) {
     const LayoutMetrics& m = L.metrics;
     std::printf("parts %zu  sheets %d  overlaps %d  outside %d  paper_used %.3f\n", in.parts.size(),
                 m.pages, m.overlaps, m.outside_margins, m.paper_used);
-    std::printf("tabs %d (trapezoids %d, shortened %d, dropped %d)  labels %d placed, %d skipped, %d shrunk\n",
-                m.tabs, m.tab_pieces, m.tabs_shortened, m.tabs_dropped, m.labels_placed,
-                m.labels_skipped, m.labels_shrunk);
+    std::printf(
+        "tabs %d (trapezoids %d, shortened %d, dropped %d)  labels %d placed, %d skipped, %d "
+        "shrunk\n",
+        m.tabs, m.tab_pieces, m.tabs_shortened, m.tabs_dropped, m.labels_placed, m.labels_skipped,
+        m.labels_shrunk);
     std::printf("layout %.3f s  writing %.3f s\n", t_layout, wclock.seconds());
     for (const TabIssue& t : L.tab_issues) std::printf("  tab: %s\n", t.reason.c_str());
     for (const std::string& p : check_layout(L).problems) std::printf("  check: %s\n", p.c_str());

@@ -29,7 +29,8 @@ std::string read_all(const fs::path& p) {
     return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-LayoutResult lay(const LayoutInput& in, double scale, InstructionSide side = InstructionSide::Front) {
+LayoutResult lay(const LayoutInput& in, double scale,
+                 InstructionSide side = InstructionSide::Front) {
     LayoutOptions o;
     o.scale_mm_per_unit = scale;
     o.instructions = side;
@@ -171,7 +172,8 @@ TEST(Pages, SvgHasTheNamedGroups) {
     write_page_svg(os, L, 0);
     const std::string svg = os.str();
     EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
-    EXPECT_NE(svg.find("width=\"210mm\" height=\"297mm\" viewBox=\"0 0 210 297\""), std::string::npos);
+    EXPECT_NE(svg.find("width=\"210mm\" height=\"297mm\" viewBox=\"0 0 210 297\""),
+              std::string::npos);
     const size_t cut = svg.find("<g id=\"cut\">"), fold = svg.find("<g id=\"fold\">"),
                  print = svg.find("<g id=\"print\">");
     ASSERT_NE(cut, std::string::npos);
@@ -207,8 +209,9 @@ TEST(Pages, SameLayoutSameBytes) {
     EXPECT_EQ(pdf.find("/CreationDate"), std::string::npos);
     EXPECT_EQ(read_all(dir / "a.svg"), read_all(dir / "b.svg"));
     EXPECT_EQ(read_all(dir / "a.json"), read_all(dir / "b.json"));
-    EXPECT_EQ(count(pdf, "/Type /Page\n") + count(pdf, "/Type /Page\r") + count(pdf, "/Type /Page "),
-              pdf_page_count(a));
+    EXPECT_EQ(
+        count(pdf, "/Type /Page\n") + count(pdf, "/Type /Page\r") + count(pdf, "/Type /Page "),
+        pdf_page_count(a));
 }
 
 TEST(Pages, PngPreview) {

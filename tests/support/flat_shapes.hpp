@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <tuple>
 #include <numbers>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -18,7 +18,8 @@ namespace papercraft::test {
 /// Each face (vertex indices, counter-clockwise seen from outside) becomes a part developed in
 /// its own plane; each edge a seam (id by first appearance), part_a the first face using it.
 /// An edge used by one face only is a mesh border.
-inline LayoutInput polyhedron_net(const std::vector<Vec3>& V, const std::vector<std::vector<int>>& faces) {
+inline LayoutInput polyhedron_net(const std::vector<Vec3>& V,
+                                  const std::vector<std::vector<int>>& faces) {
     LayoutInput in;
     std::map<std::pair<int, int>, int> seam_of;
     for (size_t f = 0; f < faces.size(); ++f) {
@@ -59,7 +60,8 @@ inline LayoutInput polyhedron_net(const std::vector<Vec3>& V, const std::vector<
             pc.count = 2;
             pc.reversed = a > b;
             const LayoutSeam& seam = in.seams[s];
-            pc.neighbor = seam.part_b < 0 ? -1 : (seam.part_a == part.id ? seam.part_b : seam.part_a);
+            pc.neighbor =
+                seam.part_b < 0 ? -1 : (seam.part_a == part.id ? seam.part_b : seam.part_a);
             part.pieces.push_back(pc);
         }
         in.parts.push_back(std::move(part));
@@ -70,7 +72,8 @@ inline LayoutInput polyhedron_net(const std::vector<Vec3>& V, const std::vector<
 /// The unit cube: 6 square parts, 12 seams.
 inline LayoutInput cube_net(double side = 1.0) {
     std::vector<Vec3> V;
-    for (int i = 0; i < 8; ++i) V.emplace_back(side * (i & 1), side * ((i >> 1) & 1), side * ((i >> 2) & 1));
+    for (int i = 0; i < 8; ++i)
+        V.emplace_back(side * (i & 1), side * ((i >> 1) & 1), side * ((i >> 2) & 1));
     const std::vector<std::vector<int>> F = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
                                              {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
     return polyhedron_net(V, F);
@@ -83,8 +86,8 @@ inline LayoutInput l_prism_net(double h = 1.0) {
     for (const Vec2& p : L) V.emplace_back(p.x(), p.y(), 0.0);
     for (const Vec2& p : L) V.emplace_back(p.x(), p.y(), h);
     std::vector<std::vector<int>> F;
-    F.push_back({5, 4, 3, 2, 1, 0});      // bottom, seen from below
-    F.push_back({6, 7, 8, 9, 10, 11});    // top
+    F.push_back({5, 4, 3, 2, 1, 0});    // bottom, seen from below
+    F.push_back({6, 7, 8, 9, 10, 11});  // top
     for (int k = 0; k < 6; ++k) {
         const int a = k, b = (k + 1) % 6;
         F.push_back({a, b, b + 6, a + 6});
@@ -124,9 +127,11 @@ inline LayoutInput cut_cylinder(double r = 1.0, double h = 1.5, int n = 48) {
     side.loops = {loop};
     // pieces: bottom [0..n], cut right [n..n+1], top [n+1..2n+1], cut left [2n+1..0]
     side.pieces.push_back({.seam = 0, .loop = 0, .begin = 0, .count = n + 1, .neighbor = 1});
-    side.pieces.push_back({.seam = -1, .loop = 0, .begin = n, .count = 2, .neighbor = 0, .cut_twin = 3});
+    side.pieces.push_back(
+        {.seam = -1, .loop = 0, .begin = n, .count = 2, .neighbor = 0, .cut_twin = 3});
     side.pieces.push_back({.seam = 1, .loop = 0, .begin = n + 1, .count = n + 1, .neighbor = 2});
-    side.pieces.push_back({.seam = -1, .loop = 0, .begin = 2 * n + 1, .count = 2, .neighbor = 0, .cut_twin = 1});
+    side.pieces.push_back(
+        {.seam = -1, .loop = 0, .begin = 2 * n + 1, .count = 2, .neighbor = 0, .cut_twin = 1});
     in.parts.push_back(side);
     // Caps: regular n-gons with side w / n, counter-clockwise.
     const double R = (w / n) / (2.0 * std::sin(std::numbers::pi / n));
@@ -139,7 +144,8 @@ inline LayoutInput cut_cylinder(double r = 1.0, double h = 1.5, int n = 48) {
             poly.emplace_back(R * std::cos(a), R * std::sin(a));
         }
         cap.loops = {poly};
-        cap.pieces.push_back({.seam = c, .loop = 0, .begin = 0, .count = n + 1, .neighbor = 0, .reversed = true});
+        cap.pieces.push_back(
+            {.seam = c, .loop = 0, .begin = 0, .count = n + 1, .neighbor = 0, .reversed = true});
         in.parts.push_back(cap);
     }
     return in;
@@ -165,7 +171,11 @@ inline LayoutInput frame_and_plug() {
     // hole edges: (1,1)→(1,2) left, (1,2)→(2,2) top, (2,2)→(2,1) right, (2,1)→(1,1) bottom
     const int seam_of_edge[4] = {3, 2, 1, 0};  // plug edges bottom, right, top, left
     for (int k = 0; k < 4; ++k)
-        plug.pieces.push_back({.seam = seam_of_edge[k], .loop = 0, .begin = k, .count = 2, .neighbor = 0,
+        plug.pieces.push_back({.seam = seam_of_edge[k],
+                               .loop = 0,
+                               .begin = k,
+                               .count = 2,
+                               .neighbor = 0,
                                .reversed = true});
     in.parts.push_back(plug);
     return in;
@@ -187,7 +197,8 @@ inline LayoutInput jigsaw(int nx = 4, int ny = 3, double cell = 1.0, double amp 
         const int m = wavy ? samples : 1;
         for (int k = 0; k <= m; ++k) {
             const double t = static_cast<double>(k) / m;
-            pts.push_back(a + t * d + (wavy ? amp * std::sin(2.0 * std::numbers::pi * t) : 0.0) * n);
+            pts.push_back(a + t * d +
+                          (wavy ? amp * std::sin(2.0 * std::numbers::pi * t) : 0.0) * n);
         }
         return pts;
     };
@@ -197,12 +208,14 @@ inline LayoutInput jigsaw(int nx = 4, int ny = 3, double cell = 1.0, double amp 
     for (int j = 0; j < ny; ++j)
         for (int i = 1; i < nx; ++i) {
             seam[{0, i, j}] = static_cast<int>(in.seams.size());
-            in.seams.push_back({static_cast<int>(in.seams.size()), part_id(i - 1, j), part_id(i, j)});
+            in.seams.push_back(
+                {static_cast<int>(in.seams.size()), part_id(i - 1, j), part_id(i, j)});
         }
     for (int j = 1; j < ny; ++j)
         for (int i = 0; i < nx; ++i) {
             seam[{1, i, j}] = static_cast<int>(in.seams.size());
-            in.seams.push_back({static_cast<int>(in.seams.size()), part_id(i, j - 1), part_id(i, j)});
+            in.seams.push_back(
+                {static_cast<int>(in.seams.size()), part_id(i, j - 1), part_id(i, j)});
         }
     for (int j = 0; j < ny; ++j)
         for (int i = 0; i < nx; ++i) {
@@ -232,8 +245,10 @@ inline LayoutInput jigsaw(int nx = 4, int ny = 3, double cell = 1.0, double amp 
                 sides.push_back({a, b, rev, id, inner ? nb : -1});
             };
             add_side(c00, c10, false, {1, i, j}, j > 0, j > 0 ? part_id(i, j - 1) : -1);
-            add_side(c10, c11, false, {0, i + 1, j}, i + 1 < nx, i + 1 < nx ? part_id(i + 1, j) : -1);
-            add_side(c01, c11, true, {1, i, j + 1}, j + 1 < ny, j + 1 < ny ? part_id(i, j + 1) : -1);
+            add_side(c10, c11, false, {0, i + 1, j}, i + 1 < nx,
+                     i + 1 < nx ? part_id(i + 1, j) : -1);
+            add_side(c01, c11, true, {1, i, j + 1}, j + 1 < ny,
+                     j + 1 < ny ? part_id(i, j + 1) : -1);
             add_side(c00, c01, true, {0, i, j}, i > 0, i > 0 ? part_id(i - 1, j) : -1);
             std::vector<Vec2> loop;
             for (const Side& sd : sides) {
@@ -279,13 +294,14 @@ inline void append_input(LayoutInput& a, const LayoutInput& b) {
 /// The regular icosahedron of circumradius r: 20 triangles, 30 seams.
 inline LayoutInput icosahedron_net(double r = 1.0) {
     const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-    std::vector<Vec3> V = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                           {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+    std::vector<Vec3> V = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
+                           {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
+                           {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
     for (Vec3& v : V) v = v.normalized() * r;
     const std::vector<std::vector<int>> F = {
-        {0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-        {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
-        {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+        {0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+        {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+        {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
     return polyhedron_net(V, F);
 }
 
@@ -310,9 +326,11 @@ inline LayoutInput lamp_kit(double r1 = 0.5, double r2 = 0.3, double hc = 1.0, d
         for (int k = 0; k <= n; ++k) loop.emplace_back(P1 - P1 * k / n, hc);
         c.loops = {loop};
         c.pieces.push_back({.seam = 0, .loop = 0, .begin = 0, .count = n + 1, .neighbor = 2});
-        c.pieces.push_back({.seam = -1, .loop = 0, .begin = n, .count = 2, .neighbor = 0, .cut_twin = 3});
+        c.pieces.push_back(
+            {.seam = -1, .loop = 0, .begin = n, .count = 2, .neighbor = 0, .cut_twin = 3});
         c.pieces.push_back({.seam = 1, .loop = 0, .begin = n + 1, .count = n + 1, .neighbor = 1});
-        c.pieces.push_back({.seam = -1, .loop = 0, .begin = 2 * n + 1, .count = 2, .neighbor = 0, .cut_twin = 1});
+        c.pieces.push_back(
+            {.seam = -1, .loop = 0, .begin = 2 * n + 1, .count = 2, .neighbor = 0, .cut_twin = 1});
         in.parts.push_back(c);
     }
     // Frustum: slant s, apex distances rho1 > rho2, sector angle by equal chords P/n.
@@ -334,10 +352,13 @@ inline LayoutInput lamp_kit(double r1 = 0.5, double r2 = 0.3, double hc = 1.0, d
             loop.emplace_back(rho2 * std::cos(a), rho2 * std::sin(a));
         }
         f.loops = {loop};
-        f.pieces.push_back({.seam = 1, .loop = 0, .begin = 0, .count = n + 1, .neighbor = 0, .reversed = true});
-        f.pieces.push_back({.seam = -1, .loop = 0, .begin = n, .count = 2, .neighbor = 1, .cut_twin = 3});
+        f.pieces.push_back(
+            {.seam = 1, .loop = 0, .begin = 0, .count = n + 1, .neighbor = 0, .reversed = true});
+        f.pieces.push_back(
+            {.seam = -1, .loop = 0, .begin = n, .count = 2, .neighbor = 1, .cut_twin = 3});
         f.pieces.push_back({.seam = 2, .loop = 0, .begin = n + 1, .count = n + 1, .neighbor = 3});
-        f.pieces.push_back({.seam = -1, .loop = 0, .begin = 2 * n + 1, .count = 2, .neighbor = 1, .cut_twin = 1});
+        f.pieces.push_back(
+            {.seam = -1, .loop = 0, .begin = 2 * n + 1, .count = 2, .neighbor = 1, .cut_twin = 1});
         in.parts.push_back(f);
     }
     // Discs: regular n-gons with side P/n.
@@ -352,8 +373,12 @@ inline LayoutInput lamp_kit(double r1 = 0.5, double r2 = 0.3, double hc = 1.0, d
             poly.emplace_back(R * std::cos(a), R * std::sin(a));
         }
         disc.loops = {poly};
-        disc.pieces.push_back({.seam = d == 0 ? 0 : 2, .loop = 0, .begin = 0, .count = n + 1,
-                               .neighbor = d == 0 ? 0 : 1, .reversed = true});
+        disc.pieces.push_back({.seam = d == 0 ? 0 : 2,
+                               .loop = 0,
+                               .begin = 0,
+                               .count = n + 1,
+                               .neighbor = d == 0 ? 0 : 1,
+                               .reversed = true});
         in.parts.push_back(disc);
     }
     return in;

@@ -27,11 +27,16 @@ std::string describe(const LayoutResult& L, const Item& it) {
     std::ostringstream s;
     const PlacedPart& p = L.parts[it.part];
     switch (it.kind) {
-        case ItemKind::Part: s << "part " << p.id; break;
-        case ItemKind::Tab:
-            s << "tab " << it.index << " of part " << p.id << " (seam " << p.tabs[it.index].seam << ")";
+        case ItemKind::Part:
+            s << "part " << p.id;
             break;
-        case ItemKind::Label: s << "label '" << p.labels[it.index].text << "' of part " << p.id; break;
+        case ItemKind::Tab:
+            s << "tab " << it.index << " of part " << p.id << " (seam " << p.tabs[it.index].seam
+              << ")";
+            break;
+        case ItemKind::Label:
+            s << "label '" << p.labels[it.index].text << "' of part " << p.id;
+            break;
     }
     return s.str();
 }
@@ -103,8 +108,8 @@ LayoutCheck check_layout(const LayoutResult& L) {
                 if (area > 0.0) {
                     ++out.overlaps;
                     std::ostringstream s;
-                    s << describe(L, A) << " overlaps " << describe(L, B) << " on sheet " << page + 1
-                      << " (" << area << " mm²)";
+                    s << describe(L, A) << " overlaps " << describe(L, B) << " on sheet "
+                      << page + 1 << " (" << area << " mm²)";
                     problem(s.str());
                 }
             }

@@ -121,7 +121,8 @@ void check_input(const LayoutInput& in) {
                     std::to_string(pc.seam));
             if (pc.seam < 0) {
                 if (pc.cut_twin < 0 || pc.cut_twin >= static_cast<int>(p.pieces.size()) ||
-                    p.pieces[pc.cut_twin].seam >= 0 || p.pieces[pc.cut_twin].cut_twin != static_cast<int>(k))
+                    p.pieces[pc.cut_twin].seam >= 0 ||
+                    p.pieces[pc.cut_twin].cut_twin != static_cast<int>(k))
                     bad(name + ": ring-cut piece " + std::to_string(k) + " has no twin");
             } else {
                 const LayoutSeam& s = in.seams[pc.seam];
@@ -130,8 +131,8 @@ void check_input(const LayoutInput& in) {
                 const int other = s.part_b < 0 ? -1 : (s.part_a == p.id ? s.part_b : s.part_a);
                 if (pc.neighbor != other)
                     bad(name + ": piece " + std::to_string(k) + " of seam " +
-                        std::to_string(pc.seam) + " names neighbour " + std::to_string(pc.neighbor) +
-                        ", the seam says " + std::to_string(other));
+                        std::to_string(pc.seam) + " names neighbour " +
+                        std::to_string(pc.neighbor) + ", the seam says " + std::to_string(other));
             }
         }
         for (size_t l = 0; l < p.loops.size(); ++l)
@@ -228,7 +229,8 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         // each piece's strip also keeps clear of the strips of the side's earlier pieces.
         Region blocked = work[side.pieces.front().first].blocked;
         for (const auto& [pi, k] : side.pieces) {
-            Strip s = build_strip(piece_points(work[pi].loops, in.parts[pi].pieces[k]), blocked, tp);
+            Strip s =
+                build_strip(piece_points(work[pi].loops, in.parts[pi].pieces[k]), blocked, tp);
             for (const LocalTab& t : s.tabs) blocked.add({t.polygon});
             total.nominal_area += s.nominal_area;
             total.area += s.area;
@@ -269,7 +271,8 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         if (total.missing > 0 || total.reduced > 0) {
             ++strips_shortened;
             res.tab_issues.push_back({seam, id, false,
-                                      what + ": " + std::to_string(total.reduced) + " trapezoid(s) narrowed, " +
+                                      what + ": " + std::to_string(total.reduced) +
+                                          " trapezoid(s) narrowed, " +
                                           std::to_string(total.missing) + " left out (no room)"});
         }
     };
@@ -286,8 +289,8 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         Side& B = sides[s][1];
         if (A.pieces.empty() || B.pieces.empty()) {
             ++strips_dropped;
-            res.tab_issues.push_back({static_cast<int>(s), -1, true,
-                                      what + " is printed on one part only: no tab"});
+            res.tab_issues.push_back(
+                {static_cast<int>(s), -1, true, what + " is printed on one part only: no tab"});
             continue;
         }
         auto [ta, sa] = build_side(A);
@@ -376,15 +379,18 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
             }
         }
         items[i].rotations = uniq;
-        if (std::none_of(uniq.begin(), uniq.end(), [&](double a) { return fits_page(items[i].shape, a, pp); })) {
+        if (std::none_of(uniq.begin(), uniq.end(),
+                         [&](double a) { return fits_page(items[i].shape, a, pp); })) {
             // What would fit: the outline scales with --size, the tabs do not.
             std::vector<Vec2> outline_pts;
-            for (const Loop& l : work[i].loops) outline_pts.insert(outline_pts.end(), l.begin(), l.end());
+            for (const Loop& l : work[i].loops)
+                outline_pts.insert(outline_pts.end(), l.begin(), l.end());
             const Loop ohull = convex_hull(outline_pts);
             std::vector<double> probe = hull_edge_rotations(ohull);
             for (int d = 0; d < 360; ++d) probe.push_back(d * std::numbers::pi / 360.0);
             double f = 0.0;
-            const double room_w = pw - 2 * o.tab_width_mm - o.gap_mm, room_h = ph - 2 * o.tab_width_mm - o.gap_mm;
+            const double room_w = pw - 2 * o.tab_width_mm - o.gap_mm,
+                         room_h = ph - 2 * o.tab_width_mm - o.gap_mm;
             for (double a : probe) {
                 Box b;
                 for (const Vec2& v : ohull) b.add(rotate(v, a));
@@ -412,15 +418,17 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         std::ostringstream m;
         for (size_t k = 0; k < too_big.size(); ++k) m << (k ? ", " : "") << too_big[k];
         m << (too_big.size() == 1 ? " does" : " do") << " not fit the " << fmt_mm(pw) << " × "
-          << fmt_mm(ph) << " mm free on a page of " << o.paper_name << " paper (" << fmt_mm(o.margin_mm)
-          << " mm margins" << (o.legend_mm > 0 ? ", legend strip" : "") << "), even rotated";
+          << fmt_mm(ph) << " mm free on a page of " << o.paper_name << " paper ("
+          << fmt_mm(o.margin_mm) << " mm margins" << (o.legend_mm > 0 ? ", legend strip" : "")
+          << "), even rotated";
         if (o.size_mm > 0) m << ", at --size " << fmt_mm(o.size_mm) << "mm";
         m << ". ";
         if (o.size_mm > 0 && best_shrink > 0)
             m << "Use --size " << static_cast<int>(std::floor(o.size_mm * best_shrink * 0.98))
               << "mm or less";
         else if (best_shrink > 0)
-            m << "Scale the model down to " << static_cast<int>(std::floor(best_shrink * 98)) << " %";
+            m << "Scale the model down to " << static_cast<int>(std::floor(best_shrink * 98))
+              << " %";
         // Larger paper at this size.
         double need_w = 0, need_h = 0;
         for (const auto& e : too_big_extent) {
@@ -469,7 +477,9 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         out.page = pl.page;
         out.rotation = -pl.rotation;
         const Loops sheet = transformed(work[i].loops, pl.rotation, pl.translation);
-        auto sheet_pt = [&](const Vec2& p) -> Vec2 { return rotate(p, pl.rotation) + pl.translation; };
+        auto sheet_pt = [&](const Vec2& p) -> Vec2 {
+            return rotate(p, pl.rotation) + pl.translation;
+        };
 
         // Labels (sheet frame, y up).
         std::vector<EdgeLabelRequest> requests;
@@ -481,7 +491,8 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
             for (const Vec2& v : piece_points(sheet, pc)) r.points.push_back(v);
             const std::string arrow = "\u2192";
             if (pc.seam >= 0) {
-                r.texts.push_back(arrow + std::to_string(pc.neighbor) + " s" + std::to_string(pc.seam));
+                r.texts.push_back(arrow + std::to_string(pc.neighbor) + " s" +
+                                  std::to_string(pc.seam));
                 if (shared[{std::min(part.id, pc.neighbor), std::max(part.id, pc.neighbor)}] == 1)
                     r.texts.push_back(arrow + std::to_string(pc.neighbor));
             } else {
@@ -555,12 +566,14 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
             const int start = (pc.begin + wt.tab.first) % n;
             const size_t m = t.polygon.size();
             // polygon = hinge..., far corner (near the hinge's end), near corner (its start)
-            splice[pc.loop][start] = {wt.tab.last - wt.tab.first, {t.polygon[m - 1], t.polygon[m - 2]}};
+            splice[pc.loop][start] = {wt.tab.last - wt.tab.first,
+                                      {t.polygon[m - 1], t.polygon[m - 2]}};
             // Fold line: the hinge, joined to the previous one when they meet.
             std::vector<Vec2> hinge(t.polygon.begin(), t.polygon.begin() + t.hinge_points);
             if (!out.fold_lines.empty() && wt.piece == last_fold_piece &&
                 (out.fold_lines.back().back() - hinge.front()).norm() == 0.0)
-                out.fold_lines.back().insert(out.fold_lines.back().end(), hinge.begin() + 1, hinge.end());
+                out.fold_lines.back().insert(out.fold_lines.back().end(), hinge.begin() + 1,
+                                             hinge.end());
             else
                 out.fold_lines.push_back(std::move(hinge));
             last_fold_piece = wt.piece;
@@ -602,11 +615,13 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
             if (e.seam < 0) continue;
             SeamEdges& se = res.seams[e.seam];
             const OutlinePiece& pc = in.parts[i].pieces[e.piece];
-            const bool on_a = se.part_a == res.parts[i].id && (se.part_b != se.part_a || !pc.reversed);
+            const bool on_a =
+                se.part_a == res.parts[i].id && (se.part_b != se.part_a || !pc.reversed);
             std::vector<Vec2>& dst = on_a ? se.on_a : se.on_b;
             double& len = se.length_mm[on_a ? 0 : 1];
             dst.insert(dst.end(), e.points.begin(), e.points.end());
-            for (size_t k = 1; k < e.points.size(); ++k) len += (e.points[k] - e.points[k - 1]).norm();
+            for (size_t k = 1; k < e.points.size(); ++k)
+                len += (e.points[k] - e.points[k - 1]).norm();
         }
 
     // 6. Metrics.

@@ -135,31 +135,31 @@ enum class LabelKind {
 /// A text on the page. Its box is the text's cap-height box with a small padding.
 struct Label {
     LabelKind kind = LabelKind::Part;
-    std::string text;       ///< UTF-8
-    int seam = -1;          ///< seam id (seam labels; −1 for a ring cut's)
-    Vec2 center;            ///< page mm
-    double angle = 0.0;     ///< text direction, radians clockwise from +x on the page
-    double size_mm = 0.0;   ///< font size
+    std::string text;             ///< UTF-8
+    int seam = -1;                ///< seam id (seam labels; −1 for a ring cut's)
+    Vec2 center;                  ///< page mm
+    double angle = 0.0;           ///< text direction, radians clockwise from +x on the page
+    double size_mm = 0.0;         ///< font size
     std::array<Vec2, 4> corners;  ///< the rotated box, page mm
     std::array<double, 4> box{};  ///< axis-aligned bounds of `corners`: x0, y0, x1, y1
 };
 
 /// One trapezoid of a glue tab strip.
 struct Tab {
-    int seam = -1;    ///< seam id; −1 for a ring cut
-    int piece = -1;   ///< index of the outline piece it is attached to
+    int seam = -1;   ///< seam id; −1 for a ring cut
+    int piece = -1;  ///< index of the outline piece it is attached to
     /// Closed polygon, page mm, no repeated last point: the hinge points (shared with the part's
     /// outline) followed by the two outer corners.
     std::vector<Vec2> polygon;
-    int hinge_points = 0;   ///< the first hinge_points points of `polygon` are the hinge
-    bool reduced = false;   ///< narrowed or shortened to avoid an overlap
+    int hinge_points = 0;  ///< the first hinge_points points of `polygon` are the hinge
+    bool reduced = false;  ///< narrowed or shortened to avoid an overlap
 };
 
 /// A seam edge of a placed part: where it is printed and what happens there.
 struct PlacedEdge {
-    int seam = -1;       ///< seam id; −1 for a ring cut
-    int piece = -1;      ///< index of the outline piece
-    int neighbor = -1;   ///< part on the other side (−1: mesh border; itself: ring cut)
+    int seam = -1;             ///< seam id; −1 for a ring cut
+    int piece = -1;            ///< index of the outline piece
+    int neighbor = -1;         ///< part on the other side (−1: mesh border; itself: ring cut)
     std::vector<Vec2> points;  ///< page mm, in loop direction
     bool has_tab = false;      ///< a tab strip is attached here (the hinges are fold lines)
 };
@@ -167,12 +167,12 @@ struct PlacedEdge {
 /// A part placed on a page with its tabs and labels.
 struct PlacedPart {
     int id = -1;
-    int page = 0;            ///< sheet index, 0-based
-    double rotation = 0.0;   ///< radians, clockwise on the page, applied to the flat outline
+    int page = 0;           ///< sheet index, 0-based
+    double rotation = 0.0;  ///< radians, clockwise on the page, applied to the flat outline
     /// Loops in page mm: outer first, then holes (same order and points as the input).
     std::vector<std::vector<Vec2>> loops;
     std::vector<Tab> tabs;
-    std::vector<Label> labels;  ///< the part number first (if placed), then seam labels
+    std::vector<Label> labels;      ///< the part number first (if placed), then seam labels
     std::vector<PlacedEdge> edges;  ///< one per outline piece, same order
     /// Closed cut contours (page mm): each loop with its tabs' outer edges spliced in.
     std::vector<std::vector<Vec2>> cut_contours;
@@ -193,24 +193,24 @@ struct SeamEdges {
 
 /// Why a seam has no tab or a shorter one.
 struct TabIssue {
-    int seam = -1;     ///< −1 for a ring cut
-    int part = -1;     ///< part that would carry it
+    int seam = -1;  ///< −1 for a ring cut
+    int part = -1;  ///< part that would carry it
     bool dropped = false;
     std::string reason;
 };
 
 struct LayoutMetrics {
-    int pages = 0;              ///< sheets (the PDF has twice as many with instructions on the back)
-    int overlaps = 0;           ///< pairs of parts, tabs and labels with a common area (check_layout)
-    double paper_used = 0.0;    ///< area of parts and tabs / area of the sheets used, [0, 1]
-    int tabs = 0;               ///< tab strips made (one per glued seam or ring cut)
-    int tab_pieces = 0;         ///< trapezoids
-    int tabs_shortened = 0;     ///< strips with a trapezoid narrowed, shortened or left out
-    int tabs_dropped = 0;       ///< glued seams that got no tab at all
+    int pages = 0;            ///< sheets (the PDF has twice as many with instructions on the back)
+    int overlaps = 0;         ///< pairs of parts, tabs and labels with a common area (check_layout)
+    double paper_used = 0.0;  ///< area of parts and tabs / area of the sheets used, [0, 1]
+    int tabs = 0;             ///< tab strips made (one per glued seam or ring cut)
+    int tab_pieces = 0;       ///< trapezoids
+    int tabs_shortened = 0;   ///< strips with a trapezoid narrowed, shortened or left out
+    int tabs_dropped = 0;     ///< glued seams that got no tab at all
     int labels_placed = 0;
-    int labels_skipped = 0;     ///< part numbers or seam labels that found no room
-    int labels_shrunk = 0;      ///< placed below their nominal size or without the seam id
-    int outside_margins = 0;    ///< items not inside the printable area (check_layout)
+    int labels_skipped = 0;   ///< part numbers or seam labels that found no room
+    int labels_shrunk = 0;    ///< placed below their nominal size or without the seam id
+    int outside_margins = 0;  ///< items not inside the printable area (check_layout)
 };
 
 struct LayoutResult {

@@ -22,7 +22,7 @@ namespace {
 constexpr double kPtPerMm = 72.0 / 25.4;
 
 class CairoCanvas : public Canvas {
-public:
+  public:
     // PDF: every page into one surface. PNG: one page into an image surface.
     enum class Kind { Pdf, Png };
 
@@ -36,7 +36,8 @@ public:
                 surface_ = cairo_pdf_surface_create(path_.c_str(), w * kPtPerMm, h * kPtPerMm);
                 check(cairo_surface_status(surface_));
                 cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_CREATE_DATE, "none");
-                cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_TITLE, "papercraft kit");
+                cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_TITLE,
+                                               "papercraft kit");
                 cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_CREATOR, "papercraft");
                 cr_ = cairo_create(surface_);
             } else {
@@ -46,8 +47,9 @@ public:
             cairo_scale(cr_, kPtPerMm, kPtPerMm);
         } else {
             const double px = dpi_ / 25.4;
-            surface_ = cairo_image_surface_create(CAIRO_FORMAT_RGB24, static_cast<int>(std::ceil(w * px)),
-                                                  static_cast<int>(std::ceil(h * px)));
+            surface_ =
+                cairo_image_surface_create(CAIRO_FORMAT_RGB24, static_cast<int>(std::ceil(w * px)),
+                                           static_cast<int>(std::ceil(h * px)));
             check(cairo_surface_status(surface_));
             cr_ = cairo_create(surface_);
             cairo_set_source_rgb(cr_, 1, 1, 1);
@@ -60,7 +62,8 @@ public:
         cairo_font_options_set_hint_metrics(fo, CAIRO_HINT_METRICS_OFF);
         cairo_set_font_options(cr_, fo);
         cairo_font_options_destroy(fo);
-        cairo_select_font_face(cr_, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+        cairo_select_font_face(cr_, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+                               CAIRO_FONT_WEIGHT_NORMAL);
         cairo_set_line_join(cr_, CAIRO_LINE_JOIN_ROUND);
         cairo_set_line_cap(cr_, CAIRO_LINE_CAP_BUTT);
     }
@@ -120,7 +123,7 @@ public:
         check(st);
     }
 
-private:
+  private:
     void path(const std::vector<Vec2>& pts, bool closed) {
         cairo_move_to(cr_, pts[0].x(), pts[0].y());
         for (size_t k = 1; k < pts.size(); ++k) cairo_line_to(cr_, pts[k].x(), pts[k].y());

@@ -25,7 +25,7 @@ struct Pen {
 };
 
 class Canvas {
-public:
+  public:
     virtual ~Canvas() = default;
     /// Starts a page of the given size.
     virtual void begin_page(double width_mm, double height_mm) = 0;
@@ -33,7 +33,8 @@ public:
     virtual void polyline(Layer layer, const std::vector<Vec2>& points, bool closed,
                           const Pen& pen) = 0;
     /// Fills a region (loops filled even-odd), no stroke.
-    virtual void fill(Layer layer, const std::vector<std::vector<Vec2>>& loops, const Rgb& color) = 0;
+    virtual void fill(Layer layer, const std::vector<std::vector<Vec2>>& loops,
+                      const Rgb& color) = 0;
     /// Draws UTF-8 text in DejaVu Sans, `size_mm` font size, its advance centred on `center`
     /// along the direction `angle` (radians, clockwise) and its baseline
     /// kBaselineBelowCenterEm · size below `center` (so digits' ink is centred there).
@@ -45,7 +46,7 @@ public:
 
 /// Keeps every primitive, page by page, for tests.
 class RecordingCanvas : public Canvas {
-public:
+  public:
     struct Polyline {
         Layer layer;
         std::vector<Vec2> points;
@@ -73,7 +74,8 @@ public:
     };
 
     void begin_page(double width_mm, double height_mm) override;
-    void polyline(Layer layer, const std::vector<Vec2>& points, bool closed, const Pen& pen) override;
+    void polyline(Layer layer, const std::vector<Vec2>& points, bool closed,
+                  const Pen& pen) override;
     void fill(Layer layer, const std::vector<std::vector<Vec2>>& loops, const Rgb& color) override;
     void text(Layer layer, const std::string& utf8, const Vec2& center, double angle,
               double size_mm, const Rgb& color) override;

@@ -62,13 +62,16 @@ void draw_page(const LayoutResult& L, int pdf_page, Canvas& canvas, const PageSt
         if (style.fill_tabs && !duplex)
             for (const PlacedPart& p : L.parts)
                 if (p.page == sheet)
-                    for (const Tab& t : p.tabs) canvas.fill(Layer::Print, {t.polygon}, style.tab_fill);
+                    for (const Tab& t : p.tabs)
+                        canvas.fill(Layer::Print, {t.polygon}, style.tab_fill);
         for (const PlacedPart& p : L.parts)
             if (p.page == sheet)
-                for (const auto& f : p.fold_lines) canvas.polyline(Layer::Fold, f, false, style.fold);
+                for (const auto& f : p.fold_lines)
+                    canvas.polyline(Layer::Fold, f, false, style.fold);
         for (const PlacedPart& p : L.parts)
             if (p.page == sheet)
-                for (const auto& c : p.cut_contours) canvas.polyline(Layer::Cut, c, true, style.cut);
+                for (const auto& c : p.cut_contours)
+                    canvas.polyline(Layer::Cut, c, true, style.cut);
     }
     if ((!duplex || back) && L.legend_mm > 0.0) {
         const std::string sheet_name =
@@ -81,8 +84,8 @@ void draw_page(const LayoutResult& L, int pdf_page, Canvas& canvas, const PageSt
                   : std::string("grey: glue tabs, fold back on the dashed lines, glue under the "
                                 "neighbour"));
         const double room = L.page_width_mm - 2.0 * L.margin_mm;
-        const double size = std::min({style.legend_size_mm, 0.9 * L.legend_mm,
-                                      room / std::max(text_width_em(text), 1e-9)});
+        const double size = std::min(
+            {style.legend_size_mm, 0.9 * L.legend_mm, room / std::max(text_width_em(text), 1e-9)});
         canvas.text(Layer::Print, text,
                     Vec2(L.page_width_mm / 2.0, L.page_height_mm - L.margin_mm - L.legend_mm / 2.0),
                     0.0, size, style.legend);
@@ -122,7 +125,9 @@ std::string num(double v) {
 }
 
 std::string color(const Rgb& c) {
-    auto byte = [](double x) { return static_cast<int>(std::lround(std::clamp(x, 0.0, 1.0) * 255)); };
+    auto byte = [](double x) {
+        return static_cast<int>(std::lround(std::clamp(x, 0.0, 1.0) * 255));
+    };
     char buf[8];
     std::snprintf(buf, sizeof buf, "#%02x%02x%02x", byte(c.r), byte(c.g), byte(c.b));
     return buf;
@@ -132,11 +137,20 @@ std::string escape(const std::string& s) {
     std::string out;
     for (char ch : s) {
         switch (ch) {
-            case '&': out += "&amp;"; break;
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '"': out += "&quot;"; break;
-            default: out += ch;
+            case '&':
+                out += "&amp;";
+                break;
+            case '<':
+                out += "&lt;";
+                break;
+            case '>':
+                out += "&gt;";
+                break;
+            case '"':
+                out += "&quot;";
+                break;
+            default:
+                out += ch;
         }
     }
     return out;
@@ -155,7 +169,7 @@ std::string path_data(const std::vector<Vec2>& pts, bool closed) {
 }
 
 class SvgCanvas : public Canvas {
-public:
+  public:
     explicit SvgCanvas(std::ostream& out) : out_(out) {}
 
     void begin_page(double w, double h) override {
@@ -166,8 +180,9 @@ public:
     void polyline(Layer layer, const std::vector<Vec2>& pts, bool closed, const Pen& pen) override {
         if (pts.size() < 2) return;
         std::string& g = groups_[static_cast<int>(layer)];
-        g += "<path d=\"" + path_data(pts, closed) + "\" fill=\"none\" stroke=\"" + color(pen.color) +
-             "\" stroke-width=\"" + num(pen.width_mm) + "\" stroke-linejoin=\"round\"";
+        g += "<path d=\"" + path_data(pts, closed) + "\" fill=\"none\" stroke=\"" +
+             color(pen.color) + "\" stroke-width=\"" + num(pen.width_mm) +
+             "\" stroke-linejoin=\"round\"";
         if (!pen.dash_mm.empty()) {
             g += " stroke-dasharray=\"";
             for (size_t k = 0; k < pen.dash_mm.size(); ++k) {
@@ -211,7 +226,7 @@ public:
         out_ << "</svg>\n";
     }
 
-private:
+  private:
     std::ostream& out_;
     double w_ = 0.0, h_ = 0.0;
     std::string groups_[3];
@@ -228,7 +243,8 @@ void write_file(const std::filesystem::path& path, const std::string& what,
 
 }  // namespace
 
-void write_page_svg(std::ostream& out, const LayoutResult& L, int pdf_page, const PageStyle& style) {
+void write_page_svg(std::ostream& out, const LayoutResult& L, int pdf_page,
+                    const PageStyle& style) {
     SvgCanvas canvas(out);
     draw_page(L, pdf_page, canvas, style);
 }
@@ -302,7 +318,8 @@ nlohmann::json layout_to_json(const LayoutResult& L) {
     }
     json issues = json::array();
     for (const TabIssue& t : L.tab_issues)
-        issues.push_back({{"seam", t.seam}, {"part", t.part}, {"dropped", t.dropped}, {"reason", t.reason}});
+        issues.push_back(
+            {{"seam", t.seam}, {"part", t.part}, {"dropped", t.dropped}, {"reason", t.reason}});
     const LayoutMetrics& m = L.metrics;
     return {{"version", 1},
             {"paper",

@@ -12,10 +12,9 @@
 
 #include <filesystem>
 #include <iosfwd>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "papercraft/layout/layout.hpp"
 #include "papercraft/render/canvas.hpp"
@@ -32,7 +31,7 @@ struct PageStyle {
     Rgb seam_label{0.0, 0.0, 0.0};
     Rgb legend{0.35, 0.35, 0.35};
     double legend_size_mm = 2.2;  ///< largest legend font size (it shrinks to fit the width)
-    double png_dpi = 100.0;  ///< PNG previews, (10, 1200]
+    double png_dpi = 100.0;       ///< PNG previews, (10, 1200]
 
     /// Throws InvalidOptionError.
     void validate() const;
@@ -43,7 +42,8 @@ std::string page_file_name(const std::string& stem, int pdf_page, const std::str
 
 /// Draws PDF page `pdf_page` (0-based, < pdf_page_count(layout)) onto the canvas, between one
 /// begin_page and one end_page.
-void draw_page(const LayoutResult& layout, int pdf_page, Canvas& canvas, const PageStyle& style = {});
+void draw_page(const LayoutResult& layout, int pdf_page, Canvas& canvas,
+               const PageStyle& style = {});
 
 /// All pages in one PDF. Throws IoError.
 void write_pdf(const std::filesystem::path& path, const LayoutResult& layout,

@@ -99,7 +99,8 @@ PartLabels place_labels(const Loops& part, const std::string& number,
             const std::vector<Vec2>& pts = edges[e].points;
             if (pts.size() < 2) continue;
             std::vector<double> cum(pts.size(), 0.0);
-            for (size_t k = 1; k < pts.size(); ++k) cum[k] = cum[k - 1] + (pts[k] - pts[k - 1]).norm();
+            for (size_t k = 1; k < pts.size(); ++k)
+                cum[k] = cum[k - 1] + (pts[k] - pts[k - 1]).norm();
             const double total = cum.back();
             bool done = false;
             for (size_t ti = 0; ti < edges[e].texts.size() && !done; ++ti) {
@@ -117,7 +118,8 @@ PartLabels place_labels(const Loops& part, const std::string& number,
                         const Vec2 q = (a + b) / 2.0;
                         double lift = 0.0;
                         for (size_t k = 0; k < pts.size(); ++k)
-                            if (cum[k] > s0 && cum[k] < s1) lift = std::max(lift, (pts[k] - q).dot(nu));
+                            if (cum[k] > s0 && cum[k] < s1)
+                                lift = std::max(lift, (pts[k] - q).dot(nu));
                         TextBox box;
                         box.text = text;
                         box.size_mm = seam_sizes[si];
@@ -126,7 +128,9 @@ PartLabels place_labels(const Loops& part, const std::string& number,
                         box.center = q + nu * (lift + p.gap_mm + wh.y() / 2.0);
                         // Readable: never right to left; vertical text reads upwards.
                         // (Within 3° of vertical counts as vertical.)
-                        box.dir = (d.x() < -0.05 || (std::abs(d.x()) <= 0.05 && d.y() < 0)) ? Vec2(-d) : d;
+                        box.dir = (d.x() < -0.05 || (std::abs(d.x()) <= 0.05 && d.y() < 0))
+                                      ? Vec2(-d)
+                                      : d;
                         if (!free(box)) continue;
                         taken.add({box_loop(box)});
                         out.edge_labels[e] = box;

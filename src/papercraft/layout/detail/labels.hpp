@@ -16,8 +16,8 @@ struct LabelParams {
     double seam_min_mm = 1.6;
     double part_max_mm = 12.0;
     double part_min_mm = 2.4;
-    double gap_mm = 0.7;     ///< seam label to its edge
-    double inset_mm = 0.3;   ///< any label to the cut line
+    double gap_mm = 0.7;        ///< seam label to its edge
+    double inset_mm = 0.3;      ///< any label to the cut line
     double clearance_mm = 0.1;  ///< between two labels
 };
 

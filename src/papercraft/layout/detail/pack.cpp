@@ -27,16 +27,17 @@ struct Run {
 };
 
 struct Raster {
-    int width = 0, height = 0;     // cells
+    int width = 0, height = 0;  // cells
     std::vector<std::vector<Run>> rows;
     long cells = 0;
-    Box box;                       // the rotated shape's exact bounds
+    Box box;  // the rotated shape's exact bounds
     double rotation = 0.0;
 };
 
 class PageGrid {
-public:
-    PageGrid(int cols, int rows) : cols_(cols), words_((cols + 63) / 64), bits_(static_cast<size_t>(rows) * words_, 0) {}
+  public:
+    PageGrid(int cols, int rows)
+        : cols_(cols), words_((cols + 63) / 64), bits_(static_cast<size_t>(rows) * words_, 0) {}
 
     // First set bit in [lo, hi] of row y, or −1.
     int first_set(int y, int lo, int hi) const {
@@ -64,7 +65,7 @@ public:
         for (int c = lo; c <= hi; ++c) row[c >> 6] |= uint64_t(1) << (c & 63);
     }
 
-private:
+  private:
     int cols_;
     int words_;
     std::vector<uint64_t> bits_;
@@ -130,7 +131,8 @@ struct Spot {
 
 // Lowest-then-leftmost free offset of `r` on `page` with j ≥ min_j (and i < max_i_at_min_j on
 // row min_j), or none.
-Spot search(const PageGrid& page, const Raster& r, int imax, int jmax, int min_j, int max_i_at_min_j) {
+Spot search(const PageGrid& page, const Raster& r, int imax, int jmax, int min_j,
+            int max_i_at_min_j) {
     int hint = 0;  // raster row that collided last
     for (int j = jmax; j >= std::max(min_j, 0); --j) {
         const int ilimit = j == min_j ? std::min(imax, max_i_at_min_j - 1) : imax;
@@ -179,14 +181,16 @@ std::vector<Placement> pack(const std::vector<PackItem>& items, const PackParams
     for (size_t k = 0; k < items.size(); ++k) area[k] = region_area(items[k].shape);
     std::vector<size_t> order(items.size());
     std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return area[a] > area[b]; });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return area[a] > area[b]; });
 
     std::vector<Placement> out(items.size());
     std::vector<Page> pages;
     for (size_t k : order) {
         std::vector<Raster> rasters;
         for (double rot : items[k].rotations)
-            if (fits_page(items[k].shape, rot, p)) rasters.push_back(rasterize(items[k].shape, rot, p, pad));
+            if (fits_page(items[k].shape, rot, p))
+                rasters.push_back(rasterize(items[k].shape, rot, p, pad));
         PAPERCRAFT_ASSERT(!rasters.empty(), "pack: an item fits no page");
 
         auto try_page = [&](const Page& page, Spot& best, int& best_r) {
@@ -200,8 +204,10 @@ std::vector<Placement> pack(const std::vector<PackItem>& items, const PackParams
                 if (imax < 0 || jmax < 0) continue;
                 const int min_j = best.found() ? best.j : 0;
                 const int max_i = best.found() ? best.i : imax + 1;
-                const Spot s = search(page.grid, r, imax, jmax, min_j, best.found() ? max_i : imax + 1);
-                if (s.found() && (!best.found() || s.j > best.j || (s.j == best.j && s.i < best.i))) {
+                const Spot s =
+                    search(page.grid, r, imax, jmax, min_j, best.found() ? max_i : imax + 1);
+                if (s.found() &&
+                    (!best.found() || s.j > best.j || (s.j == best.j && s.i < best.i))) {
                     best = s;
                     best_r = static_cast<int>(ri);
                 }

@@ -14,8 +14,8 @@ struct PackParams {
     double page_width_mm = 210.0;
     double page_height_mm = 297.0;
     double margin_mm = 10.0;
-    double gap_mm = 2.0;         ///< shapes on a page end up at least this far apart
-    double resolution_mm = 0.5;  ///< raster cell size
+    double gap_mm = 2.0;             ///< shapes on a page end up at least this far apart
+    double resolution_mm = 0.5;      ///< raster cell size
     double reserve_bottom_mm = 0.0;  ///< kept free at the bottom of the printable area
 };
 
@@ -23,7 +23,7 @@ struct PackItem {
     /// The region to place, any position: loops filled even-odd (a part, its holes and its tabs,
     /// which only touch it); its exact points bound it on the page.
     Loops shape;
-    std::vector<double> rotations; ///< counter-clockwise, radians; tried in this order
+    std::vector<double> rotations;  ///< counter-clockwise, radians; tried in this order
 };
 
 /// Where an item went: its points p go to rotate(p, rotation) + translation on page `page`.

@@ -3,9 +3,8 @@
 // positive, holes negative) for non-zero unions.
 #include "papercraft/layout/detail/polygon.hpp"
 
-#include <clipper.hpp>
-
 #include <algorithm>
+#include <clipper.hpp>
 #include <cmath>
 #include <queue>
 
@@ -40,7 +39,8 @@ Loops to_loops(const cl::Paths& paths) {
         Loop l;
         l.reserve(path.size());
         for (const cl::IntPoint& p : path)
-            l.emplace_back(static_cast<double>(p.X) / kGridPerMm, static_cast<double>(p.Y) / kGridPerMm);
+            l.emplace_back(static_cast<double>(p.X) / kGridPerMm,
+                           static_cast<double>(p.Y) / kGridPerMm);
         loops.push_back(std::move(l));
     }
     return loops;

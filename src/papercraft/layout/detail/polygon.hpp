@@ -10,8 +10,8 @@
 
 namespace papercraft::layout_detail {
 
-using Loop = std::vector<Vec2>;  ///< closed polygon, no repeated last point
-using Loops = std::vector<Loop>; ///< a region: loops filled even-odd (outer + holes)
+using Loop = std::vector<Vec2>;   ///< closed polygon, no repeated last point
+using Loops = std::vector<Loop>;  ///< a region: loops filled even-odd (outer + holes)
 
 /// The Clipper grid: coordinates are rounded to this many units per millimetre (1 µm).
 inline constexpr double kGridPerMm = 1000.0;
@@ -74,7 +74,7 @@ Vec2 rotate(const Vec2& p, double angle);
 /// A region kept on the Clipper grid for repeated tests against small polygons (the tabs and
 /// labels of one part).
 class Region {
-public:
+  public:
     Region();
     explicit Region(const Loops& region);
     ~Region();
@@ -89,7 +89,7 @@ public:
     double area_outside(const Loops& other) const;
     const Box& box() const { return box_; }
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
     Box box_;

@@ -34,11 +34,11 @@ struct LocalTab {
 /// The strip of one edge.
 struct Strip {
     std::vector<LocalTab> tabs;
-    int stretches = 0;         ///< trapezoids a full strip would have
-    int missing = 0;           ///< stretches left without a trapezoid
-    int reduced = 0;           ///< trapezoids made smaller than nominal
-    double nominal_area = 0.0; ///< mm², of the nominal trapezoids
-    double area = 0.0;         ///< mm², of the trapezoids made
+    int stretches = 0;          ///< trapezoids a full strip would have
+    int missing = 0;            ///< stretches left without a trapezoid
+    int reduced = 0;            ///< trapezoids made smaller than nominal
+    double nominal_area = 0.0;  ///< mm², of the nominal trapezoids
+    double area = 0.0;          ///< mm², of the trapezoids made
     /// Fraction of the nominal area kept, 1 when the edge needs no tab area (empty strip).
     double kept() const { return nominal_area > 0.0 ? area / nominal_area : 0.0; }
 };
