@@ -38,3 +38,20 @@ target_compile_definitions(io_test PRIVATE
 papercraft_add_test(preprocess_test
   SOURCES preprocess/repair_test.cpp preprocess/shared_meshes_test.cpp
   DEPS papercraft::preprocess papercraft::io)
+
+papercraft_add_test(layout_test
+  SOURCES layout/layout_test.cpp layout/detail_test.cpp
+  DEPS papercraft::layout)
+
+papercraft_add_test(render_test
+  SOURCES render/pages_test.cpp
+  DEPS papercraft::render nlohmann_json::nlohmann_json)
+
+# A sample kit for looking at the pages and timing the layout (not a test).
+add_executable(kit_demo render/kit_demo.cpp)
+target_link_libraries(kit_demo PRIVATE papercraft::render papercraft_test_support papercraft_warnings)
+
+# The adapter from UnfoldResult/SeamGraph: needs the unfold library (io and surface merged).
+papercraft_add_test(layout_unfold_test
+  SOURCES layout/from_unfold_test.cpp
+  DEPS papercraft::layout_unfold)
