@@ -1,1 +1,29 @@
-# Benchmarks (Google Benchmark micro-benchmarks and the quality/speed table) live here.
+# Benchmarks: the CGAL VSA comparison program, the Google Benchmark micro-benchmarks, and (in
+# run_benchmarks.py) the quality/speed table of docs/benchmarks.md. This folder is only added
+# when PAPERCRAFT_BUILD_BENCH is ON (top-level CMakeLists.txt), so nothing here is required to
+# build the library or the program.
+
+find_package(benchmark REQUIRED)
+find_package(CGAL REQUIRED)
+
+# vsa_compare: CGAL's Variational Shape Approximation on a mesh, one JSON line of time and error.
+# CGAL is header-only and slow to compile: keep it to this one translation unit, and never link
+# it into the library. Build alone with
+#   cmake --build --preset release --target vsa_compare
+add_executable(vsa_compare vsa_compare.cpp)
+target_link_libraries(vsa_compare PRIVATE CGAL::CGAL papercraft_warnings)
+
+# papercraft_add_benchmark(NAME SOURCES ... DEPS ...): one Google Benchmark executable in
+# build/<preset>/bin, with benchmark_main (no main() needed in the sources).
+function(papercraft_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark benchmark::benchmark_main
+                        papercraft_warnings)
+endfunction()
+
+# Micro-benchmarks, one per stage, are added here by the stages' owners, e.g.
+#   papercraft_add_benchmark(bench_surface SOURCES surface_bench.cpp DEPS papercraft::surface)
+#   papercraft_add_benchmark(bench_segment SOURCES segment_bench.cpp DEPS papercraft::segment)
+# Their results go in the hand-written section of docs/benchmarks.md (between the
+# <!-- manual --> and <!-- /manual --> markers), which run_benchmarks.py keeps as it is.
