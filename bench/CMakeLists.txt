@@ -27,3 +27,13 @@ endfunction()
 #   papercraft_add_benchmark(bench_segment SOURCES segment_bench.cpp DEPS papercraft::segment)
 # Their results go in the hand-written section of docs/benchmarks.md (between the
 # <!-- manual --> and <!-- /manual --> markers), which run_benchmarks.py keeps as it is.
+
+# The runner's own tests (a fake papercraft; no build products needed).
+if(PAPERCRAFT_BUILD_TESTS)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME bench_runner_test
+             COMMAND Python3::Interpreter -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}
+                     -p "test_*.py")
+  endif()
+endif()

@@ -13,9 +13,9 @@ inputs only; papercraft's own readers live in src/papercraft/io.
 Scaling: `subdivide` splits every triangle into four at its edge midpoints (the surface does not
 change, the face count is multiplied by 4); `cluster_decimate` snaps vertices to a regular grid
 and keeps one vertex per occupied cell at the mean of its members (Rossignac-Borrel vertex
-clustering), dropping faces that collapse and duplicate faces. `decimate_to` bisects the cell
-size for the face count closest to a target. All of it is deterministic: the same input gives
-byte-identical output.
+clustering), dropping faces that collapse, duplicate faces, and face pairs that collapsed onto
+each other with opposite orientations. `decimate_to` bisects the cell size for the face count
+closest to a target. All of it is deterministic: the same input gives byte-identical output.
 """
 
 import argparse
@@ -340,16 +340,19 @@ def cluster_decimate(V, F, cell):
             s[3] += 1
             vmap[i] = c
     V2 = [(s[0] / s[3], s[1] / s[3], s[2] / s[3]) for s in sums]
-    F2, seen = [], set()
+    # A face is kept once (as its rotation starting at its smallest index, which keeps its
+    # orientation); a face that also appears reversed is where two sheets collapsed onto each
+    # other, and both copies are dropped, which avoids most non-manifold edges.
+    kept = {}
     for a, b, c in F:
         a, b, c = vmap[a], vmap[b], vmap[c]
         if a == b or b == c or a == c:
             continue
-        key = tuple(sorted((a, b, c)))
-        if key in seen:
-            continue
-        seen.add(key)
-        F2.append((a, b, c))
+        kept.setdefault(min((a, b, c), (b, c, a), (c, a, b)), None)
+    F2 = []
+    for a, b, c in kept:
+        if min((a, c, b), (c, b, a), (b, a, c)) not in kept:
+            F2.append((a, b, c))
     return compact(V2, F2)
 
 
