@@ -522,13 +522,14 @@ def evaluate_targets(results):
         partial.update(s.get("skipped_stages") or [])
     t = {"target": "peak memory < %g KB per input face + %g MB" % (TARGET_MEMORY_KB_PER_FACE,
                                                                     TARGET_MEMORY_BASE_MB),
-         "unit": "MB"}
+         "unit": "MiB"}
     if worst is None:
         t.update(status="NOT MEASURED", measured=None, note="no successful run")
     else:
         t.update(status="MET" if worst[0] < 1 else "MISSED", measured=worst[2],
                  limit=worst[3],
-                 note="worst case over %d meshes measured: %s (%d faces), %.0f%% of its limit"
+                 note="worst case over %d meshes measured: %s (%d faces), %.0f%% of its limit "
+                      "(KB read as KiB, MB as MiB)"
                  % (len(rows), worst[1], worst[4], 100 * worst[0]))
         if partial:
             t["partial"] = stage_order(partial)
@@ -542,6 +543,10 @@ def evaluate_targets(results):
 
 def f_num(x, spec="%.3g"):
     return DASH if x is None else spec % x
+
+
+def f_ratio(x):
+    return "%.0f" % x if x >= 100 else "%.2g" % x
 
 
 def f_err(x):
@@ -615,15 +620,18 @@ def render_markdown(results, manual_blocks):
     m = results["machine"]
     o = results["options"]
     out = ["# Benchmarks", ""]
-    out.append("Produced by `%s` on %s (UTC), %s build. Raw figures: `bench/results.json`. "
+    out.append("Produced by `%s` on %s (UTC), %s build, in %.0f s. Raw figures: `%s`. "
                "Do not edit by hand, except between the `manual` markers at the end, which the "
                "runner keeps." % (o["command"], m["date_utc"].replace("+00:00", ""),
-                                  m["build_type"] or "?"))
+                                  m["build_type"] or "?", results["elapsed_s"],
+                                  o["results_file"]))
     out.append("")
-    out.append("Machine: %s, %d cores usable (%s in all), %s GB RAM, load average %.2f at the "
-               "start; Linux %s; %s; CGAL %s. Commit `%s`%s (branch `%s`); %s."
+    out.append("Machine: %s, %d cores usable (%s in all), %s GB RAM, 1-minute load average "
+               "%.1f at the start and %.1f at the end (other work on the machine slows the "
+               "figures down); Linux %s; %s; CGAL %s. Commit `%s`%s (branch `%s`); %s."
                % (m["cpu_model"] or "unknown CPU", m["nproc"], m["cpu_count"],
-                  m["memory_gb"], m["load_average_start"][0], m["kernel"],
+                  m["memory_gb"], m["load_average_start"][0], m["load_average_end"][0],
+                  m["kernel"],
                   m["compiler"] or "compiler unknown", m["cgal_version"] or "?",
                   m["git_head"][:12], " with uncommitted changes" if m["git_dirty"] else "",
                   m["git_branch"], m["papercraft_version"] or "papercraft version unknown"))
@@ -685,8 +693,12 @@ def render_markdown(results, manual_blocks):
             ours = v.get("ours") or {}
             seg = seg_time(ours)
             vs = res.get("seconds")
-            ratio = "%.2g" % (ours["wall_s"]["median"] / vs) if vs and ours.get("wall_s") else DASH
-            seg_ratio = "%.2g" % (seg / vs) if vs and seg else DASH
+            ratio = f_ratio(ours["wall_s"]["median"] / vs) if vs and ours.get("wall_s") else DASH
+            seg_ratio = f_ratio(seg / vs) if vs and seg else DASH
+            note = v["why"]
+            if res and res.get("proxies") != res.get("requested_proxies"):
+                note += "; VSA made %s (it keeps one or more per connected component)" \
+                        % res.get("proxies")
             rows.append([v["mesh"], f_num(res.get("faces") or ours.get("faces"), "%d"),
                          f_num(ours.get("parts"), "%d"),
                          f_num(res.get("proxies"), "%d") if res else DASH,
@@ -694,7 +706,7 @@ def render_markdown(results, manual_blocks):
                          f_num(vs, "%.3g"), ratio, seg_ratio,
                          f_ours_error(ours, "rms"), f_err(res.get("rms_error")),
                          f_ours_error(ours, "max"), f_err(res.get("max_error")),
-                         v["why"] if v.get("exit_code") == 0 else
+                         note if v.get("exit_code") == 0 else
                          "exit %s: %s" % (v.get("exit_code"), v.get("message"))])
         out.append(table(["mesh", "faces", "our parts", "VSA proxies", "ours s",
                           "ours segm. s", "VSA s", "ours/VSA", "segm./VSA", "our RMS",
@@ -765,7 +777,7 @@ def render_markdown(results, manual_blocks):
     for t in results["targets"]:
         measured = DASH if t["measured"] is None else (
             "%.3g %s (limit %.0f)" % (t["measured"], t["unit"], t["limit"])
-            if t["unit"] == "MB" else "%.3g %s" % (t["measured"], t["unit"]))
+            if t["unit"] == "MiB" else "%.3g %s" % (t["measured"], t["unit"]))
         note = t["note"]
         if t.get("partial"):
             note += "; **partial pipeline** (skipped: %s), not yet a whole-pipeline figure" \
@@ -908,7 +920,8 @@ def main(argv):
                     "scale_mesh": args.scale_mesh, "vsa_repeat": args.vsa_repeat,
                     "timeout_s": args.timeout, "papercraft": args.papercraft,
                     "papercraft_options": args.papercraft_options,
-                    "shared_dir": args.shared_dir},
+                    "shared_dir": args.shared_dir,
+                    "results_file": os.path.relpath(args.results, ROOT)},
         "notes": notes,
         "meshes": [],
     }
