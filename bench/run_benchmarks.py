@@ -180,13 +180,16 @@ def cgal_demo_meshes(notes):
                if not os.path.isfile(os.path.join(dest, n + ".off"))]
     if missing:
         os.makedirs(dest, exist_ok=True)
-        with tarfile.open(CGAL_DEMO_TARBALL) as tar:
-            for member in tar:
-                name = wanted.get(member.name)
-                if name in missing and member.isfile():
-                    with tar.extractfile(member) as src, \
-                            open(os.path.join(dest, name + ".off"), "wb") as dst:
-                        shutil.copyfileobj(src, dst)
+        try:
+            with tarfile.open(CGAL_DEMO_TARBALL) as tar:
+                for member in tar:
+                    name = wanted.get(member.name)
+                    if name in missing and member.isfile():
+                        with tar.extractfile(member) as src, \
+                                open(os.path.join(dest, name + ".off"), "wb") as dst:
+                            shutil.copyfileobj(src, dst)
+        except (OSError, tarfile.TarError) as e:
+            notes.append("cannot extract from %s: %s" % (CGAL_DEMO_TARBALL, e))
     meshes = []
     for n in CGAL_DEMO_MESHES:
         path = os.path.join(dest, n + ".off")
@@ -204,11 +207,13 @@ def matches(mesh, names):
     return any(n.lower() in keys for n in names)
 
 
+# A generated file `X` has `X.stamp.json`: {"input": what it was made from, "info": {...}}. It
+# is remade when the input (path, size, mtime, mesh_tools version, parameters) changes.
 def _stamp_ok(target, stamp):
     try:
         with open(target + ".stamp.json") as f:
-            return json.load(f) == stamp and os.path.isfile(target)
-    except (OSError, ValueError):
+            return json.load(f).get("input") == stamp and os.path.isfile(target)
+    except (OSError, ValueError, AttributeError):
         return False
 
 
@@ -218,9 +223,14 @@ def _source_stamp(path, **extra):
                 tool_version=mesh_tools.TOOL_VERSION, **extra)
 
 
-def _write_stamp(target, stamp):
+def _write_stamp(target, stamp, **info):
     with open(target + ".stamp.json", "w") as f:
-        json.dump(stamp, f)
+        json.dump({"input": stamp, "info": info}, f)
+
+
+def _stamp_info(target):
+    with open(target + ".stamp.json") as f:
+        return json.load(f).get("info", {})
 
 
 def needs_conversion(path):
@@ -260,11 +270,8 @@ def scaled_mesh(source, faces):
         V, F = mesh_tools.read_mesh(source)
         V, F, recipe = mesh_tools.scale_to(V, F, faces)
         mesh_tools.write_obj(target, V, F, "%s: %s" % (os.path.basename(source), recipe))
-        stamp["recipe"] = recipe
-        stamp["stats"] = mesh_tools.stats(V, F)
-        _write_stamp(target, stamp)
-    with open(target + ".stamp.json") as f:
-        info = json.load(f)
+        _write_stamp(target, stamp, recipe=recipe, stats=mesh_tools.stats(V, F))
+    info = _stamp_info(target)
     return target, info.get("recipe", ""), info.get("stats", {})
 
 
@@ -365,15 +372,21 @@ def summarize(records, report):
 
 def run_vsa(binary, mesh, proxies, repeat, timeout_s):
     cmd = [binary, mesh["path"], "--proxies", str(proxies), "--repeat", str(repeat)]
-    conv = None
+    conv, r = None, None
     if needs_conversion(mesh["path"]):
-        conv = converted_obj(mesh)
-    r = run_child(cmd + (["--obj-from", conv] if conv else []), timeout_s, capture_stdout=True)
+        try:
+            conv = converted_obj(mesh)
+        except (mesh_tools.MeshError, OSError) as e:
+            r = {"exit_code": 3, "wall_s": 0.0, "peak_mb": None, "stdout": "",
+                 "message": "CGAL cannot read it and conversion to OBJ failed: %s" % e}
+    if r is None:
+        r = run_child(cmd + (["--obj-from", conv] if conv else []), timeout_s,
+                      capture_stdout=True)
     if r["exit_code"] == 3 and conv is None:  # CGAL could not read it: try an OBJ copy
         try:
             conv = converted_obj(mesh)
             r = run_child(cmd + ["--obj-from", conv], timeout_s, capture_stdout=True)
-        except mesh_tools.MeshError as e:
+        except (mesh_tools.MeshError, OSError) as e:
             r["message"] += "; conversion to OBJ failed too: %s" % e
     rec = {"command": cmd + (["--obj-from", conv] if conv else []), "exit_code": r["exit_code"],
            "wall_s": r["wall_s"], "peak_mb": r["peak_mb"], "message": r["message"],
