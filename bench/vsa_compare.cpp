@@ -43,6 +43,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <limits>
 #include <sstream>
@@ -85,8 +86,8 @@ std::size_t parse_count(const std::string& flag, const std::string& value, std::
     char* end = nullptr;
     const long long v = std::strtoll(value.c_str(), &end, 10);
     if (value.empty() || *end != '\0' || v < static_cast<long long>(min))
-        fail(kExitUsage, flag + " needs an integer >= " + std::to_string(min) + ", got '" +
-                             value + "'");
+        fail(kExitUsage,
+             flag + " needs an integer >= " + std::to_string(min) + ", got '" + value + "'");
     return static_cast<std::size_t>(v);
 }
 
@@ -105,9 +106,12 @@ Args parse_args(int argc, char** argv) {
             a.proxies = parse_count(arg, value(), 1);
         } else if (arg == "--seeding") {
             const std::string s = value();
-            if (s == "hierarchical") a.seeding = VSA::HIERARCHICAL;
-            else if (s == "incremental") a.seeding = VSA::INCREMENTAL;
-            else fail(kExitUsage, "--seeding is hierarchical or incremental, got '" + s + "'");
+            if (s == "hierarchical")
+                a.seeding = VSA::HIERARCHICAL;
+            else if (s == "incremental")
+                a.seeding = VSA::INCREMENTAL;
+            else
+                fail(kExitUsage, "--seeding is hierarchical or incremental, got '" + s + "'");
         } else if (arg == "--iterations") {
             a.iterations = parse_count(arg, value(), 0);
         } else if (arg == "--relaxations") {
@@ -131,8 +135,8 @@ Args parse_args(int argc, char** argv) {
 
 // Reads `path` into `mesh`; returns how ("direct" or "soup"), or fails with exit code 3.
 std::string read_mesh(const std::string& path, Mesh& mesh) {
-    if (std::FILE* f = std::fopen(path.c_str(), "rb")) std::fclose(f);
-    else fail(kExitInput, path + ": cannot open the file");
+    if (!std::ifstream(path, std::ios::binary).good())
+        fail(kExitInput, path + ": cannot open the file");
     if (CGAL::IO::read_polygon_mesh(path, mesh, CGAL::parameters::verbose(false)) &&
         mesh.number_of_faces() > 0) {
         if (!CGAL::is_triangle_mesh(mesh)) PMP::triangulate_faces(mesh);
@@ -157,7 +161,7 @@ std::string read_mesh(const std::string& path, Mesh& mesh) {
 
 // The plane CGAL's VSA meshing fits to a proxy (fit_plane_area_averaged).
 struct Plane {
-    Vector normal = CGAL::NULL_VECTOR;  // accumulates area-weighted unit normals, then unit
+    Vector normal = CGAL::NULL_VECTOR;    // accumulates area-weighted unit normals, then unit
     Vector centroid = CGAL::NULL_VECTOR;  // accumulates area-weighted centroids, then divided
     double area = 0.0;
 };
@@ -256,8 +260,7 @@ int main(int argc, char** argv) {
         fail(kExitUsage, "--proxies " + std::to_string(args.proxies) + " must be below F/3 = " +
                              std::to_string(num_faces / 3) + " for this mesh");
 
-    auto face_proxy_pm =
-        mesh.add_property_map<FaceIndex, std::size_t>("f:vsa_proxy", 0).first;
+    auto face_proxy_pm = mesh.add_property_map<FaceIndex, std::size_t>("f:vsa_proxy", 0).first;
     std::vector<double> seconds;
     std::size_t num_proxies = 0;
     for (int r = 0; r < args.repeat; ++r) {
@@ -291,10 +294,10 @@ int main(int argc, char** argv) {
     out << "{\"mesh\": " << json_string(args.mesh) << ", \"faces\": " << num_faces
         << ", \"proxies\": " << num_proxies << ", \"seconds\": " << median
         << ", \"rms_error\": " << err.rms << ", \"max_error\": " << err.max
-        << ", \"requested_proxies\": " << args.proxies << ", \"vertices\": "
-        << mesh.number_of_vertices() << ", \"seconds_min\": " << seconds.front()
-        << ", \"seconds_max\": " << seconds.back() << ", \"repeat\": " << args.repeat
-        << ", \"seeding\": \""
+        << ", \"requested_proxies\": " << args.proxies
+        << ", \"vertices\": " << mesh.number_of_vertices()
+        << ", \"seconds_min\": " << seconds.front() << ", \"seconds_max\": " << seconds.back()
+        << ", \"repeat\": " << args.repeat << ", \"seeding\": \""
         << (args.seeding == VSA::HIERARCHICAL ? "hierarchical" : "incremental")
         << "\", \"iterations\": " << args.iterations << ", \"relaxations\": " << args.relaxations
         << ", \"model_size_abs\": " << err.model_size << ", \"read\": \"" << how
