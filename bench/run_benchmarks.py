@@ -652,11 +652,11 @@ def render_markdown(results, manual_blocks):
     extra = " ".join(shlex.quote(a) for a in o["papercraft_options"]) or "(none)"
     out.append("papercraft options: %s. Runs per mesh: %d. Times in seconds (median, with "
                "min–max when the runs differ), memory in MiB (peak resident set of the process, "
-               "largest over the runs; measured with %s). Errors are fractions of L, the longest bounding-box "
-               "side: ᵐ = surface distance to the paper model (`metrics.rms_error`, two-sided, "
-               "Metro-style), ˢ = segmentation error (`metrics.segmentation_rms_error`: over "
-               "vertex–part incidences, distance to the part's surface). "
-               "\"%s\" = not in the report (stage not built yet) or not run."
+               "largest over the runs; measured with %s). Errors are fractions of L, the "
+               "longest bounding-box side: ᵐ = surface distance to the paper model "
+               "(`metrics.rms_error`, two-sided, Metro-style), ˢ = segmentation error "
+               "(`metrics.segmentation_rms_error`: over vertex–part incidences, distance to the "
+               "part's surface). \"%s\" = not in the report (stage not built yet) or not run."
                % (extra, o["runs"], m["memory_method"], DASH))
     if results["notes"]:
         out += [""] + ["- " + n for n in results["notes"]]

@@ -136,7 +136,8 @@ class EndToEndTest(Fixture):
 
     def test_manual_section_is_kept(self):
         md = os.path.join(self.dir, "benchmarks.md")
-        manual = "<!-- manual -->\n## bench_surface\n\n| a | b |\n|---|---|\n| 1 | 2 |\n<!-- /manual -->"
+        manual = ("<!-- manual -->\n## bench_surface\n\n| a | b |\n|---|---|\n| 1 | 2 |\n"
+                  "<!-- /manual -->")
         with open(md, "w") as f:
             f.write("# old\n\nstale table\n\n" + manual + "\n\ntrailing\n")
         text, results = self.main()
