@@ -964,6 +964,14 @@ def main(argv):
             else:
                 entry.update(run_vsa(vsa_bin, mesh, proxies, args.vsa_repeat, args.timeout))
                 entry["requested"] = proxies
+                m = re.search(r"below F/3 = (\d+)", entry.get("message") or "")
+                if entry["exit_code"] == 2 and m and not row["summary"].get("parts") \
+                        and int(m.group(1)) > 1:
+                    # Our face count was unknown, so the fixed count was not clamped: retry.
+                    proxies = int(m.group(1)) - 1
+                    entry["why"] = "our part count unknown; fixed %d" % proxies
+                    entry.update(run_vsa(vsa_bin, mesh, proxies, args.vsa_repeat, args.timeout))
+                    entry["requested"] = proxies
             results["vsa"].append(entry)
             res = entry.get("result")
             log("vsa %-28s %s" % (mesh["name"], "%d proxies, %.3g s, RMS %.4f"
