@@ -904,6 +904,9 @@ def main(argv):
             "--build --preset release) or pass --papercraft" % args.papercraft)
         return 1
     notes = []
+    if os.path.abspath(args.papercraft) != os.path.join(BUILD_DIR, "bin", "papercraft"):
+        notes.append("papercraft binary: %s (not this checkout's build: the commit below is "
+                     "the runner's, not necessarily the binary's)" % args.papercraft)
     vsa_bin = None
     if not args.no_vsa:
         if os.access(args.vsa_compare, os.X_OK):
