@@ -5,9 +5,10 @@ include(GoogleTest)
 # so, when the folder is absent.
 set(PAPERCRAFT_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared folder with test meshes")
 
-add_library(papercraft_test_support STATIC support/test_paths.cpp support/mesh_checks.cpp)
+add_library(papercraft_test_support STATIC support/test_paths.cpp support/mesh_checks.cpp
+            support/shapes.cpp)
 target_include_directories(papercraft_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(papercraft_test_support PUBLIC papercraft::core GTest::gtest)
+target_link_libraries(papercraft_test_support PUBLIC papercraft::core papercraft::surface GTest::gtest)
 target_compile_definitions(papercraft_test_support PRIVATE
   PAPERCRAFT_SHARED_DIR="${PAPERCRAFT_SHARED_DIR}"
   PAPERCRAFT_BINARY_DIR="${CMAKE_BINARY_DIR}")
@@ -55,3 +56,6 @@ target_link_libraries(kit_demo PRIVATE papercraft::render papercraft_test_suppor
 papercraft_add_test(layout_unfold_test
   SOURCES layout/from_unfold_test.cpp
   DEPS papercraft::layout_unfold)
+
+papercraft_add_test(segment_test SOURCES segment/segmentation_test.cpp
+  DEPS papercraft::segment TBB::tbb)

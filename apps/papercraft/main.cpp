@@ -203,7 +203,7 @@ int run_main(int argc, char** argv) {
         std::cerr << "papercraft: " << result.message << '\n';
         return kExitFailed;
     }
-    if (!result.report.skipped_stages.empty()) printer.note(result.report.message);
+    if (!result.report.message.empty()) printer.note(result.report.message);
     printer.note("wrote " + std::to_string(result.written.size()) + " file(s) to " +
                  result.output_dir.string());
     return kExitOk;

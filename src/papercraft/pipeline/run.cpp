@@ -13,6 +13,9 @@
 #include "papercraft/segment/segmentation.hpp"
 #include "papercraft/report/metro.hpp"
 #include "papercraft/unfold/unfold.hpp"
+#include "papercraft/layout/from_unfold.hpp"
+#include "papercraft/layout/layout.hpp"
+#include "papercraft/render/pages.hpp"
 
 #include <tbb/global_control.h>
 #include <tbb/info.h>
@@ -21,9 +24,10 @@ namespace papercraft {
 
 namespace {
 
-// Stages of DESIGN §1 that this build does not have yet, in pipeline order.
+// Stages of DESIGN §1 that this build does not have yet, in pipeline order: the optional
+// preprocessing (symmetry plane, meaningful components).
 const std::vector<std::string>& missing_stages() {
-    static const std::vector<std::string> stages = {"preprocess", "layout", "render"};
+    static const std::vector<std::string> stages = {"preprocess"};
     return stages;
 }
 
@@ -89,7 +93,11 @@ LoadedInput load_input(const PipelineOptions& options) {
                                 " faces is more than --max-faces " +
                                 std::to_string(options.max_faces) +
                                 "; decimate the mesh first or raise --max-faces");
-    in.repaired = repair(raw, {.weld_tolerance = options.weld_tolerance});
+    try {
+        in.repaired = repair(raw, {.weld_tolerance = options.weld_tolerance});
+    } catch (const InvalidInputError& e) {
+        throw InvalidInputError(options.input.string() + ": " + e.what());
+    }
     report_progress(options.progress, "load", 1.0);
 
     const TriMesh& mesh = in.repaired.mesh;
@@ -229,12 +237,44 @@ RunResult run_pipeline(const PipelineOptions& options) {
     for (size_t i = 0; i < report.seams.size(); ++i)
         report.seams[i]["flat_length_abs"] = {unfolded.seam_lengths[i][0], unfolded.seam_lengths[i][1]};
 
+    clock = Stopwatch();
+    const LayoutResult kit = lay_out(
+        layout_input_from(unfolded, seams.graph),
+        {.scale_mm_per_unit = options.size_mm / L,
+         .size_mm = options.size_mm,
+         .paper_name = options.paper.name,
+         .page_width_mm = options.paper.width_mm,
+         .page_height_mm = options.paper.height_mm,
+         .margin_mm = options.margin_mm,
+         .tab_width_mm = options.tab_width_mm,
+         .instructions = options.instructions == Instructions::Back ? InstructionSide::Back
+                                                                    : InstructionSide::Front,
+         .progress = options.progress});
+    report.timings_s.emplace_back("layout", clock.seconds());
+    if (kit.status != LayoutStatus::Ok) {
+        result.status = RunStatus::Failed;
+        result.message = kit.message;
+        return result;
+    }
+    report.metrics["pages"] = kit.metrics.pages;
+    report.metrics["overlaps"] = kit.metrics.overlaps;
+    report.metrics["paper_used"] = kit.metrics.paper_used;
+    report.metrics["tabs"] = kit.metrics.tabs;
+    report.metrics["tabs_shortened"] = kit.metrics.tabs_shortened;
+    report.metrics["tabs_dropped"] = kit.metrics.tabs_dropped;
+    report.metrics["labels_skipped"] = kit.metrics.labels_skipped;
+    report.metrics["outside_margins"] = kit.metrics.outside_margins;
+    for (size_t i = 0; i < report.seams.size() && i < kit.seams.size(); ++i)
+        report.seams[i]["length_mm"] = kit.seams[i].length_mm;
+
     report.skipped_stages = missing_stages();
-    report.timings_s.emplace_back("total", total.seconds());
-    report.peak_memory_mb = peak_memory_mb();
-    report.message += "stages not built yet, skipped: ";
-    for (size_t i = 0; i < report.skipped_stages.size(); ++i)
-        report.message += (i ? ", " : "") + report.skipped_stages[i];
+    if (options.symmetry != SymmetryMode::Off || options.components != 0)
+        report.message += "--symmetry and --components were recorded but not applied: the "
+                          "preprocessing stage is not built yet. ";
+    if (unfolded.overlapping_parts > 0)
+        report.message += std::to_string(unfolded.overlapping_parts) +
+                          " part(s) unroll onto themselves (metrics.overlaps_in_parts); their "
+                          "printed outline overlaps. ";
 
     result.output_dir = options.effective_output_dir();
     OutputDir out(result.output_dir);
@@ -258,6 +298,18 @@ RunResult run_pipeline(const PipelineOptions& options) {
         out.write(stem + "-seams.obj",
                   [&](std::ostream& os) { write_polylines_obj(os, lines, names); });
     }
+    clock = Stopwatch();
+    if (options.formats.count("pdf")) write_pdf(out.staged(stem + ".pdf"), kit);
+    for (int k = 0; k < pdf_page_count(kit); ++k) {
+        if (options.formats.count("svg"))
+            write_page_svg(out.staged(page_file_name(stem, k, "svg")), kit, k);
+        if (options.formats.count("png"))
+            write_page_png(out.staged(page_file_name(stem, k, "png")), kit, k);
+    }
+    write_layout_json(out.staged("layout.json"), kit);
+    report.timings_s.emplace_back("render", clock.seconds());
+    report.timings_s.emplace_back("total", total.seconds());
+    report.peak_memory_mb = peak_memory_mb();
     out.write("report.json", [&](std::ostream& os) { os << to_json(report).dump(2) << '\n'; });
     out.commit();
     result.written = out.names();

@@ -76,7 +76,12 @@ public:
                 const Vec2& b = p[(i + 2) % 3];
                 sq[i] = (a - b).squaredNorm();
                 worst = std::max(worst, std::sqrt(sq[i]) / max_edge_);
-                if (*change_) worst = std::max(worst, (*change_)(a, b) / max_change_);
+                // A change of more than 50 % is not a curved edge but a flat edge that rolls onto
+                // another turn of the surface: splitting cannot mend it, so it does not count.
+                if (*change_) {
+                    const double c = (*change_)(a, b);
+                    if (c < 0.5) worst = std::max(worst, c / max_change_);
+                }
             }
             std::sort(sq, sq + 3);
             const double area2 = (p[1] - p[0]).x() * (p[2] - p[0]).y() -
@@ -158,8 +163,10 @@ FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loop
     CGAL::Delaunay_mesher_2<CDT, RollCriteria> mesher(cdt, criteria);
     try {
         mesher.init(true);
-        while (!mesher.is_refinement_done()) {
-            if (cdt.number_of_vertices() >= max_vertices) {
+        // Refinement is guaranteed to end for the angle bound, not for an arbitrary size field:
+        // the vertex count and the number of steps are both capped.
+        for (size_t steps = 0; !mesher.is_refinement_done(); ++steps) {
+            if (cdt.number_of_vertices() >= max_vertices || steps >= 4 * max_vertices) {
                 out.budget_reached = true;
                 break;
             }

@@ -1,0 +1,142 @@
+// Known answers on generated shapes (issue: "a finely triangulated box gives exactly 6 planes"
+// etc.), the invariants, determinism and thread independence.
+#include "papercraft/segment/segmentation.hpp"
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <map>
+#include <numbers>
+
+#include "support/shapes.hpp"
+
+namespace papercraft {
+namespace {
+
+using test::Shape;
+
+std::map<SurfaceKind, int> kinds(const Segmentation& seg) {
+    std::map<SurfaceKind, int> k;
+    for (const Part& p : seg.parts) ++k[p.kind];
+    return k;
+}
+
+SegmentResult run(const Shape& s, double max_error = 0.01) {
+    const MeshTopology topo(s.mesh);
+    SegmentResult r = segment(s.mesh, topo, {.max_error = max_error});
+    const std::string problem = check_segmentation(s.mesh, topo, r.segmentation, max_error * s.size());
+    EXPECT_TRUE(problem.empty()) << problem;
+    return r;
+}
+
+double angle_between_axes(const Vec3& a, const Vec3& b) {
+    return std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized()))));
+}
+
+TEST(Segmentation, BoxGivesSixPlanes) {
+    const Shape box = test::closed_box(Vec3(1.0, 0.7, 0.4), 12);
+    const SegmentResult r = run(box);
+    ASSERT_EQ(r.segmentation.parts.size(), 6u);
+    EXPECT_EQ(kinds(r.segmentation)[SurfaceKind::Plane], 6);
+    for (const Part& p : r.segmentation.parts) {
+        EXPECT_LT(p.max_error, 1e-9);
+        EXPECT_EQ(p.neighbors.size(), 4u);
+    }
+}
+
+TEST(Segmentation, CappedCylinderGivesTwoPlanesAndACylinder) {
+    const Shape s = test::capped_cylinder(0.5, 2.0, {.n_around = 48, .n_along = 16, .n_radial = 6});
+    const SegmentResult r = run(s);
+    ASSERT_EQ(r.segmentation.parts.size(), 3u);
+    auto k = kinds(r.segmentation);
+    EXPECT_EQ(k[SurfaceKind::Plane], 2);
+    ASSERT_EQ(k[SurfaceKind::Cylinder], 1);
+    for (const Part& p : r.segmentation.parts) {
+        if (p.kind != SurfaceKind::Cylinder) continue;
+        EXPECT_NEAR(p.conic.radius(), 0.5, 0.5 * 0.01);
+        EXPECT_LT(angle_between_axes(p.conic.axis, s.parts[1].axis), 0.5 * std::numbers::pi / 180);
+    }
+}
+
+TEST(Segmentation, ConeWithBaseGivesAConeAndAPlane) {
+    const Shape s = test::cone_with_base(0.6, 1.2, {.n_around = 48, .n_along = 16, .n_radial = 6});
+    const SegmentResult r = run(s);
+    ASSERT_EQ(r.segmentation.parts.size(), 2u);
+    auto k = kinds(r.segmentation);
+    EXPECT_EQ(k[SurfaceKind::Plane], 1);
+    ASSERT_EQ(k[SurfaceKind::Cone], 1);
+    for (const Part& p : r.segmentation.parts) {
+        if (p.kind != SurfaceKind::Cone) continue;
+        EXPECT_NEAR(p.conic.half_angle(), std::atan2(0.6, 1.2), 0.01 * std::atan2(0.6, 1.2));
+        ASSERT_TRUE(p.conic.apex().has_value());
+        EXPECT_LT((*p.conic.apex() - *s.parts[1].apex()).norm(), 0.01 * 1.2);
+    }
+}
+
+TEST(Segmentation, CylinderWithFrustumGivesFourParts) {
+    const Shape s = test::cylinder_with_frustum(0.5, 1.0, 0.25, 0.6,
+                                                {.n_around = 48, .n_along = 12, .n_radial = 6});
+    const SegmentResult r = run(s);
+    ASSERT_EQ(r.segmentation.parts.size(), 4u);
+    auto k = kinds(r.segmentation);
+    EXPECT_EQ(k[SurfaceKind::Plane], 2);
+    EXPECT_EQ(k[SurfaceKind::Cylinder], 1);
+    EXPECT_EQ(k[SurfaceKind::Cone], 1);
+}
+
+TEST(Segmentation, OpenHalfCylinderIsOneCylinder) {
+    const Shape s = test::half_cylinder(1.0, 3.0, 32, 16);
+    const SegmentResult r = run(s);
+    ASSERT_EQ(r.segmentation.parts.size(), 1u);
+    const Part& p = r.segmentation.parts[0];
+    EXPECT_EQ(p.kind, SurfaceKind::Cylinder);
+    EXPECT_NEAR(p.conic.radius(), 1.0, 0.01);
+}
+
+TEST(Segmentation, TargetPartCountStopsMerging) {
+    // A capped cylinder starts as many planar strips; asking for 5 parts stops the merging there.
+    const Shape s = test::capped_cylinder(0.5, 2.0, {.n_around = 48, .n_along = 16, .n_radial = 6});
+    const MeshTopology topo(s.mesh);
+    const SegmentResult r = segment(s.mesh, topo, {.max_error = 0.01, .target_parts = 5});
+    EXPECT_EQ(r.segmentation.parts.size(), 5u);
+    EXPECT_EQ(r.status, SegmentStatus::Ok);
+    EXPECT_TRUE(check_segmentation(s.mesh, topo, r.segmentation, 0.01 * s.size()).empty());
+    // Fewer parts than the bound allows: the bound wins and the result says so.
+    const Shape box = test::closed_box(Vec3(1.0, 1.0, 1.0), 8);
+    const MeshTopology box_topo(box.mesh);
+    const SegmentResult t = segment(box.mesh, box_topo, {.max_error = 0.01, .target_parts = 3});
+    EXPECT_EQ(t.segmentation.parts.size(), 6u);
+    EXPECT_EQ(t.status, SegmentStatus::TargetNotReached);
+    EXPECT_FALSE(t.message.empty());
+}
+
+TEST(Segmentation, ClosedComponentIsNeverOnePart) {
+    // A coarse closed cylinder fits one cylinder within a loose bound, but one part could not
+    // be unrolled: at least two parts remain.
+    const Shape s = test::capped_cylinder(0.5, 4.0, {.n_around = 12, .n_along = 2, .n_radial = 1});
+    const SegmentResult r = run(s, 0.5);
+    EXPECT_GE(r.segmentation.parts.size(), 2u);
+}
+
+TEST(Segmentation, DeterministicAndIndependentOfThreads) {
+    Shape s = test::cylinder_with_frustum(0.5, 1.0, 0.25, 0.6, {.n_around = 32, .n_along = 8});
+    test::add_noise(s, {.amplitude = 0.002});
+    const MeshTopology topo(s.mesh);
+    auto run_with = [&](int threads) {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+        return segment(s.mesh, topo, {.max_error = 0.02}).segmentation;
+    };
+    const Segmentation a = run_with(1), b = run_with(2), c = run_with(2);
+    ASSERT_EQ(a.face_part, b.face_part);
+    ASSERT_EQ(b.face_part, c.face_part);
+    ASSERT_EQ(a.parts.size(), b.parts.size());
+    for (size_t i = 0; i < a.parts.size(); ++i) {
+        EXPECT_EQ(a.parts[i].conic.axis, b.parts[i].conic.axis);
+        EXPECT_EQ(a.parts[i].conic.offset, b.parts[i].conic.offset);
+        EXPECT_EQ(a.parts[i].conic.angle, b.parts[i].conic.angle);
+    }
+}
+
+}  // namespace
+}  // namespace papercraft
