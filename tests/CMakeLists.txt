@@ -5,9 +5,12 @@ include(GoogleTest)
 # so, when the folder is absent.
 set(PAPERCRAFT_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared folder with test meshes")
 
-add_library(papercraft_test_support STATIC support/test_paths.cpp)
+# Test support: paths to shared meshes, and shape generators with ground truth (support/shapes.hpp,
+# whose parts are Conics, hence papercraft::surface).
+add_library(papercraft_test_support STATIC support/test_paths.cpp support/shapes.cpp)
 target_include_directories(papercraft_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(papercraft_test_support PUBLIC papercraft::core GTest::gtest)
+target_link_libraries(papercraft_test_support PUBLIC papercraft::core papercraft::surface GTest::gtest
+                      PRIVATE papercraft_warnings)
 target_compile_definitions(papercraft_test_support PRIVATE
   PAPERCRAFT_SHARED_DIR="${PAPERCRAFT_SHARED_DIR}"
   PAPERCRAFT_BINARY_DIR="${CMAKE_BINARY_DIR}")
@@ -24,3 +27,10 @@ endfunction()
 
 papercraft_add_test(core_test SOURCES core/topology_test.cpp core/output_dir_test.cpp
   DEPS papercraft::core)
+
+# surface/: conic model, development, fitting. fit_cost_test includes the private Ceres cost.
+find_package(Ceres REQUIRED)
+papercraft_add_test(surface_test
+  SOURCES surface/conic_test.cpp surface/development_test.cpp surface/plane_moments_test.cpp
+          surface/fit_test.cpp surface/fit_cost_test.cpp surface/shapes_test.cpp
+  DEPS papercraft::surface Ceres::ceres)

@@ -1,5 +1,7 @@
 #include "papercraft/core/geometry.hpp"
 
+#include <Eigen/Geometry>  // Vec3::cross is defined there, not in Eigen/Core
+
 #include <limits>
 
 namespace papercraft {

@@ -1,0 +1,126 @@
+#pragma once
+/// Fitting a plane, cylinder or cone to a segment of a mesh (paper eq. 5–6, DESIGN §3), and
+/// the distances the segmentation measures with.
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "papercraft/surface/conic.hpp"
+
+namespace papercraft {
+
+/// Eq. 5: dist(f, E) = NormDiff(f, E)·Σ_{v∈f} |s(v)| with
+/// NormDiff(f, E) = 1 + λ·Σ_{v∈f} (1 − |<N(v), N_f>|), N_f the unit normal of face f (zero
+/// for a degenerate face, so NormDiff = 1 + 3λ there). `face` indexes mesh.F (unchecked).
+double face_distance(const Conic& conic, const TriMesh& mesh, int face, double lambda);
+
+/// Distances of a segment's vertices to a conic.
+struct VertexError {
+    /// max_v |s(v)| over the vertices of the faces: what the segmentation's error bound
+    /// bounds (DESIGN §5). Same units as the mesh.
+    double max = 0;
+    /// sqrt(Σ_v a_v·s(v)² / Σ_v a_v), a_v = a third of the area of v's faces in the set (all
+    /// a_v equal if the set has no area). Same units as the mesh.
+    double rms = 0;
+};
+
+/// The vertex errors of `faces` (indices into mesh.F, unchecked) with respect to `conic`.
+VertexError vertex_error(const Conic& conic, const TriMesh& mesh, std::span<const int> faces);
+
+/// Options of fit_surface().
+struct FitOptions {
+    /// λ of eq. 5, the weight of normal deviation in NormDiff; finite, ≥ 0. The paper uses 5.
+    double lambda = 5.0;
+    /// Also fit cylinders and cones; false fits planes only.
+    bool allow_conic = true;
+    /// Optional initial guess, e.g. the conic of the larger segment of a candidate merge. It is
+    /// tried beside the closed-form guesses, never trusted blindly. Not owned; may be null.
+    const Conic* warm_start = nullptr;
+    /// Levenberg–Marquardt iteration limit of each solve; ≥ 1.
+    int max_iterations = 50;
+    /// Plane versus conic: the conic replaces the plane only if
+    /// plane RMS > conic_gain × conic RMS + exact_tolerance × size. ≥ 1.
+    double conic_gain = 2.0;
+    /// Cylinder versus cone, the same rule: the cone is kept only if
+    /// cylinder RMS > cone_gain × cone RMS + exact_tolerance × size. ≥ 1.
+    double cone_gain = 1.5;
+    /// Absolute length, ≥ 0: a simpler surface whose max vertex error is at most this is kept
+    /// whatever the gains say (planes over cylinders over cones); a plane within it also
+    /// skips the conic fits. 0 turns this off. The segmentation may pass its error bound.
+    double accept_error = 0.0;
+    /// Fraction of the segment size (its bounding-box diagonal), ≥ 0: RMS errors this small
+    /// count as exact, so an exact plane is never replaced by a conic and the conic fits are
+    /// skipped for it.
+    double exact_tolerance = 1e-9;
+    /// ε of the smoothed radius used inside the solves (r = |w|²/sqrt(|w|² + ε²), exact on the
+    /// axis, off by ε²/(2|w|) elsewhere), as a fraction of the segment size; > 0. It keeps
+    /// derivatives finite on the axis; the reported errors use the exact r.
+    double axis_smoothing = 1e-7;
+    /// How many axis directions the closed-form conic initialisation scans; ≥ 2.
+    int axis_candidates = 16;
+    /// Segments with fewer faces always get a plane; ≥ 1.
+    int min_conic_faces = 3;
+    /// Relative decrease of the cost at which a solve stops (Ceres' function_tolerance); > 0.
+    double function_tolerance = 1e-10;
+    /// Relative step size at which a solve stops (Ceres' parameter_tolerance); > 0.
+    double parameter_tolerance = 1e-10;
+
+    /// Throws InvalidOptionError naming the first field out of range.
+    void validate() const;
+};
+
+/// How a fit ended.
+enum class FitStatus {
+    Ok,            ///< converged, or exact in closed form
+    NotConverged,  ///< hit max_iterations; the best parameters found are returned
+    Degenerate,    ///< the faces do not determine a surface (none, zero area, on a line):
+                   ///< a plane through them with a deterministic normal is returned
+    Failed,        ///< the solver failed; the closed-form plane is returned
+};
+
+/// "ok" | "not_converged" | "degenerate" | "failed".
+const char* to_string(FitStatus status);
+
+/// One surface fitted while choosing (FitResult::candidates).
+struct FitCandidate {
+    SurfaceKind kind = SurfaceKind::Plane;
+    Conic conic;
+    FitStatus status = FitStatus::Ok;
+    double cost = 0;              ///< Σ_f (ω(f)·NormDiff(f))²·Σ_{v∈f} s(v)², mesh units²
+    double max_vertex_error = 0;  ///< mesh units
+    double rms_vertex_error = 0;  ///< mesh units
+    int iterations = 0;           ///< Levenberg–Marquardt iterations of this solve
+};
+
+/// What fit_surface() returns. All lengths are in the units of the mesh.
+struct FitResult {
+    Conic conic;                            ///< canonical, gauge fixed at the area centroid
+    SurfaceKind kind = SurfaceKind::Plane;  ///< the chosen kind; θ is exactly 0 or π/2 for
+                                            ///< planes and cylinders
+    FitStatus status = FitStatus::Ok;
+    std::string message;      ///< one line: what was chosen and why
+    double cost = 0;          ///< the chosen surface's smooth eq. 6 cost (see FitCandidate)
+    double max_vertex_error = 0;  ///< vertex_error(conic, mesh, faces).max
+    double rms_vertex_error = 0;  ///< vertex_error(conic, mesh, faces).rms
+    int iterations = 0;           ///< Levenberg–Marquardt iterations of all solves together
+    /// +1 if the mesh's face normals agree with the conic's N on the whole (area-weighted
+    /// Σ <N(centroid f), N_f> ≥ 0), −1 if they point the other way (e.g. the inside of a tube).
+    int orientation = 1;
+    double size = 0;  ///< the segment's size: diagonal of its vertices' bounding box
+    /// Every surface fitted, plane first, then cylinder and cone when they were tried.
+    std::vector<FitCandidate> candidates;
+    double time_s = 0;  ///< wall time of the call
+};
+
+/// Fits a plane and, unless disabled, a cylinder and a cone to `faces` (indices into mesh.F)
+/// by minimising eq. 6 with area weights ω(f) = area(f) / segment area, and returns the
+/// simplest surface that is not clearly worse (FitOptions::conic_gain, cone_gain,
+/// accept_error; docs/pipeline-surface.md states the rule). Deterministic: the same input
+/// gives bit-identical results. Degenerate input gives a plane and a status, never NaN.
+/// Throws InvalidOptionError for bad options, InvalidInputError if a face index is out of
+/// range, a face refers to a missing vertex or a used vertex is not finite.
+FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces,
+                      const FitOptions& options = {});
+
+}  // namespace papercraft
