@@ -20,8 +20,9 @@ detail::FitData data_of(const test::Shape& s) {
     detail::FitData d;
     double area = 0;
     for (int f = 0; f < s.mesh.num_faces(); ++f) area += face_area(s.mesh, f);
+    d.X = s.mesh.V;
     for (int f = 0; f < s.mesh.num_faces(); ++f) {
-        for (int v : s.mesh.F[f]) d.X.push_back(s.mesh.V[v]);
+        d.F.push_back(s.mesh.F[f]);
         d.N.push_back(face_normal(s.mesh, f));
         d.w.push_back(face_area(s.mesh, f) / area);
     }

@@ -26,25 +26,6 @@ constexpr double kHalfPi = std::numbers::pi / 2;
 
 bool finite(const Vec3& v) { return v.allFinite(); }
 
-/// The axis frame of q = x − c: height h, radial part w (orthogonal to n to rounding), r = |w|.
-/// A second Gram–Schmidt pass removes the rounding left along n, so w / r is a unit vector
-/// orthogonal to n whenever it is used; r at rounding level (a point on the axis) counts as 0.
-struct AxisCoords {
-    double h;
-    Vec3 w;
-    double r;
-};
-
-AxisCoords axis_coords(const Vec3& q, const Vec3& n) {
-    AxisCoords a;
-    a.h = q.dot(n);
-    a.w = q - a.h * n;
-    a.w -= a.w.dot(n) * n;
-    a.r = a.w.norm();
-    if (a.r <= 8.0 * std::numeric_limits<double>::epsilon() * q.norm()) a.r = 0.0;
-    return a;
-}
-
 Vec3 unit_or_throw(const Vec3& v, const char* what) {
     const double n = v.norm();
     if (!finite(v) || !(n > 0.0) || !std::isfinite(n))
@@ -101,22 +82,13 @@ Conic Conic::cone(const Vec3& axis, const Vec3& apex, double half_angle) {
     return k;
 }
 
-double Conic::signed_distance(const Vec3& x) const {
-    const detail::SinCos t = detail::sin_cos(angle);
-    const AxisCoords a = axis_coords(x - center, axis);
-    return a.r * t.s + a.h * t.c - offset;
-}
+double Conic::signed_distance(const Vec3& x) const { return detail::ConicEvaluator(*this).s(x); }
 
-Vec3 Conic::normal_at(const Vec3& x) const {
-    const detail::SinCos t = detail::sin_cos(angle);
-    const AxisCoords a = axis_coords(x - center, axis);
-    const Vec3 rhat = a.r > 0.0 ? Vec3(a.w / a.r) : reference_direction();
-    return rhat * t.s + axis * t.c;
-}
+Vec3 Conic::normal_at(const Vec3& x) const { return detail::ConicEvaluator(*this).normal(x); }
 
 Vec3 Conic::project(const Vec3& x) const {
     const detail::SinCos t = detail::sin_cos(angle);
-    const AxisCoords a = axis_coords(x - center, axis);
+    const detail::AxisCoords a = detail::axis_coords(x - center, axis);
     const double r = a.r, h = a.h;
     const Vec3 rhat = r > 0.0 ? Vec3(a.w / r) : reference_direction();
     const double s = r * t.s + h * t.c - offset;

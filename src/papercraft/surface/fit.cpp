@@ -22,11 +22,6 @@
 // same minimiser for exact data, differentiable everywhere, and within a factor 3 of eq. 6.
 #include "papercraft/surface/fit.hpp"
 
-#include <ceres/manifold.h>
-#include <ceres/problem.h>
-#include <ceres/solver.h>
-#include <ceres/sphere_manifold.h>
-
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
@@ -51,11 +46,7 @@ namespace {
 constexpr double kHalfPi = std::numbers::pi / 2;
 constexpr int kSampleFaces = 512;
 
-double abs_dot_sum(const Conic& k, const std::array<Vec3, 3>& x, const Vec3& nf) {
-    double sum = 0.0;
-    for (const Vec3& v : x) sum += 1.0 - std::abs(k.normal_at(v).dot(nf));
-    return sum;
-}
+using detail::Solved;
 
 /// Errors of a conic on the normalised data (exact r, no smoothing).
 struct Metrics {
@@ -65,104 +56,60 @@ struct Metrics {
 };
 
 Metrics measure(const Conic& k, const detail::FitData& data, double lambda) {
+    const detail::ConicEvaluator e(k);
+    thread_local std::vector<double> s;
+    thread_local std::vector<Vec3> normal;
+    s.resize(data.X.size());
+    normal.resize(data.X.size());
     Metrics m;
+    for (size_t i = 0; i < data.X.size(); ++i) {
+        s[i] = e.s(data.X[i]);
+        normal[i] = e.normal(data.X[i]);
+        m.max = std::max(m.max, std::abs(s[i]));
+    }
     double sum = 0.0;
     for (int f = 0; f < data.num_faces(); ++f) {
-        const std::array<Vec3, 3> x = {data.X[3 * f], data.X[3 * f + 1], data.X[3 * f + 2]};
-        double ss = 0.0;
-        for (const Vec3& v : x) {
-            const double s = k.signed_distance(v);
-            ss += s * s;
-            m.max = std::max(m.max, std::abs(s));
+        double ss = 0.0, nd = 1.0;
+        for (int v : data.F[f]) {
+            ss += s[v] * s[v];
+            nd += lambda * (1.0 - std::abs(normal[v].dot(data.N[f])));
         }
         sum += data.w[f] / 3.0 * ss;
-        const double nd = 1.0 + lambda * abs_dot_sum(k, x, data.N[f]);
         m.cost += data.w[f] * data.w[f] * nd * nd * ss;
     }
     m.rms = std::sqrt(std::max(sum, 0.0));
     return m;
 }
 
-/// One LM solve of the given kind from `init` (normalised, canonical).
-struct Solved {
-    Conic conic;
-    FitStatus status = FitStatus::Failed;
-    int iterations = 0;
-};
-
-Solved solve(const detail::FitData& data, const Conic& init, SurfaceKind kind,
-             const FitOptions& options) {
-    Conic start = init;
-    if (kind == SurfaceKind::Plane) start.angle = 0.0;
-    if (kind == SurfaceKind::Cylinder) start.angle = kHalfPi;
-    start.fix_gauge(Vec3::Zero());
-    const Vec3 n0 = start.axis;
-    const Vec3 e1 = detail::perpendicular(n0);
-    const Vec3 e2 = n0.cross(e1);
-    double axis[3] = {n0.x(), n0.y(), n0.z()};
-    double rest[4] = {start.center.dot(e1), start.center.dot(e2), start.offset, start.angle};
-    if (kind == SurfaceKind::Plane) rest[0] = rest[1] = 0.0;
-
-    detail::FitCost cost(data, e1, e2, options.lambda, options.axis_smoothing);
-    ceres::SphereManifold<3> sphere;
-    ceres::SubsetManifold hold_theta(4, {3});
-    ceres::SubsetManifold hold_plane(4, {0, 1, 3});
-    ceres::Problem::Options po;
-    po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    ceres::Problem problem(po);
-    problem.AddResidualBlock(&cost, nullptr, axis, rest);
-    problem.SetManifold(axis, &sphere);
-    if (kind == SurfaceKind::Plane) problem.SetManifold(rest, &hold_plane);
-    if (kind == SurfaceKind::Cylinder) problem.SetManifold(rest, &hold_theta);
-
-    ceres::Solver::Options so;
-    so.linear_solver_type = ceres::DENSE_QR;
-    so.num_threads = 1;
-    so.max_num_iterations = options.max_iterations;
-    so.function_tolerance = options.function_tolerance;
-    so.parameter_tolerance = options.parameter_tolerance;
-    so.gradient_tolerance = 1e-20;
-    so.logging_type = ceres::SILENT;
-    so.minimizer_progress_to_stdout = false;
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
-
-    Solved out;
-    out.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
-    // The cost measures h from the centroid 0, so the conic is (n, c − <c, n>·n, d, θ).
-    Conic k;
-    k.axis = Vec3(axis[0], axis[1], axis[2]);
-    k.offset = rest[2];
-    k.angle = rest[3];
-    const double len = k.axis.norm();
-    if (!k.axis.allFinite() || !std::isfinite(k.offset) || !std::isfinite(k.angle) ||
-        !(len > 0.0) || !std::isfinite(rest[0]) || !std::isfinite(rest[1])) {
-        out.conic = start;
-        out.status = FitStatus::Failed;
-        return out;
+/// The distinct vertices of `faces`, ascending, and each face's corners as indices into them.
+/// A marker array over all vertices when the segment is not tiny relative to the mesh, a sort
+/// otherwise; both give the same result.
+void gather_vertices(const TriMesh& mesh, std::span<const int> faces, std::vector<int>& ids,
+                     std::vector<std::array<int, 3>>& corners) {
+    const size_t nf = faces.size();
+    corners.resize(nf);
+    ids.clear();
+    if (static_cast<size_t>(mesh.num_vertices()) <= 16 * 3 * nf) {
+        std::vector<int> local(mesh.num_vertices(), -1);
+        for (int f : faces)
+            for (int v : mesh.F[f]) local[v] = 0;
+        for (int v = 0; v < mesh.num_vertices(); ++v)
+            if (local[v] == 0) {
+                local[v] = static_cast<int>(ids.size());
+                ids.push_back(v);
+            }
+        for (size_t i = 0; i < nf; ++i)
+            for (int k = 0; k < 3; ++k) corners[i][k] = local[mesh.F[faces[i]][k]];
+        return;
     }
-    k.axis /= len;
-    const Vec3 c = rest[0] * e1 + rest[1] * e2;
-    k.center = c - c.dot(k.axis) * k.axis;
-    k.canonicalize();
-    if (kind == SurfaceKind::Plane) k.angle = 0.0;
-    if (kind == SurfaceKind::Cylinder) k.angle = kHalfPi;
-    k.fix_gauge(Vec3::Zero());
-    out.conic = k;
-    switch (summary.termination_type) {
-        case ceres::CONVERGENCE:
-            out.status = FitStatus::Ok;
-            break;
-        case ceres::NO_CONVERGENCE:
-            out.status = FitStatus::NotConverged;
-            break;
-        default:
-            out.status = FitStatus::Failed;
-            break;
-    }
-    return out;
+    for (int f : faces)
+        for (int v : mesh.F[f]) ids.push_back(v);
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    for (size_t i = 0; i < nf; ++i)
+        for (int k = 0; k < 3; ++k)
+            corners[i][k] = static_cast<int>(
+                std::lower_bound(ids.begin(), ids.end(), mesh.F[faces[i]][k]) - ids.begin());
 }
 
 /// The segment copied into normalised coordinates, with what the fit needs about it.
@@ -199,16 +146,12 @@ Conic degenerate_plane(const TriMesh& mesh, std::span<const int> faces, const Ve
     return k;
 }
 
-FitCandidate to_absolute(const Solved& s, SurfaceKind kind, const Prepared& p,
-                         const FitOptions& options) {
+/// A candidate in mesh units (metrics filled in by the caller).
+FitCandidate to_absolute(const Solved& s, SurfaceKind kind, const Prepared& p) {
     FitCandidate c;
     c.kind = kind;
     c.status = s.status;
     c.iterations = s.iterations;
-    const Metrics m = measure(s.conic, p.data, options.lambda);
-    c.cost = m.cost * p.L * p.L;
-    c.max_vertex_error = m.max * p.L;
-    c.rms_vertex_error = m.rms * p.L;
     Conic k = s.conic;
     k.center = p.g + p.L * s.conic.center;
     k.offset = p.L * s.conic.offset;
@@ -217,6 +160,33 @@ FitCandidate to_absolute(const Solved& s, SurfaceKind kind, const Prepared& p,
     if (kind == SurfaceKind::Cylinder) k.angle = kHalfPi;
     c.conic = k;
     return c;
+}
+
+/// At most max_faces faces of `data` at a fixed stride, weights renormalised, vertices
+/// re-indexed.
+detail::FitData subsample(const detail::FitData& data, int max_faces) {
+    detail::FitData out;
+    const int nf = data.num_faces();
+    const int stride = (nf + max_faces - 1) / max_faces;
+    std::vector<int> local(data.X.size(), -1);
+    double total = 0.0;
+    for (int f = 0; f < nf; f += stride) {
+        std::array<int, 3> corners;
+        for (int k = 0; k < 3; ++k) {
+            int& id = local[data.F[f][k]];
+            if (id < 0) {
+                id = static_cast<int>(out.X.size());
+                out.X.push_back(data.X[data.F[f][k]]);
+            }
+            corners[k] = id;
+        }
+        out.F.push_back(corners);
+        out.N.push_back(data.N[f]);
+        out.w.push_back(data.w[f]);
+        total += data.w[f];
+    }
+    for (double& w : out.w) w = total > 0.0 ? w / total : 1.0 / out.w.size();
+    return out;
 }
 
 std::string format(const char* fmt, double a, double b = 0, double c = 0, double d = 0) {
@@ -241,6 +211,7 @@ double face_distance(const Conic& conic, const TriMesh& mesh, int face, double l
 }
 
 VertexError vertex_error(const Conic& conic, const TriMesh& mesh, std::span<const int> faces) {
+    const detail::ConicEvaluator eval(conic);
     VertexError e;
     double sum = 0.0;
     double weight = 0.0;
@@ -249,7 +220,7 @@ VertexError vertex_error(const Conic& conic, const TriMesh& mesh, std::span<cons
     for (int f : faces) {
         const double a = face_area(mesh, f) / 3.0;
         for (int v : mesh.F[f]) {
-            const double s = conic.signed_distance(mesh.V[v]);
+            const double s = eval.s(mesh.V[v]);
             e.max = std::max(e.max, std::abs(s));
             sum += a * s * s;
             plain += s * s;
@@ -280,6 +251,8 @@ void FitOptions::validate() const {
         fail("axis_smoothing must be finite and > 0");
     if (axis_candidates < 2) fail("axis_candidates must be >= 2");
     if (min_conic_faces < 1) fail("min_conic_faces must be >= 1");
+    if (subsample_faces < 0 || (subsample_faces > 0 && subsample_faces < 100))
+        fail("subsample_faces must be 0 or >= 100");
     if (!std::isfinite(function_tolerance) || !(function_tolerance > 0.0))
         fail("function_tolerance must be finite and > 0");
     if (!std::isfinite(parameter_tolerance) || !(parameter_tolerance > 0.0))
@@ -324,10 +297,10 @@ FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces,
         const VertexError e = vertex_error(r.conic, mesh, faces);
         r.max_vertex_error = e.max;
         r.rms_vertex_error = e.rms;
+        const detail::ConicEvaluator eval(r.conic);
         double agree = 0.0;
         for (int f : faces)
-            agree += face_area(mesh, f) *
-                     r.conic.normal_at(face_centroid(mesh, f)).dot(face_normal(mesh, f));
+            agree += eval.normal(face_centroid(mesh, f)).dot(face_cross(mesh, f));  // area-weighted
         r.orientation = agree >= 0.0 ? 1 : -1;
         r.time_s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
@@ -378,13 +351,14 @@ FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces,
             return result;
         }
         const int nf = static_cast<int>(faces.size());
-        p.data.X.resize(3 * static_cast<size_t>(nf));
+        std::vector<int> ids;
+        gather_vertices(mesh, faces, ids, p.data.F);
+        p.data.X.resize(ids.size());
+        for (size_t i = 0; i < ids.size(); ++i) p.data.X[i] = (mesh.V[ids[i]] - p.g) / p.L;
         p.data.N.resize(nf);
         p.data.w.resize(nf);
         for (int i = 0; i < nf; ++i) {
-            const int f = faces[i];
-            for (int k = 0; k < 3; ++k) p.data.X[3 * i + k] = (mesh.V[mesh.F[f][k]] - p.g) / p.L;
-            const Vec3 cr = face_cross(mesh, f);
+            const Vec3 cr = face_cross(mesh, faces[i]);
             const double len = cr.norm();
             p.data.N[i] = len > 0.0 ? Vec3(cr / len) : Vec3::Zero();
             p.data.w[i] = 0.5 * len / p.area;
@@ -392,22 +366,61 @@ FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces,
     }
     result.size = p.L;
     const double tol = options.exact_tolerance;  // normalised units
+    const int nf = p.data.num_faces();
 
-    // Plane.
-    const Solved plane = solve(p.data, Conic::plane(p.plane_normal, Vec3::Zero()),
-                               SurfaceKind::Plane, options);
-    Solved plane_fixed = plane;
-    if (plane.status == FitStatus::Failed) {
-        plane_fixed.conic = Conic::plane(p.plane_normal, Vec3::Zero());
-    } else if (plane_fixed.conic.axis.dot(p.plane_normal) < 0.0) {
-        plane_fixed.conic.axis = -plane_fixed.conic.axis;  // orient along the vector area
-        plane_fixed.conic.offset = -plane_fixed.conic.offset;
-    }
-    result.candidates.push_back(to_absolute(plane_fixed, SurfaceKind::Plane, p, options));
-    result.iterations = plane.iterations;
-    const FitCandidate pc = result.candidates[0];  // a copy: candidates grows below
+    // Large segments are solved on a subsample first, then polished on all faces.
+    const bool subsampled = options.subsample_faces > 0 && nf > options.subsample_faces;
+    const detail::FitData sub =
+        subsampled ? subsample(p.data, options.subsample_faces) : detail::FitData{};
+    const detail::FitData& first = subsampled ? sub : p.data;
 
-    auto choose = [&](size_t i, std::string why) -> FitResult {
+    struct Work {
+        SurfaceKind kind;
+        Solved solved;
+        Metrics metrics;
+        bool polished = false;
+    };
+    std::vector<Work> work;
+    auto add = [&](SurfaceKind kind, const Solved& s) {
+        work.push_back({kind, s, measure(s.conic, p.data, options.lambda), !subsampled});
+        result.iterations += s.iterations;
+    };
+    auto orient_plane = [&](Solved& s) {
+        if (s.status == FitStatus::Failed) s.conic = Conic::plane(p.plane_normal, Vec3::Zero());
+        if (s.conic.axis.dot(p.plane_normal) < 0.0) {  // orient along the vector area
+            s.conic.axis = -s.conic.axis;
+            s.conic.offset = -s.conic.offset;
+        }
+    };
+    // Brings a candidate to the optimum on all faces (from its subsample solution, or for the
+    // PCA plane from scratch). Exact candidates are left alone: the solver could only fail to
+    // improve them, step after rejected step.
+    auto polish = [&](Work& w) {
+        if (w.polished) return;
+        w.polished = true;
+        if (w.metrics.rms <= tol) return;
+        const Solved s = detail::solve(p.data, w.solved.conic, w.kind, options);
+        result.iterations += s.iterations;
+        if (s.status == FitStatus::Failed) return;  // keep what there was
+        const int before = w.solved.iterations;
+        w.solved = s;
+        w.solved.iterations += before;
+        if (w.kind == SurfaceKind::Plane) orient_plane(w.solved);
+        w.metrics = measure(s.conic, p.data, options.lambda);
+    };
+    auto publish = [&]() {
+        result.candidates.clear();
+        for (const Work& w : work) {
+            FitCandidate c = to_absolute(w.solved, w.kind, p);
+            c.cost = w.metrics.cost * p.L * p.L;
+            c.max_vertex_error = w.metrics.max * p.L;
+            c.rms_vertex_error = w.metrics.rms * p.L;
+            result.candidates.push_back(c);
+        }
+    };
+    auto choose = [&](size_t i, const std::string& why) -> FitResult {
+        polish(work[i]);
+        publish();
         const FitCandidate& c = result.candidates[i];
         result.conic = c.conic;
         result.kind = c.kind;
@@ -418,11 +431,18 @@ FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces,
         return result;
     };
 
-    const int nf = p.data.num_faces();
+    // Plane: the PCA plane decides the early exits; the eq. 6 plane is solved only if the plane
+    // could be chosen (below, with the other candidates that could).
+    {
+        Solved pca;
+        pca.conic = Conic::plane(p.plane_normal, Vec3::Zero());
+        pca.status = FitStatus::Ok;
+        work.push_back({SurfaceKind::Plane, pca, measure(pca.conic, p.data, options.lambda), false});
+    }
     if (!options.allow_conic) return choose(0, "conics not allowed");
     if (nf < options.min_conic_faces) return choose(0, "too few faces for a conic");
-    if (pc.rms_vertex_error <= tol * p.L) return choose(0, "exact plane");
-    if (options.accept_error > 0.0 && pc.max_vertex_error <= options.accept_error)
+    if (work[0].metrics.rms <= tol) return choose(0, "exact plane");
+    if (options.accept_error > 0.0 && work[0].metrics.max * p.L <= options.accept_error)
         return choose(0, "within accept_error");
 
     // Conic guesses.
@@ -455,15 +475,15 @@ FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces,
     }
 
     std::optional<size_t> cone_index, cyl_index;
-    Solved cone;
     if (std::isfinite(best_cone.score)) {
-        cone = solve(p.data, best_cone.conic, SurfaceKind::Cone, options);
-        result.iterations += cone.iterations;
+        const Solved cone = detail::solve(first, best_cone.conic, SurfaceKind::Cone, options);
         if (cone.status != FitStatus::Failed) {
             // A cone that came out as (numerically) a cylinder or a plane is left to those fits.
             if (cone.conic.kind() == SurfaceKind::Cone) {
-                result.candidates.push_back(to_absolute(cone, SurfaceKind::Cone, p, options));
-                cone_index = result.candidates.size() - 1;
+                add(SurfaceKind::Cone, cone);
+                cone_index = work.size() - 1;
+            } else {
+                result.iterations += cone.iterations;
             }
             // The refined cone made cylindrical, as a cylinder guess.
             if (cone.conic.angle > 0.0) {
@@ -473,38 +493,55 @@ FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces,
                 const double score = detail::sample_score(k, sample);
                 if (score < best_cyl.score) best_cyl = {k, score};
             }
+        } else {
+            result.iterations += cone.iterations;
         }
     }
     if (std::isfinite(best_cyl.score)) {
-        const Solved cyl = solve(p.data, best_cyl.conic, SurfaceKind::Cylinder, options);
-        result.iterations += cyl.iterations;
+        const Solved cyl = detail::solve(first, best_cyl.conic, SurfaceKind::Cylinder, options);
         if (cyl.status != FitStatus::Failed) {
-            result.candidates.push_back(to_absolute(cyl, SurfaceKind::Cylinder, p, options));
-            cyl_index = result.candidates.size() - 1;
+            add(SurfaceKind::Cylinder, cyl);
+            cyl_index = work.size() - 1;
+        } else {
+            result.iterations += cyl.iterations;
         }
     }
 
-    // Selection.
-    const double abs_tol = tol * p.L;
-    std::optional<size_t> conic_index = cyl_index ? cyl_index : cone_index;
-    if (cyl_index && cone_index) {
-        const FitCandidate& cy = result.candidates[*cyl_index];
-        const FitCandidate& co = result.candidates[*cone_index];
-        const bool cyl_accepted =
-            options.accept_error > 0.0 && cy.max_vertex_error <= options.accept_error;
-        if (!cyl_accepted && cy.rms_vertex_error > options.cone_gain * co.rms_vertex_error + abs_tol)
-            conic_index = cone_index;
+    // Polish on all faces every candidate that could matter to the choice: within a generous
+    // factor of the best. A subsample's optimum is within a few percent of the full one (and the
+    // PCA plane within a few percent of the eq. 6 plane), so the others cannot win either.
+    {
+        double best = std::numeric_limits<double>::infinity();
+        for (const Work& w : work) best = std::min(best, w.metrics.rms);
+        const double reach = 1.5 * std::max(options.conic_gain, options.cone_gain);
+        for (Work& w : work)
+            if (w.metrics.rms <= reach * best + tol) polish(w);
     }
+
+    // Selection.
+    auto rms = [&](size_t i) { return work[i].metrics.rms * p.L; };
+    auto max_error = [&](size_t i) { return work[i].metrics.max * p.L; };
+    const double abs_tol = tol * p.L;
+    if (options.accept_error > 0.0) {
+        // The simplest candidate within accept_error (the plane was checked above).
+        for (const std::optional<size_t>& i : {cyl_index, cone_index})
+            if (i && max_error(*i) <= options.accept_error)
+                return choose(*i, format("max error %.3g within accept_error %.3g",
+                                         max_error(*i), options.accept_error));
+    }
+    std::optional<size_t> conic_index = cyl_index ? cyl_index : cone_index;
+    if (cyl_index && cone_index && rms(*cyl_index) > options.cone_gain * rms(*cone_index) + abs_tol)
+        conic_index = cone_index;
     if (!conic_index) return choose(0, "no conic could be fitted");
-    const FitCandidate& cc = result.candidates[*conic_index];
-    if (pc.rms_vertex_error > options.conic_gain * cc.rms_vertex_error + abs_tol) {
-        std::string why = format("RMS %.3g vs plane %.3g", cc.rms_vertex_error, pc.rms_vertex_error);
-        if (cyl_index && cone_index && conic_index == cone_index)
-            why += format(", cylinder %.3g", result.candidates[*cyl_index].rms_vertex_error);
+    if (rms(0) > options.conic_gain * rms(*conic_index) + abs_tol) {
+        std::string why = format("RMS %.3g vs plane %.3g", rms(*conic_index), rms(0));
+        if (cyl_index && cone_index)
+            why += conic_index == cone_index ? format(", cylinder %.3g", rms(*cyl_index))
+                                             : format(", cone %.3g", rms(*cone_index));
         return choose(*conic_index, why);
     }
-    return choose(0, format("RMS %.3g, within %.3g x the best conic's %.3g", pc.rms_vertex_error,
-                            options.conic_gain, cc.rms_vertex_error));
+    return choose(0, format("RMS %.3g, within %.3g x the best conic's %.3g", rms(0),
+                            options.conic_gain, rms(*conic_index)));
 }
 
 }  // namespace papercraft

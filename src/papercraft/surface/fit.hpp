@@ -40,14 +40,18 @@ struct FitOptions {
     /// Levenberg–Marquardt iteration limit of each solve; ≥ 1.
     int max_iterations = 50;
     /// Plane versus conic: the conic replaces the plane only if
-    /// plane RMS > conic_gain × conic RMS + exact_tolerance × size. ≥ 1.
-    double conic_gain = 2.0;
+    /// plane RMS > conic_gain × conic RMS + exact_tolerance × size; ≥ 1. Planes are much
+    /// easier to build. With noise of RMS σ this keeps a plane while the noise-free surface is
+    /// within about sqrt(conic_gain² − 1)·σ ≈ 1.1σ of a plane.
+    double conic_gain = 1.5;
     /// Cylinder versus cone, the same rule: the cone is kept only if
-    /// cylinder RMS > cone_gain × cone RMS + exact_tolerance × size. ≥ 1.
-    double cone_gain = 1.5;
-    /// Absolute length, ≥ 0: a simpler surface whose max vertex error is at most this is kept
-    /// whatever the gains say (planes over cylinders over cones); a plane within it also
-    /// skips the conic fits. 0 turns this off. The segmentation may pass its error bound.
+    /// cylinder RMS > cone_gain × cone RMS + exact_tolerance × size; ≥ 1. Cylinders are only a
+    /// little easier than cones, so the margin is smaller.
+    double cone_gain = 1.2;
+    /// Absolute length, ≥ 0; 0 turns it off. When set, the simplest surface (plane, then
+    /// cylinder, then cone) whose max vertex error is at most this is chosen, whatever the
+    /// gains say, and a plane within it skips the conic fits; the gains decide only when none
+    /// is within it. The segmentation passes its error bound.
     double accept_error = 0.0;
     /// Fraction of the segment size (its bounding-box diagonal), ≥ 0: RMS errors this small
     /// count as exact, so an exact plane is never replaced by a conic and the conic fits are
@@ -61,6 +65,10 @@ struct FitOptions {
     int axis_candidates = 16;
     /// Segments with fewer faces always get a plane; ≥ 1.
     int min_conic_faces = 3;
+    /// Segments with more faces are solved first on this many (a fixed stride), then polished
+    /// on all faces (the surfaces that could be chosen); 0 solves on all faces directly. The
+    /// result is the optimum on all faces either way, up to the solver tolerances.
+    int subsample_faces = 2000;
     /// Relative decrease of the cost at which a solve stops (Ceres' function_tolerance); > 0.
     double function_tolerance = 1e-10;
     /// Relative step size at which a solve stops (Ceres' parameter_tolerance); > 0.

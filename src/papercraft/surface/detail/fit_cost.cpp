@@ -1,7 +1,8 @@
 // The fitting cost with an analytic Jacobian. One CostFunction holds every face of the
 // segment: Ceres' per-residual-block overhead (a few hundred ns per block and per evaluation)
 // would otherwise dominate a 10K-face fit, and per-face autodiff Jets cost ~8× the plain
-// arithmetic. The derivatives below are those of the formulas exactly as written, with n
+// arithmetic. Work that depends only on a vertex (its distance and its derivatives) is done
+// once per distinct vertex, the normal terms once per face corner. The derivatives below are those of the formulas exactly as written, with n
 // an arbitrary (not necessarily unit) 3-vector, so the ambient Jacobian is exact and
 // ceres::GradientChecker can compare it without a manifold as well as with one.
 //
@@ -23,15 +24,135 @@
 // NormDiff = 1 + λ Σ (1 − |m|) has ∂ = −λ Σ sign(m)·∂m; residual = ω·NormDiff·s.
 #include "papercraft/surface/detail/fit_cost.hpp"
 
-#include <array>
+#include <ceres/manifold.h>
+#include <ceres/problem.h>
+#include <ceres/solver.h>
+#include <ceres/sphere_manifold.h>
+
+#include <Eigen/Eigenvalues>
 #include <cmath>
+#include <numbers>
 
 #include "papercraft/surface/detail/frame.hpp"
 
 namespace papercraft::detail {
 
+namespace {
+
+constexpr double kHalfPi = std::numbers::pi / 2;
+
+/// What the face pass needs of a vertex.
+struct VertexTerms {
+    Vec3 q, u;
+    double hc, inv_rho, s;
+    double un, ue1, ue2;
+    std::array<double, 7> ds;
+};
+
+/// Calls visit(row, ρ, g) for every residual row, g = ∂ρ/∂(n, a, b, d, θ) (7 values, only
+/// when kJacobian). The heart of both cost functions.
+template <bool kJacobian, class Visit>
+void evaluate_rows(const FitData& data, const Vec3& e1, const Vec3& e2, double lambda,
+                   double eps, double const* const* parameters, Visit&& visit) {
+    const Vec3 n(parameters[0][0], parameters[0][1], parameters[0][2]);
+    const double a = parameters[1][0];
+    const double b = parameters[1][1];
+    const double d = parameters[1][2];
+    const SinCos t = sin_cos(parameters[1][3]);
+    const double S = t.s;
+    const double C = t.c;
+    const Vec3 c = a * e1 + b * e2;
+    const double e1n = e1.dot(n);
+    const double e2n = e2.dot(n);
+    const double eps2 = eps * eps;
+
+    // Vertex pass: everything that does not depend on the face.
+    thread_local std::vector<VertexTerms> terms;
+    terms.resize(data.X.size());
+    for (size_t i = 0; i < data.X.size(); ++i) {
+        const Vec3& x = data.X[i];
+        VertexTerms& v = terms[i];
+        v.q = x - c;
+        v.hc = v.q.dot(n);
+        const Vec3 w = v.q - v.hc * n;
+        const double w2 = w.squaredNorm();
+        v.inv_rho = 1.0 / std::sqrt(w2 + eps2);
+        v.u = w * v.inv_rho;
+        const double r = w2 * v.inv_rho;
+        const double h = x.dot(n);
+        v.s = r * S + h * C - d;
+        if constexpr (kJacobian) {
+            v.un = v.u.dot(n);
+            v.ue1 = v.u.dot(e1);
+            v.ue2 = v.u.dot(e2);
+            const double kr = 2.0 - v.u.squaredNorm();
+            const Vec3 dsn = (-S * kr) * (v.hc * v.u + v.un * v.q) + C * x;
+            v.ds = {dsn.x(),
+                    dsn.y(),
+                    dsn.z(),
+                    S * kr * (-v.ue1 + e1n * v.un),
+                    S * kr * (-v.ue2 + e2n * v.un),
+                    -1.0,
+                    r * C - h * S};
+        }
+    }
+
+    // Face pass: the normal terms and the residual rows.
+    const int nf = data.num_faces();
+    for (int f = 0; f < nf; ++f) {
+        const Vec3& Nf = data.N[f];
+        const double omega = data.w[f];
+        const double nNf = n.dot(Nf);
+        std::array<double, 3> m;
+        std::array<std::array<double, 7>, 3> dm;
+        double Nfe1 = 0.0, Nfe2 = 0.0;
+        if constexpr (kJacobian) {
+            Nfe1 = Nf.dot(e1);
+            Nfe2 = Nf.dot(e2);
+        }
+        for (int k = 0; k < 3; ++k) {
+            const VertexTerms& v = terms[data.F[f][k]];
+            const double uNf = v.u.dot(Nf);
+            m[k] = S * uNf + C * nNf;
+            if constexpr (kJacobian) {
+                const Vec3 z = (Nf - uNf * v.u) * v.inv_rho;
+                const double zn = (nNf - uNf * v.un) * v.inv_rho;
+                const double ze1 = (Nfe1 - uNf * v.ue1) * v.inv_rho;
+                const double ze2 = (Nfe2 - uNf * v.ue2) * v.inv_rho;
+                const Vec3 dmn = -S * (v.hc * z + zn * v.q) + C * Nf;
+                dm[k] = {dmn.x(),
+                         dmn.y(),
+                         dmn.z(),
+                         S * (-ze1 + e1n * zn),
+                         S * (-ze2 + e2n * zn),
+                         0.0,
+                         C * uNf - S * nNf};
+            }
+        }
+        const double nd = 1.0 + lambda * (3.0 - std::abs(m[0]) - std::abs(m[1]) - std::abs(m[2]));
+        const double wnd = omega * nd;
+        if constexpr (!kJacobian) {
+            for (int k = 0; k < 3; ++k) visit(3 * f + k, wnd * terms[data.F[f][k]].s, nullptr);
+        } else {
+            std::array<double, 7> dnd{};
+            for (int k = 0; k < 3; ++k) {
+                const double sg = m[k] > 0.0 ? lambda : (m[k] < 0.0 ? -lambda : 0.0);
+                for (int j = 0; j < 7; ++j) dnd[j] -= sg * dm[k][j];
+            }
+            for (int k = 0; k < 3; ++k) {
+                const VertexTerms& v = terms[data.F[f][k]];
+                std::array<double, 7> g;
+                for (int j = 0; j < 7; ++j) g[j] = omega * (dnd[j] * v.s + nd * v.ds[j]);
+                visit(3 * f + k, wnd * v.s, g.data());
+            }
+        }
+    }
+}
+
+}  // namespace
+
 FitCost::FitCost(const FitData& data, const Vec3& e1, const Vec3& e2, double lambda, double eps)
-    : data_(data), e1_(e1), e2_(e2), lambda_(lambda), eps2_(eps * eps) {
+    : data_(data), e1_(e1), e2_(e2), lambda_(lambda), eps_(eps) {
     set_num_residuals(3 * data.num_faces());
     mutable_parameter_block_sizes()->push_back(3);
     mutable_parameter_block_sizes()->push_back(4);
@@ -39,99 +160,170 @@ FitCost::FitCost(const FitData& data, const Vec3& e1, const Vec3& e2, double lam
 
 bool FitCost::Evaluate(double const* const* parameters, double* residuals,
                        double** jacobians) const {
-    const Vec3 n(parameters[0][0], parameters[0][1], parameters[0][2]);
-    const double a = parameters[1][0];
-    const double b = parameters[1][1];
-    const double d = parameters[1][2];
-    const double theta = parameters[1][3];
-    const SinCos t = sin_cos(theta);
-    const double S = t.s;
-    const double C = t.c;
-    const Vec3 c = a * e1_ + b * e2_;
-    const double e1n = e1_.dot(n);
-    const double e2n = e2_.dot(n);
-
     double* jn = jacobians ? jacobians[0] : nullptr;
     double* jp = jacobians ? jacobians[1] : nullptr;
-    const bool need_jacobian = jn || jp;
-
-    const int nf = data_.num_faces();
-    for (int f = 0; f < nf; ++f) {
-        const Vec3& Nf = data_.N[f];
-        const double omega = data_.w[f];
-        const double nNf = n.dot(Nf);
-        std::array<double, 3> s{};
-        std::array<double, 3> m{};
-        // Derivatives of s and m: [0..2] n, [3] a, [4] b, [5] d, [6] θ.
-        std::array<std::array<double, 7>, 3> ds{};
-        std::array<std::array<double, 7>, 3> dm{};
-        for (int k = 0; k < 3; ++k) {
-            const Vec3& x = data_.X[3 * f + k];
-            const Vec3 q = x - c;
-            const double hc = q.dot(n);
-            const Vec3 w = q - hc * n;
-            const double w2 = w.squaredNorm();
-            const double rho = std::sqrt(w2 + eps2_);
-            const Vec3 u = w / rho;
-            const double r = w2 / rho;
-            const double h = x.dot(n);
-            const double uNf = u.dot(Nf);
-            s[k] = r * S + h * C - d;
-            m[k] = S * uNf + C * nNf;
-            if (!need_jacobian) continue;
-            const double un = u.dot(n);
-            const double kr = 2.0 - u.squaredNorm();  // ∂r = kr·∂ρ
-            const Vec3 drn = -kr * (hc * u + un * q);
-            const Vec3 dsn = S * drn + C * x;
-            const double dra = kr * (-u.dot(e1_) + e1n * un);
-            const double drb = kr * (-u.dot(e2_) + e2n * un);
-            const Vec3 z = (Nf - uNf * u) / rho;
-            const double zn = z.dot(n);
-            const Vec3 dmn = -S * (hc * z + zn * q) + C * Nf;
-            auto& dsk = ds[k];
-            auto& dmk = dm[k];
-            dsk[0] = dsn.x();
-            dsk[1] = dsn.y();
-            dsk[2] = dsn.z();
-            dsk[3] = S * dra;
-            dsk[4] = S * drb;
-            dsk[5] = -1.0;
-            dsk[6] = r * C - h * S;
-            dmk[0] = dmn.x();
-            dmk[1] = dmn.y();
-            dmk[2] = dmn.z();
-            dmk[3] = S * (-z.dot(e1_) + e1n * zn);
-            dmk[4] = S * (-z.dot(e2_) + e2n * zn);
-            dmk[5] = 0.0;
-            dmk[6] = C * uNf - S * nNf;
-        }
-        const double nd = 1.0 + lambda_ * (3.0 - std::abs(m[0]) - std::abs(m[1]) - std::abs(m[2]));
-        const double wnd = omega * nd;
-        for (int k = 0; k < 3; ++k) residuals[3 * f + k] = wnd * s[k];
-        if (!need_jacobian) continue;
-        std::array<double, 7> dnd{};
-        for (int k = 0; k < 3; ++k) {
-            const double sg = m[k] > 0.0 ? 1.0 : (m[k] < 0.0 ? -1.0 : 0.0);
-            for (int j = 0; j < 7; ++j) dnd[j] -= lambda_ * sg * dm[k][j];
-        }
-        for (int k = 0; k < 3; ++k) {
-            const int row = 3 * f + k;
-            std::array<double, 7> g{};
-            for (int j = 0; j < 7; ++j) g[j] = omega * (dnd[j] * s[k] + nd * ds[k][j]);
-            if (jn) {
-                jn[3 * row + 0] = g[0];
-                jn[3 * row + 1] = g[1];
-                jn[3 * row + 2] = g[2];
-            }
-            if (jp) {
-                jp[4 * row + 0] = g[3];
-                jp[4 * row + 1] = g[4];
-                jp[4 * row + 2] = g[5];
-                jp[4 * row + 3] = g[6];
-            }
-        }
+    if (!jn && !jp) {
+        evaluate_rows<false>(data_, e1_, e2_, lambda_, eps_, parameters,
+                             [&](int row, double rho, const double*) { residuals[row] = rho; });
+        return true;
     }
+    evaluate_rows<true>(data_, e1_, e2_, lambda_, eps_, parameters,
+                        [&](int row, double rho, const double* g) {
+                            residuals[row] = rho;
+                            if (jn)
+                                for (int j = 0; j < 3; ++j) jn[3 * row + j] = g[j];
+                            if (jp)
+                                for (int j = 0; j < 4; ++j) jp[4 * row + j] = g[3 + j];
+                        });
     return true;
+}
+
+CompressedFitCost::CompressedFitCost(const FitData& data, const Vec3& e1, const Vec3& e2,
+                                     double lambda, double eps)
+    : data_(data), e1_(e1), e2_(e2), lambda_(lambda), eps_(eps) {
+    set_num_residuals(8);
+    mutable_parameter_block_sizes()->push_back(3);
+    mutable_parameter_block_sizes()->push_back(4);
+}
+
+bool CompressedFitCost::Evaluate(double const* const* parameters, double* residuals,
+                                 double** jacobians) const {
+    double* jn = jacobians ? jacobians[0] : nullptr;
+    double* jp = jacobians ? jacobians[1] : nullptr;
+    double cost = 0.0;
+    if (!jn && !jp) {
+        evaluate_rows<false>(data_, e1_, e2_, lambda_, eps_, parameters,
+                             [&](int, double rho, const double*) { cost += rho * rho; });
+        residuals[0] = std::sqrt(cost);
+        for (int i = 1; i < 8; ++i) residuals[i] = 0.0;
+        return std::isfinite(cost);
+    }
+    using Mat7 = Eigen::Matrix<double, 7, 7>;
+    using Vec7 = Eigen::Matrix<double, 7, 1>;
+    // Rows [g | ρ] are buffered and folded in by a blocked product: M = [J r]ᵀ[J r] holds JᵀJ,
+    // Jᵀr and Σρ² at once (an unblocked rank-1 update per row costs three times as much).
+    constexpr int kBlock = 256;
+    using Block = Eigen::Matrix<double, kBlock, 8, Eigen::RowMajor>;
+    thread_local Block block;
+    Eigen::Matrix<double, 8, 8> M = Eigen::Matrix<double, 8, 8>::Zero();
+    int fill = 0;
+    evaluate_rows<true>(data_, e1_, e2_, lambda_, eps_, parameters,
+                        [&](int, double rho, const double* g) {
+                            double* row = block.row(fill).data();
+                            for (int j = 0; j < 7; ++j) row[j] = g[j];
+                            row[7] = rho;
+                            if (++fill == kBlock) {
+                                M.noalias() += block.transpose() * block;
+                                fill = 0;
+                            }
+                        });
+    if (fill > 0) M.noalias() += block.topRows(fill).transpose() * block.topRows(fill);
+    const Mat7 G = M.topLeftCorner<7, 7>();
+    const Vec7 jr = M.topRightCorner<7, 1>();
+    cost = M(7, 7);
+    if (!std::isfinite(cost) || !G.allFinite()) return false;
+    const Eigen::SelfAdjointEigenSolver<Mat7> eig(G);
+    const Vec7 lambda = eig.eigenvalues();
+    const Mat7& V = eig.eigenvectors();
+    const double floor = 1e-300 + 1e-15 * std::max(lambda.maxCoeff(), 0.0);
+    const Vec7 vjr = V.transpose() * jr;
+    double explained = 0.0;
+    Eigen::Matrix<double, 8, 7> Jc = Eigen::Matrix<double, 8, 7>::Zero();
+    for (int i = 0; i < 7; ++i) {
+        if (lambda[i] > floor) {
+            const double root = std::sqrt(lambda[i]);
+            residuals[i] = vjr[i] / root;
+            Jc.row(i) = root * V.col(i).transpose();
+        } else {
+            residuals[i] = 0.0;
+        }
+        explained += residuals[i] * residuals[i];
+    }
+    residuals[7] = std::sqrt(std::max(cost - explained, 0.0));
+    if (jn)
+        for (int r = 0; r < 8; ++r)
+            for (int j = 0; j < 3; ++j) jn[3 * r + j] = Jc(r, j);
+    if (jp)
+        for (int r = 0; r < 8; ++r)
+            for (int j = 0; j < 4; ++j) jp[4 * r + j] = Jc(r, 3 + j);
+    return true;
+}
+
+Solved solve(const FitData& data, const Conic& init, SurfaceKind kind, const FitOptions& options,
+             bool compressed) {
+    Conic start = init;
+    if (kind == SurfaceKind::Plane) start.angle = 0.0;
+    if (kind == SurfaceKind::Cylinder) start.angle = kHalfPi;
+    start.fix_gauge(Vec3::Zero());
+    const Vec3 n0 = start.axis;
+    const Vec3 e1 = perpendicular(n0);
+    const Vec3 e2 = n0.cross(e1);
+    double axis[3] = {n0.x(), n0.y(), n0.z()};
+    double rest[4] = {start.center.dot(e1), start.center.dot(e2), start.offset, start.angle};
+    if (kind == SurfaceKind::Plane) rest[0] = rest[1] = 0.0;
+
+    FitCost full(data, e1, e2, options.lambda, options.axis_smoothing);
+    CompressedFitCost small(data, e1, e2, options.lambda, options.axis_smoothing);
+    ceres::CostFunction* cost = compressed ? static_cast<ceres::CostFunction*>(&small) : &full;
+    ceres::SphereManifold<3> sphere;
+    ceres::SubsetManifold hold_theta(4, {3});
+    ceres::SubsetManifold hold_plane(4, {0, 1, 3});
+    ceres::Problem::Options po;
+    po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem problem(po);
+    problem.AddResidualBlock(cost, nullptr, axis, rest);
+    problem.SetManifold(axis, &sphere);
+    if (kind == SurfaceKind::Plane) problem.SetManifold(rest, &hold_plane);
+    if (kind == SurfaceKind::Cylinder) problem.SetManifold(rest, &hold_theta);
+
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::DENSE_QR;
+    so.num_threads = 1;
+    so.max_num_iterations = options.max_iterations;
+    so.function_tolerance = options.function_tolerance;
+    so.parameter_tolerance = options.parameter_tolerance;
+    so.gradient_tolerance = 1e-20;
+    so.logging_type = ceres::SILENT;
+    so.minimizer_progress_to_stdout = false;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+
+    Solved out;
+    out.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
+    // The cost measures h from the centroid 0, so the conic is (n, c − <c, n>·n, d, θ).
+    Conic k;
+    k.axis = Vec3(axis[0], axis[1], axis[2]);
+    k.offset = rest[2];
+    k.angle = rest[3];
+    const double len = k.axis.norm();
+    if (!k.axis.allFinite() || !std::isfinite(k.offset) || !std::isfinite(k.angle) ||
+        !(len > 0.0) || !std::isfinite(rest[0]) || !std::isfinite(rest[1])) {
+        out.conic = start;
+        out.status = FitStatus::Failed;
+        return out;
+    }
+    k.axis /= len;
+    const Vec3 c = rest[0] * e1 + rest[1] * e2;
+    k.center = c - c.dot(k.axis) * k.axis;
+    k.canonicalize();
+    if (kind == SurfaceKind::Plane) k.angle = 0.0;
+    if (kind == SurfaceKind::Cylinder) k.angle = kHalfPi;
+    k.fix_gauge(Vec3::Zero());
+    out.conic = k;
+    switch (summary.termination_type) {
+        case ceres::CONVERGENCE:
+            out.status = FitStatus::Ok;
+            break;
+        case ceres::NO_CONVERGENCE:
+            out.status = FitStatus::NotConverged;
+            break;
+        default:
+            out.status = FitStatus::Failed;
+            break;
+    }
+    return out;
 }
 
 }  // namespace papercraft::detail

@@ -1,22 +1,25 @@
 #pragma once
-/// The least-squares cost of fit_surface (eq. 6 with smooth residuals) as one Ceres cost
-/// function over all faces of a segment, with a hand-written Jacobian. Private to surface/
-/// (and its tests): it includes Ceres, which the public headers must not.
+/// The least-squares cost of fit_surface (eq. 6 with smooth residuals) as Ceres cost functions
+/// over all faces of a segment, with a hand-written Jacobian. Private to surface/ (and its
+/// tests): it includes Ceres, which the public headers must not.
 
 #include <ceres/cost_function.h>
 
+#include <array>
 #include <vector>
 
 #include "papercraft/core/mesh.hpp"
+#include "papercraft/surface/fit.hpp"
 
 namespace papercraft::detail {
 
 /// A segment in normalised coordinates x' = (x − g) / L (g the area centroid, L the size).
 struct FitData {
-    std::vector<Vec3> X;       ///< 3 per face: the face's vertices, normalised
-    std::vector<Vec3> N;       ///< 1 per face: unit face normal (zero for a degenerate face)
-    std::vector<double> w;     ///< 1 per face: ω(f) = area / segment area (sums to 1)
-    int num_faces() const { return static_cast<int>(N.size()); }
+    std::vector<Vec3> X;                ///< the segment's distinct vertices, normalised
+    std::vector<std::array<int, 3>> F;  ///< per face: its vertices, indices into X
+    std::vector<Vec3> N;                ///< per face: unit normal (zero for a degenerate face)
+    std::vector<double> w;              ///< per face: ω(f) = area / segment area (sums to 1)
+    int num_faces() const { return static_cast<int>(F.size()); }
 };
 
 /// Parameter layout. Block 0: the axis n (3, kept unit by ceres::SphereManifold<3>).
@@ -26,8 +29,8 @@ struct FitData {
 ///     h = <x, n>,   w = (x − c) − <x − c, n>·n,   ρ = sqrt(|w|² + ε²),
 ///     r = |w|² / ρ,   s = r·sinθ + h·cosθ − d,    N = (w / ρ)·sinθ + n·cosθ
 /// (r is |w| smoothed on the axis: exact at 0 and within ε²/(2|w|) elsewhere; fit_cost.cpp).
-/// This is the conic (n, c − <c, n>·n, d, θ) with its gauge fixed at the centroid.
-/// Residuals: three per face, ω(f)·NormDiff(f)·s(v) for its vertices v, with
+/// This is the conic (n, c − <c, n>·n, d, θ).
+/// Residuals: three per face, ω(f)·NormDiff(f)·s(v) for its vertices v (in face order), with
 /// NormDiff(f) = 1 + λ·Σ_v (1 − |<N(v), N_f>|) (eq. 5 with Σ|s| replaced by the smooth
 /// per-vertex terms). Planes and cylinders hold θ (and for planes a, b) constant through a
 /// ceres::SubsetManifold on block 1.
@@ -43,7 +46,43 @@ private:
     const FitData& data_;
     Vec3 e1_, e2_;
     double lambda_;
-    double eps2_;
+    double eps_;
 };
+
+/// The same least-squares problem handed to Ceres in compressed form: 8 residuals whose
+/// squared norm is the full cost Σρ², and at every point where a Jacobian is asked for, an 8×7
+/// "Jacobian" J' with J'ᵀJ' = JᵀJ and J'ᵀr' = Jᵀr (J, r the full ones; J' = Λ^½Vᵀ from
+/// JᵀJ = VΛVᵀ). Levenberg–Marquardt sees only the cost, JᵀJ and Jᵀr, so it takes exactly the
+/// steps it would take on the 3F residuals, while Ceres' per-residual work (copying, scaling,
+/// the dense factorisation of a 3F×7 matrix) drops to a constant. J' is not the derivative of
+/// the compressed residuals, so this one is not for GradientChecker: FitCost is, and the tests
+/// check that both give the same solves.
+class CompressedFitCost final : public ceres::CostFunction {
+public:
+    CompressedFitCost(const FitData& data, const Vec3& e1, const Vec3& e2, double lambda,
+                      double eps);
+
+    bool Evaluate(double const* const* parameters, double* residuals,
+                  double** jacobians) const override;
+
+private:
+    const FitData& data_;
+    Vec3 e1_, e2_;
+    double lambda_;
+    double eps_;
+};
+
+/// One Levenberg–Marquardt solve (Ceres, axis on SphereManifold<3>) of the given kind from
+/// `init` (normalised coordinates, canonical). Planes hold θ = 0 and (a, b), cylinders θ = π/2.
+/// The result is canonical, gauge-fixed at the centroid 0, θ exact for planes and cylinders.
+struct Solved {
+    Conic conic;
+    FitStatus status = FitStatus::Failed;
+    int iterations = 0;
+};
+/// `compressed` selects CompressedFitCost (what fit_surface uses) or the full FitCost (for
+/// tests that compare the two).
+Solved solve(const FitData& data, const Conic& init, SurfaceKind kind, const FitOptions& options,
+             bool compressed = true);
 
 }  // namespace papercraft::detail

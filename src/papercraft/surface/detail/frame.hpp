@@ -3,9 +3,11 @@
 /// deterministic orthonormal frame about an axis. Private to surface/.
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "papercraft/core/mesh.hpp"
+#include "papercraft/surface/conic.hpp"
 
 namespace papercraft::detail {
 
@@ -36,5 +38,47 @@ inline Vec3 perpendicular(const Vec3& n) {
     const Vec3 p = e - e.dot(n) * n;
     return p / p.norm();
 }
+
+/// The axis frame of q = x − c: height h, radial part w (orthogonal to n to rounding), r = |w|.
+/// A second Gram–Schmidt pass removes the rounding left along n, so w / r is a unit vector
+/// orthogonal to n whenever it is used; r at rounding level (a point on the axis) counts as 0.
+struct AxisCoords {
+    double h;
+    Vec3 w;
+    double r;
+};
+
+inline AxisCoords axis_coords(const Vec3& q, const Vec3& n) {
+    AxisCoords a;
+    a.h = q.dot(n);
+    a.w = q - a.h * n;
+    a.w -= a.w.dot(n) * n;
+    a.r = a.w.norm();
+    if (a.r <= 8.0 * std::numeric_limits<double>::epsilon() * q.norm()) a.r = 0.0;
+    return a;
+}
+
+/// s and N of a conic with sinθ and cosθ computed once: what Conic's own methods use, so the
+/// results are bit-identical to theirs, for loops over many points.
+class ConicEvaluator {
+public:
+    explicit ConicEvaluator(const Conic& k)
+        : n_(k.axis), c_(k.center), d_(k.offset), t_(sin_cos(k.angle)) {}
+
+    double s(const Vec3& x) const {
+        const AxisCoords a = axis_coords(x - c_, n_);
+        return a.r * t_.s + a.h * t_.c - d_;
+    }
+    Vec3 normal(const Vec3& x) const {
+        const AxisCoords a = axis_coords(x - c_, n_);
+        const Vec3 rhat = a.r > 0.0 ? Vec3(a.w / a.r) : perpendicular(n_);
+        return rhat * t_.s + n_ * t_.c;
+    }
+
+private:
+    Vec3 n_, c_;
+    double d_;
+    SinCos t_;
+};
 
 }  // namespace papercraft::detail

@@ -42,7 +42,7 @@ Sample make_sample(const FitData& data, int max_faces) {
     double total = 0.0;
     for (int f = 0; f < nf; f += stride) {
         for (int k = 0; k < 3; ++k) {
-            out.x.push_back(data.X[3 * f + k]);
+            out.x.push_back(data.X[data.F[f][k]]);
             out.w.push_back(data.w[f] / 3.0);
         }
         total += data.w[f];
