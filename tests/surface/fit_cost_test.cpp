@@ -34,7 +34,7 @@ void check(const detail::FitData& data, const Vec3& axis, const double rest[4], 
     const Vec3 n0 = axis.normalized();
     Vec3 e1 = n0.unitOrthogonal();
     const Vec3 e2 = n0.cross(e1);
-    const detail::FitCost cost(data, e1, e2, lambda, eps);
+    const detail::FitCost cost(data, e1, e2, lambda, {eps, 3 * eps});
     double n[3] = {n0.x(), n0.y(), n0.z()};
     double p[4] = {rest[0], rest[1], rest[2], rest[3]};
     const double* params[2] = {n, p};
@@ -107,6 +107,69 @@ TEST(FitCost, PassesGradientCheckerNearTheAxis) {
     // Axis through the apex (at the origin), slightly tilted: the apex vertex is at r ≈ 0.
     const double rest[4] = {0.0, 0.0, 0.0, std::numbers::pi / 2 - 0.6};
     check(data, Vec3(0.001, 0.0, -1.0), rest, 0.05, 5.0, 1e-4);
+}
+
+TEST(CompressedFitCost, GivesLevenbergMarquardtTheSameNormalEquations) {
+    test::Shape s = test::cone_patch({.half_angle = 0.5, .height_begin = 0.3, .height_end = 1.0,
+                                      .angle_end = 2.0, .n_around = 10, .n_along = 5});
+    test::add_noise(s, {.amplitude = 0.01, .seed = 5});
+    const detail::FitData data = data_of(s);
+    const Vec3 n0 = Vec3(0.02, -0.03, -1.0).normalized();
+    const Vec3 e1 = n0.unitOrthogonal(), e2 = n0.cross(e1);
+    const detail::Smoothing eps{1e-7, 1e-2};
+    const detail::FitCost full(data, e1, e2, 5.0, eps);
+    const detail::CompressedFitCost small(data, e1, e2, 5.0, eps);
+    double n[3] = {n0.x(), n0.y(), n0.z()};
+    double p[4] = {0.01, -0.02, 0.03, std::numbers::pi / 2 - 0.45};
+    const double* params[2] = {n, p};
+    const int R = full.num_residuals();
+    std::vector<double> r(R), jn(3 * R), jp(4 * R), rc(8), cn(24), cp(32);
+    double* jf[2] = {jn.data(), jp.data()};
+    double* jc[2] = {cn.data(), cp.data()};
+    ASSERT_TRUE(full.Evaluate(params, r.data(), jf));
+    ASSERT_TRUE(small.Evaluate(params, rc.data(), jc));
+    Eigen::MatrixXd J(R, 7), Jc(8, 7);
+    for (int i = 0; i < R; ++i)
+        for (int j = 0; j < 7; ++j) J(i, j) = j < 3 ? jn[3 * i + j] : jp[4 * i + j - 3];
+    for (int i = 0; i < 8; ++i)
+        for (int j = 0; j < 7; ++j) Jc(i, j) = j < 3 ? cn[3 * i + j] : cp[4 * i + j - 3];
+    const Eigen::VectorXd rv = Eigen::Map<Eigen::VectorXd>(r.data(), R);
+    const Eigen::VectorXd rcv = Eigen::Map<Eigen::VectorXd>(rc.data(), 8);
+    const Eigen::MatrixXd G = J.transpose() * J;
+    EXPECT_LT((Jc.transpose() * Jc - G).norm(), 1e-12 * G.norm());
+    EXPECT_LT((Jc.transpose() * rcv - J.transpose() * rv).norm(),
+              1e-10 * (J.transpose() * rv).norm());
+    EXPECT_NEAR(rcv.squaredNorm(), rv.squaredNorm(), 1e-12 * rv.squaredNorm());
+    // Without Jacobians only the norm is the same.
+    std::vector<double> rn(8);
+    ASSERT_TRUE(small.Evaluate(params, rn.data(), nullptr));
+    EXPECT_NEAR(Eigen::Map<Eigen::VectorXd>(rn.data(), 8).squaredNorm(), rv.squaredNorm(),
+                1e-12 * rv.squaredNorm());
+}
+
+TEST(CompressedFitCost, SolvesLikeTheFullCost) {
+    test::Shape s = test::cone_patch({.half_angle = 0.5, .height_begin = 0.3, .height_end = 1.0,
+                                      .angle_end = 2.0, .n_around = 16, .n_along = 8});
+    test::add_noise(s, {.amplitude = 0.002, .seed = 6});
+    detail::FitData data = data_of(s);
+    for (Vec3& x : data.X) x -= Vec3(0, 0, 0.65);  // roughly centred, like fit_surface does
+    const Conic truth = s.parts[0];
+    Conic init = truth;
+    init.center -= Vec3(0, 0, 0.65);
+    init.angle += 0.05;
+    init.axis = (init.axis + Vec3(0.05, -0.03, 0)).normalized();
+    const FitOptions options;
+    const detail::Smoothing eps{1e-7, 1e-2};
+    for (SurfaceKind kind : {SurfaceKind::Cone, SurfaceKind::Cylinder, SurfaceKind::Plane}) {
+        const detail::Solved a = detail::solve(data, init, kind, options, eps, true);
+        const detail::Solved b = detail::solve(data, init, kind, options, eps, false);
+        EXPECT_EQ(a.status, b.status);
+        EXPECT_LT((a.conic.axis - b.conic.axis).norm(), 1e-7);
+        EXPECT_LT((a.conic.center - b.conic.center).norm(), 1e-7);
+        EXPECT_NEAR(a.conic.offset, b.conic.offset, 1e-7);
+        EXPECT_NEAR(a.conic.angle, b.conic.angle, 1e-7);
+        EXPECT_NEAR(a.iterations, b.iterations, 2);
+    }
 }
 
 }  // namespace

@@ -105,21 +105,29 @@ bool expect_recovers(const KnownCase& c) {
         return true;
     }
     EXPECT_LT(r.rms_vertex_error, c.noise == 0 ? 1e-9 * size : 1.1 * sigma);
+
+    // Parameters against the truth.
+    std::vector<std::string> off;
+    auto check = [&](bool ok, const std::string& what) {
+        if (!ok) off.push_back(what);
+    };
     const double n_vertices = static_cast<double>(noisy.mesh.num_vertices());
     const double extent = max_extent_along(c.shape.mesh, truth.axis);
     const double axis_tol =
         std::max(0.5 * kDeg, 3.0 * sigma / (std::max(extent, 1e-300) * std::sqrt(n_vertices / 12)));
-    EXPECT_LT(axis_angle(r.conic.axis, truth.axis), axis_tol);
+    const double axis_error = axis_angle(r.conic.axis, truth.axis);
+    check(axis_error < axis_tol, "axis off by " + std::to_string(axis_error / kDeg) + " deg");
     switch (truth.kind()) {
-        case SurfaceKind::Plane: {
-            EXPECT_NEAR(truth.signed_distance(r.conic.center), 0.0, 5 * sigma + 1e-12 * size);
+        case SurfaceKind::Plane:
+            check(std::abs(truth.signed_distance(r.conic.center)) < 5 * sigma + 1e-12 * size,
+                  "plane offset");
             break;
-        }
         case SurfaceKind::Cylinder: {
-            EXPECT_NEAR(r.conic.radius(), truth.radius(), 0.01 * truth.radius());
+            check(std::abs(r.conic.radius() - truth.radius()) < 0.01 * truth.radius(), "radius");
             // The axis lines agree: the fitted centre is on the true axis.
             const Vec3 q = r.conic.center - truth.center;
-            EXPECT_LT((q - q.dot(truth.axis) * truth.axis).norm(), 0.01 * truth.radius());
+            check((q - q.dot(truth.axis) * truth.axis).norm() < 0.01 * truth.radius(),
+                  "axis position");
             break;
         }
         case SurfaceKind::Cone: {
@@ -129,8 +137,12 @@ bool expect_recovers(const KnownCase& c) {
             }
             const double reach =
                 std::max((*truth.apex() - area_centroid(c.shape.mesh)).norm(), size);
-            EXPECT_LT((*r.conic.apex() - *truth.apex()).norm(), 0.01 * reach);
-            EXPECT_NEAR(r.conic.half_angle(), truth.half_angle(), 0.01 * truth.half_angle());
+            const double apex_error = (*r.conic.apex() - *truth.apex()).norm() / reach;
+            check(apex_error < 0.01, "apex off by " + std::to_string(100 * apex_error) + " %");
+            const double angle_error =
+                std::abs(r.conic.half_angle() / truth.half_angle() - 1.0);
+            check(angle_error < 0.01,
+                  "half-angle off by " + std::to_string(100 * angle_error) + " %");
             EXPECT_GT(r.conic.axis.dot(truth.axis), 0.0);  // same orientation convention
             break;
         }
@@ -141,7 +153,25 @@ bool expect_recovers(const KnownCase& c) {
         EXPECT_LT((r.conic.center - g).norm(), 1e-9 * size);
     else
         EXPECT_NEAR((r.conic.center - g).dot(r.conic.axis), 0.0, 1e-9 * size);
-    return false;
+    if (off.empty()) return false;
+
+    std::string what;
+    for (const std::string& o : off) what += (what.empty() ? "" : ", ") + o;
+    if (c.noise == 0) {
+        ADD_FAILURE() << what;
+        return false;
+    }
+    // With noise, parameters off by more than the tolerance are right only if the data cannot
+    // tell them from the truth: the fitted surface must lie within a fraction of the noise of
+    // the true one over the patch (RMS of its distance at the noise-free vertices), and explain
+    // the noisy data as well as the truth does.
+    const VertexError apart = vertex_error(r.conic, c.shape.mesh, c.shape.all_faces());
+    const VertexError truth_error = vertex_error(truth, noisy.mesh, noisy.all_faces());
+    EXPECT_LT(apart.rms, 0.5 * sigma) << what << ": the fitted surface is not within noise";
+    EXPECT_LT(r.rms_vertex_error, 1.05 * truth_error.rms) << what;
+    std::cout << "  not identifiable at this noise: " << c.name << ": " << what
+              << " (fit within " << apart.rms / sigma << " sigma of the true surface)\n";
+    return true;
 }
 
 test::AxisFrame tilted_frame() {
@@ -181,6 +211,22 @@ std::vector<KnownCase> cylinders() {
                 c.seed = 17;
                 out.push_back(c);
             }
+    // Nearly a plane: an arc of a radius-20 cylinder as wide as it is long (sagitta 0.3 % of
+    // the width).
+    for (double noise : {0.0, 0.001}) {
+        KnownCase c;
+        c.name = "cylinder R=20 arc 1 wide noise=" + std::to_string(noise);
+        c.shape = test::cylinder_patch({.radius = 20.0,
+                                        .length = 1.0,
+                                        .angle_begin = 0.4,
+                                        .angle_end = 0.4 + 1.0 / 20.0,
+                                        .n_around = 16,
+                                        .n_along = 16,
+                                        .frame = tilted_frame()});
+        c.noise = noise;
+        c.seed = 19;
+        out.push_back(c);
+    }
     return out;
 }
 
@@ -215,7 +261,8 @@ void run(const std::vector<KnownCase>& cases) {
     int ambiguous = 0;
     for (const KnownCase& c : cases)
         if (expect_recovers(c)) ++ambiguous;
-    std::cout << "  " << cases.size() << " cases, " << ambiguous << " ambiguous\n";
+    std::cout << "  " << cases.size() << " cases, " << ambiguous
+              << " ambiguous or not identifiable with noise\n";
 }
 
 TEST(FitSurface, RecoversPlanes) { run(planes()); }
@@ -223,6 +270,253 @@ TEST(FitSurface, RecoversPlanes) { run(planes()); }
 TEST(FitSurface, RecoversCylinders) { run(cylinders()); }
 
 TEST(FitSurface, RecoversCones) { run(cones()); }
+
+TEST(FitSurface, FitsEachPartOfClosedShapes) {
+    const test::AxisFrame frame{Vec3(1, -2, 0.5), Vec3(0.3, 1, 0.2), Vec3(1, 0, 0)};
+    std::vector<test::Shape> shapes;
+    shapes.push_back(test::closed_box(Vec3(1, 2, 0.5), 6, Vec3(3, 1, 2)));
+    shapes.push_back(test::capped_cylinder(0.5, 2.0, {.n_around = 32, .n_along = 8}, frame));
+    shapes.push_back(test::cone_with_base(1.0, 1.5, {.n_around = 32, .n_along = 8}, frame));
+    shapes.push_back(test::cylinder_with_frustum(1.0, 1.0, 0.4, 0.8, {.n_around = 32}, frame));
+    shapes.push_back(test::half_cylinder(0.8, 2.0, 16, 8, frame));
+    for (const test::Shape& s : shapes)
+        for (int part = 0; part < static_cast<int>(s.parts.size()); ++part) {
+            const std::vector<int> faces = s.faces_of(part);
+            const FitResult r = fit_surface(s.mesh, faces);
+            SCOPED_TRACE(r.message);
+            const Conic& truth = s.parts[part];
+            EXPECT_EQ(r.kind, truth.kind());
+            EXPECT_LT(r.max_vertex_error, 1e-9 * s.size());
+            EXPECT_LT(axis_angle(r.conic.axis, truth.axis), 1e-6);
+            EXPECT_EQ(r.orientation, s.part_orientation[part]);
+            if (truth.kind() == SurfaceKind::Cylinder) {
+                EXPECT_NEAR(r.conic.radius(), truth.radius(), 1e-9);
+            }
+            if (truth.kind() == SurfaceKind::Cone) {
+                EXPECT_LT((*r.conic.apex() - *truth.apex()).norm(), 1e-8);
+                EXPECT_NEAR(r.conic.half_angle(), truth.half_angle(), 1e-9);
+            }
+        }
+}
+
+TEST(FitSurface, DegenerateInputGivesAPlaneNeverNaN) {
+    auto expect_sane = [](const FitResult& r) {
+        EXPECT_EQ(r.kind, SurfaceKind::Plane);
+        EXPECT_TRUE(r.conic.axis.allFinite());
+        EXPECT_TRUE(r.conic.center.allFinite());
+        EXPECT_TRUE(std::isfinite(r.conic.offset));
+        EXPECT_EQ(r.conic.angle, 0.0);
+        EXPECT_NEAR(r.conic.axis.norm(), 1.0, 1e-15);
+        EXPECT_TRUE(std::isfinite(r.max_vertex_error));
+        EXPECT_TRUE(std::isfinite(r.rms_vertex_error));
+        EXPECT_FALSE(r.message.empty());
+    };
+    TriMesh m;
+    m.V = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0.0), Vec3(2, 2, 2),
+           Vec3(3, 3, 3), Vec3(4, 4, 4), Vec3(5, 5, 5)};
+    m.F = {{0, 1, 2}, {1, 3, 2}, {4, 5, 6}, {4, 6, 7}, {5, 5, 5}};
+
+    const std::vector<int> none;
+    FitResult r = fit_surface(m, none);
+    expect_sane(r);
+    EXPECT_EQ(r.status, FitStatus::Degenerate);
+
+    const std::vector<int> one = {0};
+    r = fit_surface(m, one);
+    expect_sane(r);
+    EXPECT_EQ(r.status, FitStatus::Ok);
+    EXPECT_EQ(r.max_vertex_error, 0.0);
+    EXPECT_NEAR(std::abs(r.conic.axis.z()), 1.0, 1e-15);
+
+    const std::vector<int> square = {0, 1};
+    r = fit_surface(m, square);
+    expect_sane(r);
+    EXPECT_LT(r.max_vertex_error, 1e-15);
+
+    const std::vector<int> collinear = {2, 3};  // all on the line x = y = z
+    r = fit_surface(m, collinear);
+    expect_sane(r);
+    EXPECT_EQ(r.status, FitStatus::Degenerate);
+    EXPECT_LT(r.max_vertex_error, 1e-12);  // the plane contains the line
+
+    const std::vector<int> point = {4};  // one vertex three times
+    r = fit_surface(m, point);
+    expect_sane(r);
+    EXPECT_EQ(r.status, FitStatus::Degenerate);
+    EXPECT_EQ(r.max_vertex_error, 0.0);
+
+    // A zero-area face among good ones is ignored by the fit but its vertex counts.
+    const std::vector<int> mixed = {0, 1, 4};
+    r = fit_surface(m, mixed);
+    EXPECT_EQ(r.kind, SurfaceKind::Plane);
+    EXPECT_TRUE(std::isfinite(r.max_vertex_error));
+}
+
+TEST(FitSurface, TinyAndFarAwaySegmentsFitLikeOrdinaryOnes) {
+    // The fit is done in normalised coordinates: scale and position do not matter.
+    test::Shape s = test::cone_patch({.half_angle = 0.5, .height_begin = 1.0, .height_end = 2.0,
+                                      .angle_end = 2.0, .n_around = 12, .n_along = 6});
+    const FitResult base = fit_surface(s.mesh, s.all_faces());
+    for (double scale : {1e-9, 1e4})
+        for (const Vec3& shift : {Vec3(0, 0, 0), Vec3(1e3, -2e3, 5e2)}) {
+            test::Shape t = s;
+            for (Vec3& v : t.mesh.V) v = scale * (v + shift);
+            const FitResult r = fit_surface(t.mesh, t.all_faces());
+            SCOPED_TRACE(r.message);
+            EXPECT_EQ(r.kind, SurfaceKind::Cone);
+            EXPECT_LT(r.max_vertex_error, 1e-7 * t.size());
+            EXPECT_NEAR(r.conic.half_angle(), base.conic.half_angle(), 1e-6);
+        }
+}
+
+TEST(FitSurface, BadInputThrows) {
+    const test::Shape s = test::plane_patch(Vec3::Zero(), Vec3(1, 0, 0), Vec3(0, 1, 0), 2, 2);
+    const std::vector<int> negative = {-1};
+    const std::vector<int> beyond = {s.mesh.num_faces()};
+    EXPECT_THROW(fit_surface(s.mesh, negative), InvalidInputError);
+    EXPECT_THROW(fit_surface(s.mesh, beyond), InvalidInputError);
+    TriMesh broken = s.mesh;
+    broken.V[0].x() = NAN;
+    EXPECT_THROW(fit_surface(broken, s.all_faces()), InvalidInputError);
+    broken = s.mesh;
+    broken.F[0][1] = 999;
+    EXPECT_THROW(fit_surface(broken, s.all_faces()), InvalidInputError);
+
+    const std::vector<FitOptions> bad = {
+        {.lambda = -1},          {.lambda = NAN},           {.max_iterations = 0},
+        {.conic_gain = 0.5},     {.cone_gain = INFINITY},   {.accept_error = -1},
+        {.exact_tolerance = -1}, {.axis_smoothing = 0},     {.normal_smoothing = -1},
+        {.axis_candidates = 1},  {.min_conic_faces = 0},    {.subsample_faces = 10},
+        {.function_tolerance = 0}, {.parameter_tolerance = NAN}};
+    for (const FitOptions& o : bad) {
+        EXPECT_THROW(o.validate(), InvalidOptionError);
+        EXPECT_THROW(fit_surface(s.mesh, s.all_faces(), o), InvalidOptionError);
+    }
+    EXPECT_NO_THROW(FitOptions{}.validate());
+}
+
+TEST(FitSurface, IsDeterministic) {
+    test::Shape s = test::cone_patch({.half_angle = 0.4, .height_begin = 0.5, .height_end = 1.5,
+                                      .angle_end = 2.5, .n_around = 60, .n_along = 30});
+    test::add_noise(s, {.amplitude = 0.002, .seed = 8});
+    for (int subsample : {0, 500}) {
+        const FitOptions o{.subsample_faces = subsample};
+        const FitResult a = fit_surface(s.mesh, s.all_faces(), o);
+        const FitResult b = fit_surface(s.mesh, s.all_faces(), o);
+        EXPECT_EQ(std::memcmp(&a.conic, &b.conic, sizeof(Conic)), 0);
+        EXPECT_EQ(a.kind, b.kind);
+        EXPECT_EQ(a.iterations, b.iterations);
+        EXPECT_EQ(a.message, b.message);
+        ASSERT_EQ(a.candidates.size(), b.candidates.size());
+        for (size_t i = 0; i < a.candidates.size(); ++i) {
+            EXPECT_EQ(std::memcmp(&a.candidates[i].conic, &b.candidates[i].conic, sizeof(Conic)),
+                      0);
+            EXPECT_EQ(a.candidates[i].cost, b.candidates[i].cost);
+        }
+    }
+}
+
+TEST(FitSurface, SubsampledSolveReachesTheFullOptimum) {
+    test::Shape s = test::cone_patch({.half_angle = 0.6, .height_begin = 1.0, .height_end = 2.0,
+                                      .angle_end = 2.0, .n_around = 80, .n_along = 40});
+    test::add_noise(s, {.amplitude = 0.001, .seed = 4});
+    const FitResult direct = fit_surface(s.mesh, s.all_faces(), {.subsample_faces = 0});
+    const FitResult staged = fit_surface(s.mesh, s.all_faces(), {.subsample_faces = 800});
+    ASSERT_EQ(direct.kind, SurfaceKind::Cone);
+    ASSERT_EQ(staged.kind, SurfaceKind::Cone);
+    EXPECT_NEAR(staged.cost, direct.cost, 1e-8 * direct.cost);
+    EXPECT_LT(axis_angle(staged.conic.axis, direct.conic.axis), 1e-5);
+    EXPECT_LT((*staged.conic.apex() - *direct.conic.apex()).norm(), 1e-5 * s.size());
+}
+
+TEST(FitSurface, WarmStartsAreUsedButNotTrusted) {
+    test::Shape s = test::cylinder_patch({.radius = 0.7, .length = 2.0, .angle_end = 1.0,
+                                          .n_around = 12, .n_along = 12, .frame = tilted_frame()});
+    test::add_noise(s, {.amplitude = 0.0005, .seed = 2});
+    const FitResult cold = fit_surface(s.mesh, s.all_faces());
+    const FitResult warm = fit_surface(s.mesh, s.all_faces(), {.warm_start = &cold.conic});
+    EXPECT_EQ(warm.kind, cold.kind);
+    EXPECT_LE(warm.cost, cold.cost * (1 + 1e-9));
+    // A wrong or broken warm start does not spoil the fit.
+    const Conic wrong = Conic::cone(Vec3(1, 0, 0), Vec3(5, 5, 5), 1.2);
+    Conic broken = cold.conic;
+    broken.offset = NAN;
+    for (const Conic* w : {&wrong, static_cast<const Conic*>(&broken)}) {
+        const FitResult r = fit_surface(s.mesh, s.all_faces(), {.warm_start = w});
+        EXPECT_EQ(r.kind, SurfaceKind::Cylinder);
+        EXPECT_NEAR(r.cost, cold.cost, 1e-6 * cold.cost);
+    }
+}
+
+TEST(FitSurface, AcceptErrorPicksTheSimplestSurfaceWithinIt) {
+    const test::Shape s = test::cone_patch({.half_angle = 0.3, .height_begin = 2.0,
+                                            .height_end = 3.0, .angle_end = 0.8,
+                                            .n_around = 12, .n_along = 12});
+    const FitResult free = fit_surface(s.mesh, s.all_faces());
+    ASSERT_EQ(free.kind, SurfaceKind::Cone);
+    ASSERT_EQ(free.candidates.size(), 3u);
+    double plane_max = 0, cyl_max = 0;
+    for (const FitCandidate& c : free.candidates) {
+        if (c.kind == SurfaceKind::Plane) plane_max = c.max_vertex_error;
+        if (c.kind == SurfaceKind::Cylinder) cyl_max = c.max_vertex_error;
+    }
+    ASSERT_LT(cyl_max, plane_max);
+    EXPECT_EQ(fit_surface(s.mesh, s.all_faces(), {.accept_error = 1.01 * plane_max}).kind,
+              SurfaceKind::Plane);
+    const FitResult cyl = fit_surface(s.mesh, s.all_faces(), {.accept_error = 1.01 * cyl_max});
+    EXPECT_EQ(cyl.kind, SurfaceKind::Cylinder);
+    EXPECT_LE(cyl.max_vertex_error, 1.01 * cyl_max);
+    EXPECT_EQ(fit_surface(s.mesh, s.all_faces(), {.accept_error = 0.5 * cyl_max}).kind,
+              SurfaceKind::Cone);
+    EXPECT_EQ(fit_surface(s.mesh, s.all_faces(), {.allow_conic = false}).kind,
+              SurfaceKind::Plane);
+}
+
+TEST(FitSurface, ReportsOrientationAgainstTheMesh) {
+    test::Shape tube = test::cylinder_patch({.radius = 1.0, .n_around = 24, .n_along = 4});
+    EXPECT_EQ(fit_surface(tube.mesh, tube.all_faces()).orientation, 1);
+    for (Face& f : tube.mesh.F) std::swap(f[1], f[2]);  // the inside of the tube
+    const FitResult inside = fit_surface(tube.mesh, tube.all_faces());
+    EXPECT_EQ(inside.kind, SurfaceKind::Cylinder);
+    EXPECT_EQ(inside.orientation, -1);
+    // Planes are oriented along the faces.
+    const test::Shape p = test::plane_patch(Vec3::Zero(), Vec3(0, 1, 0), Vec3(1, 0, 0), 3, 3);
+    const FitResult pr = fit_surface(p.mesh, p.all_faces());
+    EXPECT_NEAR(pr.conic.axis.z(), -1.0, 1e-15);
+    EXPECT_EQ(pr.orientation, 1);
+}
+
+TEST(FitSurface, ReportedErrorsAndCostsMatchTheFreeFunctions) {
+    test::Shape s = test::cylinder_patch({.radius = 0.5, .angle_end = 2.0, .n_around = 16,
+                                          .n_along = 8});
+    test::add_noise(s, {.amplitude = 0.001, .seed = 12});
+    const std::vector<int> faces = s.all_faces();
+    const FitResult r = fit_surface(s.mesh, faces);
+    const VertexError e = vertex_error(r.conic, s.mesh, faces);
+    EXPECT_EQ(r.max_vertex_error, e.max);
+    EXPECT_EQ(r.rms_vertex_error, e.rms);
+    EXPECT_NEAR(r.cost, surface_cost(r.conic, s.mesh, faces, 5.0), 1e-9 * r.cost);
+    for (const FitCandidate& c : r.candidates) {
+        EXPECT_NEAR(c.max_vertex_error, vertex_error(c.conic, s.mesh, faces).max,
+                    1e-9 * s.size());
+        EXPECT_NEAR(c.cost, surface_cost(c.conic, s.mesh, faces, 5.0), 1e-6 * c.cost);
+    }
+}
+
+TEST(FaceDistance, IsEquationFive) {
+    TriMesh m;
+    m.V = {Vec3(0, 0, 1), Vec3(1, 0, 2), Vec3(0, 1, 3)};
+    m.F = {{0, 1, 2}};
+    const Conic plane = Conic::plane(Vec3(0, 0, 1), Vec3::Zero());
+    const Vec3 nf = face_normal(m, 0);
+    const double nd = 1.0 + 5.0 * 3.0 * (1.0 - std::abs(nf.z()));
+    EXPECT_NEAR(face_distance(plane, m, 0, 5.0), nd * (1 + 2 + 3), 1e-12);
+    EXPECT_NEAR(face_distance(plane, m, 0, 0.0), 6.0, 1e-15);
+    // Zero on an exact surface, whatever λ.
+    const test::Shape s = test::cone_patch({.half_angle = 0.7, .n_around = 8, .n_along = 2});
+    for (int f = 0; f < s.mesh.num_faces(); ++f)
+        EXPECT_LT(face_distance(s.parts[0], s.mesh, f, 5.0), 1e-13);
+}
 
 }  // namespace
 }  // namespace papercraft

@@ -235,6 +235,27 @@ VertexError vertex_error(const Conic& conic, const TriMesh& mesh, std::span<cons
     return e;
 }
 
+double surface_cost(const Conic& conic, const TriMesh& mesh, std::span<const int> faces,
+                    double lambda) {
+    const detail::ConicEvaluator eval(conic);
+    double area = 0.0;
+    for (int f : faces) area += face_area(mesh, f);
+    if (!(area > 0.0)) return 0.0;
+    double cost = 0.0;
+    for (int f : faces) {
+        const Vec3 nf = face_normal(mesh, f);
+        const double w = face_area(mesh, f) / area;
+        double ss = 0.0, nd = 1.0;
+        for (int v : mesh.F[f]) {
+            const double s = eval.s(mesh.V[v]);
+            ss += s * s;
+            nd += lambda * (1.0 - std::abs(eval.normal(mesh.V[v]).dot(nf)));
+        }
+        cost += w * w * nd * nd * ss;
+    }
+    return cost;
+}
+
 void FitOptions::validate() const {
     auto fail = [](const char* what) {
         throw InvalidOptionError(std::string("FitOptions::") + what);
@@ -249,6 +270,8 @@ void FitOptions::validate() const {
         fail("exact_tolerance must be finite and >= 0");
     if (!std::isfinite(axis_smoothing) || !(axis_smoothing > 0.0))
         fail("axis_smoothing must be finite and > 0");
+    if (!std::isfinite(normal_smoothing) || !(normal_smoothing > 0.0))
+        fail("normal_smoothing must be finite and > 0");
     if (axis_candidates < 2) fail("axis_candidates must be >= 2");
     if (min_conic_faces < 1) fail("min_conic_faces must be >= 1");
     if (subsample_faces < 0 || (subsample_faces > 0 && subsample_faces < 100))
@@ -367,6 +390,11 @@ FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces,
     result.size = p.L;
     const double tol = options.exact_tolerance;  // normalised units
     const int nf = p.data.num_faces();
+    // Smoothing lengths (normalised): ε as given, ε_N in units of the typical edge length
+    // (that of an equilateral triangle of the mean face area).
+    const detail::Smoothing eps{
+        options.axis_smoothing,
+        options.normal_smoothing * 1.52 * std::sqrt(p.area / nf) / p.L + options.axis_smoothing};
 
     // Large segments are solved on a subsample first, then polished on all faces.
     const bool subsampled = options.subsample_faces > 0 && nf > options.subsample_faces;
@@ -399,7 +427,7 @@ FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces,
         if (w.polished) return;
         w.polished = true;
         if (w.metrics.rms <= tol) return;
-        const Solved s = detail::solve(p.data, w.solved.conic, w.kind, options);
+        const Solved s = detail::solve(p.data, w.solved.conic, w.kind, options, eps);
         result.iterations += s.iterations;
         if (s.status == FitStatus::Failed) return;  // keep what there was
         const int before = w.solved.iterations;
@@ -476,7 +504,7 @@ FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces,
 
     std::optional<size_t> cone_index, cyl_index;
     if (std::isfinite(best_cone.score)) {
-        const Solved cone = detail::solve(first, best_cone.conic, SurfaceKind::Cone, options);
+        const Solved cone = detail::solve(first, best_cone.conic, SurfaceKind::Cone, options, eps);
         if (cone.status != FitStatus::Failed) {
             // A cone that came out as (numerically) a cylinder or a plane is left to those fits.
             if (cone.conic.kind() == SurfaceKind::Cone) {
@@ -498,7 +526,7 @@ FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces,
         }
     }
     if (std::isfinite(best_cyl.score)) {
-        const Solved cyl = detail::solve(first, best_cyl.conic, SurfaceKind::Cylinder, options);
+        const Solved cyl = detail::solve(first, best_cyl.conic, SurfaceKind::Cylinder, options, eps);
         if (cyl.status != FitStatus::Failed) {
             add(SurfaceKind::Cylinder, cyl);
             cyl_index = work.size() - 1;

@@ -28,6 +28,13 @@ struct VertexError {
 /// The vertex errors of `faces` (indices into mesh.F, unchecked) with respect to `conic`.
 VertexError vertex_error(const Conic& conic, const TriMesh& mesh, std::span<const int> faces);
 
+/// The smooth eq. 6 objective fit_surface minimises, in mesh units²:
+/// Σ_f (ω(f)·NormDiff(f))²·Σ_{v∈f} s(v)², ω(f) = area(f) / area of `faces`, with the exact s and
+/// N (the solver blends N out within about an edge length of a cone's axis; FitOptions).
+/// What FitCandidate::cost reports; for comparing surfaces on the same faces.
+double surface_cost(const Conic& conic, const TriMesh& mesh, std::span<const int> faces,
+                    double lambda);
+
 /// Options of fit_surface().
 struct FitOptions {
     /// λ of eq. 5, the weight of normal deviation in NormDiff; finite, ≥ 0. The paper uses 5.
@@ -61,6 +68,11 @@ struct FitOptions {
     /// axis, off by ε²/(2|w|) elsewhere), as a fraction of the segment size; > 0. It keeps
     /// derivatives finite on the axis; the reported errors use the exact r.
     double axis_smoothing = 1e-7;
+    /// ε_N of the normal field used in NormDiff inside the solves, in units of the segment's
+    /// typical edge length; > 0. At an apex the cone's normal jumps; within ~ε_N of the axis it
+    /// is blended out, so the cost has no crease there for the solver to crawl along. Exact
+    /// fits are unaffected (their residuals are 0 whatever the weights).
+    double normal_smoothing = 0.5;
     /// How many axis directions the closed-form conic initialisation scans; ≥ 2.
     int axis_candidates = 16;
     /// Segments with fewer faces always get a plane; ≥ 1.

@@ -10,15 +10,19 @@
 // radius), the distance uses r = <w, u> = |w|² / ρ rather than ρ itself: both have bounded
 // derivatives on the axis, but this one is exact there (r = 0) and elsewhere off by only
 // ε²/(2|w|), where ρ would add up to ε·sinθ to every vertex near an apex and keep exact cones
-// from fitting exactly. The normal uses u (|u| < 1 within ~ε of the axis).
+// from fitting exactly. The normal uses u = w / sqrt(|w|² + ε_N²) with a larger ε_N: at the
+// apex the cone's normal jumps, and a vertex there would flip its NormDiff term as the axis
+// crosses it, a crease in the cost that makes LM crawl. Within ~ε_N of the axis |u| < 1, which
+// only reweights the residuals of faces at the apex (exact fits stay exact: s = 0 there).
 //
-// Per face-vertex, with q = x − c, hc = <q, n>, w = q − hc·n, and (uᵀ ∂w) the derivative of ρ:
-//   ∂w/∂n = −(hc·I + n qᵀ)      ∂w/∂a = −e1 + <e1, n>·n   (b: e2)
-//   ∂ρ/∂n = −(hc·u + <u, n>·q)  ∂ρ/∂a = −<u, e1> + <e1, n><u, n>
-//   ∂r = (2 − |u|²)·∂ρ
+// Per face-vertex, with q = x − c, hc = <q, n>, w = q − hc·n, ρ = sqrt(|w|² + ε²), u_s = w / ρ
+// and (u_sᵀ ∂w) the derivative of ρ:
+//   ∂w/∂n = −(hc·I + n qᵀ)           ∂w/∂a = −e1 + <e1, n>·n   (b: e2)
+//   ∂ρ/∂n = −(hc·u_s + <u_s, n>·q)   ∂ρ/∂a = −<u_s, e1> + <e1, n><u_s, n>
+//   ∂r = (2 − |u_s|²)·∂ρ
 //   ∂s/∂n = sinθ·∂r/∂n + cosθ·x    ∂s/∂d = −1    ∂s/∂θ = r cosθ − h sinθ
-// and for m = <N, N_f> = sinθ·<u, N_f> + cosθ·<n, N_f>, with z = (N_f − u<u, N_f>) / ρ
-// (= the derivative of <u, N_f> with respect to w):
+// and for m = <N, N_f> = sinθ·<u, N_f> + cosθ·<n, N_f>, u = w / ρ_N, ρ_N = sqrt(|w|² + ε_N²),
+// with z = (N_f − u<u, N_f>) / ρ_N (= the derivative of <u, N_f> with respect to w):
 //   ∂m/∂n = −sinθ·(hc·z + <z, n>·q) + cosθ·N_f  ∂m/∂a = sinθ·(−<z, e1> + <e1, n><z, n>)
 //   ∂m/∂θ = cosθ·<u, N_f> − sinθ·<n, N_f>
 // NormDiff = 1 + λ Σ (1 − |m|) has ∂ = −λ Σ sign(m)·∂m; residual = ω·NormDiff·s.
@@ -41,7 +45,7 @@ namespace {
 
 constexpr double kHalfPi = std::numbers::pi / 2;
 
-/// What the face pass needs of a vertex.
+/// What the face pass needs of a vertex: u is the normal's radial part (smoothed with ε_N).
 struct VertexTerms {
     Vec3 q, u;
     double hc, inv_rho, s;
@@ -53,7 +57,7 @@ struct VertexTerms {
 /// when kJacobian). The heart of both cost functions.
 template <bool kJacobian, class Visit>
 void evaluate_rows(const FitData& data, const Vec3& e1, const Vec3& e2, double lambda,
-                   double eps, double const* const* parameters, Visit&& visit) {
+                   const Smoothing& eps, double const* const* parameters, Visit&& visit) {
     const Vec3 n(parameters[0][0], parameters[0][1], parameters[0][2]);
     const double a = parameters[1][0];
     const double b = parameters[1][1];
@@ -64,7 +68,8 @@ void evaluate_rows(const FitData& data, const Vec3& e1, const Vec3& e2, double l
     const Vec3 c = a * e1 + b * e2;
     const double e1n = e1.dot(n);
     const double e2n = e2.dot(n);
-    const double eps2 = eps * eps;
+    const double eps2 = eps.distance * eps.distance;
+    const double epsn2 = eps.normal * eps.normal;
 
     // Vertex pass: everything that does not depend on the face.
     thread_local std::vector<VertexTerms> terms;
@@ -76,22 +81,25 @@ void evaluate_rows(const FitData& data, const Vec3& e1, const Vec3& e2, double l
         v.hc = v.q.dot(n);
         const Vec3 w = v.q - v.hc * n;
         const double w2 = w.squaredNorm();
-        v.inv_rho = 1.0 / std::sqrt(w2 + eps2);
+        const double inv_rho_s = 1.0 / std::sqrt(w2 + eps2);
+        v.inv_rho = 1.0 / std::sqrt(w2 + epsn2);
         v.u = w * v.inv_rho;
-        const double r = w2 * v.inv_rho;
+        const double r = w2 * inv_rho_s;
         const double h = x.dot(n);
         v.s = r * S + h * C - d;
         if constexpr (kJacobian) {
             v.un = v.u.dot(n);
             v.ue1 = v.u.dot(e1);
             v.ue2 = v.u.dot(e2);
-            const double kr = 2.0 - v.u.squaredNorm();
-            const Vec3 dsn = (-S * kr) * (v.hc * v.u + v.un * v.q) + C * x;
+            const Vec3 us = w * inv_rho_s;
+            const double us_n = us.dot(n);
+            const double kr = 2.0 - us.squaredNorm();
+            const Vec3 dsn = (-S * kr) * (v.hc * us + us_n * v.q) + C * x;
             v.ds = {dsn.x(),
                     dsn.y(),
                     dsn.z(),
-                    S * kr * (-v.ue1 + e1n * v.un),
-                    S * kr * (-v.ue2 + e2n * v.un),
+                    S * kr * (-us.dot(e1) + e1n * us_n),
+                    S * kr * (-us.dot(e2) + e2n * us_n),
                     -1.0,
                     r * C - h * S};
         }
@@ -151,7 +159,8 @@ void evaluate_rows(const FitData& data, const Vec3& e1, const Vec3& e2, double l
 
 }  // namespace
 
-FitCost::FitCost(const FitData& data, const Vec3& e1, const Vec3& e2, double lambda, double eps)
+FitCost::FitCost(const FitData& data, const Vec3& e1, const Vec3& e2, double lambda,
+                 const Smoothing& eps)
     : data_(data), e1_(e1), e2_(e2), lambda_(lambda), eps_(eps) {
     set_num_residuals(3 * data.num_faces());
     mutable_parameter_block_sizes()->push_back(3);
@@ -179,7 +188,7 @@ bool FitCost::Evaluate(double const* const* parameters, double* residuals,
 }
 
 CompressedFitCost::CompressedFitCost(const FitData& data, const Vec3& e1, const Vec3& e2,
-                                     double lambda, double eps)
+                                     double lambda, const Smoothing& eps)
     : data_(data), e1_(e1), e2_(e2), lambda_(lambda), eps_(eps) {
     set_num_residuals(8);
     mutable_parameter_block_sizes()->push_back(3);
@@ -250,7 +259,7 @@ bool CompressedFitCost::Evaluate(double const* const* parameters, double* residu
 }
 
 Solved solve(const FitData& data, const Conic& init, SurfaceKind kind, const FitOptions& options,
-             bool compressed) {
+             const Smoothing& eps, bool compressed) {
     Conic start = init;
     if (kind == SurfaceKind::Plane) start.angle = 0.0;
     if (kind == SurfaceKind::Cylinder) start.angle = kHalfPi;
@@ -262,8 +271,8 @@ Solved solve(const FitData& data, const Conic& init, SurfaceKind kind, const Fit
     double rest[4] = {start.center.dot(e1), start.center.dot(e2), start.offset, start.angle};
     if (kind == SurfaceKind::Plane) rest[0] = rest[1] = 0.0;
 
-    FitCost full(data, e1, e2, options.lambda, options.axis_smoothing);
-    CompressedFitCost small(data, e1, e2, options.lambda, options.axis_smoothing);
+    FitCost full(data, e1, e2, options.lambda, eps);
+    CompressedFitCost small(data, e1, e2, options.lambda, eps);
     ceres::CostFunction* cost = compressed ? static_cast<ceres::CostFunction*>(&small) : &full;
     ceres::SphereManifold<3> sphere;
     ceres::SubsetManifold hold_theta(4, {3});

@@ -22,13 +22,21 @@ struct FitData {
     int num_faces() const { return static_cast<int>(F.size()); }
 };
 
+/// The two smoothing lengths of the cost (normalised units, > 0): ε of the distance's radius
+/// and ε_N of the normal's.
+struct Smoothing {
+    double distance = 1e-7;
+    double normal = 1e-3;
+};
+
 /// Parameter layout. Block 0: the axis n (3, kept unit by ceres::SphereManifold<3>).
 /// Block 1: (a, b, d, θ) with the center c = a·e1 + b·e2 restricted to the plane through the
 /// (normalised) centroid 0 orthogonal to the initial axis n0 = e1 × e2, which removes the gauge
 /// of c sliding along the axis (DESIGN §2); heights are measured from the centroid:
 ///     h = <x, n>,   w = (x − c) − <x − c, n>·n,   ρ = sqrt(|w|² + ε²),
-///     r = |w|² / ρ,   s = r·sinθ + h·cosθ − d,    N = (w / ρ)·sinθ + n·cosθ
-/// (r is |w| smoothed on the axis: exact at 0 and within ε²/(2|w|) elsewhere; fit_cost.cpp).
+///     r = |w|² / ρ,   s = r·sinθ + h·cosθ − d,    N = (w / ρ_N)·sinθ + n·cosθ
+/// with ρ_N = sqrt(|w|² + ε_N²) (r is |w| smoothed on the axis: exact at 0 and within
+/// ε²/(2|w|) elsewhere; N is the normal field smoothed within ~ε_N of the axis; fit_cost.cpp).
 /// This is the conic (n, c − <c, n>·n, d, θ).
 /// Residuals: three per face, ω(f)·NormDiff(f)·s(v) for its vertices v (in face order), with
 /// NormDiff(f) = 1 + λ·Σ_v (1 − |<N(v), N_f>|) (eq. 5 with Σ|s| replaced by the smooth
@@ -36,8 +44,9 @@ struct FitData {
 /// ceres::SubsetManifold on block 1.
 class FitCost final : public ceres::CostFunction {
 public:
-    /// `data` must outlive the cost function. eps = ε of the smoothed radius (normalised), > 0.
-    FitCost(const FitData& data, const Vec3& e1, const Vec3& e2, double lambda, double eps);
+    /// `data` must outlive the cost function.
+    FitCost(const FitData& data, const Vec3& e1, const Vec3& e2, double lambda,
+            const Smoothing& eps);
 
     bool Evaluate(double const* const* parameters, double* residuals,
                   double** jacobians) const override;
@@ -46,7 +55,7 @@ private:
     const FitData& data_;
     Vec3 e1_, e2_;
     double lambda_;
-    double eps_;
+    Smoothing eps_;
 };
 
 /// The same least-squares problem handed to Ceres in compressed form: 8 residuals whose
@@ -60,7 +69,7 @@ private:
 class CompressedFitCost final : public ceres::CostFunction {
 public:
     CompressedFitCost(const FitData& data, const Vec3& e1, const Vec3& e2, double lambda,
-                      double eps);
+                      const Smoothing& eps);
 
     bool Evaluate(double const* const* parameters, double* residuals,
                   double** jacobians) const override;
@@ -69,7 +78,7 @@ private:
     const FitData& data_;
     Vec3 e1_, e2_;
     double lambda_;
-    double eps_;
+    Smoothing eps_;
 };
 
 /// One Levenberg–Marquardt solve (Ceres, axis on SphereManifold<3>) of the given kind from
@@ -83,6 +92,6 @@ struct Solved {
 /// `compressed` selects CompressedFitCost (what fit_surface uses) or the full FitCost (for
 /// tests that compare the two).
 Solved solve(const FitData& data, const Conic& init, SurfaceKind kind, const FitOptions& options,
-             bool compressed = true);
+             const Smoothing& eps, bool compressed = true);
 
 }  // namespace papercraft::detail
