@@ -77,22 +77,20 @@ bool expect_recovers(const KnownCase& c) {
     SCOPED_TRACE(c.name + ": " + r.message);
     EXPECT_EQ(r.status, FitStatus::Ok);
     EXPECT_EQ(r.conic.kind(), r.kind);
-    double best_rms = std::numeric_limits<double>::infinity();
-    for (const FitCandidate& k : r.candidates) best_rms = std::min(best_rms, k.rms_vertex_error);
     if (c.noise == 0) {
         EXPECT_LT(r.rms_vertex_error, 1e-9 * size);
         EXPECT_LT(r.max_vertex_error, 1e-8 * size);
-    } else {
+    } else if (r.kind == truth.kind()) {
         // RMS of N(0, σ) residuals, less the few fitted degrees of freedom.
-        EXPECT_GT(best_rms, 0.8 * sigma);
-        EXPECT_LT(best_rms, 1.1 * sigma);
+        EXPECT_GT(r.rms_vertex_error, 0.8 * sigma);
+        EXPECT_LT(r.rms_vertex_error, 1.1 * sigma);
     }
     if (r.kind != truth.kind()) {
         EXPECT_GT(c.noise, 0.0) << "exact samples must give the exact kind";
         EXPECT_LT(rank(r.kind), rank(truth.kind())) << "never a more complex kind";
         const FitOptions defaults;
         const double gain = r.kind == SurfaceKind::Plane ? defaults.conic_gain : defaults.cone_gain;
-        EXPECT_LE(r.rms_vertex_error, gain * best_rms * (1 + 1e-12));
+        EXPECT_LT(r.rms_vertex_error, 1.1 * gain * sigma);
         const FitResult clean = fit_surface(c.shape.mesh, c.shape.all_faces());
         double model_error = std::numeric_limits<double>::infinity();
         for (const FitCandidate& k : clean.candidates)
@@ -104,8 +102,6 @@ bool expect_recovers(const KnownCase& c) {
                   << to_string(r.kind) << " fit " << model_error / sigma << " sigma)\n";
         return true;
     }
-    EXPECT_LT(r.rms_vertex_error, c.noise == 0 ? 1e-9 * size : 1.1 * sigma);
-
     // Parameters against the truth.
     std::vector<std::string> off;
     auto check = [&](bool ok, const std::string& what) {

@@ -162,6 +162,26 @@ FitCandidate to_absolute(const Solved& s, SurfaceKind kind, const Prepared& p) {
     return c;
 }
 
+/// RMS distance of the sample points, projected onto the conic, to their least-squares plane:
+/// how far from planar the conic is over the segment.
+double nonplanarity(const Conic& k, const detail::Sample& sample) {
+    Vec3 mean = Vec3::Zero();
+    double total = 0.0;
+    std::vector<Vec3> on(sample.x.size());
+    for (size_t i = 0; i < sample.x.size(); ++i) {
+        on[i] = k.project(sample.x[i]);
+        mean += sample.w[i] * on[i];
+        total += sample.w[i];
+    }
+    if (!(total > 0.0)) return 0.0;
+    mean /= total;
+    Mat3 cov = Mat3::Zero();
+    for (size_t i = 0; i < on.size(); ++i)
+        cov.noalias() += sample.w[i] * (on[i] - mean) * (on[i] - mean).transpose();
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(cov / total);
+    return std::sqrt(std::max(eig.eigenvalues()[0], 0.0));
+}
+
 /// At most max_faces faces of `data` at a fixed stride, weights renormalised, vertices
 /// re-indexed.
 detail::FitData subsample(const detail::FitData& data, int max_faces) {
@@ -496,80 +516,130 @@ FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces,
         g = detail::cylinder_given_axis(n, sample);
         if (g.score < best_cyl.score) best_cyl = g;
     }
+    // Nearly flat cylinders: their axis lies in the tangent plane, and a circle fit does not
+    // find them (a flat arc is nearly a line); a curvature fit across each of `axis_candidates`
+    // in-plane directions does, and where no cylinder beats the plane it starts the solve near
+    // the flat limit instead of far from it.
+    {
+        const Vec3 t1 = detail::perpendicular(p.plane_normal);
+        const Vec3 t2 = p.plane_normal.cross(t1);
+        for (int k = 0; k < options.axis_candidates; ++k) {
+            const double beta = std::numbers::pi * k / options.axis_candidates;
+            const Vec3 axis = std::cos(beta) * t1 + std::sin(beta) * t2;
+            const detail::Guess g = detail::flat_cylinder_given_axis(axis, p.plane_normal, sample);
+            if (g.score < best_cyl.score) best_cyl = g;
+        }
+    }
     for (const Conic& w : extra) {
         const double score = detail::sample_score(w, sample);
         if (w.kind() != SurfaceKind::Cylinder && score < best_cone.score) best_cone = {w, score};
         if (w.kind() == SurfaceKind::Cylinder && score < best_cyl.score) best_cyl = {w, score};
     }
 
+    // Conic solves give up early when they cannot win. A conic must beat the plane's RMS by the
+    // gain to be chosen. If after a few iterations it is still short of that, and its surface
+    // over the segment (the sample points projected onto it) is so nearly planar that even the
+    // whole of its deviation from a plane could not close the gap (the RMS of a conic is at least
+    // the plane's minus that deviation), it is a degenerate fit creeping towards a plane
+    // (typically noise on a plane: the cylinder's radius grows without end). It stays among the
+    // candidates (status not_converged) but is not chosen.
+    constexpr int kTrialIterations = 8;
+    const double plane_rms = work[0].metrics.rms;
+    std::vector<bool> gave_up(1, false);
+    auto solve_conic = [&](const Conic& init, SurfaceKind kind) -> std::optional<size_t> {
+        FitOptions trial = options;
+        trial.max_iterations = std::min(options.max_iterations, kTrialIterations);
+        Solved s = detail::solve(first, init, kind, trial, eps);
+        bool stop = false;
+        if (s.status == FitStatus::NotConverged && options.max_iterations > kTrialIterations) {
+            const double r = measure(s.conic, p.data, options.lambda).rms;
+            const double target = plane_rms / options.conic_gain;
+            if (r > target && nonplanarity(s.conic, sample) < plane_rms - target) {
+                stop = true;
+            } else {
+                FitOptions more = options;
+                more.max_iterations = options.max_iterations - s.iterations;
+                Solved t = detail::solve(first, s.conic, kind, more, eps);
+                if (t.status == FitStatus::Failed) {
+                    result.iterations += t.iterations;
+                } else {
+                    t.iterations += s.iterations;
+                    s = t;
+                }
+            }
+        }
+        if (s.status == FitStatus::Failed) {
+            result.iterations += s.iterations;
+            return std::nullopt;
+        }
+        // A cone that came out as (numerically) a cylinder or a plane is left to those fits.
+        if (kind == SurfaceKind::Cone && s.conic.kind() != SurfaceKind::Cone) {
+            result.iterations += s.iterations;
+            return std::nullopt;
+        }
+        add(kind, s);
+        gave_up.push_back(stop);
+        return work.size() - 1;
+    };
+
     std::optional<size_t> cone_index, cyl_index;
     if (std::isfinite(best_cone.score)) {
-        const Solved cone = detail::solve(first, best_cone.conic, SurfaceKind::Cone, options, eps);
-        if (cone.status != FitStatus::Failed) {
-            // A cone that came out as (numerically) a cylinder or a plane is left to those fits.
-            if (cone.conic.kind() == SurfaceKind::Cone) {
-                add(SurfaceKind::Cone, cone);
-                cone_index = work.size() - 1;
-            } else {
-                result.iterations += cone.iterations;
-            }
-            // The refined cone made cylindrical, as a cylinder guess.
-            if (cone.conic.angle > 0.0) {
-                Conic k = cone.conic;
-                k.offset = k.radius();
-                k.angle = kHalfPi;
-                const double score = detail::sample_score(k, sample);
-                if (score < best_cyl.score) best_cyl = {k, score};
-            }
-        } else {
-            result.iterations += cone.iterations;
+        cone_index = solve_conic(best_cone.conic, SurfaceKind::Cone);
+        // The refined cone made cylindrical, as a cylinder guess.
+        if (cone_index && work[*cone_index].solved.conic.angle > 0.0) {
+            Conic k = work[*cone_index].solved.conic;
+            k.offset = k.radius();
+            k.angle = kHalfPi;
+            const double score = detail::sample_score(k, sample);
+            if (score < best_cyl.score) best_cyl = {k, score};
         }
     }
-    if (std::isfinite(best_cyl.score)) {
-        const Solved cyl = detail::solve(first, best_cyl.conic, SurfaceKind::Cylinder, options, eps);
-        if (cyl.status != FitStatus::Failed) {
-            add(SurfaceKind::Cylinder, cyl);
-            cyl_index = work.size() - 1;
-        } else {
-            result.iterations += cyl.iterations;
-        }
-    }
+    if (std::isfinite(best_cyl.score)) cyl_index = solve_conic(best_cyl.conic, SurfaceKind::Cylinder);
+    if (cone_index && gave_up[*cone_index]) cone_index.reset();
+    if (cyl_index && gave_up[*cyl_index]) cyl_index.reset();
 
-    // Polish on all faces every candidate that could matter to the choice: within a generous
-    // factor of the best. A subsample's optimum is within a few percent of the full one (and the
-    // PCA plane within a few percent of the eq. 6 plane), so the others cannot win either.
-    {
-        double best = std::numeric_limits<double>::infinity();
-        for (const Work& w : work) best = std::min(best, w.metrics.rms);
-        const double reach = 1.5 * std::max(options.conic_gain, options.cone_gain);
-        for (Work& w : work)
-            if (w.metrics.rms <= reach * best + tol) polish(w);
-    }
-
-    // Selection.
-    auto rms = [&](size_t i) { return work[i].metrics.rms * p.L; };
-    auto max_error = [&](size_t i) { return work[i].metrics.max * p.L; };
+    // The rule (see the top of this file), on the current metrics; `boosted` pretends that
+    // candidate's errors were `boost` times smaller.
     const double abs_tol = tol * p.L;
-    if (options.accept_error > 0.0) {
-        // The simplest candidate within accept_error (the plane was checked above).
-        for (const std::optional<size_t>& i : {cyl_index, cone_index})
-            if (i && max_error(*i) <= options.accept_error)
-                return choose(*i, format("max error %.3g within accept_error %.3g",
-                                         max_error(*i), options.accept_error));
-    }
-    std::optional<size_t> conic_index = cyl_index ? cyl_index : cone_index;
-    if (cyl_index && cone_index && rms(*cyl_index) > options.cone_gain * rms(*cone_index) + abs_tol)
-        conic_index = cone_index;
-    if (!conic_index) return choose(0, "no conic could be fitted");
-    if (rms(0) > options.conic_gain * rms(*conic_index) + abs_tol) {
-        std::string why = format("RMS %.3g vs plane %.3g", rms(*conic_index), rms(0));
-        if (cyl_index && cone_index)
-            why += conic_index == cone_index ? format(", cylinder %.3g", rms(*cyl_index))
-                                             : format(", cone %.3g", rms(*cone_index));
-        return choose(*conic_index, why);
-    }
-    return choose(0, format("RMS %.3g, within %.3g x the best conic's %.3g", rms(0),
-                            options.conic_gain, rms(*conic_index)));
+    struct Choice {
+        size_t index;
+        std::string why;
+    };
+    auto select = [&](std::optional<size_t> boosted, double boost) -> Choice {
+        auto scale = [&](size_t i) { return boosted && *boosted == i ? p.L / boost : p.L; };
+        auto rms = [&](size_t i) { return work[i].metrics.rms * scale(i); };
+        auto max_error = [&](size_t i) { return work[i].metrics.max * scale(i); };
+        if (options.accept_error > 0.0) {
+            if (max_error(0) <= options.accept_error) return {0, "within accept_error"};
+            for (const std::optional<size_t>& i : {cyl_index, cone_index})
+                if (i && max_error(*i) <= options.accept_error)
+                    return {*i, format("max error %.3g within accept_error %.3g", max_error(*i),
+                                       options.accept_error)};
+        }
+        std::optional<size_t> conic = cyl_index ? cyl_index : cone_index;
+        if (cyl_index && cone_index &&
+            rms(*cyl_index) > options.cone_gain * rms(*cone_index) + abs_tol)
+            conic = cone_index;
+        if (!conic) return {0, "no conic could be fitted, or none came close"};
+        if (rms(0) > options.conic_gain * rms(*conic) + abs_tol) {
+            std::string why = format("RMS %.3g vs plane %.3g", rms(*conic), rms(0));
+            if (cyl_index && cone_index)
+                why += conic == cone_index ? format(", cylinder %.3g", rms(*cyl_index))
+                                           : format(", cone %.3g", rms(*cone_index));
+            return {*conic, why};
+        }
+        return {0, format("RMS %.3g, within %.3g x the best conic's %.3g", rms(0),
+                          options.conic_gain, rms(*conic))};
+    };
+
+    // Polish on all faces (or, for the PCA plane, solve eq. 6) exactly the candidates that could
+    // be chosen: those the rule would pick if polishing improved their errors by 20 % and
+    // nobody else's. A subsample's optimum is within a few percent of the full one, and the PCA
+    // plane within a few percent of the eq. 6 plane, so the others cannot be chosen.
+    for (size_t i = 0; i < work.size(); ++i)
+        if (!gave_up[i] && select(i, 1.2).index == i) polish(work[i]);
+    const Choice choice = select(std::nullopt, 1.0);
+    return choose(choice.index, choice.why);
 }
 
 }  // namespace papercraft

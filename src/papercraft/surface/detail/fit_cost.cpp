@@ -301,6 +301,9 @@ Solved solve(const FitData& data, const Conic& init, SurfaceKind kind, const Fit
 
     Solved out;
     out.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
+    for (const ceres::IterationSummary& it : summary.iterations)
+        if (it.iteration > 0 && it.step_is_successful && it.cost + it.cost_change > 0.0)
+            out.last_decrease = it.cost_change / (it.cost + it.cost_change);
     // The cost measures h from the centroid 0, so the conic is (n, c − <c, n>·n, d, θ).
     Conic k;
     k.axis = Vec3(axis[0], axis[1], axis[2]);

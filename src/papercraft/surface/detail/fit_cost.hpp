@@ -88,6 +88,8 @@ struct Solved {
     Conic conic;
     FitStatus status = FitStatus::Failed;
     int iterations = 0;
+    /// Relative cost decrease of the last successful step (0 if there was none).
+    double last_decrease = 0;
 };
 /// `compressed` selects CompressedFitCost (what fit_surface uses) or the full FitCost (for
 /// tests that compare the two).

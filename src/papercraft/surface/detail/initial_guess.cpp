@@ -163,6 +163,47 @@ Guess cylinder_given_axis(const Vec3& n, const Sample& sample) {
     return g;
 }
 
+Guess flat_cylinder_given_axis(const Vec3& n, const Vec3& normal, const Sample& sample) {
+    Vec3 zdir = normal - normal.dot(n) * n;
+    if (!(zdir.norm() > 1e-6)) return {};
+    zdir.normalize();
+    const Vec3 udir = n.cross(zdir);
+    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+    for (size_t i = 0; i < sample.x.size(); ++i) {
+        const double u = sample.x[i].dot(udir);
+        const double z = sample.x[i].dot(zdir);
+        const Eigen::Vector3d phi(1.0, u, 0.5 * u * u);
+        A.noalias() += sample.w[i] * phi * phi.transpose();
+        rhs.noalias() += (sample.w[i] * z) * phi;
+    }
+    const Eigen::Vector3d sol = solve_ridged<3>(A, rhs);
+    if (!sol.allFinite()) return {};
+    constexpr double kMaxRadius = 1e6;  // segment sizes
+    const double kappa = sol[2];
+    const double radius = std::abs(kappa) > 1.0 / kMaxRadius ? 1.0 / std::abs(kappa) : kMaxRadius;
+    // The circle through (0, z0) with slope m there, curving towards sign(κ)·z.
+    const double z0 = sol[0], m = sol[1];
+    const double sign = kappa < 0.0 ? -1.0 : 1.0;
+    const double len = std::sqrt(1.0 + m * m);
+    const Vec3 center = z0 * zdir + sign * radius * (-m * udir + zdir) / len;
+    double sw = 0.0, mean_r = 0.0;
+    for (size_t i = 0; i < sample.x.size(); ++i) {
+        const Vec3 q = sample.x[i] - center;
+        mean_r += sample.w[i] * (q - q.dot(n) * n).norm();
+        sw += sample.w[i];
+    }
+    if (!(sw > 0.0) || !std::isfinite(mean_r)) return {};
+    Guess g;
+    g.conic.axis = n;
+    g.conic.center = center;
+    g.conic.angle = std::numbers::pi / 2;
+    g.conic.offset = mean_r / sw;
+    g.conic.fix_gauge(Vec3::Zero());
+    g.score = sample_score(g.conic, sample);
+    return g;
+}
+
 std::vector<Vec3> candidate_axes(const FitData& data, int count) {
     Vec3 mean = Vec3::Zero();
     Mat3 second = Mat3::Zero();

@@ -39,6 +39,12 @@ Guess cone_given_axis(const Vec3& n, const Sample& sample);
 /// as the weighted mean distance to that axis line.
 Guess cylinder_given_axis(const Vec3& n, const Sample& sample);
 
+/// Best nearly flat cylinder with axis direction n (orthogonal to the plane normal `normal`):
+/// the cross-section is fitted as z = z0 + m·u + κ·u²/2 (u across the axis in the tangent
+/// plane, z along the normal), linear in (z0, m, κ) and well conditioned however small κ is,
+/// which the circle fit is not; radius 1/|κ| (capped), then as in cylinder_given_axis.
+Guess flat_cylinder_given_axis(const Vec3& n, const Vec3& normal, const Sample& sample);
+
 /// Axis directions worth trying: `count` directions evenly spread over the half-circle
 /// orthogonal to the dominant direction of the face normals' spread (the axis of any cone or
 /// cylinder is orthogonal to it), starting at the smallest eigenvector of the normals' centred
