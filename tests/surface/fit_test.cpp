@@ -230,17 +230,19 @@ std::vector<KnownCase> cones() {
     std::vector<KnownCase> out;
     for (double noise : {0.0, 0.001})
         for (double deg : {5.0, 20.0, 45.0, 80.0})
-            for (bool apex_inside : {true, false})
+            for (double apex_distance : {0.0, 3.0, 10.0})  // 0: the apex is in the patch
                 for (double range : {2 * kPi, 30 * kDeg}) {
                     const bool ring = range > kPi;
                     KnownCase c;
                     c.name = std::string(ring ? "cone ring" : "cone 30deg") +
                              " half-angle=" + std::to_string(deg) +
-                             (apex_inside ? " apex inside" : " apex outside") +
+                             (apex_distance == 0 ? " apex inside"
+                                                 : " apex " + std::to_string(apex_distance) +
+                                                       " lengths away") +
                              " noise=" + std::to_string(noise);
                     c.shape = test::cone_patch({.half_angle = deg * kDeg,
-                                                .height_begin = apex_inside ? 0.0 : 3.0,
-                                                .height_end = apex_inside ? 1.0 : 4.0,
+                                                .height_begin = apex_distance,
+                                                .height_end = apex_distance + 1.0,
                                                 .angle_begin = 0.4,
                                                 .angle_end = 0.4 + range,
                                                 .n_around = ring ? 48 : 16,
