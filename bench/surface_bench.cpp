@@ -1,6 +1,7 @@
 // Benchmarks of fit_surface (plane + cylinder + cone candidates, single thread) on generated
 // patches with 0.1 % noise. Run in Release:
-//   build/release/bin/bench_surface --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//   build/release/bin/bench_surface --benchmark_repetitions=5
+//   --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -14,7 +15,9 @@ namespace {
 using namespace papercraft;
 
 /// n_around = 2·n_along, so faces = 4·n_along² ≈ the requested count.
-int along_for(int faces) { return std::max(2, static_cast<int>(std::lround(std::sqrt(faces / 4.0)))); }
+int along_for(int faces) {
+    return std::max(2, static_cast<int>(std::lround(std::sqrt(faces / 4.0))));
+}
 
 test::Shape noisy(test::Shape s) {
     test::add_noise(s, {.amplitude = 0.001, .seed = 1});

@@ -33,4 +33,5 @@ find_package(Ceres REQUIRED)
 papercraft_add_test(surface_test
   SOURCES surface/conic_test.cpp surface/development_test.cpp surface/plane_moments_test.cpp
           surface/fit_test.cpp surface/fit_cost_test.cpp surface/shapes_test.cpp
+          surface/real_mesh_test.cpp
   DEPS papercraft::surface Ceres::ceres)

@@ -87,8 +87,7 @@ Shape revolve(const Profile& profile, double a0, double a1, int n_around, const 
             continue;
         }
         for (int i = 0; i < columns; ++i) {
-            const double phi = closed ? a0 + kTwoPi * i / n_around
-                                      : a0 + (a1 - a0) * i / n_around;
+            const double phi = closed ? a0 + kTwoPi * i / n_around : a0 + (a1 - a0) * i / n_around;
             id[j].push_back(m.num_vertices());
             m.V.push_back(b.o + h * b.n + r * (std::cos(phi) * b.e1 + std::sin(phi) * b.e2));
         }
@@ -209,8 +208,8 @@ Shape closed_box(const Vec3& extent, int n, const Vec3& origin) {
     auto vertex = [&](int i, int j, int k) {
         auto [it, fresh] = ids.try_emplace({i, j, k}, s.mesh.num_vertices());
         if (fresh)
-            s.mesh.V.push_back(origin + Vec3(extent.x() * i / n, extent.y() * j / n,
-                                             extent.z() * k / n));
+            s.mesh.V.push_back(origin +
+                               Vec3(extent.x() * i / n, extent.y() * j / n, extent.z() * k / n));
         return it->second;
     };
     int part = 0;
@@ -267,9 +266,8 @@ Shape cone_with_base(double radius, double height, const RevolveResolution& res,
     return revolve(pr, 0.0, kTwoPi, res.n_around, frame);
 }
 
-Shape cylinder_with_frustum(double radius, double length, double top_radius,
-                            double frustum_height, const RevolveResolution& res,
-                            const AxisFrame& frame) {
+Shape cylinder_with_frustum(double radius, double length, double top_radius, double frustum_height,
+                            const RevolveResolution& res, const AxisFrame& frame) {
     Profile pr = start_at({0.0, 0.0});
     pr.line_to({radius, 0.0}, res.n_radial);
     pr.line_to({radius, length}, res.n_along);

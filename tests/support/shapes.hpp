@@ -93,9 +93,8 @@ Shape cone_with_base(double radius, double height, const RevolveResolution& res 
                      const AxisFrame& frame = {});
 /// Closed cylinder (radius, length) topped by a cone frustum from radius to top_radius over
 /// frustum_height, with both end discs. Parts: bottom disc, cylinder, frustum, top disc.
-Shape cylinder_with_frustum(double radius, double length, double top_radius,
-                            double frustum_height, const RevolveResolution& res = {},
-                            const AxisFrame& frame = {});
+Shape cylinder_with_frustum(double radius, double length, double top_radius, double frustum_height,
+                            const RevolveResolution& res = {}, const AxisFrame& frame = {});
 /// Open half-cylinder: angles 0 … π, heights 0 … length. One part.
 Shape half_cylinder(double radius, double length, int n_around = 16, int n_along = 8,
                     const AxisFrame& frame = {});

@@ -52,8 +52,8 @@ std::vector<Case> cases() {
             out.push_back({"cone", make(axis, c, d, theta), 0.2, 1.5});
     }
     // Nearly a cylinder (apex 1e7 away) and nearly a plane.
-    out.push_back({"near-cylinder cone", make(axis, c, std::sin(kPi / 2 - 1e-7), kPi / 2 - 1e-7),
-                   -1.0, 1.0});
+    out.push_back(
+        {"near-cylinder cone", make(axis, c, std::sin(kPi / 2 - 1e-7), kPi / 2 - 1e-7), -1.0, 1.0});
     out.push_back({"near-plane cone", make(axis, c, 0.3 * std::sin(1e-7), 1e-7), 0.1, 2.0});
     // A cone whose apex is inside the region (t = 0 is the apex for flat cones).
     out.push_back({"cone with apex", make(axis, c, 0.0, 0.6), 0.0, 1.0});
@@ -134,7 +134,8 @@ TEST(Development, IsAnExactIsometry) {
         for (int i = 0; i < 10; ++i) {
             const double phi = 0.7 + up(rng);
             const Vec3 a = point_at(c.conic, ut(rng), phi);
-            const Vec3 b = point_at(c.conic, ut(rng), std::clamp(phi + dp(rng), 0.75, 0.65 + 2 * kPi));
+            const Vec3 b =
+                point_at(c.conic, ut(rng), std::clamp(phi + dp(rng), 0.75, 0.65 + 2 * kPi));
             const Vec2 P = dev.develop(a), Q = dev.develop(b);
             const double flat = (Q - P).norm();
             const double curved = rolled_length(dev, P, Q);
@@ -193,13 +194,25 @@ TEST(Development, GeneratorEdgesOfTriangulatedPatchesKeepTheirLength) {
     // geodesic distance, the arc length of its rolled-up segment, and exceeds the chord.
     std::vector<test::Shape> shapes;
     shapes.push_back(test::plane_patch(Vec3(1, 2, 3), Vec3(1, 0.5, 0), Vec3(0, 1, 2), 6, 4));
-    shapes.push_back(test::cylinder_patch({.radius = 0.7, .length = 2.0, .angle_begin = 0.2,
-                                           .angle_end = 5.0, .n_around = 24, .n_along = 4}));
-    shapes.push_back(test::cone_patch({.half_angle = 0.4, .height_begin = 0.0, .height_end = 2.0,
-                                       .angle_begin = 0.2, .angle_end = 5.0, .n_around = 24,
+    shapes.push_back(test::cylinder_patch({.radius = 0.7,
+                                           .length = 2.0,
+                                           .angle_begin = 0.2,
+                                           .angle_end = 5.0,
+                                           .n_around = 24,
+                                           .n_along = 4}));
+    shapes.push_back(test::cone_patch({.half_angle = 0.4,
+                                       .height_begin = 0.0,
+                                       .height_end = 2.0,
+                                       .angle_begin = 0.2,
+                                       .angle_end = 5.0,
+                                       .n_around = 24,
                                        .n_along = 4}));
-    shapes.push_back(test::cone_patch({.half_angle = 1.3, .height_begin = 1.0, .height_end = 1.5,
-                                       .angle_begin = 0.2, .angle_end = 0.8, .n_around = 6,
+    shapes.push_back(test::cone_patch({.half_angle = 1.3,
+                                       .height_begin = 1.0,
+                                       .height_end = 1.5,
+                                       .angle_begin = 0.2,
+                                       .angle_end = 0.8,
+                                       .n_around = 6,
                                        .n_along = 3,
                                        .frame = {Vec3(5, 0, 0), Vec3(0, 1, 1), Vec3(1, 0, 0)}}));
     for (const test::Shape& s : shapes) {

@@ -71,8 +71,12 @@ void check(const detail::FitData& data, const Vec3& axis, const double rest[4], 
 }
 
 TEST(FitCost, PassesGradientCheckerForCones) {
-    test::Shape s = test::cone_patch({.half_angle = 0.5, .height_begin = 0.3, .height_end = 1.0,
-                                      .angle_end = 2.0, .n_around = 6, .n_along = 3});
+    test::Shape s = test::cone_patch({.half_angle = 0.5,
+                                      .height_begin = 0.3,
+                                      .height_end = 1.0,
+                                      .angle_end = 2.0,
+                                      .n_around = 6,
+                                      .n_along = 3});
     test::add_noise(s, {.amplitude = 0.01, .seed = 3});
     const detail::FitData data = data_of(s);
     // Around the true cone (axis −z through the apex at 0, θ = π/2 − 0.5), far enough off it
@@ -88,8 +92,8 @@ TEST(FitCost, PassesGradientCheckerForCones) {
 }
 
 TEST(FitCost, PassesGradientCheckerForCylindersAndPlanes) {
-    test::Shape s = test::cylinder_patch({.radius = 0.5, .angle_end = 1.5, .n_around = 5,
-                                          .n_along = 2});
+    test::Shape s =
+        test::cylinder_patch({.radius = 0.5, .angle_end = 1.5, .n_around = 5, .n_along = 2});
     test::add_noise(s, {.amplitude = 0.01, .seed = 4});
     const detail::FitData data = data_of(s);
     const double cyl[4] = {0.1, -0.05, 0.5, std::numbers::pi / 2};
@@ -101,8 +105,8 @@ TEST(FitCost, PassesGradientCheckerForCylindersAndPlanes) {
 TEST(FitCost, PassesGradientCheckerNearTheAxis) {
     // Vertices within a few ε of the axis: the smoothed radius keeps the Jacobian finite and
     // correct there.
-    test::Shape s = test::cone_patch({.half_angle = 0.6, .height_begin = 0.0, .height_end = 0.5,
-                                      .n_around = 8, .n_along = 2});
+    test::Shape s = test::cone_patch(
+        {.half_angle = 0.6, .height_begin = 0.0, .height_end = 0.5, .n_around = 8, .n_along = 2});
     const detail::FitData data = data_of(s);
     // Axis through the apex (at the origin), slightly tilted: the apex vertex is at r ≈ 0.
     const double rest[4] = {0.0, 0.0, 0.0, std::numbers::pi / 2 - 0.6};
@@ -110,8 +114,12 @@ TEST(FitCost, PassesGradientCheckerNearTheAxis) {
 }
 
 TEST(CompressedFitCost, GivesLevenbergMarquardtTheSameNormalEquations) {
-    test::Shape s = test::cone_patch({.half_angle = 0.5, .height_begin = 0.3, .height_end = 1.0,
-                                      .angle_end = 2.0, .n_around = 10, .n_along = 5});
+    test::Shape s = test::cone_patch({.half_angle = 0.5,
+                                      .height_begin = 0.3,
+                                      .height_end = 1.0,
+                                      .angle_end = 2.0,
+                                      .n_around = 10,
+                                      .n_along = 5});
     test::add_noise(s, {.amplitude = 0.01, .seed = 5});
     const detail::FitData data = data_of(s);
     const Vec3 n0 = Vec3(0.02, -0.03, -1.0).normalized();
@@ -148,8 +156,12 @@ TEST(CompressedFitCost, GivesLevenbergMarquardtTheSameNormalEquations) {
 }
 
 TEST(CompressedFitCost, SolvesLikeTheFullCost) {
-    test::Shape s = test::cone_patch({.half_angle = 0.5, .height_begin = 0.3, .height_end = 1.0,
-                                      .angle_end = 2.0, .n_around = 16, .n_along = 8});
+    test::Shape s = test::cone_patch({.half_angle = 0.5,
+                                      .height_begin = 0.3,
+                                      .height_end = 1.0,
+                                      .angle_end = 2.0,
+                                      .n_around = 16,
+                                      .n_along = 8});
     test::add_noise(s, {.amplitude = 0.002, .seed = 6});
     detail::FitData data = data_of(s);
     for (Vec3& x : data.X) x -= Vec3(0, 0, 0.65);  // roughly centred, like fit_surface does

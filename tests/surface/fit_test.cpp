@@ -135,8 +135,7 @@ bool expect_recovers(const KnownCase& c) {
                 std::max((*truth.apex() - area_centroid(c.shape.mesh)).norm(), size);
             const double apex_error = (*r.conic.apex() - *truth.apex()).norm() / reach;
             check(apex_error < 0.01, "apex off by " + std::to_string(100 * apex_error) + " %");
-            const double angle_error =
-                std::abs(r.conic.half_angle() / truth.half_angle() - 1.0);
+            const double angle_error = std::abs(r.conic.half_angle() / truth.half_angle() - 1.0);
             check(angle_error < 0.01,
                   "half-angle off by " + std::to_string(100 * angle_error) + " %");
             EXPECT_GT(r.conic.axis.dot(truth.axis), 0.0);  // same orientation convention
@@ -165,8 +164,8 @@ bool expect_recovers(const KnownCase& c) {
     const VertexError truth_error = vertex_error(truth, noisy.mesh, noisy.all_faces());
     EXPECT_LT(apart.rms, 0.5 * sigma) << what << ": the fitted surface is not within noise";
     EXPECT_LT(r.rms_vertex_error, 1.05 * truth_error.rms) << what;
-    std::cout << "  not identifiable at this noise: " << c.name << ": " << what
-              << " (fit within " << apart.rms / sigma << " sigma of the true surface)\n";
+    std::cout << "  not identifiable at this noise: " << c.name << ": " << what << " (fit within "
+              << apart.rms / sigma << " sigma of the true surface)\n";
     return true;
 }
 
@@ -177,12 +176,14 @@ test::AxisFrame tilted_frame() {
 std::vector<KnownCase> planes() {
     std::vector<KnownCase> out;
     for (double noise : {0.0, 0.001}) {
-        out.push_back({"plane", test::plane_patch(Vec3(0.1, 0.2, 0.3), Vec3(1, 0.1, 0.2),
-                                                  Vec3(-0.1, 0.8, 0.4), 20, 16),
+        out.push_back({"plane",
+                       test::plane_patch(Vec3(0.1, 0.2, 0.3), Vec3(1, 0.1, 0.2),
+                                         Vec3(-0.1, 0.8, 0.4), 20, 16),
                        noise, 5});
-        out.push_back({"plane far away", test::plane_patch(Vec3(1e4, -2e4, 5e3), Vec3(0, 1, 1),
-                                                           Vec3(1, 0, 0), 20, 20),
-                       noise, 6});
+        out.push_back(
+            {"plane far away",
+             test::plane_patch(Vec3(1e4, -2e4, 5e3), Vec3(0, 1, 1), Vec3(1, 0, 0), 20, 20), noise,
+             6});
     }
     return out;
 }
@@ -194,8 +195,8 @@ std::vector<KnownCase> cylinders() {
             for (double range : {2 * kPi, 30 * kDeg}) {
                 const bool ring = range > kPi;
                 KnownCase c;
-                c.name = std::string(ring ? "cylinder ring" : "cylinder 30deg") + " R=" +
-                         std::to_string(radius) + " noise=" + std::to_string(noise);
+                c.name = std::string(ring ? "cylinder ring" : "cylinder 30deg") +
+                         " R=" + std::to_string(radius) + " noise=" + std::to_string(noise);
                 c.shape = test::cylinder_patch({.radius = radius,
                                                 .length = 1.0,
                                                 .angle_begin = 0.4,
@@ -236,9 +237,9 @@ std::vector<KnownCase> cones() {
                     KnownCase c;
                     c.name = std::string(ring ? "cone ring" : "cone 30deg") +
                              " half-angle=" + std::to_string(deg) +
-                             (apex_distance == 0 ? " apex inside"
-                                                 : " apex " + std::to_string(apex_distance) +
-                                                       " lengths away") +
+                             (apex_distance == 0
+                                  ? " apex inside"
+                                  : " apex " + std::to_string(apex_distance) + " lengths away") +
                              " noise=" + std::to_string(noise);
                     c.shape = test::cone_patch({.half_angle = deg * kDeg,
                                                 .height_begin = apex_distance,
@@ -310,8 +311,8 @@ TEST(FitSurface, DegenerateInputGivesAPlaneNeverNaN) {
         EXPECT_FALSE(r.message.empty());
     };
     TriMesh m;
-    m.V = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0.0), Vec3(2, 2, 2),
-           Vec3(3, 3, 3), Vec3(4, 4, 4), Vec3(5, 5, 5)};
+    m.V = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0.0),
+           Vec3(2, 2, 2), Vec3(3, 3, 3), Vec3(4, 4, 4), Vec3(5, 5, 5)};
     m.F = {{0, 1, 2}, {1, 3, 2}, {4, 5, 6}, {4, 6, 7}, {5, 5, 5}};
 
     const std::vector<int> none;
@@ -352,8 +353,12 @@ TEST(FitSurface, DegenerateInputGivesAPlaneNeverNaN) {
 
 TEST(FitSurface, TinyAndFarAwaySegmentsFitLikeOrdinaryOnes) {
     // The fit is done in normalised coordinates: scale and position do not matter.
-    test::Shape s = test::cone_patch({.half_angle = 0.5, .height_begin = 1.0, .height_end = 2.0,
-                                      .angle_end = 2.0, .n_around = 12, .n_along = 6});
+    test::Shape s = test::cone_patch({.half_angle = 0.5,
+                                      .height_begin = 1.0,
+                                      .height_end = 2.0,
+                                      .angle_end = 2.0,
+                                      .n_around = 12,
+                                      .n_along = 6});
     const FitResult base = fit_surface(s.mesh, s.all_faces());
     for (double scale : {1e-9, 1e4})
         for (const Vec3& shift : {Vec3(0, 0, 0), Vec3(1e3, -2e3, 5e2)}) {
@@ -380,12 +385,20 @@ TEST(FitSurface, BadInputThrows) {
     broken.F[0][1] = 999;
     EXPECT_THROW(fit_surface(broken, s.all_faces()), InvalidInputError);
 
-    const std::vector<FitOptions> bad = {
-        {.lambda = -1},          {.lambda = NAN},           {.max_iterations = 0},
-        {.conic_gain = 0.5},     {.cone_gain = INFINITY},   {.accept_error = -1},
-        {.exact_tolerance = -1}, {.axis_smoothing = 0},     {.normal_smoothing = -1},
-        {.axis_candidates = 1},  {.min_conic_faces = 0},    {.subsample_faces = 10},
-        {.function_tolerance = 0}, {.parameter_tolerance = NAN}};
+    const std::vector<FitOptions> bad = {{.lambda = -1},
+                                         {.lambda = NAN},
+                                         {.max_iterations = 0},
+                                         {.conic_gain = 0.5},
+                                         {.cone_gain = INFINITY},
+                                         {.accept_error = -1},
+                                         {.exact_tolerance = -1},
+                                         {.axis_smoothing = 0},
+                                         {.normal_smoothing = -1},
+                                         {.axis_candidates = 1},
+                                         {.min_conic_faces = 0},
+                                         {.subsample_faces = 10},
+                                         {.function_tolerance = 0},
+                                         {.parameter_tolerance = NAN}};
     for (const FitOptions& o : bad) {
         EXPECT_THROW(o.validate(), InvalidOptionError);
         EXPECT_THROW(fit_surface(s.mesh, s.all_faces(), o), InvalidOptionError);
@@ -394,8 +407,12 @@ TEST(FitSurface, BadInputThrows) {
 }
 
 TEST(FitSurface, IsDeterministic) {
-    test::Shape s = test::cone_patch({.half_angle = 0.4, .height_begin = 0.5, .height_end = 1.5,
-                                      .angle_end = 2.5, .n_around = 60, .n_along = 30});
+    test::Shape s = test::cone_patch({.half_angle = 0.4,
+                                      .height_begin = 0.5,
+                                      .height_end = 1.5,
+                                      .angle_end = 2.5,
+                                      .n_around = 60,
+                                      .n_along = 30});
     test::add_noise(s, {.amplitude = 0.002, .seed = 8});
     for (int subsample : {0, 500}) {
         const FitOptions o{.subsample_faces = subsample};
@@ -415,8 +432,12 @@ TEST(FitSurface, IsDeterministic) {
 }
 
 TEST(FitSurface, SubsampledSolveReachesTheFullOptimum) {
-    test::Shape s = test::cone_patch({.half_angle = 0.6, .height_begin = 1.0, .height_end = 2.0,
-                                      .angle_end = 2.0, .n_around = 80, .n_along = 40});
+    test::Shape s = test::cone_patch({.half_angle = 0.6,
+                                      .height_begin = 1.0,
+                                      .height_end = 2.0,
+                                      .angle_end = 2.0,
+                                      .n_around = 80,
+                                      .n_along = 40});
     test::add_noise(s, {.amplitude = 0.001, .seed = 4});
     const FitResult direct = fit_surface(s.mesh, s.all_faces(), {.subsample_faces = 0});
     const FitResult staged = fit_surface(s.mesh, s.all_faces(), {.subsample_faces = 800});
@@ -428,8 +449,12 @@ TEST(FitSurface, SubsampledSolveReachesTheFullOptimum) {
 }
 
 TEST(FitSurface, WarmStartsAreUsedButNotTrusted) {
-    test::Shape s = test::cylinder_patch({.radius = 0.7, .length = 2.0, .angle_end = 1.0,
-                                          .n_around = 12, .n_along = 12, .frame = tilted_frame()});
+    test::Shape s = test::cylinder_patch({.radius = 0.7,
+                                          .length = 2.0,
+                                          .angle_end = 1.0,
+                                          .n_around = 12,
+                                          .n_along = 12,
+                                          .frame = tilted_frame()});
     test::add_noise(s, {.amplitude = 0.0005, .seed = 2});
     const FitResult cold = fit_surface(s.mesh, s.all_faces());
     const FitResult warm = fit_surface(s.mesh, s.all_faces(), {.warm_start = &cold.conic});
@@ -447,9 +472,12 @@ TEST(FitSurface, WarmStartsAreUsedButNotTrusted) {
 }
 
 TEST(FitSurface, AcceptErrorPicksTheSimplestSurfaceWithinIt) {
-    const test::Shape s = test::cone_patch({.half_angle = 0.3, .height_begin = 2.0,
-                                            .height_end = 3.0, .angle_end = 0.8,
-                                            .n_around = 12, .n_along = 12});
+    const test::Shape s = test::cone_patch({.half_angle = 0.3,
+                                            .height_begin = 2.0,
+                                            .height_end = 3.0,
+                                            .angle_end = 0.8,
+                                            .n_around = 12,
+                                            .n_along = 12});
     const FitResult free = fit_surface(s.mesh, s.all_faces());
     ASSERT_EQ(free.kind, SurfaceKind::Cone);
     ASSERT_EQ(free.candidates.size(), 3u);
@@ -466,8 +494,7 @@ TEST(FitSurface, AcceptErrorPicksTheSimplestSurfaceWithinIt) {
     EXPECT_LE(cyl.max_vertex_error, 1.01 * cyl_max);
     EXPECT_EQ(fit_surface(s.mesh, s.all_faces(), {.accept_error = 0.5 * cyl_max}).kind,
               SurfaceKind::Cone);
-    EXPECT_EQ(fit_surface(s.mesh, s.all_faces(), {.allow_conic = false}).kind,
-              SurfaceKind::Plane);
+    EXPECT_EQ(fit_surface(s.mesh, s.all_faces(), {.allow_conic = false}).kind, SurfaceKind::Plane);
 }
 
 TEST(FitSurface, ReportsOrientationAgainstTheMesh) {
@@ -485,8 +512,8 @@ TEST(FitSurface, ReportsOrientationAgainstTheMesh) {
 }
 
 TEST(FitSurface, ReportedErrorsAndCostsMatchTheFreeFunctions) {
-    test::Shape s = test::cylinder_patch({.radius = 0.5, .angle_end = 2.0, .n_around = 16,
-                                          .n_along = 8});
+    test::Shape s =
+        test::cylinder_patch({.radius = 0.5, .angle_end = 2.0, .n_around = 16, .n_along = 8});
     test::add_noise(s, {.amplitude = 0.001, .seed = 12});
     const std::vector<int> faces = s.all_faces();
     const FitResult r = fit_surface(s.mesh, faces);
@@ -495,8 +522,7 @@ TEST(FitSurface, ReportedErrorsAndCostsMatchTheFreeFunctions) {
     EXPECT_EQ(r.rms_vertex_error, e.rms);
     EXPECT_NEAR(r.cost, surface_cost(r.conic, s.mesh, faces, 5.0), 1e-9 * r.cost);
     for (const FitCandidate& c : r.candidates) {
-        EXPECT_NEAR(c.max_vertex_error, vertex_error(c.conic, s.mesh, faces).max,
-                    1e-9 * s.size());
+        EXPECT_NEAR(c.max_vertex_error, vertex_error(c.conic, s.mesh, faces).max, 1e-9 * s.size());
         EXPECT_NEAR(c.cost, surface_cost(c.conic, s.mesh, faces, 5.0), 1e-6 * c.cost);
     }
 }

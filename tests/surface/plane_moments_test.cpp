@@ -44,7 +44,8 @@ TEST(PlaneMoments, TriangleMomentsAreExact) {
     double area;
     Vec3 first;
     Mat3 second;
-    // Midpoint rule on sub-triangles has an O(h²) error in the second moment; Richardson removes it.
+    // Midpoint rule on sub-triangles has an O(h²) error in the second moment; Richardson removes
+    // it.
     quadrature(a, b, c, 200, area, first, second);
     double area2;
     Vec3 first2;

@@ -48,8 +48,8 @@ TEST(Shapes, ClosedSolidsAreWatertightAndOutward) {
     EXPECT_NEAR(signed_volume(box.mesh), 6.0, 1e-12);
     EXPECT_EQ(box.parts.size(), 6u);
 
-    const Shape cyl = capped_cylinder(0.5, 2.0, {.n_around = 24, .n_along = 5, .n_radial = 3},
-                                      tilted);
+    const Shape cyl =
+        capped_cylinder(0.5, 2.0, {.n_around = 24, .n_along = 5, .n_radial = 3}, tilted);
     expect_closed_outward(cyl);
     expect_on_parts(cyl, 1e-13);
     ASSERT_EQ(cyl.parts.size(), 3u);

@@ -29,7 +29,8 @@ bool finite(const Vec3& v) { return v.allFinite(); }
 Vec3 unit_or_throw(const Vec3& v, const char* what) {
     const double n = v.norm();
     if (!finite(v) || !(n > 0.0) || !std::isfinite(n))
-        throw InvalidInputError(std::string("Conic: ") + what + " must be a finite non-zero vector");
+        throw InvalidInputError(std::string("Conic: ") + what +
+                                " must be a finite non-zero vector");
     return v / n;
 }
 

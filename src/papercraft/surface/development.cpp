@@ -127,8 +127,7 @@ Vec3 Development::roll(const Vec2& p) const {
     const Vec3& n = conic_.axis;
     if (formula_ == Formula::Cylinder) {
         const double phi = options_.angle_origin + X / conic_.offset;
-        return conic_.center + Y * n +
-               conic_.offset * (std::cos(phi) * e1_ + std::sin(phi) * e2_);
+        return conic_.center + Y * n + conic_.offset * (std::cos(phi) * e1_ + std::sin(phi) * e2_);
     }
     const double Z = rho0_ - Y;
     const double rho = std::hypot(X, Z);

@@ -37,7 +37,7 @@ struct DevelopmentOptions {
 /// map is an exact isometry of the conic's own surface for every θ. Accuracy is best when the
 /// conic's center lies near the part (fix_gauge with the part's centroid; fits do this).
 class Development {
-public:
+  public:
     /// Throws InvalidOptionError for bad options, InvalidInputError for a non-canonical conic
     /// (see Conic::canonicalize()) or a cylinder of radius ≤ 0.
     explicit Development(const Conic& conic, const DevelopmentOptions& options = {});
@@ -69,7 +69,7 @@ public:
     /// (whose turn develops to the length 2πR instead) and a plane.
     double sector_angle() const;
 
-private:
+  private:
     enum class Formula { Plane, Cylinder, Cone };
 
     Vec2 develop_impl(const Vec3& x, double psi, bool wrap) const;
@@ -77,11 +77,11 @@ private:
     Conic conic_;
     DevelopmentOptions options_;
     Formula formula_ = Formula::Plane;
-    Vec3 e1_, e2_;    // in-plane basis of the axis frame (e1 = reference_direction)
-    Vec3 u_, v_;      // plane: 2D basis; cylinder/cone: direction at φ0 and n × it
-    Vec3 origin_;     // plane: foot of c
+    Vec3 e1_, e2_;  // in-plane basis of the axis frame (e1 = reference_direction)
+    Vec3 u_, v_;    // plane: 2D basis; cylinder/cone: direction at φ0 and n × it
+    Vec3 origin_;   // plane: foot of c
     double sin_t_ = 0, cos_t_ = 1;
-    double sin_a_ = 1;  // cone: sin α = cos θ
+    double sin_a_ = 1;                         // cone: sin α = cos θ
     double r_ref_ = 0, h_ref_ = 0, rho0_ = 0;  // cone: reference generator point
 };
 

@@ -133,14 +133,15 @@ Conic degenerate_plane(const TriMesh& mesh, std::span<const int> faces, const Ve
     mean /= std::max(count, 1);
     Mat3 cov = Mat3::Zero();
     for (int f : faces)
-        for (int v : mesh.F[f]) cov.noalias() += (mesh.V[v] - mean) * (mesh.V[v] - mean).transpose();
+        for (int v : mesh.F[f])
+            cov.noalias() += (mesh.V[v] - mean) * (mesh.V[v] - mean).transpose();
     const Eigen::SelfAdjointEigenSolver<Mat3> eig(cov);
     const Vec3 lambda = eig.eigenvalues();
     Vec3 normal(0, 0, 1);
     if (lambda[2] > 0.0) {
         // Points spread in a plane: its normal; on a line: a fixed perpendicular of the line.
         normal = lambda[1] > 1e-20 * lambda[2] ? Vec3(eig.eigenvectors().col(0))
-                                                : detail::perpendicular(eig.eigenvectors().col(2));
+                                               : detail::perpendicular(eig.eigenvectors().col(2));
     }
     Conic k = Conic::plane(normal, g);
     return k;
@@ -316,8 +317,7 @@ const char* to_string(FitStatus status) {
     return "unknown";
 }
 
-FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces,
-                      const FitOptions& options) {
+FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces, const FitOptions& options) {
     const auto start_time = std::chrono::steady_clock::now();
     options.validate();
     const int nv = mesh.num_vertices();
@@ -485,7 +485,8 @@ FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces,
         Solved pca;
         pca.conic = Conic::plane(p.plane_normal, Vec3::Zero());
         pca.status = FitStatus::Ok;
-        work.push_back({SurfaceKind::Plane, pca, measure(pca.conic, p.data, options.lambda), false});
+        work.push_back(
+            {SurfaceKind::Plane, pca, measure(pca.conic, p.data, options.lambda), false});
     }
     if (!options.allow_conic) return choose(0, "conics not allowed");
     if (nf < options.min_conic_faces) return choose(0, "too few faces for a conic");
@@ -594,7 +595,8 @@ FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces,
             if (score < best_cyl.score) best_cyl = {k, score};
         }
     }
-    if (std::isfinite(best_cyl.score)) cyl_index = solve_conic(best_cyl.conic, SurfaceKind::Cylinder);
+    if (std::isfinite(best_cyl.score))
+        cyl_index = solve_conic(best_cyl.conic, SurfaceKind::Cylinder);
     if (cone_index && gave_up[*cone_index]) cone_index.reset();
     if (cyl_index && gave_up[*cyl_index]) cyl_index.reset();
 

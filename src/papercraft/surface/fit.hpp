@@ -119,8 +119,8 @@ struct FitResult {
     SurfaceKind kind = SurfaceKind::Plane;  ///< the chosen kind; θ is exactly 0 or π/2 for
                                             ///< planes and cylinders
     FitStatus status = FitStatus::Ok;
-    std::string message;      ///< one line: what was chosen and why
-    double cost = 0;          ///< the chosen surface's smooth eq. 6 cost (see FitCandidate)
+    std::string message;          ///< one line: what was chosen and why
+    double cost = 0;              ///< the chosen surface's smooth eq. 6 cost (see FitCandidate)
     double max_vertex_error = 0;  ///< vertex_error(conic, mesh, faces).max
     double rms_vertex_error = 0;  ///< vertex_error(conic, mesh, faces).rms
     int iterations = 0;           ///< Levenberg–Marquardt iterations of all solves together

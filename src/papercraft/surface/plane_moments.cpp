@@ -24,8 +24,8 @@ void PlaneMoments::add(const Vec3& a0, const Vec3& b0, const Vec3& c0) {
     const Vec3 s = a + b + c;
     area_ += area;
     first_ += (area / 3.0) * s;
-    second_ += (area / 12.0) * (a * a.transpose() + b * b.transpose() + c * c.transpose() +
-                                s * s.transpose());
+    second_ += (area / 12.0) *
+               (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
 }
 
 void PlaneMoments::add(const TriMesh& mesh, int f) {

@@ -26,7 +26,7 @@ struct PlaneFit {
 /// data (e.g. the mesh's bounding-box centre) to keep the covariance accurate far from 0.
 /// Adding moments is exact and associative up to rounding, so a union's fit costs O(1).
 class PlaneMoments {
-public:
+  public:
     /// Empty moments about `origin`.
     explicit PlaneMoments(const Vec3& origin = Vec3::Zero()) : origin_(origin) {}
 
@@ -51,11 +51,11 @@ public:
     /// through the centroid. Never throws; see PlaneFit::degenerate.
     PlaneFit fit() const;
 
-private:
+  private:
     Vec3 origin_;
     double area_ = 0;
-    Vec3 first_ = Vec3::Zero();    // ∫ (x − origin) dA
-    Mat3 second_ = Mat3::Zero();   // ∫ (x − origin)(x − origin)ᵀ dA
+    Vec3 first_ = Vec3::Zero();   // ∫ (x − origin) dA
+    Mat3 second_ = Mat3::Zero();  // ∫ (x − origin)(x − origin)ᵀ dA
     Vec3 vector_area_ = Vec3::Zero();
 };
 

@@ -2,9 +2,10 @@
 // segment: Ceres' per-residual-block overhead (a few hundred ns per block and per evaluation)
 // would otherwise dominate a 10K-face fit, and per-face autodiff Jets cost ~8× the plain
 // arithmetic. Work that depends only on a vertex (its distance and its derivatives) is done
-// once per distinct vertex, the normal terms once per face corner. The derivatives below are those of the formulas exactly as written, with n
-// an arbitrary (not necessarily unit) 3-vector, so the ambient Jacobian is exact and
-// ceres::GradientChecker can compare it without a manifold as well as with one.
+// once per distinct vertex, the normal terms once per face corner. The derivatives below are those
+// of the formulas exactly as written, with n an arbitrary (not necessarily unit) 3-vector, so the
+// ambient Jacobian is exact and ceres::GradientChecker can compare it without a manifold as well as
+// with one.
 //
 // Smoothing near the axis. With ρ = sqrt(|w|² + ε²) and u = w / ρ (DESIGN §2's smoothed
 // radius), the distance uses r = <w, u> = |w|² / ρ rather than ρ itself: both have bounded

@@ -43,7 +43,7 @@ struct Smoothing {
 /// per-vertex terms). Planes and cylinders hold θ (and for planes a, b) constant through a
 /// ceres::SubsetManifold on block 1.
 class FitCost final : public ceres::CostFunction {
-public:
+  public:
     /// `data` must outlive the cost function.
     FitCost(const FitData& data, const Vec3& e1, const Vec3& e2, double lambda,
             const Smoothing& eps);
@@ -51,7 +51,7 @@ public:
     bool Evaluate(double const* const* parameters, double* residuals,
                   double** jacobians) const override;
 
-private:
+  private:
     const FitData& data_;
     Vec3 e1_, e2_;
     double lambda_;
@@ -67,14 +67,14 @@ private:
 /// the compressed residuals, so this one is not for GradientChecker: FitCost is, and the tests
 /// check that both give the same solves.
 class CompressedFitCost final : public ceres::CostFunction {
-public:
+  public:
     CompressedFitCost(const FitData& data, const Vec3& e1, const Vec3& e2, double lambda,
                       const Smoothing& eps);
 
     bool Evaluate(double const* const* parameters, double* residuals,
                   double** jacobians) const override;
 
-private:
+  private:
     const FitData& data_;
     Vec3 e1_, e2_;
     double lambda_;

@@ -61,7 +61,7 @@ inline AxisCoords axis_coords(const Vec3& q, const Vec3& n) {
 /// s and N of a conic with sinθ and cosθ computed once: what Conic's own methods use, so the
 /// results are bit-identical to theirs, for loops over many points.
 class ConicEvaluator {
-public:
+  public:
     explicit ConicEvaluator(const Conic& k)
         : n_(k.axis), c_(k.center), d_(k.offset), t_(sin_cos(k.angle)) {}
 
@@ -75,7 +75,7 @@ public:
         return rhat * t_.s + n_ * t_.c;
     }
 
-private:
+  private:
     Vec3 n_, c_;
     double d_;
     SinCos t_;
