@@ -22,9 +22,14 @@ function(papercraft_add_benchmark name)
                         papercraft_warnings)
 endfunction()
 
-# Micro-benchmarks, one per stage, are added here by the stages' owners, e.g.
-#   papercraft_add_benchmark(bench_surface SOURCES surface_bench.cpp DEPS papercraft::surface)
-#   papercraft_add_benchmark(bench_segment SOURCES segment_bench.cpp DEPS papercraft::segment)
+# Micro-benchmarks, one per stage. bench_surface uses the shape generators of tests/support, so
+# it needs the tests.
+if(TARGET papercraft_test_support)
+  papercraft_add_benchmark(bench_surface SOURCES surface_bench.cpp
+                           DEPS papercraft::surface papercraft_test_support)
+else()
+  message(STATUS "bench_surface skipped: it needs PAPERCRAFT_BUILD_TESTS (shape generators)")
+endif()
 # Their results go in the hand-written section of docs/benchmarks.md (between the
 # <!-- manual --> and <!-- /manual --> markers), which run_benchmarks.py keeps as it is.
 

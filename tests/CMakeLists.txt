@@ -5,10 +5,13 @@ include(GoogleTest)
 # so, when the folder is absent.
 set(PAPERCRAFT_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared folder with test meshes")
 
+# Test support: paths to shared meshes, mesh checks, and shape generators with ground truth
+# (support/shapes.hpp, whose parts are Conics, hence papercraft::surface).
 add_library(papercraft_test_support STATIC support/test_paths.cpp support/mesh_checks.cpp
             support/shapes.cpp)
 target_include_directories(papercraft_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(papercraft_test_support PUBLIC papercraft::core papercraft::surface GTest::gtest)
+target_link_libraries(papercraft_test_support PUBLIC papercraft::core papercraft::surface GTest::gtest
+                      PRIVATE papercraft_warnings)
 target_compile_definitions(papercraft_test_support PRIVATE
   PAPERCRAFT_SHARED_DIR="${PAPERCRAFT_SHARED_DIR}"
   PAPERCRAFT_BINARY_DIR="${CMAKE_BINARY_DIR}")
@@ -59,3 +62,10 @@ papercraft_add_test(layout_unfold_test
 
 papercraft_add_test(segment_test SOURCES segment/segmentation_test.cpp
   DEPS papercraft::segment TBB::tbb)
+
+# surface/: conic model, development, fitting. fit_cost_test includes the private Ceres cost.
+papercraft_add_test(surface_test
+  SOURCES surface/conic_test.cpp surface/development_test.cpp surface/plane_moments_test.cpp
+          surface/fit_test.cpp surface/fit_cost_test.cpp surface/shapes_test.cpp
+          surface/real_mesh_test.cpp
+  DEPS papercraft::surface Ceres::ceres)
