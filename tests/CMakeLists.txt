@@ -69,3 +69,6 @@ papercraft_add_test(surface_test
           surface/fit_test.cpp surface/fit_cost_test.cpp surface/shapes_test.cpp
           surface/real_mesh_test.cpp
   DEPS papercraft::surface Ceres::ceres)
+
+papercraft_add_test(seams_test SOURCES seams/seams_test.cpp DEPS papercraft::seams)
+papercraft_add_test(unfold_test SOURCES unfold/unfold_test.cpp DEPS papercraft::unfold)

@@ -296,7 +296,10 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
             if (B) x = B->project(x);
             return x;
         };
-        for (int round = 0; round < options.smoothing_rounds; ++round) {
+        // A border seam is the mesh border projected onto its one surface (DESIGN §7): its
+        // corners are the border's, so it is neither smoothed nor resampled.
+        const int rounds = B ? options.smoothing_rounds : 0;
+        for (int round = 0; round < rounds; ++round) {
             double moved = 0.0;
             std::vector<Vec3> proj = pts;
             for (size_t k = first; k < last; ++k) proj[k] = project_both(pts[k]);
@@ -311,7 +314,7 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
             if (s.closed) pts[n - 1] = pts[0];
             if (moved < 1e-9 * L) break;
         }
-        pts = resample(pts, h);
+        if (B) pts = resample(pts, h);
         const size_t m = pts.size();
         for (size_t k = (s.closed ? 0 : 1); k + (s.closed ? 0 : 1) < m; ++k) {
             if (s.closed && k == m - 1) break;

@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 
@@ -32,6 +33,8 @@ void UnfoldOptions::validate() const {
     if (!(max_edge_change > 0.0 && max_edge_change <= 0.1))
         throw InvalidOptionError("max_edge_change must be in (0, 0.1]");
     if (!(max_edge > 0.0 && max_edge <= 1.0)) throw InvalidOptionError("max_edge must be in (0, 1]");
+    if (!(min_edge > 0.0 && min_edge <= max_edge))
+        throw InvalidOptionError("min_edge must be in (0, max_edge]");
 }
 
 double signed_area(const std::vector<Vec2>& p) {
@@ -391,10 +394,25 @@ UnfoldResult unfold(const TriMesh& mesh, const Segmentation& seg, const SeamGrap
             const double flat = (a - b).norm();
             return flat > 0.0 ? std::abs((dev.roll(a) - dev.roll(b)).norm() / flat - 1.0) : 0.0;
         };
-        const FlatTriangulation tri = triangulate_outline(
-            fp.loops, options.max_edge * L, options.max_edge_change,
-            part.kind == SurfaceKind::Plane ? std::function<double(const Vec2&, const Vec2&)>()
-                                            : std::function<double(const Vec2&, const Vec2&)>(change));
+        // Size bound from the curvature: a flat edge of length l rolled onto a circle of radius
+        // R keeps its length within l²/(24 R²), so l ≤ R·sqrt(24·max_edge_change) everywhere
+        // on the part; R is smallest at the outline point nearest the axis (or the apex).
+        double edge = options.max_edge * L;
+        if (part.kind != SurfaceKind::Plane) {
+            const double cos_a = std::cos(part.conic.half_angle());
+            double r_min = std::numeric_limits<double>::infinity();
+            for (const auto& loop : loops3)
+                for (const Vec3& x : pieces_points(loop)) {
+                    const Vec3 w = x - part.conic.center;
+                    r_min = std::min(r_min, (w - w.dot(part.conic.axis) * part.conic.axis).norm());
+                }
+            if (fp.ring_cut && dev.apex_2d()) r_min = 0.0;
+            const double R = cos_a > 0.0 ? r_min / cos_a : r_min;
+            edge = std::clamp(R * std::sqrt(24.0 * options.max_edge_change), options.min_edge * L,
+                              edge);
+        }
+        const FlatTriangulation tri = triangulate_outline(fp.loops, edge, options.max_edge_change,
+                                                          std::function<double(const Vec2&, const Vec2&)>());
         const int base = result.model.mesh.num_vertices();
         if (tri.crossing || tri.triangles.empty()) {
             // No flat triangulation: the part's own faces, projected onto its surface, stand in

@@ -1,0 +1,101 @@
+// Seams on generated shapes: exact answers (box corners and edges, circles of a capped
+// cylinder), every seam point on both surfaces, closed outlines.
+#include "papercraft/seams/seams.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "papercraft/seams/refine.hpp"
+#include "support/shapes.hpp"
+
+namespace papercraft {
+namespace {
+
+struct Kit {
+    test::Shape shape;
+    MeshTopology topo;
+    Segmentation seg;
+    SeamResult seams;
+};
+
+Kit make(test::Shape shape, double max_error = 0.01) {
+    MeshTopology topo(shape.mesh);
+    Segmentation seg = segment(shape.mesh, topo, {.max_error = max_error}).segmentation;
+    seg = refine_boundaries(shape.mesh, topo, seg).segmentation;
+    SeamResult seams = extract_seams(shape.mesh, topo, seg);
+    return {std::move(shape), std::move(topo), std::move(seg), std::move(seams)};
+}
+
+void expect_on_both_surfaces(const Kit& k, double tolerance) {
+    for (const Seam& s : k.seams.graph.seams) {
+        for (const Vec3& p : s.points) {
+            EXPECT_LT(std::abs(k.seg.parts[s.part_a].conic.signed_distance(p)), tolerance);
+            if (s.part_b >= 0)
+                EXPECT_LT(std::abs(k.seg.parts[s.part_b].conic.signed_distance(p)), tolerance);
+        }
+    }
+}
+
+TEST(Seams, BoxHasTwelveStraightSeamsAndEightCorners) {
+    const Vec3 extent(1.0, 0.7, 0.4);
+    const Kit k = make(test::closed_box(extent, 10));
+    const double L = k.shape.size();
+    ASSERT_EQ(k.seg.parts.size(), 6u);
+    EXPECT_TRUE(check_seam_graph(k.seams.graph, 6).empty()) << check_seam_graph(k.seams.graph, 6);
+    ASSERT_EQ(k.seams.graph.seams.size(), 12u);
+    ASSERT_EQ(k.seams.graph.branches.size(), 8u);
+    for (const BranchPoint& b : k.seams.graph.branches) {
+        EXPECT_EQ(b.parts.size(), 3u);
+        // Each corner is at 0 or the extent in every coordinate.
+        for (int i = 0; i < 3; ++i) {
+            const double x = b.position[i];
+            EXPECT_LT(std::min(std::abs(x), std::abs(x - extent[i])), 1e-9 * L) << b.position.transpose();
+        }
+    }
+    for (const Seam& s : k.seams.graph.seams) {
+        EXPECT_FALSE(s.closed);
+        const Vec3 a = s.points.front(), d = (s.points.back() - a).normalized();
+        for (const Vec3& p : s.points) EXPECT_LT((p - a - (p - a).dot(d) * d).norm(), 1e-9 * L);
+        EXPECT_NEAR(s.length, (s.points.back() - a).norm(), 1e-9 * L);
+    }
+    expect_on_both_surfaces(k, 1e-6 * L);
+}
+
+TEST(Seams, CappedCylinderHasTwoCircles) {
+    const double r = 0.5;
+    const Kit k = make(test::capped_cylinder(r, 2.0, {.n_around = 48, .n_along = 16, .n_radial = 6}));
+    const double L = k.shape.size();
+    ASSERT_EQ(k.seg.parts.size(), 3u);
+    EXPECT_TRUE(check_seam_graph(k.seams.graph, 3).empty()) << check_seam_graph(k.seams.graph, 3);
+    ASSERT_EQ(k.seams.graph.seams.size(), 2u);
+    EXPECT_TRUE(k.seams.graph.branches.empty());
+    const Conic& axis = k.shape.parts[1];
+    for (const Seam& s : k.seams.graph.seams) {
+        EXPECT_TRUE(s.closed);
+        for (const Vec3& p : s.points) {
+            const Vec3 w = p - axis.center - (p - axis.center).dot(axis.axis) * axis.axis;
+            EXPECT_NEAR(w.norm(), r, 2e-3 * r);
+        }
+        EXPECT_NEAR(s.length, 2 * M_PI * r, 1e-3 * 2 * M_PI * r);
+    }
+    expect_on_both_surfaces(k, 1e-6 * L);
+    // The side has two loops, each disc one.
+    int two = 0;
+    for (const PartOutline& o : k.seams.graph.outlines) two += o.loops.size() == 2;
+    EXPECT_EQ(two, 1);
+}
+
+TEST(Seams, OpenHalfCylinderHasBorderSeams) {
+    const Kit k = make(test::half_cylinder(1.0, 3.0, 32, 16));
+    ASSERT_EQ(k.seg.parts.size(), 1u);
+    EXPECT_TRUE(check_seam_graph(k.seams.graph, 1).empty()) << check_seam_graph(k.seams.graph, 1);
+    ASSERT_EQ(k.seams.graph.outlines[0].loops.size(), 1u);
+    for (const Seam& s : k.seams.graph.seams) EXPECT_EQ(s.part_b, -1);
+    double length = 0.0;
+    for (const Seam& s : k.seams.graph.seams) length += s.length;
+    EXPECT_NEAR(length, 2 * 3.0 + 2 * M_PI, 1e-2);
+}
+
+}  // namespace
+}  // namespace papercraft

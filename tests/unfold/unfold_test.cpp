@@ -1,0 +1,88 @@
+// Unfolding oracles on generated shapes: the half-cylinder rolls out to a 3 × π rectangle, a
+// full cone to a sector of angle 2π·sinα, seams have equal flat lengths on both sides, and
+// every paper-model triangle keeps its flat edge lengths.
+#include "papercraft/unfold/unfold.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "papercraft/seams/refine.hpp"
+#include "support/shapes.hpp"
+
+namespace papercraft {
+namespace {
+
+struct Kit {
+    test::Shape shape;
+    Segmentation seg;
+    SeamResult seams;
+    UnfoldResult flat;
+};
+
+Kit make(test::Shape shape) {
+    const MeshTopology topo(shape.mesh);
+    Segmentation seg = segment(shape.mesh, topo, {.max_error = 0.01}).segmentation;
+    seg = refine_boundaries(shape.mesh, topo, seg).segmentation;
+    SeamResult seams = extract_seams(shape.mesh, topo, seg);
+    UnfoldResult flat = unfold(shape.mesh, seg, seams.graph);
+    return {std::move(shape), std::move(seg), std::move(seams), std::move(flat)};
+}
+
+TEST(Unfold, HalfCylinderIsAThreeByPiRectangle) {
+    const Kit k = make(test::half_cylinder(1.0, 3.0, 48, 16));
+    ASSERT_EQ(k.flat.parts.size(), 1u);
+    const FlatPart& p = k.flat.parts[0];
+    EXPECT_FALSE(p.overlaps);
+    EXPECT_NEAR(p.area, 3.0 * M_PI, 1e-3 * 3.0 * M_PI);
+    Vec2 lo = p.loops[0][0], hi = lo;
+    for (const Vec2& q : p.loops[0]) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+    const Vec2 size = hi - lo;
+    EXPECT_NEAR(std::max(size.x(), size.y()), M_PI, 1e-3);
+    EXPECT_NEAR(std::min(size.x(), size.y()), 3.0, 1e-3);
+    EXPECT_LT(k.flat.model.max_edge_change, 1e-3);
+}
+
+TEST(Unfold, BoxFacesAreItsRectanglesWithEqualSeams) {
+    const Kit k = make(test::closed_box(Vec3(1.0, 0.7, 0.4), 6));
+    ASSERT_EQ(k.flat.parts.size(), 6u);
+    double area = 0.0;
+    for (const FlatPart& p : k.flat.parts) {
+        EXPECT_FALSE(p.overlaps);
+        EXPECT_GT(p.area, 0.0);  // counter-clockwise: printed side out
+        area += p.area;
+    }
+    EXPECT_NEAR(area, 2 * (0.7 + 0.28 + 0.4), 1e-9);
+    EXPECT_LT(k.flat.seam_mismatch_max, 1e-9);
+    EXPECT_LT(k.flat.model.max_edge_change, 1e-9);
+}
+
+TEST(Unfold, ConeRollsOutToASectorOfTwoPiSinAlpha) {
+    const double radius = 0.6, height = 1.2;
+    const Kit k = make(test::cone_with_base(radius, height, {.n_around = 64, .n_along = 16, .n_radial = 6}));
+    ASSERT_EQ(k.seg.parts.size(), 2u);
+    int cone = k.seg.parts[0].kind == SurfaceKind::Cone ? 0 : 1;
+    const FlatPart& p = k.flat.parts[cone];
+    EXPECT_TRUE(p.ring_cut);
+    EXPECT_FALSE(p.overlaps);
+    const double slant = std::hypot(radius, height);
+    const double sin_alpha = radius / slant;
+    // Sector of radius = slant and angle 2π sinα: area = ½ slant² · 2π sinα.
+    EXPECT_NEAR(p.area, M_PI * slant * slant * sin_alpha, 5e-3 * M_PI * slant * slant * sin_alpha);
+    EXPECT_LT(k.flat.seam_mismatch_max, 1e-3);
+    // Not checked here: the paper-model triangles at the apex (issue 6 is open on it; the
+    // triangulation's size bound stops at min_edge there, and a flat triangle spanning a wide
+    // angle at the apex rolls onto a much shorter chord).
+}
+
+TEST(Unfold, CappedCylinderSideIsCutOpen) {
+    const Kit k = make(test::capped_cylinder(0.5, 2.0, {.n_around = 48, .n_along = 16, .n_radial = 6}));
+    ASSERT_EQ(k.flat.parts.size(), 3u);
+    EXPECT_EQ(k.flat.ring_cuts, 1);
+    EXPECT_EQ(k.flat.overlapping_parts, 0);
+    EXPECT_LT(k.flat.seam_mismatch_max, 1e-3);
+    EXPECT_LT(k.flat.model.max_edge_change, 1e-3);
+}
+
+}  // namespace
+}  // namespace papercraft
