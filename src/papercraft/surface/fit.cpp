@@ -1,25 +1,35 @@
-// fit_surface: closed-form guesses, then Levenberg–Marquardt in Ceres, then model selection.
+// fit_surface: closed-form guesses, Levenberg–Marquardt in Ceres, model selection.
 //
 // 1. The segment is copied into normalised coordinates x' = (x − g) / L (g the area centroid,
-//    L the bounding-box diagonal) so that tolerances, the smoothing ε and the conditioning of
-//    the solves do not depend on where the segment is or how big it is.
-// 2. Plane: the area-weighted PCA plane from exact triangle moments (PlaneMoments), refined by
-//    LM on eq. 6 (the NormDiff weights make the PCA plane slightly off the eq. 6 minimum).
-//    An exact plane (RMS ≤ exact_tolerance·L) or one within accept_error ends the fit there.
-// 3. Conic guesses: axis directions from the face normals (detail/initial_guess.cpp explains
-//    the scan), plus the warm start's axis; for each direction the closed-form cone and
-//    cylinder, scored on a subsample of ≤ 512 faces. LM refines the best cone guess; the
-//    cylinder LM starts from the better of the best cylinder guess and the refined cone made
-//    cylindrical (same axis line, θ = π/2, radius at the centroid's height).
-// 4. Selection (the plane-vs-conic rule): the cone is kept over the cylinder only if
+//    L the bounding-box diagonal), its distinct vertices once each, so that tolerances, the
+//    smoothing lengths and the conditioning of the solves do not depend on where the segment is
+//    or how big it is.
+// 2. Plane: the area-weighted PCA plane from exact triangle moments (PlaneMoments). An exact
+//    plane (RMS ≤ exact_tolerance·L), one within accept_error, too few faces or
+//    allow_conic = false end the fit there. Otherwise the eq. 6 plane is solved (LM from the
+//    PCA plane) only if the plane could be chosen (step 6).
+// 3. Conic guesses, scored on the vertices of ≤ 512 faces: cones and cylinders for axis
+//    directions from the face normals (detail/initial_guess.cpp explains the scan), nearly flat
+//    cylinders for axis directions in the tangent plane (a curvature fit; a circle fit cannot
+//    see them), and the warm start.
+// 4. LM (Ceres, axis on SphereManifold<3>, detail::solve) from the best cone guess, then from
+//    the better of the best cylinder guess and that cone made cylindrical. Segments with more
+//    than subsample_faces faces are solved on a fixed-stride subsample first. A solve that after
+//    8 iterations is still worse than the plane by the gain, and whose surface is too nearly
+//    planar to ever close the gap, gives up (a degenerate fit creeping towards a plane).
+// 5. Candidates that could be chosen are polished by LM on all faces (the subsample's optimum is
+//    within a few percent of the full one, so the others cannot be chosen).
+// 6. Selection, the plane-vs-conic rule: with accept_error set, the simplest surface (plane,
+//    cylinder, cone) within it. Otherwise the cone is kept over the cylinder only if
 //    RMS_cyl > cone_gain·RMS_cone + tol, the conic over the plane only if
-//    RMS_plane > conic_gain·RMS_conic + tol, with tol = exact_tolerance·L; a simpler surface
-//    whose max vertex error is ≤ accept_error always wins. RMS is the area-weighted vertex RMS
-//    of |s|: a statistically stable measure of how well each surface explains the data.
-// 5. The result is converted back, canonicalised and gauge-fixed at g (c = projection of g on
+//    RMS_plane > conic_gain·RMS_conic + tol, tol = exact_tolerance·L. RMS is the area-weighted
+//    vertex RMS of |s|, a stable measure of how well each surface explains the data.
+// 7. The result is converted back, canonicalised and gauge-fixed at g (c = projection of g on
 //    the axis), with θ exactly 0 or π/2 for planes and cylinders.
 // Residuals are the smooth ω·NormDiff·s(v) (detail/fit_cost.hpp), not eq. 6's ω·NormDiff·Σ|s|:
-// same minimiser for exact data, differentiable everywhere, and within a factor 3 of eq. 6.
+// the same minimiser for exact data, differentiable everywhere, and within a factor 3 of eq. 6.
+// Ceres sees them compressed to 8 residuals with the same normal equations
+// (detail::CompressedFitCost), so its LM takes the same steps at a fraction of the cost.
 #include "papercraft/surface/fit.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -449,7 +459,11 @@ FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces, const Fit
         if (w.metrics.rms <= tol) return;
         const Solved s = detail::solve(p.data, w.solved.conic, w.kind, options, eps);
         result.iterations += s.iterations;
-        if (s.status == FitStatus::Failed) return;  // keep what there was
+        if (s.status == FitStatus::Failed) {  // keep the parameters from before
+            w.solved.status = FitStatus::Failed;
+            w.solved.iterations += s.iterations;
+            return;
+        }
         const int before = w.solved.iterations;
         w.solved = s;
         w.solved.iterations += before;

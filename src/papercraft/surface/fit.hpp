@@ -93,10 +93,13 @@ struct FitOptions {
 /// How a fit ended.
 enum class FitStatus {
     Ok,            ///< converged, or exact in closed form
-    NotConverged,  ///< hit max_iterations; the best parameters found are returned
+    NotConverged,  ///< hit max_iterations; the best parameters found are returned. (For a
+                   ///< candidate also: abandoned early because it could not be chosen.)
     Degenerate,    ///< the faces do not determine a surface (none, zero area, on a line):
                    ///< a plane through them with a deterministic normal is returned
-    Failed,        ///< the solver failed; the closed-form plane is returned
+    Failed,        ///< a solve failed numerically; the parameters from before it are returned
+                   ///< (for a plane the closed-form PCA plane). A candidate whose first solve
+                   ///< fails is dropped.
 };
 
 /// "ok" | "not_converged" | "degenerate" | "failed".
@@ -110,7 +113,9 @@ struct FitCandidate {
     double cost = 0;              ///< Σ_f (ω(f)·NormDiff(f))²·Σ_{v∈f} s(v)², mesh units²
     double max_vertex_error = 0;  ///< mesh units
     double rms_vertex_error = 0;  ///< mesh units
-    int iterations = 0;           ///< Levenberg–Marquardt iterations of this solve
+    /// Levenberg–Marquardt iterations spent on it (0 for the closed-form PCA plane, which is
+    /// refined only if it could be chosen).
+    int iterations = 0;
 };
 
 /// What fit_surface() returns. All lengths are in the units of the mesh.
@@ -128,7 +133,8 @@ struct FitResult {
     /// Σ <N(centroid f), N_f> ≥ 0), −1 if they point the other way (e.g. the inside of a tube).
     int orientation = 1;
     double size = 0;  ///< the segment's size: diagonal of its vertices' bounding box
-    /// Every surface fitted, plane first, then cylinder and cone when they were tried.
+    /// Every surface considered: the plane first, then the cone and the cylinder when they were
+    /// fitted (a cone that comes out numerically a cylinder or plane is not listed).
     std::vector<FitCandidate> candidates;
     double time_s = 0;  ///< wall time of the call
 };
