@@ -8,7 +8,7 @@
 //    plane (RMS ≤ exact_tolerance·L), one within accept_error, too few faces or
 //    allow_conic = false end the fit there. Otherwise the eq. 6 plane is solved (LM from the
 //    PCA plane) only if the plane could be chosen (step 6).
-// 3. Conic guesses, scored on the vertices of ≤ 512 faces: cones and cylinders for axis
+// 3. Conic guesses, scored on the vertices of ≤ 256 faces: cones and cylinders for axis
 //    directions from the face normals (detail/initial_guess.cpp explains the scan), nearly flat
 //    cylinders for axis directions in the tangent plane (a curvature fit; a circle fit cannot
 //    see them), and the warm start.
@@ -54,7 +54,7 @@ namespace papercraft {
 namespace {
 
 constexpr double kHalfPi = std::numbers::pi / 2;
-constexpr int kSampleFaces = 512;
+constexpr int kSampleFaces = 256;
 
 using detail::Solved;
 
@@ -457,7 +457,16 @@ FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces, const Fit
         if (w.polished) return;
         w.polished = true;
         if (w.metrics.rms <= tol) return;
-        const Solved s = detail::solve(p.data, w.solved.conic, w.kind, options, eps);
+        Conic start = w.solved.conic;
+        int spent = 0;
+        if (subsampled && w.solved.iterations == 0) {  // the PCA plane: the subsample first
+            const Solved q = detail::solve(first, start, w.kind, options, eps);
+            spent = q.iterations;
+            result.iterations += q.iterations;
+            if (q.status != FitStatus::Failed) start = q.conic;
+        }
+        Solved s = detail::solve(p.data, start, w.kind, options, eps);
+        s.iterations += spent;
         result.iterations += s.iterations;
         if (s.status == FitStatus::Failed) {  // keep the parameters from before
             w.solved.status = FitStatus::Failed;
@@ -567,7 +576,8 @@ FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces, const Fit
         Solved s = detail::solve(first, init, kind, trial, eps);
         bool stop = false;
         if (s.status == FitStatus::NotConverged && options.max_iterations > kTrialIterations) {
-            const double r = measure(s.conic, p.data, options.lambda).rms;
+            // On the solve's own data (the subsample's RMS estimates the full one).
+            const double r = measure(s.conic, first, options.lambda).rms;
             const double target = plane_rms / options.conic_gain;
             if (r > target && nonplanarity(s.conic, sample) < plane_rms - target) {
                 stop = true;
