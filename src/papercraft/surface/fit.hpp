@@ -142,7 +142,7 @@ struct FitResult {
 /// Fits a plane and, unless disabled, a cylinder and a cone to `faces` (indices into mesh.F)
 /// by minimising eq. 6 with area weights ω(f) = area(f) / segment area, and returns the
 /// simplest surface that is not clearly worse (FitOptions::conic_gain, cone_gain,
-/// accept_error; docs/pipeline-surface.md states the rule). Deterministic: the same input
+/// accept_error; docs/surface.md states the rule). Deterministic: the same input
 /// gives bit-identical results. Degenerate input gives a plane and a status, never NaN.
 /// Throws InvalidOptionError for bad options, InvalidInputError if a face index is out of
 /// range, a face refers to a missing vertex or a used vertex is not finite.
