@@ -11,6 +11,9 @@ LayoutInput layout_input_from(const UnfoldResult& unfolded, const SeamGraph& gra
                             .part_b = graph.seams[s].part_b});
     in.parts.reserve(unfolded.parts.size());
     for (const FlatPart& fp : unfolded.parts) {
+        // A part whose every loop collapsed has nothing to print; unfold counts it
+        // (UnfoldResult::empty_parts) and the report says so.
+        if (fp.loops.empty()) continue;
         FlatOutline out;
         out.id = fp.part;
         out.loops = fp.loops;

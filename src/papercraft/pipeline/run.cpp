@@ -233,6 +233,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
     report.metrics["seam_mismatch_max"] = unfolded.seam_mismatch_max;
     report.metrics["overlaps_in_parts"] = unfolded.overlapping_parts;
     report.metrics["ring_cuts"] = unfolded.ring_cuts;
+    report.metrics["unprinted_parts"] = unfolded.empty_parts;
     report.metrics["model_edge_change_max"] = unfolded.model.max_edge_change;
     for (size_t i = 0; i < report.seams.size(); ++i)
         report.seams[i]["flat_length_abs"] = {unfolded.seam_lengths[i][0], unfolded.seam_lengths[i][1]};
@@ -271,6 +272,9 @@ RunResult run_pipeline(const PipelineOptions& options) {
     if (options.symmetry != SymmetryMode::Off || options.components != 0)
         report.message += "--symmetry and --components were recorded but not applied: the "
                           "preprocessing stage is not built yet. ";
+    if (unfolded.empty_parts > 0)
+        report.message += std::to_string(unfolded.empty_parts) +
+                          " part(s) have no printable outline (metrics.unprinted_parts). ";
     if (unfolded.overlapping_parts > 0)
         report.message += std::to_string(unfolded.overlapping_parts) +
                           " part(s) unroll onto themselves (metrics.overlaps_in_parts); their "

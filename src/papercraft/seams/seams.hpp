@@ -22,7 +22,7 @@ struct SeamOptions {
     /// A seam point whose exact intersection lies farther than this (fraction of L) from where
     /// smoothing left it keeps the smoothed point (a flat boundary must not run away).
     /// Range (0, 1].
-    double max_pull = 0.02;
+    double max_pull = 0.002;
     ProgressCallback progress;
 
     /// Throws InvalidOptionError.

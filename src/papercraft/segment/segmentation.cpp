@@ -554,27 +554,32 @@ int Segmenter::merge(double bound) {
     return merges;
 }
 
+bool Segmenter::round(double bound) {
+    State& st = *state_;
+    const std::vector<int> saved_part = st.face_part;
+    const std::vector<Seg> saved = st.segs;
+    Stopwatch phase;
+    assign(bound);
+    st.assign_seconds += phase.seconds();
+    phase = Stopwatch();
+    fit(bound);
+    st.fit_seconds += phase.seconds();
+    bool within = true;
+    for (const Seg& s : st.segs) within &= s.max_error <= bound;
+    if (!within) {
+        st.face_part = saved_part;
+        st.segs = saved;
+        ++st.rejected_rounds;
+    }
+    return within;
+}
+
 void Segmenter::step(double bound) {
     State& st = *state_;
     ++st.levels;
     double previous = st.total_sq_error();
-    for (int round = 0; round < st.opt.max_rounds; ++round) {
-        const std::vector<int> saved_part = st.face_part;
-        const std::vector<Seg> saved = st.segs;
-        Stopwatch phase;
-        assign(bound);
-        st.assign_seconds += phase.seconds();
-        phase = Stopwatch();
-        fit(bound);
-        st.fit_seconds += phase.seconds();
-        bool within = true;
-        for (const Seg& s : st.segs) within &= s.max_error <= bound;
-        if (!within) {
-            st.face_part = saved_part;
-            st.segs = saved;
-            ++st.rejected_rounds;
-            break;
-        }
+    for (int r = 0; r < st.opt.max_rounds; ++r) {
+        if (!round(bound)) break;
         const double now = st.total_sq_error();
         const bool settled =
             std::abs(previous - now) <= st.opt.settle_tolerance * std::max(previous, 1e-300);
@@ -602,20 +607,7 @@ SegmentResult Segmenter::run() {
         if (st.opt.target_parts > 0 && num_parts() <= st.opt.target_parts) break;
     }
     // A last redistribution and refit at the final bound smooths the boundaries of the merges.
-    {
-        const double bound = st.opt.max_error * st.L;
-        const std::vector<int> saved_part = st.face_part;
-        const std::vector<Seg> saved = st.segs;
-        assign(bound);
-        fit(bound);
-        bool within = true;
-        for (const Seg& s : st.segs) within &= s.max_error <= bound;
-        if (!within) {
-            st.face_part = saved_part;
-            st.segs = saved;
-            ++st.rejected_rounds;
-        }
-    }
+    round(st.opt.max_error * st.L);
     report_progress(st.opt.progress, "iterative", 1.0);
 
     result.segmentation = segmentation();

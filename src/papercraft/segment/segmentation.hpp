@@ -109,6 +109,9 @@ public:
     /// Merges neighbouring parts, cheapest rise of eq. 4 first, while the merged part stays
     /// within `bound` (absolute) and the target count is not reached. Returns merges made.
     int merge(double bound);
+    /// One assign + fit round at `bound` (absolute); undone, returning false, if it leaves a
+    /// part outside the bound.
+    bool round(double bound);
     /// One error level: assign/fit rounds (undone if they break the bound), then merge.
     void step(double bound);
     /// Stage 1 then every level up to max_error; returns the result.

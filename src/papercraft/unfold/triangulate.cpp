@@ -1,16 +1,12 @@
 // The flat outline is inserted into a CGAL constrained Delaunay triangulation; faces are marked
-// in the domain by nesting level (odd = inside, as in CGAL's polygon triangulation example), and
-// CGAL's Delaunay mesher refines them with a criteria class of our own: a triangle is bad when
-// an edge is longer than the size bound or changes length by more than max_change when rolled
-// onto the surface, so the paper model follows curved surfaces closely. One of the few
-// translation units that include CGAL.
+// in the domain by nesting level (odd = inside, as in CGAL's polygon triangulation example) and
+// then subdivided (see below) until they are small enough to follow the curved surface. One of
+// the few translation units that include CGAL.
 #include "papercraft/unfold/triangulate.hpp"
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
-#include <CGAL/Delaunay_mesh_criteria_2.h>
 #include <CGAL/Delaunay_mesh_face_base_2.h>
 #include <CGAL/Delaunay_mesh_vertex_base_2.h>
-#include <CGAL/Delaunay_mesher_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <map>
@@ -29,82 +25,6 @@ using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constraint_intersection_tag>;
 using Point = K::Point_2;
 
-// Size and roll-up criteria on top of CGAL's angle criterion.
-class RollCriteria : public virtual CGAL::Delaunay_mesh_criteria_2<CDT> {
-public:
-    using Base = CGAL::Delaunay_mesh_criteria_2<CDT>;
-    using Edge_change = std::function<double(const Vec2&, const Vec2&)>;
-
-    RollCriteria(double max_edge, double max_change, const Edge_change* change)
-        : Base(0.125), max_edge_(max_edge), max_change_(max_change), change_(change) {}
-
-    // first: squared minimum sine; second: badness by size or roll-up (> 1 means too big).
-    struct Quality : public std::pair<double, double> {
-        Quality() = default;
-        Quality(double sine, double size) : std::pair<double, double>(sine, size) {}
-        double sine() const { return first; }
-        double size() const { return second; }
-        bool operator<(const Quality& q) const {
-            if (size() > 1) return q.size() > 1 ? size() > q.size() : true;
-            if (q.size() > 1) return false;
-            return sine() < q.sine();
-        }
-    };
-
-    class Is_bad : public Base::Is_bad {
-    public:
-        Is_bad(double aspect, double max_edge, double max_change, const Edge_change* change,
-               const K& traits)
-            : Base::Is_bad(aspect, traits),
-              max_edge_(max_edge),
-              max_change_(max_change),
-              change_(change) {}
-
-        CGAL::Mesh_2::Face_badness operator()(const Quality q) const {
-            if (q.size() > 1) return CGAL::Mesh_2::IMPERATIVELY_BAD;
-            if (q.sine() < this->B) return CGAL::Mesh_2::BAD;
-            return CGAL::Mesh_2::NOT_BAD;
-        }
-
-        CGAL::Mesh_2::Face_badness operator()(const CDT::Face_handle& fh, Quality& q) const {
-            Vec2 p[3];
-            for (int i = 0; i < 3; ++i)
-                p[i] = Vec2(fh->vertex(i)->point().x(), fh->vertex(i)->point().y());
-            double sq[3], worst = 0.0;
-            for (int i = 0; i < 3; ++i) {
-                const Vec2& a = p[(i + 1) % 3];
-                const Vec2& b = p[(i + 2) % 3];
-                sq[i] = (a - b).squaredNorm();
-                worst = std::max(worst, std::sqrt(sq[i]) / max_edge_);
-                // A change of more than 50 % is not a curved edge but a flat edge that rolls onto
-                // another turn of the surface: splitting cannot mend it, so it does not count.
-                if (*change_) {
-                    const double c = (*change_)(a, b);
-                    if (c < 0.5) worst = std::max(worst, c / max_change_);
-                }
-            }
-            std::sort(sq, sq + 3);
-            const double area2 = (p[1] - p[0]).x() * (p[2] - p[0]).y() -
-                                 (p[1] - p[0]).y() * (p[2] - p[0]).x();
-            const double sine = sq[1] > 0.0 ? area2 * area2 / (sq[2] * sq[1]) : 0.0;
-            q = Quality(sine, worst);
-            return operator()(q);
-        }
-
-    private:
-        double max_edge_, max_change_;
-        const Edge_change* change_;
-    };
-
-    Is_bad is_bad_object() const {
-        return Is_bad(this->bound(), max_edge_, max_change_, change_, this->traits);
-    }
-
-private:
-    double max_edge_, max_change_;
-    const Edge_change* change_;
-};
-
 }  // namespace
 
 FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loops, double max_edge,
@@ -114,10 +34,20 @@ FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loop
     FlatTriangulation out;
     CDT cdt;
     try {
+        // Points closer than this to the previous one are merged: near-duplicates make the
+        // mesher's inexact midpoints fall on the wrong side of a constraint.
+        double extent = 0.0;
+        for (const std::vector<Vec2>& loop : loops)
+            for (const Vec2& p : loop) extent = std::max(extent, p.cwiseAbs().maxCoeff());
+        const double merge = 1e-9 * std::max(extent, 1e-300);
         for (const std::vector<Vec2>& loop : loops) {
-            if (loop.size() < 3) continue;
+            std::vector<Vec2> clean;
+            for (const Vec2& p : loop)
+                if (clean.empty() || (p - clean.back()).norm() > merge) clean.push_back(p);
+            while (clean.size() > 1 && (clean.front() - clean.back()).norm() <= merge) clean.pop_back();
+            if (clean.size() < 3) continue;
             std::vector<CDT::Vertex_handle> vh;
-            for (const Vec2& p : loop) vh.push_back(cdt.insert(Point(p.x(), p.y())));
+            for (const Vec2& p : clean) vh.push_back(cdt.insert(Point(p.x(), p.y())));
             for (size_t i = 0; i < vh.size(); ++i) {
                 const auto a = vh[i], b = vh[(i + 1) % vh.size()];
                 if (a != b) cdt.insert_constraint(a, b);
@@ -158,36 +88,44 @@ FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loop
         }
     }
 
-    const std::function<double(const Vec2&, const Vec2&)> change = edge_change;
-    RollCriteria criteria(max_edge, max_change, &change);
-    CGAL::Delaunay_mesher_2<CDT, RollCriteria> mesher(cdt, criteria);
-    try {
-        mesher.init(true);
-        // Refinement is guaranteed to end for the angle bound, not for an arbitrary size field:
-        // the vertex count and the number of steps are both capped.
-        for (size_t steps = 0; !mesher.is_refinement_done(); ++steps) {
-            if (cdt.number_of_vertices() >= max_vertices || steps >= 4 * max_vertices) {
-                out.budget_reached = true;
-                break;
-            }
-            mesher.step_by_step_refine_mesh();
-        }
-    } catch (const CDT::Intersection_of_constraints_exception&) {
-        out.crossing = true;
-        return out;
-    }
-
-    std::map<CDT::Vertex_handle, int> index;
+    // Refinement: every triangle of the constrained Delaunay triangulation is split into n²
+    // congruent triangles, n the smallest power of two that brings its longest edge under
+    // max_edge (and, with edge_change, each edge's roll-up change under max_change). CGAL's
+    // Delaunay mesher was tried first: on real outlines its inexact Steiner points crash it
+    // (exact constructions make it a hundred times slower), and a size field has no termination
+    // guarantee. Neighbouring triangles may be split differently: their shared edge then has
+    // different sample points on the same straight segment (a T-junction, harmless for a model
+    // that is looked at and measured, not simulated).
+    (void)max_vertices;
     for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
         if (!f->is_in_domain()) continue;
-        std::array<int, 3> t{};
-        for (int i = 0; i < 3; ++i) {
-            const CDT::Vertex_handle v = f->vertex(i);
-            auto [it, inserted] = index.emplace(v, static_cast<int>(out.vertices.size()));
-            if (inserted) out.vertices.emplace_back(v->point().x(), v->point().y());
-            t[i] = it->second;
+        Vec2 p[3];
+        for (int i = 0; i < 3; ++i) p[i] = Vec2(f->vertex(i)->point().x(), f->vertex(i)->point().y());
+        int n = 1;
+        for (; n < 4096; n *= 2) {
+            bool fine = true;
+            for (int i = 0; i < 3 && fine; ++i) {
+                const Vec2 a = p[i], b = a + (p[(i + 1) % 3] - a) / n;
+                fine = (b - a).norm() <= max_edge &&
+                       (!edge_change || edge_change(a, b) <= max_change ||
+                        edge_change(a, b) >= 0.5);
+            }
+            if (fine) break;
         }
-        out.triangles.push_back(t);
+        if (out.triangles.size() + static_cast<size_t>(n) * n > max_vertices) {
+            out.budget_reached = true;
+            n = std::max(1, n / 2);
+        }
+        const int base = static_cast<int>(out.vertices.size());
+        const Vec2 u = (p[1] - p[0]) / n, v = (p[2] - p[0]) / n;
+        auto id = [&](int i, int j) { return base + j * (n + 1) - j * (j - 1) / 2 + i; };
+        for (int j = 0; j <= n; ++j)
+            for (int i = 0; i + j <= n; ++i) out.vertices.push_back(p[0] + i * u + j * v);
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i + j < n; ++i) {
+                out.triangles.push_back({id(i, j), id(i + 1, j), id(i, j + 1)});
+                if (i + j + 1 < n) out.triangles.push_back({id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+            }
     }
     return out;
 }

@@ -1,6 +1,6 @@
 #pragma once
-/// Constrained Delaunay triangulation of a flat outline, refined until every triangle is
-/// small and keeps its edge lengths when rolled onto its surface (CGAL's 2D mesher).
+/// Constrained Delaunay triangulation of a flat outline (CGAL), subdivided until every triangle
+/// is small and keeps its edge lengths when rolled onto its surface.
 
 #include <array>
 #include <functional>
@@ -21,7 +21,7 @@ struct FlatTriangulation {
 /// region is where the nesting level is odd). Triangles are refined until each edge is at most
 /// `max_edge` long and `edge_change(a, b)` — the relative length change of the edge when rolled
 /// onto the surface — is at most `max_change` for each of its edges. Outline vertices are kept
-/// (constraint edges may be split); refinement stops at `max_vertices`. Never throws: a crossing outline returns no triangle and
+/// (constraint edges may be split); subdivision stops near `max_vertices` triangles. Never throws: a crossing outline returns no triangle and
 /// `crossing`.
 FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loops, double max_edge,
                                       double max_change,

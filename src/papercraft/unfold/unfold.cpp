@@ -86,6 +86,18 @@ double wrap_pi(double x) {
     return x - std::numbers::pi;
 }
 
+// How often a closed loop of angles crosses the generator at angle phi0.
+int crossings(const std::vector<double>& angles, double phi0) {
+    int n = 0;
+    for (size_t i = 0; i < angles.size(); ++i) {
+        const double a = wrap_pi(angles[i] - phi0);
+        const double b = wrap_pi(angles[(i + 1) % angles.size()] - phi0);
+        if (((a <= 0.0 && b > 0.0) || (a > 0.0 && b <= 0.0)) && std::abs(a - b) < std::numbers::pi)
+            ++n;
+    }
+    return n;
+}
+
 // Total turn of a closed loop about the axis, in turns (rounded).
 int winding(const Development& dev, const std::vector<Vec3>& loop) {
     double total = 0.0;
@@ -190,6 +202,11 @@ std::vector<Piece2> develop_pieces(const Development& dev, const std::vector<Pie
 // Joins flat pieces into one closed loop (dropping each piece's last point, shared with the
 // next) and records the pieces.
 void append_loop(FlatPart& fp, const std::vector<Piece2>& pieces) {
+    // A loop with fewer than three points encloses nothing (a seam ring that collapsed): it is
+    // left out, with its pieces.
+    size_t total = 0;
+    for (const Piece2& p : pieces) total += p.points.empty() ? 0 : p.points.size() - 1;
+    if (total < 3) return;
     const int loop = static_cast<int>(fp.loops.size());
     std::vector<Vec2> pts;
     for (const Piece2& p : pieces) {
@@ -277,16 +294,31 @@ UnfoldResult unfold(const TriMesh& mesh, const Segmentation& seg, const SeamGrap
             (windings[l] != 0 ? winding_loops : other_loops).push_back(static_cast<int>(l));
 
         double phi0 = 0.0;
-        {
+        if (part.kind != SurfaceKind::Plane && winding_loops.empty()) {
             std::vector<double> angles;
-            const std::vector<int>& gap_loops = winding_loops.empty() ? std::vector<int>() : other_loops;
-            const bool all = winding_loops.empty();
-            for (size_t l = 0; l < loops3.size(); ++l) {
-                if (!all && std::find(gap_loops.begin(), gap_loops.end(), static_cast<int>(l)) == gap_loops.end())
-                    continue;
-                for (const Vec3& x : pieces_points(loops3[l])) angles.push_back(probe.angle_of(x));
+            for (const auto& l : loops3)
+                for (const Vec3& x : pieces_points(l)) angles.push_back(probe.angle_of(x));
+            phi0 = largest_gap_middle(angles);
+        } else if (part.kind != SurfaceKind::Plane) {
+            // A ring is cut along the generator that each winding loop crosses once and no other
+            // loop crosses: a wavy loop may cross some generators several times, and a cut
+            // through a hole would split it.
+            std::vector<std::vector<double>> loop_angles;
+            for (const auto& l : loops3) {
+                loop_angles.emplace_back();
+                for (const Vec3& x : pieces_points(l)) loop_angles.back().push_back(probe.angle_of(x));
             }
-            if (part.kind != SurfaceKind::Plane) phi0 = largest_gap_middle(angles);
+            double best = std::numeric_limits<double>::infinity();
+            constexpr int kCandidates = 180;
+            for (int c = 0; c < kCandidates; ++c) {
+                const double cand = -std::numbers::pi + kTwoPi * (c + 0.5) / kCandidates;
+                double cost = 0.0;
+                for (size_t l = 0; l < loop_angles.size(); ++l) {
+                    const int n = crossings(loop_angles[l], cand);
+                    cost += windings[l] != 0 ? std::abs(n - 1) : 10.0 * n;
+                }
+                if (cost < best) best = cost, phi0 = cand;
+            }
         }
         const Development dev(part.conic, {.angle_origin = phi0, .mirror = mirror});
 
@@ -360,6 +392,11 @@ UnfoldResult unfold(const TriMesh& mesh, const Segmentation& seg, const SeamGrap
             }
         }
 
+        if (fp.loops.empty()) {
+            ++result.empty_parts;
+            result.parts.push_back(std::move(fp));
+            continue;
+        }
         // Outer loop first and counter-clockwise; holes clockwise.
         if (!fp.loops.empty()) {
             size_t outer = 0;
@@ -411,8 +448,12 @@ UnfoldResult unfold(const TriMesh& mesh, const Segmentation& seg, const SeamGrap
             edge = std::clamp(R * std::sqrt(24.0 * options.max_edge_change), options.min_edge * L,
                               edge);
         }
-        const FlatTriangulation tri = triangulate_outline(fp.loops, edge, options.max_edge_change,
-                                                          std::function<double(const Vec2&, const Vec2&)>());
+        // An outline known to cross itself is not handed to the triangulation (CGAL's mesher is
+        // not safe on crossing or touching constraints).
+        const FlatTriangulation tri =
+            fp.overlaps ? FlatTriangulation{.crossing = true}
+                        : triangulate_outline(fp.loops, edge, options.max_edge_change,
+                                              std::function<double(const Vec2&, const Vec2&)>());
         const int base = result.model.mesh.num_vertices();
         if (tri.crossing || tri.triangles.empty()) {
             // No flat triangulation: the part's own faces, projected onto its surface, stand in

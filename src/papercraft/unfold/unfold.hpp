@@ -23,7 +23,7 @@ struct UnfoldOptions {
     double max_edge = 0.05;
     /// Smallest size bound of the triangulation, fraction of L: near a cone's apex the
     /// curvature bound would go to 0. Range (0, max_edge].
-    double min_edge = 0.003;
+    double min_edge = 0.01;
     ProgressCallback progress;
 
     /// Throws InvalidOptionError.
@@ -69,6 +69,7 @@ struct UnfoldResult {
     std::vector<std::array<double, 2>> seam_lengths;
     double seam_mismatch_max = 0.0;  ///< largest |l_a − l_b| / max(l_a, l_b)
     int overlapping_parts = 0;
+    int empty_parts = 0;  ///< parts whose outline collapsed (no loop of three points): not printed
     int ring_cuts = 0;
     double seconds = 0.0;
 };
