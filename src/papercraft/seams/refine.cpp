@@ -176,27 +176,13 @@ double proj_error(const Conic& ci, const Conic& ck, const Vec3& u) {
     return (ui - ci.project(uk)).norm();
 }
 
-// RMS of s(v) over every vertex–part incidence, and the per-part errors.
+// RMS of s(v) over every vertex–part incidence; updates the per-part errors.
 double update_errors(const TriMesh& mesh, Segmentation& seg) {
     double total = 0.0;
     long long count = 0;
     for (Part& p : seg.parts) {
-        std::vector<int> vs;
-        for (int f : p.faces)
-            for (int v : mesh.F[f]) vs.push_back(v);
-        std::sort(vs.begin(), vs.end());
-        vs.erase(std::unique(vs.begin(), vs.end()), vs.end());
-        double sq = 0.0, mx = 0.0;
-        for (int v : vs) {
-            const double s = p.conic.signed_distance(mesh.V[v]);
-            sq += s * s;
-            mx = std::max(mx, std::abs(s));
-        }
-        p.sq_error = sq;
-        p.max_error = mx;
-        p.rms_error = vs.empty() ? 0.0 : std::sqrt(sq / vs.size());
-        total += sq;
-        count += static_cast<long long>(vs.size());
+        count += measure_part(mesh, p);
+        total += p.sq_error;
     }
     return count > 0 ? std::sqrt(total / count) : 0.0;
 }

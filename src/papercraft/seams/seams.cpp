@@ -290,7 +290,7 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
         const size_t n = pts.size();
         // In a ring the last point repeats the first; it moves with it.
         const size_t first = s.closed ? 0 : 1;
-        const size_t last = s.closed ? n - 1 : n - 1;  // exclusive
+        const size_t last = n - 1;  // exclusive: the end is a branch point, or the ring's repeat
         auto project_both = [&](Vec3 x) {
             x = A.project(x);
             if (B) x = B->project(x);

@@ -651,14 +651,19 @@ Segmentation Segmenter::segmentation() const {
         p.conic = s.conic;
         p.kind = s.kind;
         for (int f : p.faces) p.area += face_area(st.mesh, f);
-        const ErrorStats e = vertex_errors(st.mesh, s.conic, p.faces);
-        p.max_error = e.max;
-        p.sq_error = e.sq;
-        p.rms_error = e.vertices > 0 ? std::sqrt(e.sq / e.vertices) : 0.0;
+        measure_part(st.mesh, p);
         p.neighbors = nb[i];
         seg.parts.push_back(std::move(p));
     }
     return seg;
+}
+
+int measure_part(const TriMesh& mesh, Part& part) {
+    const ErrorStats e = vertex_errors(mesh, part.conic, part.faces);
+    part.max_error = e.max;
+    part.sq_error = e.sq;
+    part.rms_error = e.vertices > 0 ? std::sqrt(e.sq / e.vertices) : 0.0;
+    return e.vertices;
 }
 
 SegmentResult segment(const TriMesh& mesh, const MeshTopology& topology,

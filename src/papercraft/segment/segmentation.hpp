@@ -130,6 +130,10 @@ private:
 SegmentResult segment(const TriMesh& mesh, const MeshTopology& topology,
                       const SegmentOptions& options = {});
 
+/// Recomputes part.max_error, rms_error and sq_error from its conic and faces (every vertex of
+/// the part once). Returns the number of vertices.
+int measure_part(const TriMesh& mesh, Part& part);
+
 /// Checks the invariants (partition, connectivity, non-empty parts, bound with tolerance):
 /// returns an empty string when they hold, else what is wrong. For tests and assertions.
 std::string check_segmentation(const TriMesh& mesh, const MeshTopology& topology,

@@ -28,8 +28,6 @@ using Point = K::Point_2;
 }  // namespace
 
 FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loops, double max_edge,
-                                      double max_change,
-                                      const std::function<double(const Vec2&, const Vec2&)>& edge_change,
                                       size_t max_vertices) {
     FlatTriangulation out;
     CDT cdt;
@@ -90,13 +88,12 @@ FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loop
 
     // Refinement: every triangle of the constrained Delaunay triangulation is split into n²
     // congruent triangles, n the smallest power of two that brings its longest edge under
-    // max_edge (and, with edge_change, each edge's roll-up change under max_change). CGAL's
+    // max_edge (the caller derives it from the surface's curvature). CGAL's
     // Delaunay mesher was tried first: on real outlines its inexact Steiner points crash it
     // (exact constructions make it a hundred times slower), and a size field has no termination
     // guarantee. Neighbouring triangles may be split differently: their shared edge then has
     // different sample points on the same straight segment (a T-junction, harmless for a model
     // that is looked at and measured, not simulated).
-    (void)max_vertices;
     for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
         if (!f->is_in_domain()) continue;
         Vec2 p[3];
@@ -106,9 +103,7 @@ FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loop
             bool fine = true;
             for (int i = 0; i < 3 && fine; ++i) {
                 const Vec2 a = p[i], b = a + (p[(i + 1) % 3] - a) / n;
-                fine = (b - a).norm() <= max_edge &&
-                       (!edge_change || edge_change(a, b) <= max_change ||
-                        edge_change(a, b) >= 0.5);
+                fine = (b - a).norm() <= max_edge;
             }
             if (fine) break;
         }

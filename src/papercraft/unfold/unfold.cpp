@@ -177,7 +177,6 @@ struct Piece2 {
 std::vector<Piece2> develop_pieces(const Development& dev, const std::vector<Piece3>& pieces,
                                    double psi_start) {
     std::vector<Piece2> out;
-    const double phi0 = dev.options().angle_origin;
     double psi = psi_start;
     double last_phi = 0.0;
     bool first = true;
@@ -185,17 +184,14 @@ std::vector<Piece2> develop_pieces(const Development& dev, const std::vector<Pie
         Piece2 q{p.seam, p.reversed, {}};
         for (size_t k = 0; k < p.points.size(); ++k) {
             const double phi = dev.angle_of(p.points[k]);
-            if (first) {
-                first = false;
-            } else if (!(k == 0)) {
-                psi += wrap_pi(phi - last_phi);
-            }
+            // The first point of a later piece repeats the last of the one before.
+            if (!first && k > 0) psi += wrap_pi(phi - last_phi);
+            first = false;
             last_phi = phi;
             q.points.push_back(dev.develop(p.points[k], psi));
         }
         out.push_back(std::move(q));
     }
-    (void)phi0;
     return out;
 }
 
@@ -329,7 +325,6 @@ UnfoldResult unfold(const TriMesh& mesh, const Segmentation& seg, const SeamGrap
             fp.ring_cut = true;
             ++result.ring_cuts;
             // The loop whose angle increases runs ψ from 0 to 2π; the other from 2π back to 0.
-            std::vector<Piece2> joined;
             int first_cut = -1;
             std::vector<int> order = winding_loops;
             std::sort(order.begin(), order.end(),
@@ -381,7 +376,6 @@ UnfoldResult unfold(const TriMesh& mesh, const Segmentation& seg, const SeamGrap
                 fp.ring_cut = false;
                 fp.overlaps = true;  // could not cut: flagged, developed as is below
             }
-            (void)joined;
         }
         if (!fp.ring_cut) {
             fp.loops.clear();
@@ -451,9 +445,7 @@ UnfoldResult unfold(const TriMesh& mesh, const Segmentation& seg, const SeamGrap
         // An outline known to cross itself is not handed to the triangulation (CGAL's mesher is
         // not safe on crossing or touching constraints).
         const FlatTriangulation tri =
-            fp.overlaps ? FlatTriangulation{.crossing = true}
-                        : triangulate_outline(fp.loops, edge, options.max_edge_change,
-                                              std::function<double(const Vec2&, const Vec2&)>());
+            fp.overlaps ? FlatTriangulation{.crossing = true} : triangulate_outline(fp.loops, edge);
         const int base = result.model.mesh.num_vertices();
         if (tri.crossing || tri.triangles.empty()) {
             // No flat triangulation: the part's own faces, projected onto its surface, stand in
