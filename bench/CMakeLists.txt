@@ -27,8 +27,11 @@ endfunction()
 if(TARGET papercraft_test_support)
   papercraft_add_benchmark(bench_surface SOURCES surface_bench.cpp
                            DEPS papercraft::surface papercraft_test_support)
+  papercraft_add_benchmark(bench_segment SOURCES segment_bench.cpp
+                           DEPS papercraft::segment papercraft::io papercraft::preprocess
+                                papercraft_test_support TBB::tbb)
 else()
-  message(STATUS "bench_surface skipped: it needs PAPERCRAFT_BUILD_TESTS (shape generators)")
+  message(STATUS "bench_surface, bench_segment skipped: it needs PAPERCRAFT_BUILD_TESTS (shape generators)")
 endif()
 # Their results go in the hand-written section of docs/benchmarks.md (between the
 # <!-- manual --> and <!-- /manual --> markers), which run_benchmarks.py keeps as it is.

@@ -24,7 +24,7 @@ struct SegmentOptions {
     /// Stop merging once this many parts remain; 0 = merge while the bound allows.
     int target_parts = 0;
     /// Stage 1 merges planar segments while their plane fit's RMS distance stays under this
-    /// fraction of L; 0 = min(0.002, max_error / 8). Range [0, max_error].
+    /// fraction of L; 0 = max_error / 5. Range [0, max_error].
     double initial_error = 0.0;
     /// Stage 1 also keeps every face within this angle (radians) of its segment's plane, so that
     /// sharp creases are not merged over. Range (0, π/2].
@@ -110,7 +110,7 @@ public:
     /// within `bound` (absolute) and the target count is not reached. Returns merges made.
     int merge(double bound);
     /// One assign + fit round at `bound` (absolute); undone, returning false, if it leaves a
-    /// part outside the bound.
+    /// part outside the bound (or, for a part that already was, farther outside).
     bool round(double bound);
     /// One error level: assign/fit rounds (undone if they break the bound), then merge.
     void step(double bound);

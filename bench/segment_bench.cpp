@@ -1,0 +1,118 @@
+// Benchmarks of the segmentation (paper stages 1 and 2) and of its kernels on a real mesh,
+// single thread, CPU time. The mesh is $PAPERCRAFT_BENCH_MESH, else ../shared/meshes/bunny.obj
+// beside the source tree. Run in Release:
+//   build/release/bin/bench_segment --benchmark_repetitions=3
+//   --benchmark_report_aggregates_only=true
+// Counters: parts, RMS vertex error (fraction of L), ranking fits and refits per run.
+#include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
+
+#include <cstdlib>
+
+#include "papercraft/core/geometry.hpp"
+#include "papercraft/core/topology.hpp"
+#include "papercraft/io/read_mesh.hpp"
+#include "papercraft/preprocess/repair.hpp"
+#include "papercraft/segment/segmentation.hpp"
+#include "support/test_paths.hpp"
+
+namespace {
+
+using namespace papercraft;
+
+std::filesystem::path mesh_path() {
+    if (const char* env = std::getenv("PAPERCRAFT_BENCH_MESH")) return env;
+    if (!test::shared_meshes_dir().empty()) return test::shared_mesh("bunny.obj");
+    return {};
+}
+
+struct Input {
+    explicit Input(const std::filesystem::path& path)
+        : ok(!path.empty()),
+          mesh(ok ? repair(read_mesh(path)).mesh : TriMesh{}),
+          topology(mesh),
+          L(ok ? bounding_box(mesh).longest_side() : 1.0) {}
+    bool ok;
+    TriMesh mesh;
+    MeshTopology topology;
+    double L;
+};
+
+const Input& input() {
+    static const Input in(mesh_path());
+    return in;
+}
+
+// Single thread, so that CPU time is the work done (results do not depend on it).
+const tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
+
+SegmentOptions options() {
+    SegmentOptions o;
+    o.threads = 1;
+    if (const char* e = std::getenv("INITIAL")) o.initial_error = std::atof(e);
+    if (const char* e = std::getenv("RS")) o.ranking_sample_faces = std::atoi(e);
+    if (const char* e = std::getenv("LAMBDA")) o.lambda = std::atof(e);
+    if (const char* e = std::getenv("MAXERR")) o.max_error = std::atof(e);
+    return o;
+}
+
+// Stages 1 and 2 as the pipeline runs them.
+void BM_Segment(benchmark::State& state) {
+    const Input& in = input();
+    if (!in.ok) return state.SkipWithError("no mesh: set PAPERCRAFT_BENCH_MESH or ../shared");
+    SegmentResult r;
+    for (auto _ : state) {
+        r = segment(in.mesh, in.topology, options());
+        benchmark::DoNotOptimize(r);
+    }
+    state.counters["faces"] = in.mesh.num_faces();
+    state.counters["parts"] = static_cast<double>(r.segmentation.parts.size());
+    state.counters["rms_L"] = r.rms_error / in.L;
+    state.counters["ranking_fits"] = static_cast<double>(r.ranking_fits);
+    state.counters["refits"] = static_cast<double>(r.refits);
+    state.counters["assign_s"] = r.assign_seconds;
+    state.counters["fit_s"] = r.fit_seconds;
+    state.counters["merge_s"] = r.merge_seconds;
+}
+
+// One flood redistribution over the stage-1 segments.
+void BM_Assign(benchmark::State& state) {
+    const Input& in = input();
+    if (!in.ok) return state.SkipWithError("no mesh: set PAPERCRAFT_BENCH_MESH or ../shared");
+    Segmenter s(in.mesh, in.topology, options());
+    s.initial();
+    for (auto _ : state) s.assign(0.01 * in.L);
+    state.counters["parts"] = s.num_parts();
+}
+
+// Refitting every stage-1 segment.
+void BM_Refit(benchmark::State& state) {
+    const Input& in = input();
+    if (!in.ok) return state.SkipWithError("no mesh: set PAPERCRAFT_BENCH_MESH or ../shared");
+    Segmenter s(in.mesh, in.topology, options());
+    s.initial();
+    for (auto _ : state) s.fit(0.01 * in.L);
+    state.counters["parts"] = s.num_parts();
+}
+
+// The first merge level after stage 1: every adjacent pair evaluated, then merged greedily.
+void BM_MergeLevel(benchmark::State& state) {
+    const Input& in = input();
+    if (!in.ok) return state.SkipWithError("no mesh: set PAPERCRAFT_BENCH_MESH or ../shared");
+    int merges = 0;
+    for (auto _ : state) {
+        state.PauseTiming();
+        Segmenter s(in.mesh, in.topology, options());
+        s.initial();
+        state.ResumeTiming();
+        merges = s.merge(0.004 * in.L);
+    }
+    state.counters["merges"] = merges;
+}
+
+}  // namespace
+
+BENCHMARK(BM_Segment)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Assign)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Refit)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MergeLevel)->Unit(benchmark::kMillisecond)->Iterations(1);
