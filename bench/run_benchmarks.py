@@ -44,7 +44,7 @@ CGAL_DEMO_MESHES = ["bunny00", "elephant", "fandisk", "cow", "lion", "mushroom"]
 MESH_EXTENSIONS = (".obj", ".off", ".ply", ".stl")
 
 # DESIGN §11 order; stages a report adds beyond these are listed after them.
-STAGES = ["load", "preprocess", "initial", "iterative", "refine", "seams", "unfold", "layout",
+STAGES = ["load", "preprocess", "initial", "iterative", "refine", "seams", "unfold", "metric", "layout",
           "render", "total"]
 SURFACES = ["plane", "cylinder", "cone"]
 

@@ -228,7 +228,8 @@ RunResult run_pipeline(const PipelineOptions& options) {
         report.metrics["distance_model_to_input"] = {{"rms", d.b_to_a.rms / L}, {"max", d.b_to_a.max / L}};
         report.metrics["rms_error_abs"] = d.rms;
         report.metrics["hausdorff_abs"] = d.hausdorff;
-        report.timings_s.emplace_back("unfold", unfolded.seconds + metro_clock.seconds());
+        report.timings_s.emplace_back("unfold", unfolded.seconds);
+        report.timings_s.emplace_back("metric", metro_clock.seconds());
     }
     report.metrics["seam_mismatch_max"] = unfolded.seam_mismatch_max;
     report.metrics["overlaps_in_parts"] = unfolded.overlapping_parts;

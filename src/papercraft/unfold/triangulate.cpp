@@ -1,7 +1,7 @@
-// The flat outline is inserted into a CGAL constrained Delaunay triangulation; faces are marked
-// in the domain by nesting level (odd = inside, as in CGAL's polygon triangulation example) and
-// then subdivided (see below) until they are small enough to follow the curved surface. One of
-// the few translation units that include CGAL.
+// The flat outline is inserted into a CGAL constrained Delaunay triangulation with interior
+// points on a triangular lattice, so that every triangle is small enough to follow the curved
+// surface; faces are marked in the domain by nesting level (odd = inside, as in CGAL's polygon
+// triangulation example). One of the few translation units that include CGAL.
 #include "papercraft/unfold/triangulate.hpp"
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
@@ -10,6 +10,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <map>
+#include <numbers>
 #include <queue>
 
 namespace papercraft {
@@ -27,37 +28,11 @@ using Point = K::Point_2;
 
 }  // namespace
 
-FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loops, double max_edge,
-                                      size_t max_vertices) {
-    FlatTriangulation out;
-    CDT cdt;
-    try {
-        // Points closer than this to the previous one are merged: near-duplicates make the
-        // mesher's inexact midpoints fall on the wrong side of a constraint.
-        double extent = 0.0;
-        for (const std::vector<Vec2>& loop : loops)
-            for (const Vec2& p : loop) extent = std::max(extent, p.cwiseAbs().maxCoeff());
-        const double merge = 1e-9 * std::max(extent, 1e-300);
-        for (const std::vector<Vec2>& loop : loops) {
-            std::vector<Vec2> clean;
-            for (const Vec2& p : loop)
-                if (clean.empty() || (p - clean.back()).norm() > merge) clean.push_back(p);
-            while (clean.size() > 1 && (clean.front() - clean.back()).norm() <= merge) clean.pop_back();
-            if (clean.size() < 3) continue;
-            std::vector<CDT::Vertex_handle> vh;
-            for (const Vec2& p : clean) vh.push_back(cdt.insert(Point(p.x(), p.y())));
-            for (size_t i = 0; i < vh.size(); ++i) {
-                const auto a = vh[i], b = vh[(i + 1) % vh.size()];
-                if (a != b) cdt.insert_constraint(a, b);
-            }
-        }
-    } catch (const CDT::Intersection_of_constraints_exception&) {
-        out.crossing = true;
-        return out;
-    }
-    if (cdt.dimension() < 2) return out;
+namespace {
 
-    // Nesting levels: 0 outside, then +1 across every constraint.
+// Marks the faces inside the outline: nesting level 0 outside, +1 across every constraint, odd
+// levels are in the domain.
+void mark_domain(CDT& cdt) {
     std::map<CDT::Face_handle, int> level;
     for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->set_in_domain(false);
     std::queue<std::pair<CDT::Face_handle, int>> border;
@@ -85,42 +60,165 @@ FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loop
             }
         }
     }
+}
 
-    // Refinement: every triangle of the constrained Delaunay triangulation is split into n²
-    // congruent triangles, n the smallest power of two that brings its longest edge under
-    // max_edge (the caller derives it from the surface's curvature). CGAL's
-    // Delaunay mesher was tried first: on real outlines its inexact Steiner points crash it
-    // (exact constructions make it a hundred times slower), and a size field has no termination
-    // guarantee. Neighbouring triangles may be split differently: their shared edge then has
-    // different sample points on the same straight segment (a T-junction, harmless for a model
-    // that is looked at and measured, not simulated).
+}  // namespace
+
+FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loops, double max_edge,
+                                      const std::optional<ApexGrading>& grading,
+                                      size_t max_vertices) {
+    FlatTriangulation out;
+    CDT cdt;
+    // Outline points are spaced at most this far apart (long straight pieces, such as a ring's
+    // cut along a generator, are split), so that no triangle edge on the outline is long; near
+    // a cone's apex the spacing shrinks with the distance to it.
+    const double h = 0.8 * max_edge;
+    auto local = [&](const Vec2& p) {
+        if (!grading) return h;
+        // Within min_radius of the apex no point is added: the apex's fan of triangles has
+        // exact edges along the generators and short ones across at min_radius.
+        const double rho = (p - grading->apex).norm();
+        if (rho < grading->min_radius) return std::min(h, grading->min_radius);
+        return std::min(h, 0.8 * grading->per_radius * rho);
+    };
+    Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    try {
+        // Points closer than this to the previous one are merged: near-duplicates make
+        // constraints nearly touch.
+        double extent = 0.0;
+        for (const std::vector<Vec2>& loop : loops)
+            for (const Vec2& p : loop) {
+                extent = std::max(extent, p.cwiseAbs().maxCoeff());
+                lo = lo.cwiseMin(p);
+                hi = hi.cwiseMax(p);
+            }
+        const double merge = 1e-9 * std::max(extent, 1e-300);
+        for (const std::vector<Vec2>& loop : loops) {
+            std::vector<Vec2> clean;
+            for (const Vec2& p : loop)
+                if (clean.empty() || (p - clean.back()).norm() > merge) clean.push_back(p);
+            while (clean.size() > 1 && (clean.front() - clean.back()).norm() <= merge) clean.pop_back();
+            if (clean.size() < 3) continue;
+            std::vector<Vec2> dense;
+            for (size_t i = 0; i < clean.size(); ++i) {
+                const Vec2& a = clean[i];
+                const Vec2& b = clean[(i + 1) % clean.size()];
+                // Steps of the local spacing (checked at both ends of the step, so that a piece
+                // running towards the apex shrinks its steps in time).
+                const double len = (b - a).norm();
+                const Vec2 dir = len > 0.0 ? Vec2((b - a) / len) : Vec2::Zero();
+                dense.push_back(a);
+                for (double t = 0.0;;) {
+                    double step = local(a + t * dir);
+                    step = std::min(step, local(a + std::min(t + step, len) * dir));
+                    t += step;
+                    if (t >= len - 0.25 * step) break;
+                    dense.push_back(a + t * dir);
+                }
+            }
+            std::vector<CDT::Vertex_handle> vh;
+            for (const Vec2& p : dense) vh.push_back(cdt.insert(Point(p.x(), p.y())));
+            for (size_t i = 0; i < vh.size(); ++i) {
+                const auto a = vh[i], b = vh[(i + 1) % vh.size()];
+                if (a != b) cdt.insert_constraint(a, b);
+            }
+        }
+    } catch (const CDT::Intersection_of_constraints_exception&) {
+        out.crossing = true;
+        return out;
+    }
+    if (cdt.dimension() < 2) return out;
+    mark_domain(cdt);
+
+    // Interior points: on a triangular lattice of spacing `spacing` (equilateral triangles) and,
+    // within the radius where the local spacing per_radius·ρ falls below it, on rings around
+    // the apex; those inside the outline and clear of the outline are kept. The Delaunay
+    // triangulation of these points and the outline has edges of about the local spacing.
+    // CGAL's Delaunay mesher was tried first: on real outlines its inexact Steiner points crash
+    // it, and a size field has no termination guarantee; a point set always triangulates.
+    double area = 0.0;
+    for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
+        if (f->is_in_domain()) area += std::abs(CGAL::to_double(cdt.triangle(f).area()));
+    // Ring points (around the apex, inside the outline's bounding box) at the finest spacing.
+    std::vector<std::pair<Point, double>> rings;  // point, local spacing
+    auto make_rings = [&](double k) {
+        rings.clear();
+        if (!grading) return;
+        double near = std::numeric_limits<double>::infinity(), far = 0.0;
+        for (const std::vector<Vec2>& loop : loops)
+            for (const Vec2& p : loop) {
+                near = std::min(near, (p - grading->apex).norm());
+                far = std::max(far, (p - grading->apex).norm());
+            }
+        const double rho_lo = std::max(near, grading->min_radius);
+        const double rho_hi = std::min(far, h / grading->per_radius);
+        int ring = 0;
+        for (double rho = rho_lo * (1 + 0.5 * k); rho < rho_hi; rho += 0.866 * k * rho, ++ring) {
+            const int n = std::max(3, static_cast<int>(std::ceil(2 * std::numbers::pi / k)));
+            for (int i = 0; i < n; ++i) {
+                const double phi = 2 * std::numbers::pi * (i + 0.5 * (ring % 2)) / n;
+                const Vec2 p = grading->apex + rho * Vec2(std::cos(phi), std::sin(phi));
+                if ((p.array() >= lo.array()).all() && (p.array() <= hi.array()).all())
+                    rings.emplace_back(Point(p.x(), p.y()), k * rho);
+            }
+        }
+    };
+    const double rho_lattice = grading ? h / grading->per_radius : 0.0;  // rings inside it
+    double spacing = h;
+    make_rings(grading ? grading->per_radius : 0.0);
+    const double lattice_points = area / (0.866 * spacing * spacing);
+    const double budget = static_cast<double>(max_vertices) - static_cast<double>(cdt.number_of_vertices());
+    const double wanted = lattice_points + static_cast<double>(rings.size());
+    if (wanted > budget) {
+        out.budget_reached = true;
+        const double coarsen = std::sqrt(wanted / std::max(budget, 1.0));
+        spacing *= coarsen;
+        make_rings(grading ? grading->per_radius * coarsen : 0.0);
+    }
+    std::vector<Point> interior;
+    CDT::Face_handle hint;
+    auto consider = [&](const Point& p, double local_spacing) {
+        const CDT::Face_handle f = cdt.locate(p, hint);
+        hint = f;
+        if (cdt.is_infinite(f) || !f->is_in_domain()) return;
+        // Clear of the face's corners and of its constrained edges and its neighbours' (a point
+        // on a constraint would be refused as an intersection).
+        const double min_sq = std::pow(local_spacing / 3, 2);
+        for (int k = 0; k < 3; ++k)
+            if (CGAL::squared_distance(f->vertex(k)->point(), p) <= min_sq) return;
+        for (int k = 0; k < 3; ++k)
+            for (const CDT::Face_handle& face : {f, f->neighbor(k)}) {
+                if (cdt.is_infinite(face)) continue;
+                for (int e = 0; e < 3; ++e)
+                    if (face->is_constrained(e) &&
+                        CGAL::squared_distance(cdt.segment(face, e), p) <= min_sq)
+                        return;
+            }
+        interior.push_back(p);
+    };
+    const double dy = 0.866 * spacing;
+    const int rows = static_cast<int>(std::ceil((hi.y() - lo.y()) / dy));
+    const int cols = static_cast<int>(std::ceil((hi.x() - lo.x()) / spacing));
+    for (int j = 1; j < rows; ++j)
+        for (int i = 0; i <= cols; ++i) {
+            const Point p(lo.x() + (i + 0.5 * (j % 2)) * spacing, lo.y() + j * dy);
+            if (grading && (Vec2(p.x(), p.y()) - grading->apex).norm() < rho_lattice) continue;
+            consider(p, spacing);
+        }
+    for (const auto& [p, local_spacing] : rings) consider(p, local_spacing);
+    cdt.insert(interior.begin(), interior.end());
+    mark_domain(cdt);
+
+    std::map<CDT::Vertex_handle, int> index;
     for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
         if (!f->is_in_domain()) continue;
-        Vec2 p[3];
-        for (int i = 0; i < 3; ++i) p[i] = Vec2(f->vertex(i)->point().x(), f->vertex(i)->point().y());
-        int n = 1;
-        for (; n < 4096; n *= 2) {
-            bool fine = true;
-            for (int i = 0; i < 3 && fine; ++i) {
-                const Vec2 a = p[i], b = a + (p[(i + 1) % 3] - a) / n;
-                fine = (b - a).norm() <= max_edge;
-            }
-            if (fine) break;
+        std::array<int, 3> t;
+        for (int i = 0; i < 3; ++i) {
+            const auto [it, fresh] = index.emplace(f->vertex(i), static_cast<int>(out.vertices.size()));
+            if (fresh) out.vertices.emplace_back(f->vertex(i)->point().x(), f->vertex(i)->point().y());
+            t[i] = it->second;
         }
-        if (out.triangles.size() + static_cast<size_t>(n) * n > max_vertices) {
-            out.budget_reached = true;
-            n = std::max(1, n / 2);
-        }
-        const int base = static_cast<int>(out.vertices.size());
-        const Vec2 u = (p[1] - p[0]) / n, v = (p[2] - p[0]) / n;
-        auto id = [&](int i, int j) { return base + j * (n + 1) - j * (j - 1) / 2 + i; };
-        for (int j = 0; j <= n; ++j)
-            for (int i = 0; i + j <= n; ++i) out.vertices.push_back(p[0] + i * u + j * v);
-        for (int j = 0; j < n; ++j)
-            for (int i = 0; i + j < n; ++i) {
-                out.triangles.push_back({id(i, j), id(i + 1, j), id(i, j + 1)});
-                if (i + j + 1 < n) out.triangles.push_back({id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
-            }
+        out.triangles.push_back(t);
     }
     return out;
 }

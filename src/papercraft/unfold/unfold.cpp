@@ -318,9 +318,22 @@ UnfoldResult unfold(const TriMesh& mesh, const Segmentation& seg, const SeamGrap
         }
         const Development dev(part.conic, {.angle_origin = phi0, .mirror = mirror});
 
+        // A single loop winding round a cone closes it only if the part reaches the apex (a
+        // cone's cap); a band whose other boundary was lost must not be joined to a far apex.
+        bool reaches_apex = false;
+        if (const std::optional<Vec3> apex = part.conic.apex(); apex && winding_loops.size() == 1) {
+            double nearest = std::numeric_limits<double>::infinity();
+            for (int f : part.faces)
+                for (int v : mesh.F[f]) nearest = std::min(nearest, (mesh.V[v] - *apex).norm());
+            reaches_apex = nearest <= std::max(2.0 * part.max_error, 0.02 * L);
+        }
         const bool ring = !winding_loops.empty() &&
                           ((winding_loops.size() == 2 && windings[winding_loops[0]] == -windings[winding_loops[1]]) ||
-                           (winding_loops.size() == 1 && dev.apex_2d().has_value()));
+                           (winding_loops.size() == 1 && dev.apex_2d().has_value() && reaches_apex));
+        // A curved part wound round its axis that is not a ring (a tube closed at one end, far
+        // from any apex) has no development without a cut inside it: flagged, so that its own
+        // faces stand in for it in the 3D model.
+        if (!ring && !winding_loops.empty()) fp.overlaps = true;
         if (ring) {
             fp.ring_cut = true;
             ++result.ring_cuts;
@@ -426,26 +439,22 @@ UnfoldResult unfold(const TriMesh& mesh, const Segmentation& seg, const SeamGrap
             return flat > 0.0 ? std::abs((dev.roll(a) - dev.roll(b)).norm() / flat - 1.0) : 0.0;
         };
         // Size bound from the curvature: a flat edge of length l rolled onto a circle of radius
-        // R keeps its length within l²/(24 R²), so l ≤ R·sqrt(24·max_edge_change) everywhere
-        // on the part; R is smallest at the outline point nearest the axis (or the apex).
+        // R keeps its length within l²/(24 R²), so l ≤ R·k, k = sqrt(24·max_edge_change). A
+        // cylinder's R is its radius. A cone's R = ρ·tan α grows with the flat distance ρ from
+        // the apex: the triangulation grades the spacing k·ρ·tan α around the apex.
+        const double k = std::sqrt(24.0 * options.max_edge_change);
         double edge = options.max_edge * L;
-        if (part.kind != SurfaceKind::Plane) {
-            const double cos_a = std::cos(part.conic.half_angle());
-            double r_min = std::numeric_limits<double>::infinity();
-            for (const auto& loop : loops3)
-                for (const Vec3& x : pieces_points(loop)) {
-                    const Vec3 w = x - part.conic.center;
-                    r_min = std::min(r_min, (w - w.dot(part.conic.axis) * part.conic.axis).norm());
-                }
-            if (fp.ring_cut && dev.apex_2d()) r_min = 0.0;
-            const double R = cos_a > 0.0 ? r_min / cos_a : r_min;
-            edge = std::clamp(R * std::sqrt(24.0 * options.max_edge_change), options.min_edge * L,
-                              edge);
-        }
+        std::optional<ApexGrading> grading;
+        if (part.kind == SurfaceKind::Cylinder)
+            edge = std::clamp(part.conic.radius() * k, options.min_edge * L, edge);
+        if (part.kind == SurfaceKind::Cone && dev.apex_2d())
+            grading = ApexGrading{.apex = *dev.apex_2d(),
+                                  .per_radius = k * std::tan(part.conic.half_angle()),
+                                  .min_radius = options.min_edge * L};
         // An outline known to cross itself is not handed to the triangulation (CGAL's mesher is
         // not safe on crossing or touching constraints).
-        const FlatTriangulation tri =
-            fp.overlaps ? FlatTriangulation{.crossing = true} : triangulate_outline(fp.loops, edge);
+        const FlatTriangulation tri = fp.overlaps ? FlatTriangulation{.crossing = true}
+                                                  : triangulate_outline(fp.loops, edge, grading);
         const int base = result.model.mesh.num_vertices();
         if (tri.crossing || tri.triangles.empty()) {
             // No flat triangulation: the part's own faces, projected onto its surface, stand in

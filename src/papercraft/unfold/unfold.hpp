@@ -16,14 +16,16 @@ namespace papercraft {
 struct UnfoldOptions {
     /// Largest relative length change aimed at between a paper-model edge and its flat twin:
     /// it sets the triangle size from the surface's curvature (not reached within min_edge of a
-    /// cone's apex). Range (0, 0.1].
+    /// cone's apex, nor on a cylinder of radius below min_edge / sqrt(24·max_edge_change), nor
+    /// where a part would need more than 20000 vertices). Range (0, 0.1].
     double max_edge_change = 5e-4;
     /// Largest flat triangle edge, fraction of L (keeps the paper model close to the surface on
     /// planes too, for the distance measure). Range (0, 1].
     double max_edge = 0.05;
-    /// Smallest size bound of the triangulation, fraction of L: near a cone's apex the
-    /// curvature bound would go to 0. Range (0, max_edge].
-    double min_edge = 0.01;
+    /// Smallest size bound of the triangulation, fraction of L: the finer rings around a cone's
+    /// apex stop at this distance from it, and a cylinder's spacing does not go below it.
+    /// Range (0, max_edge].
+    double min_edge = 0.0001;
     ProgressCallback progress;
 
     /// Throws InvalidOptionError.
