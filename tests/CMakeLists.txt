@@ -41,7 +41,13 @@ target_compile_definitions(io_test PRIVATE
 
 papercraft_add_test(preprocess_test
   SOURCES preprocess/repair_test.cpp preprocess/shared_meshes_test.cpp
-  DEPS papercraft::preprocess papercraft::io)
+          preprocess/symmetry_test.cpp preprocess/components_test.cpp
+  DEPS papercraft::preprocess papercraft::io papercraft::segment)
+
+# Symmetry through segmentation, seams and unfolding on a generated mirror-symmetric shape.
+papercraft_add_test(symmetric_kit_test
+  SOURCES preprocess/symmetric_kit_test.cpp
+  DEPS papercraft::unfold papercraft::seams papercraft::segment papercraft::preprocess)
 
 papercraft_add_test(layout_test
   SOURCES layout/layout_test.cpp layout/detail_test.cpp

@@ -164,8 +164,12 @@ int run_main(int argc, char** argv) {
                    "Reflection-symmetry preprocessing: auto (find a plane and mirror the parts) "
                    "or off (default off)")
         ->check(CLI::IsMember({"auto", "off"}));
+    app.add_option("--symmetry-tolerance", o.symmetry_tolerance,
+                   "With --symmetry auto, accept a mirror plane when the surface and its reflection "
+                   "are within this fraction of L (Hausdorff distance) (default 0.01)");
     app.add_option("--components", components,
-                   "Meaningful-component preprocessing: auto, off or a component count (default off)");
+                   "Meaningful-component preprocessing (shape-diameter function): auto, off or a "
+                   "component count; parts are cut at component boundaries (default off)");
     app.add_option("--max-faces", o.max_faces,
                    "Refuse meshes with more faces than this (default 5000000)");
     app.add_option("--threads", o.threads, "Worker threads, 0 = all cores (default 0)");

@@ -318,4 +318,71 @@ double signed_volume(const TriMesh& mesh) {
     return v / 6.0;
 }
 
+Shape stadium_prism(double a, double R, double length, double shear, double bump, int n_arc,
+                    int n_flat, int n_along) {
+    // Profile loop in the xz-plane with the region of every edge.
+    std::vector<Vec2> prof;
+    std::vector<int> region;
+    for (int i = 0; i < n_flat; ++i) {
+        prof.emplace_back(-a + 2 * a * i / n_flat, -R);
+        region.push_back(0);
+    }
+    for (int i = 0; i < n_arc; ++i) {
+        const double t = -std::numbers::pi / 2 + std::numbers::pi * i / n_arc;
+        prof.emplace_back(a + R * std::cos(t), R * std::sin(t));
+        region.push_back(1);
+    }
+    for (int i = 0; i < n_flat; ++i) {
+        prof.emplace_back(a - 2 * a * i / n_flat, R);
+        region.push_back(2);
+    }
+    for (int i = 0; i < n_arc; ++i) {
+        const double t = std::numbers::pi / 2 + std::numbers::pi * i / n_arc;
+        prof.emplace_back(-a + R * std::cos(t), R * std::sin(t));
+        region.push_back(3);
+    }
+    const int m = static_cast<int>(prof.size());
+    Shape s;
+    auto top_y = [&](double z) { return length + shear * z; };
+    for (int j = 0; j <= n_along; ++j)
+        for (int k = 0; k < m; ++k) {
+            const double x = prof[k].x(), z = prof[k].y();
+            const double y = top_y(z) * j / n_along;
+            Vec3 p(x, y, z);
+            if (bump > 0.0 && std::abs(z - R) < 1e-12) {
+                const double rho = 0.35 * std::min(a, length);
+                const double d = std::hypot(x - a / 2, y - length / 2) / rho;
+                if (d < 1.0) p.z() += bump * (1 - d * d) * (1 - d * d);
+            }
+            s.mesh.V.push_back(p);
+        }
+    auto id = [&](int k, int j) { return j * m + ((k % m) + m) % m; };
+    for (int j = 0; j < n_along; ++j)
+        for (int k = 0; k < m; ++k) {
+            s.mesh.F.push_back({id(k, j), id(k + 1, j), id(k + 1, j + 1)});
+            s.mesh.F.push_back({id(k, j), id(k + 1, j + 1), id(k, j + 1)});
+            s.face_part.push_back(region[k]);
+            s.face_part.push_back(region[k]);
+        }
+    const int c0 = s.mesh.num_vertices();
+    s.mesh.V.emplace_back(0, 0, 0);
+    const int c1 = s.mesh.num_vertices();
+    s.mesh.V.emplace_back(0, top_y(0), 0);
+    for (int k = 0; k < m; ++k) {
+        s.mesh.F.push_back({c0, id(k, 0), id(k + 1, 0)});
+        s.face_part.push_back(4);
+        s.mesh.F.push_back({c1, id(k, n_along), id(k + 1, n_along)});
+        s.face_part.push_back(5);
+    }
+    // Orient outward: the prism is convex (the bump is small), so a face is outward when its
+    // normal points away from the solid's centre.
+    const Vec3 centre(0, length / 2, 0);
+    for (Face& f : s.mesh.F) {
+        const Vec3 &p0 = s.mesh.V[f[0]], &p1 = s.mesh.V[f[1]], &p2 = s.mesh.V[f[2]];
+        const Vec3 n = (p1 - p0).cross(p2 - p0);
+        if (n.dot((p0 + p1 + p2) / 3.0 - centre) < 0) std::swap(f[1], f[2]);
+    }
+    return s;
+}
+
 }  // namespace papercraft::test

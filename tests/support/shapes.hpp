@@ -99,6 +99,16 @@ Shape cylinder_with_frustum(double radius, double length, double top_radius, dou
 Shape half_cylinder(double radius, double length, int n_around = 16, int n_along = 8,
                     const AxisFrame& frame = {});
 
+/// A closed prism whose cross-section (in the xz-plane) is a stadium: straight sides z = ±R for
+/// |x| ≤ a and half-circles of radius R about (±a, 0); it runs along y from the flat cap y = 0
+/// to the sheared cap y = length + shear·z. Its one reflection symmetry is x ↦ −x (the shear
+/// breaks the others). With bump > 0 a smooth bump of that height (absolute) rises from the
+/// top side around (x, y) = (a/2, length/2), which breaks the symmetry too. Parts (for
+/// face_part): bottom side, right half-cylinder, top side, left half-cylinder, cap y = 0,
+/// sheared cap. `parts` and `part_orientation` are left empty.
+Shape stadium_prism(double a, double R, double length, double shear, double bump = 0.0,
+                    int n_arc = 12, int n_flat = 12, int n_along = 12);
+
 /// Deterministic, roughly Gaussian vertex noise.
 struct Noise {
     double amplitude = 0.001;  ///< standard deviation, as a fraction of Shape::size()

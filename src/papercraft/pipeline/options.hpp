@@ -40,6 +40,9 @@ struct PipelineOptions {
     double tab_width_mm = 6.0;   ///< glue tab width, mm, (0, 50]
     Instructions instructions = Instructions::Front;  ///< where numbers are printed
     SymmetryMode symmetry = SymmetryMode::Off;        ///< reflection-symmetry preprocessing
+    /// --symmetry auto accepts a plane when the Hausdorff distance between the surface and its
+    /// reflection is at most this fraction of L, (0, 1]
+    double symmetry_tolerance = 0.01;
     int components = 0;          ///< meaningful components: 0 off, −1 auto, N > 0 exactly N
     long long max_faces = 5'000'000;  ///< refuse larger meshes (advice: decimate), > 0
     int threads = 0;             ///< worker threads, 0 = all cores

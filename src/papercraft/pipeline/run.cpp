@@ -7,11 +7,16 @@
 #include "papercraft/core/output_dir.hpp"
 #include "papercraft/core/resources.hpp"
 #include "papercraft/core/topology.hpp"
+#include "papercraft/preprocess/components.hpp"
+#include "papercraft/preprocess/symmetry.hpp"
 #include "papercraft/render/write_mesh.hpp"
+#include "papercraft/seams/mirror.hpp"
 #include "papercraft/seams/refine.hpp"
 #include "papercraft/seams/seams.hpp"
+#include "papercraft/segment/constrained.hpp"
 #include "papercraft/segment/segmentation.hpp"
 #include "papercraft/report/metro.hpp"
+#include "papercraft/unfold/mirror.hpp"
 #include "papercraft/unfold/unfold.hpp"
 #include "papercraft/layout/from_unfold.hpp"
 #include "papercraft/layout/layout.hpp"
@@ -20,16 +25,12 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
+#include <numbers>
+#include <optional>
+
 namespace papercraft {
 
 namespace {
-
-// Stages of DESIGN §1 that this build does not have yet, in pipeline order: the optional
-// preprocessing (symmetry plane, meaningful components).
-const std::vector<std::string>& missing_stages() {
-    static const std::vector<std::string> stages = {"preprocess"};
-    return stages;
-}
 
 std::string format_name(MeshFormat f) {
     switch (f) {
@@ -42,6 +43,27 @@ std::string format_name(MeshFormat f) {
 }
 
 nlohmann::json vec_json(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+// What the preprocessing decided, for report.json's `preprocess`.
+struct Preprocessed {
+    std::optional<MirroredMesh> mirrored;  // the mesh the stages work on, when symmetric
+    MirrorSegmentation mirror;             // part_mirror etc., when symmetric
+    std::optional<ComponentsResult> components;
+};
+
+nlohmann::json symmetry_search_json(const SymmetryResult& sym) {
+    nlohmann::json cands = nlohmann::json::array();
+    for (const SymmetryCandidate& c : sym.candidates)
+        cands.push_back({{"axis", vec_json(c.axis)},
+                         {"normal", vec_json(c.plane.normal)},
+                         {"offset_abs", c.plane.offset},
+                         {"hausdorff_pca", c.hausdorff_pca},
+                         {"hausdorff", c.hausdorff},
+                         {"turned_deg", c.turned * 180.0 / std::numbers::pi},
+                         {"iterations", c.iterations}});
+    return {{"found", sym.found}, {"chosen", sym.chosen}, {"hausdorff", sym.hausdorff},
+            {"candidates", cands}, {"message", sym.message}, {"seconds", sym.seconds}};
+}
 
 // The `parts` list of report.json: lengths as fractions of L, conic in input units.
 nlohmann::json parts_json(const Segmentation& seg, double L) {
@@ -135,6 +157,7 @@ nlohmann::json options_to_json(const PipelineOptions& o) {
         {"tab_width_mm", o.tab_width_mm},
         {"instructions", o.instructions == Instructions::Front ? "front" : "back"},
         {"symmetry", o.symmetry == SymmetryMode::Auto ? "auto" : "off"},
+        {"symmetry_tolerance", o.symmetry_tolerance},
         {"components", components},
         {"max_faces", o.max_faces},
         {"threads", o.threads},
@@ -160,15 +183,89 @@ RunResult run_pipeline(const PipelineOptions& options) {
     const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
     const tbb::global_control thread_limit(tbb::global_control::max_allowed_parallelism, threads);
 
-    const TriMesh& mesh = in.repaired.mesh;
+    // Preprocessing (paper §2): a mirror plane, then meaningful components (of the half when
+    // symmetric). The stages after it work on the mirrored mesh when a plane was accepted; the
+    // distance of the kit is measured against the input.
+    const TriMesh& input_mesh = in.repaired.mesh;
     const double L = in.summary.model_size;
+    clock = Stopwatch();
+    Preprocessed pre;
+    report.preprocess = {{"symmetry", nullptr}, {"components", 1}};
+    if (options.symmetry == SymmetryMode::Auto) {
+        const SymmetryResult sym =
+            find_symmetry(input_mesh, {.max_hausdorff = options.symmetry_tolerance});
+        report.preprocess["symmetry_search"] = symmetry_search_json(sym);
+        std::string why = sym.message;
+        if (sym.found) {
+            MirroredMesh mm = mirror_half(input_mesh, sym.plane);
+            const MeshTopology t(mm.mesh);
+            if (t.num_nonmanifold_edges() == 0 && t.num_misoriented_edges() == 0) {
+                pre.mirrored = std::move(mm);
+            } else {
+                why += "; not used: the mirrored halves do not join into a clean 2-manifold";
+            }
+        }
+        report.message += "--symmetry auto: " + why + ". ";
+    }
+    const TriMesh& mesh = pre.mirrored ? pre.mirrored->mesh : input_mesh;
     const MeshTopology topology(mesh);
-    SegmentResult seg = segment(mesh, topology,
-                                {.max_error = options.max_error,
-                                 .lambda = options.lambda,
-                                 .target_parts = options.parts,
-                                 .threads = threads,
-                                 .progress = options.progress});
+    if (options.components != 0) {
+        TriMesh half;
+        if (pre.mirrored) {
+            half.V.assign(mesh.V.begin(), mesh.V.begin() + pre.mirrored->half_vertices);
+            half.F.assign(mesh.F.begin(), mesh.F.begin() + pre.mirrored->half_faces);
+        }
+        pre.components = find_components(pre.mirrored ? half : mesh, {.count = options.components});
+        report.message += "--components: " + pre.components->message +
+                          (pre.mirrored ? " (of the half, mirrored)" : "") + ". ";
+    }
+    const SegmentOptions seg_options{.max_error = options.max_error,
+                                     .lambda = options.lambda,
+                                     .target_parts = options.parts,
+                                     .threads = threads,
+                                     .progress = options.progress};
+    const bool cuts = pre.components && pre.components->num_components > 1;
+    SegmentResult seg;
+    std::vector<int> face_component(mesh.num_faces(), 0);
+    if (pre.mirrored) {
+        pre.mirror = segment_mirrored(*pre.mirrored, topology,
+                                      cuts ? &pre.components->face_component : nullptr,
+                                      cuts ? pre.components->num_components : 1, seg_options);
+        seg = pre.mirror.result;
+        face_component = pre.mirror.face_label;
+    } else if (cuts) {
+        seg = segment_within(mesh, topology, pre.components->face_component,
+                             pre.components->num_components, seg_options);
+        face_component = pre.components->face_component;
+    } else {
+        seg = segment(mesh, topology, seg_options);
+    }
+    if (pre.mirrored) {
+        const MirroredMesh& mm = *pre.mirrored;
+        report.preprocess["symmetry"] = {
+            {"normal", vec_json(mm.plane.normal)},
+            {"offset_abs", mm.plane.offset},
+            {"hausdorff", report.preprocess["symmetry_search"]["hausdorff"]},
+            {"half_faces", mm.half_faces},
+            {"split_faces", mm.split_faces},
+            {"half_parts", pre.mirror.half_parts},
+            {"crossing_whole", pre.mirror.crossing_whole},
+            {"crossing_split", pre.mirror.crossing_split}};
+    }
+    if (pre.components) {
+        int n = 0;
+        for (int c : face_component) n = std::max(n, c + 1);
+        report.preprocess["components"] = n;
+        report.preprocess["components_search"] = {
+            {"sdf_segments", pre.components->sdf_segments},
+            {"components", pre.components->num_components},
+            {"area_fraction", pre.components->area_fraction},
+            {"mean_sdf", pre.components->mean_sdf},
+            {"message", pre.components->message},
+            {"seconds", pre.components->seconds}};
+    }
+    // Segmentation time is the stages' own; the preprocess time is the search and the mirror.
+    report.timings_s.emplace_back("preprocess", clock.seconds() - seg.initial_seconds - seg.iterative_seconds);
     report.timings_s.emplace_back("initial", seg.initial_seconds);
     report.timings_s.emplace_back("iterative", seg.iterative_seconds);
     {
@@ -194,11 +291,17 @@ RunResult run_pipeline(const PipelineOptions& options) {
 
     // The seam spacing follows the print scale: 0.25 mm on paper.
     const double spacing = std::clamp(0.25 / options.size_mm, 1e-5, 0.1);
-    const RefineResult refined =
+    RefineResult refined =
         refine_boundaries(mesh, topology, seg.segmentation,
                           {.lambda = options.lambda, .progress = options.progress});
+    if (pre.mirrored) enforce_symmetry(*pre.mirrored, pre.mirror.part_mirror, refined.segmentation);
     report.timings_s.emplace_back("refine", refined.seconds);
     report.parts = parts_json(refined.segmentation, L);
+    for (size_t i = 0; i < report.parts.size(); ++i) {
+        if (pre.components)
+            report.parts[i]["component"] = face_component[refined.segmentation.parts[i].faces.front()];
+        if (pre.mirrored) report.parts[i]["mirror"] = pre.mirror.part_mirror[i];
+    }
     report.metrics["boundary_gap_before"] = {{"mean", refined.gap_before.mean / L},
                                              {"max", refined.gap_before.max / L}};
     report.metrics["boundary_gap_after"] = {{"mean", refined.gap_after.mean / L},
@@ -206,8 +309,16 @@ RunResult run_pipeline(const PipelineOptions& options) {
     report.metrics["refined_rms_error"] = refined.rms_after / L;
     report.metrics["refine_rounds"] = refined.rounds;
 
-    const SeamResult seams = extract_seams(mesh, topology, refined.segmentation,
-                                           {.spacing = spacing, .progress = options.progress});
+    SeamResult seams = extract_seams(mesh, topology, refined.segmentation,
+                                     {.spacing = spacing, .progress = options.progress});
+    std::vector<int> seam_mirror;
+    if (pre.mirrored) {
+        seam_mirror = mirror_seams(seams.graph, pre.mirrored->plane, pre.mirror.part_mirror);
+        report.preprocess["symmetry"]["seams_mirrored"] = !seam_mirror.empty();
+        if (seam_mirror.empty())
+            report.message += "The seams could not be paired with their mirror images; the two "
+                              "halves' outlines are developed independently. ";
+    }
     report.timings_s.emplace_back("seams", seams.seconds);
     report.seams = seams_json(seams.graph, L);
     report.metrics["seams"] = seams.graph.seams.size();
@@ -215,11 +326,18 @@ RunResult run_pipeline(const PipelineOptions& options) {
     report.metrics["seam_max_residual"] = seams.max_residual / L;
     report.metrics["seam_points_off_intersection"] = seams.pulled_back;
 
-    const UnfoldResult unfolded =
+    UnfoldResult unfolded =
         unfold(mesh, refined.segmentation, seams.graph, {.progress = options.progress});
+    if (pre.mirrored && !seam_mirror.empty()) {
+        std::vector<bool> primary(refined.segmentation.parts.size());
+        for (size_t i = 0; i < primary.size(); ++i)
+            primary[i] = pre.mirrored->in_half(refined.segmentation.parts[i].faces.front());
+        mirror_unfold(unfolded, seams.graph, pre.mirrored->plane, pre.mirror.part_mirror,
+                      seam_mirror, primary);
+    }
     {
         const Stopwatch metro_clock;
-        const SurfaceDistance d = metro_distance(mesh, unfolded.model.mesh);
+        const SurfaceDistance d = metro_distance(input_mesh, unfolded.model.mesh);
         report.metrics["rms_error"] = d.rms / L;
         report.metrics["mean_error"] = d.mean / L;
         report.metrics["max_error"] = d.hausdorff / L;
@@ -268,10 +386,6 @@ RunResult run_pipeline(const PipelineOptions& options) {
     for (size_t i = 0; i < report.seams.size() && i < kit.seams.size(); ++i)
         report.seams[i]["length_mm"] = kit.seams[i].length_mm;
 
-    report.skipped_stages = missing_stages();
-    if (options.symmetry != SymmetryMode::Off || options.components != 0)
-        report.message += "--symmetry and --components were recorded but not applied: the "
-                          "preprocessing stage is not built yet. ";
     if (unfolded.empty_parts > 0)
         report.message += std::to_string(unfolded.empty_parts) +
                           " part(s) have no printable outline (metrics.unprinted_parts). ";

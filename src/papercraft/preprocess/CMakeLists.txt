@@ -1,3 +1,4 @@
 papercraft_add_library(preprocess
-  SOURCES repair.cpp
-  DEPS papercraft::core)
+  SOURCES repair.cpp symmetry.cpp components.cpp detail/cgal_backend.cpp
+  DEPS papercraft::core
+  PRIVATE_DEPS CGAL::CGAL TBB::tbb)

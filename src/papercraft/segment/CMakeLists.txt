@@ -1,4 +1,4 @@
 papercraft_add_library(segment
-  SOURCES segmentation.cpp
-  DEPS papercraft::core papercraft::surface
+  SOURCES segmentation.cpp constrained.cpp
+  DEPS papercraft::core papercraft::surface papercraft::preprocess
   PRIVATE_DEPS TBB::tbb)

@@ -1,0 +1,363 @@
+// Reflection symmetry.
+//
+// Candidates: the area-weighted principal axes of the surface (second moments of the triangles,
+// exact), each as the normal of a plane through the area centroid — any reflection plane of a
+// shape passes through its centroid and is orthogonal to a principal axis (paper §2, [10]).
+//
+// Refinement: point-to-plane ICP on the plane itself. For samples p of the surface, x = R(p) is
+// matched to its closest surface point q with that face's normal m; one Gauss–Newton step on
+// (normal, offset) minimises Σ (m·(R(p) − q))² over the pairs whose distance is within three
+// times the median (the rest are taken as the asymmetric part). A few tens of steps converge to
+// the plane of an exactly symmetric mesh to rounding; on a nearly symmetric one they settle where
+// the symmetric parts agree best.
+//
+// Score: the Hausdorff distance between the surface M and its reflection R(M). R is an isometry
+// and an involution, so sup_{x∈R(M)} d(x, M) = sup_{p∈M} d(R(p), M) = sup_{p∈M} d(p, R(M)): the
+// two directions are equal, and one, measured from every vertex and the area samples, is the
+// symmetric figure.
+//
+// Mirroring: vertices within snap·L of the plane are put on it; faces on the positive side are
+// kept, faces crossing it are clipped (Sutherland–Hodgman, cut points shared through an edge map
+// and placed exactly on the plane), the rest dropped; the half is then reflected with reversed
+// winding, its on-plane vertices shared with the reflection.
+#include "papercraft/preprocess/symmetry.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "papercraft/core/error.hpp"
+#include "papercraft/core/geometry.hpp"
+#include "papercraft/preprocess/detail/cgal_backend.hpp"
+
+namespace papercraft {
+
+void SymmetryOptions::validate() const {
+    auto fail = [](const std::string& m) { throw InvalidOptionError(m); };
+    if (!(max_hausdorff > 0.0 && max_hausdorff <= 1.0))
+        fail("--symmetry-tolerance must be in (0, 1] (a fraction of the model size)");
+    if (samples < 1000 || samples > 10'000'000) fail("symmetry samples must be in [1000, 1e7]");
+    if (refine_samples < 100 || refine_samples > samples)
+        fail("symmetry refine_samples must be in [100, samples]");
+    if (refine_iterations < 0 || refine_iterations > 200)
+        fail("symmetry refine_iterations must be in [0, 200]");
+}
+
+namespace {
+
+// Every vertex, plus about `target` points uniform by area (R2 low-discrepancy sequence folded
+// into each triangle, fractions carried from face to face): deterministic.
+std::vector<Vec3> surface_samples(const TriMesh& mesh, long long target) {
+    const double total = surface_area(mesh);
+    std::vector<bool> used(mesh.V.size(), false);
+    for (const Face& t : mesh.F)
+        for (int v : t) used[v] = true;
+    std::vector<Vec3> points;
+    for (size_t v = 0; v < mesh.V.size(); ++v)
+        if (used[v]) points.push_back(mesh.V[v]);
+    if (!(total > 0.0)) return points;
+    constexpr double g = 1.32471795724474602596;
+    const double a1 = 1.0 / g, a2 = 1.0 / (g * g);
+    double carry = 0.0;
+    long long index = 0;
+    for (int f = 0; f < mesh.num_faces(); ++f) {
+        const double want = face_area(mesh, f) / total * static_cast<double>(target) + carry;
+        const long long n = static_cast<long long>(std::floor(want));
+        carry = want - static_cast<double>(n);
+        const Face& t = mesh.F[f];
+        const Vec3 &p0 = mesh.V[t[0]], &p1 = mesh.V[t[1]], &p2 = mesh.V[t[2]];
+        for (long long k = 0; k < n; ++k, ++index) {
+            double u = std::fmod(0.5 + a1 * static_cast<double>(index), 1.0);
+            double v = std::fmod(0.5 + a2 * static_cast<double>(index), 1.0);
+            if (u + v > 1.0) u = 1.0 - u, v = 1.0 - v;
+            points.push_back(p0 + u * (p1 - p0) + v * (p2 - p0));
+        }
+    }
+    return points;
+}
+
+// Largest distance from the reflected points to the surface (order-independent maximum).
+double max_reflected_distance(const detail::ClosestPointIndex& index, const std::vector<Vec3>& pts,
+                              const SymmetryPlane& plane) {
+    std::vector<double> d(pts.size());
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, pts.size(), 256), [&](const auto& r) {
+        for (size_t i = r.begin(); i < r.end(); ++i) {
+            const Vec3 x = plane.reflect(pts[i]);
+            d[i] = (index.closest(x).point - x).norm();
+        }
+    });
+    return d.empty() ? 0.0 : *std::max_element(d.begin(), d.end());
+}
+
+// Point-to-plane ICP on the mirror plane (see the top of the file). Returns the steps taken.
+int refine_plane(const TriMesh& mesh, const detail::ClosestPointIndex& index,
+                 const std::vector<Vec3>& pts, double L, int iterations, SymmetryPlane& plane) {
+    const size_t n = pts.size();
+    std::vector<Vec3> x(n), q(n), m(n);
+    std::vector<double> e(n);
+    int it = 0;
+    for (; it < iterations; ++it) {
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 128), [&](const auto& r) {
+            for (size_t i = r.begin(); i < r.end(); ++i) {
+                x[i] = plane.reflect(pts[i]);
+                const detail::ClosestPointIndex::Hit h = index.closest(x[i]);
+                q[i] = h.point;
+                m[i] = face_normal(mesh, h.face);
+                e[i] = (x[i] - q[i]).norm();
+            }
+        });
+        std::vector<double> sorted = e;
+        std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+        const double keep = std::max(3.0 * sorted[n / 2], 1e-12 * L);
+        // Tangent frame of the normal.
+        const Vec3 nn = plane.normal;
+        const Vec3 t1 = (std::abs(nn.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(nn).normalized();
+        const Vec3 t2 = nn.cross(t1);
+        Eigen::Matrix3d JtJ = Eigen::Matrix3d::Zero();
+        Eigen::Vector3d Jtr = Eigen::Vector3d::Zero();
+        for (size_t i = 0; i < n; ++i) {
+            if (e[i] > keep) continue;
+            const Vec3& p = pts[i];
+            const double s = plane.signed_distance(p);
+            // x = p − 2 s n: derivatives along t1, t2 (normal turns) and d (offset).
+            const Vec3 dx1 = -2.0 * (t1.dot(p)) * nn - 2.0 * s * t1;
+            const Vec3 dx2 = -2.0 * (t2.dot(p)) * nn - 2.0 * s * t2;
+            const Vec3 dxd = 2.0 * nn;
+            const Eigen::Vector3d J(m[i].dot(dx1), m[i].dot(dx2), m[i].dot(dxd));
+            const double res = m[i].dot(x[i] - q[i]);
+            JtJ += J * J.transpose();
+            Jtr += J * res;
+        }
+        JtJ.diagonal() += Eigen::Vector3d::Constant(1e-12 * (JtJ.trace() + 1e-300));
+        const Eigen::Vector3d step = -JtJ.ldlt().solve(Jtr);
+        if (!step.allFinite()) break;
+        // Points are centred at the centroid, so the offset step is in length units.
+        const double turn = std::hypot(step[0], step[1]);
+        const double max_turn = 0.05;  // radians per step: stay in the basin
+        const double scale = turn > max_turn ? max_turn / turn : 1.0;
+        plane.normal = (nn + scale * (step[0] * t1 + step[1] * t2)).normalized();
+        plane.offset += scale * step[2];
+        if (turn * scale < 1e-10 && std::abs(scale * step[2]) < 1e-10 * L) {
+            ++it;
+            break;
+        }
+    }
+    return it;
+}
+
+}  // namespace
+
+double reflection_hausdorff(const TriMesh& mesh, const SymmetryPlane& plane, int samples) {
+    const detail::ClosestPointIndex index(mesh);
+    return max_reflected_distance(index, surface_samples(mesh, samples), plane);
+}
+
+SymmetryResult find_symmetry(const TriMesh& mesh, const SymmetryOptions& options) {
+    options.validate();
+    const auto t0 = std::chrono::steady_clock::now();
+    SymmetryResult result;
+    const double area = surface_area(mesh);
+    if (!(area > 0.0)) throw InvalidInputError("symmetry: the mesh has no area");
+    const double L = bounding_box(mesh).longest_side();
+
+    // Area-weighted second moments: ∫ x xᵀ dA = A/12 (Σ v vᵀ + s sᵀ), s = Σ v, per triangle.
+    Vec3 first = Vec3::Zero();
+    Mat3 second = Mat3::Zero();
+    for (int f = 0; f < mesh.num_faces(); ++f) {
+        const double a = face_area(mesh, f);
+        const Face& t = mesh.F[f];
+        const Vec3 s = mesh.V[t[0]] + mesh.V[t[1]] + mesh.V[t[2]];
+        first += a / 3.0 * s;
+        Mat3 vv = s * s.transpose();
+        for (int v : t) vv += mesh.V[v] * mesh.V[v].transpose();
+        second += a / 12.0 * vv;
+    }
+    const Vec3 c = first / area;
+    const Mat3 cov = second / area - c * c.transpose();
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(cov);
+    result.centroid = c;
+
+    // Samples centred at the centroid (better conditioned ICP); planes are moved back at the end.
+    TriMesh centred = mesh;
+    for (Vec3& v : centred.V) v -= c;
+    const detail::ClosestPointIndex index(centred);
+    const std::vector<Vec3> pts = surface_samples(centred, options.samples);
+    std::vector<Vec3> refine_pts;
+    const size_t stride = std::max<size_t>(1, pts.size() / static_cast<size_t>(options.refine_samples));
+    for (size_t i = 0; i < pts.size(); i += stride) refine_pts.push_back(pts[i]);
+
+    for (int k = 2; k >= 0; --k) {
+        SymmetryCandidate cand;
+        cand.axis = eig.eigenvectors().col(k).normalized();
+        cand.variance = eig.eigenvalues()[k];
+        SymmetryPlane plane{cand.axis, 0.0};
+        cand.hausdorff_pca = max_reflected_distance(index, pts, plane) / L;
+        cand.iterations =
+            refine_plane(centred, index, refine_pts, L, options.refine_iterations, plane);
+        cand.hausdorff = max_reflected_distance(index, pts, plane) / L;
+        // Keep the better of the PCA and the refined plane (ICP minimises a trimmed mean, not
+        // the maximum the score is).
+        if (cand.hausdorff_pca < cand.hausdorff) {
+            plane = {cand.axis, 0.0};
+            cand.hausdorff = cand.hausdorff_pca;
+        }
+        cand.turned = std::acos(std::clamp(std::abs(plane.normal.dot(cand.axis)), 0.0, 1.0));
+        cand.plane = {plane.normal, plane.offset + plane.normal.dot(c)};
+        result.candidates.push_back(cand);
+    }
+
+    int best = 0;
+    for (int k = 1; k < 3; ++k)
+        if (result.candidates[k].hausdorff < result.candidates[best].hausdorff) best = k;
+    const SymmetryCandidate& b = result.candidates[best];
+    result.hausdorff = b.hausdorff;
+    std::ostringstream msg;
+    msg.precision(3);
+    if (b.hausdorff <= options.max_hausdorff) {
+        result.found = true;
+        result.chosen = best;
+        result.plane = b.plane;
+        msg << "symmetry plane n = (" << b.plane.normal.x() << ", " << b.plane.normal.y() << ", "
+            << b.plane.normal.z() << "), <n, x> = " << b.plane.offset << ": Hausdorff distance to "
+            << "the reflection " << b.hausdorff << " L (accepted below " << options.max_hausdorff
+            << " L)";
+    } else {
+        msg << "no symmetry plane: the best of the three principal planes has Hausdorff distance "
+            << b.hausdorff << " L to its reflection, above the tolerance " << options.max_hausdorff
+            << " L (--symmetry-tolerance)";
+    }
+    result.message = msg.str();
+    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return result;
+}
+
+MirroredMesh mirror_half(const TriMesh& mesh, const SymmetryPlane& plane, double snap) {
+    MirroredMesh out;
+    out.plane = plane;
+    const double L = bounding_box(mesh).longest_side();
+    const int nv = mesh.num_vertices();
+    std::vector<double> s(nv);
+    std::vector<Vec3> pos(mesh.V);
+    for (int v = 0; v < nv; ++v) {
+        s[v] = plane.signed_distance(mesh.V[v]);
+        if (std::abs(s[v]) <= snap * L) {
+            pos[v] -= s[v] * plane.normal;
+            s[v] = 0.0;
+        }
+    }
+    // Half vertices: input vertices in order of index (those used), then cut points.
+    std::vector<int> new_index(nv, -1);
+    std::vector<Vec3> cut_points;
+    std::map<std::pair<int, int>, int> cut_of_edge;  // index into cut_points
+    std::vector<std::vector<int>> polys;  // corners: ≥ 0 input vertex, < 0 cut point −1−k
+    for (const Face& t : mesh.F) {
+        const bool any_pos = s[t[0]] > 0 || s[t[1]] > 0 || s[t[2]] > 0;
+        const bool any_neg = s[t[0]] < 0 || s[t[1]] < 0 || s[t[2]] < 0;
+        if (!any_pos) {
+            ++out.dropped_faces;
+            continue;
+        }
+        std::vector<int> poly;
+        for (int i = 0; i < 3; ++i) {
+            const int a = t[i], b = t[(i + 1) % 3];
+            if (s[a] >= 0) poly.push_back(a);
+            if ((s[a] > 0 && s[b] < 0) || (s[a] < 0 && s[b] > 0)) {
+                const auto key = std::minmax(a, b);
+                auto it = cut_of_edge.find(key);
+                if (it == cut_of_edge.end()) {
+                    const int lo = key.first, hi = key.second;
+                    const double tt = s[lo] / (s[lo] - s[hi]);
+                    Vec3 x = pos[lo] + tt * (pos[hi] - pos[lo]);
+                    x -= plane.signed_distance(x) * plane.normal;
+                    it = cut_of_edge.emplace(key, static_cast<int>(cut_points.size())).first;
+                    cut_points.push_back(x);
+                }
+                poly.push_back(-1 - it->second);
+            }
+        }
+        if (any_neg) ++out.split_faces;
+        polys.push_back(std::move(poly));
+    }
+    if (polys.empty())
+        throw InvalidInputError("symmetry: no face lies on the positive side of the plane");
+    for (const auto& poly : polys)
+        for (int c : poly)
+            if (c >= 0) new_index[c] = 0;
+    TriMesh& m = out.mesh;
+    std::vector<int> original;  // input vertex of every half vertex before the cut points
+    for (int v = 0; v < nv; ++v)
+        if (new_index[v] == 0) {
+            new_index[v] = m.num_vertices();
+            m.V.push_back(pos[v]);
+            original.push_back(v);
+        }
+    const int first_cut = m.num_vertices();
+    for (const Vec3& x : cut_points) m.V.push_back(x);
+    auto corner = [&](int c) { return c >= 0 ? new_index[c] : first_cut + (-1 - c); };
+    for (const auto& poly : polys) {
+        if (poly.size() == 3) {
+            m.F.push_back({corner(poly[0]), corner(poly[1]), corner(poly[2])});
+        } else {
+            PAPERCRAFT_ASSERT(poly.size() == 4, "clipped triangle with more than four corners");
+            // Split the (convex) quad along its shorter diagonal.
+            const int a = corner(poly[0]), b = corner(poly[1]), cc = corner(poly[2]),
+                      d = corner(poly[3]);
+            if ((m.V[a] - m.V[cc]).squaredNorm() <= (m.V[b] - m.V[d]).squaredNorm()) {
+                m.F.push_back({a, b, cc});
+                m.F.push_back({a, cc, d});
+            } else {
+                m.F.push_back({a, b, d});
+                m.F.push_back({b, cc, d});
+            }
+        }
+    }
+    out.half_faces = m.num_faces();
+    out.half_vertices = m.num_vertices();
+    out.mirror_vertex.resize(out.half_vertices);
+    for (int v = 0; v < out.half_vertices; ++v) {
+        const bool on_plane = v >= first_cut || s[original[v]] == 0.0;
+        if (on_plane) {
+            out.mirror_vertex[v] = v;
+        } else {
+            out.mirror_vertex[v] = m.num_vertices();
+            m.V.push_back(plane.reflect(m.V[v]));
+        }
+    }
+    out.mirror_vertex.resize(m.num_vertices());
+    for (int v = out.half_vertices; v < m.num_vertices(); ++v) out.mirror_vertex[v] = -1;
+    for (int v = 0; v < out.half_vertices; ++v)
+        if (out.mirror_vertex[v] != v) out.mirror_vertex[out.mirror_vertex[v]] = v;
+    for (int f = 0; f < out.half_faces; ++f) {
+        const Face t = m.F[f];
+        m.F.push_back({out.mirror_vertex[t[0]], out.mirror_vertex[t[2]], out.mirror_vertex[t[1]]});
+    }
+    return out;
+}
+
+TriMesh sub_mesh(const TriMesh& mesh, const std::vector<int>& faces, std::vector<int>* vertex_of) {
+    TriMesh out;
+    std::vector<int> index(mesh.V.size(), -1);
+    if (vertex_of) vertex_of->clear();
+    for (int f : faces) {
+        Face t;
+        for (int i = 0; i < 3; ++i) {
+            const int v = mesh.F[f][i];
+            if (index[v] < 0) {
+                index[v] = out.num_vertices();
+                out.V.push_back(mesh.V[v]);
+                if (vertex_of) vertex_of->push_back(v);
+            }
+            t[i] = index[v];
+        }
+        out.F.push_back(t);
+    }
+    return out;
+}
+
+}  // namespace papercraft

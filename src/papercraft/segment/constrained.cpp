@@ -1,0 +1,308 @@
+// The segmentation under preprocessing constraints.
+//
+// Fixed cuts: each label's faces become their own sub-mesh (a MeshTopology of the sub-mesh joins
+// faces only inside it, so no part crosses a cut), are segmented with the same absolute bound,
+// and the parts are mapped back. Adjacency across the cuts is restored afterwards, for the seams.
+//
+// Symmetry: the positive half of a MirroredMesh is a prefix of its faces and vertices, so it is
+// segmented as a mesh of its own (with fixed cuts if components are on), and every half part P
+// gets its mirror m(P) with the reflected conic (reflection is an isometry: s'(R x) = s(x), so
+// the errors are the same). A half part that meets the plane along an edge would leave a seam on
+// the plane between P and m(P); where a symmetric surface (axis in the plane, or orthogonal to
+// it for a cylinder) fits P ∪ m(P) within the bound, the two are one part instead — the paper's
+// "parts crossing the plane are kept whole". A union that would be a whole closed component is
+// not made (it could not be unrolled).
+#include "papercraft/segment/constrained.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "papercraft/core/error.hpp"
+#include "papercraft/core/geometry.hpp"
+#include "papercraft/surface/fit.hpp"
+
+namespace papercraft {
+
+SegmentOptions rescale_options(const SegmentOptions& options, double L_from, double L_to) {
+    SegmentOptions o = options;
+    if (!(L_to > 0.0) || !(L_from > 0.0)) return o;
+    const double k = L_from / L_to;
+    const double initial =
+        options.initial_error > 0.0 ? options.initial_error : std::min(0.002, options.max_error / 8.0);
+    o.max_error = std::min(1.0, options.max_error * k);
+    o.initial_error = std::min(o.max_error, initial * k);
+    return o;
+}
+
+void update_neighbors(const MeshTopology& topology, Segmentation& seg) {
+    for (Part& p : seg.parts) {
+        p.neighbors.clear();
+        for (int f : p.faces)
+            for (int g : topology.neighbors(f))
+                if (g >= 0 && seg.face_part[g] != seg.face_part[f]) p.neighbors.push_back(seg.face_part[g]);
+        std::sort(p.neighbors.begin(), p.neighbors.end());
+        p.neighbors.erase(std::unique(p.neighbors.begin(), p.neighbors.end()), p.neighbors.end());
+    }
+}
+
+namespace {
+
+// Orders parts by (label of their first face, smallest face id), rebuilds face_part, neighbors
+// and the summary errors of `result`.
+void finish(const TriMesh& mesh, const MeshTopology& topology, const std::vector<int>& face_label,
+            std::vector<Part> parts, SegmentResult& result, std::vector<int>* order_out = nullptr) {
+    for (Part& p : parts) std::sort(p.faces.begin(), p.faces.end());
+    std::vector<int> order(parts.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+        const int la = face_label[parts[a].faces.front()], lb = face_label[parts[b].faces.front()];
+        if (la != lb) return la < lb;
+        return parts[a].faces.front() < parts[b].faces.front();
+    });
+    Segmentation& seg = result.segmentation;
+    seg.parts.clear();
+    seg.face_part.assign(mesh.num_faces(), -1);
+    long long incidences = 0;
+    result.total_sq_error = 0.0;
+    for (int i : order) {
+        Part p = std::move(parts[i]);
+        p.area = 0.0;
+        for (int f : p.faces) {
+            seg.face_part[f] = static_cast<int>(seg.parts.size());
+            p.area += face_area(mesh, f);
+        }
+        incidences += measure_part(mesh, p);
+        result.total_sq_error += p.sq_error;
+        seg.parts.push_back(std::move(p));
+    }
+    update_neighbors(topology, seg);
+    result.rms_error = incidences > 0 ? std::sqrt(result.total_sq_error / static_cast<double>(incidences)) : 0.0;
+    if (order_out) *order_out = order;
+}
+
+void add_stats(SegmentResult& total, const SegmentResult& r) {
+    total.initial_segments += r.initial_segments;
+    total.levels = std::max(total.levels, r.levels);
+    total.merges += r.merges;
+    total.rejected_rounds += r.rejected_rounds;
+    total.initial_seconds += r.initial_seconds;
+    total.iterative_seconds += r.iterative_seconds;
+    total.ranking_fits += r.ranking_fits;
+    total.plane_shortcuts += r.plane_shortcuts;
+    total.refits += r.refits;
+    total.assign_seconds += r.assign_seconds;
+    total.fit_seconds += r.fit_seconds;
+    total.merge_seconds += r.merge_seconds;
+}
+
+}  // namespace
+
+SegmentResult segment_within(const TriMesh& mesh, const MeshTopology& topology,
+                             const std::vector<int>& face_label, int num_labels,
+                             const SegmentOptions& options) {
+    options.validate();
+    PAPERCRAFT_ASSERT(static_cast<int>(face_label.size()) == mesh.num_faces(),
+                      "segment_within: one label per face");
+    const double L = bounding_box(mesh).longest_side();
+    std::vector<std::vector<int>> faces(num_labels);
+    for (int f = 0; f < mesh.num_faces(); ++f) {
+        PAPERCRAFT_ASSERT(face_label[f] >= 0 && face_label[f] < num_labels, "label out of range");
+        faces[face_label[f]].push_back(f);
+    }
+    const double total_area = surface_area(mesh);
+    SegmentResult result;
+    std::vector<Part> parts;
+    int target_sum = 0;
+    for (int l = 0; l < num_labels; ++l) {
+        if (faces[l].empty()) continue;
+        const TriMesh sub = sub_mesh(mesh, faces[l]);
+        const MeshTopology sub_topo(sub);
+        SegmentOptions o = rescale_options(options, L, bounding_box(sub).longest_side());
+        if (options.target_parts > 0) {
+            o.target_parts = std::max(
+                1, static_cast<int>(std::lround(options.target_parts * surface_area(sub) / total_area)));
+            target_sum += o.target_parts;
+        }
+        const SegmentResult r = segment(sub, sub_topo, o);
+        add_stats(result, r);
+        for (const Part& sp : r.segmentation.parts) {
+            Part p = sp;
+            for (int& f : p.faces) f = faces[l][f];  // sub faces keep the order of `faces[l]`
+            parts.push_back(std::move(p));
+        }
+    }
+    finish(mesh, topology, face_label, std::move(parts), result);
+    if (options.target_parts > 0 && static_cast<int>(result.segmentation.parts.size()) > options.target_parts) {
+        result.status = SegmentStatus::TargetNotReached;
+        result.message = std::to_string(result.segmentation.parts.size()) +
+                         " parts: the error bound and the component cuts allow no fewer than "
+                         "that (asked " + std::to_string(options.target_parts) +
+                         "); raise --max-error or use fewer components";
+    }
+    (void)target_sum;
+    return result;
+}
+
+Conic reflect(const Conic& conic, const SymmetryPlane& plane) {
+    Conic c = conic;
+    c.axis = plane.reflect_direction(conic.axis);
+    c.center = plane.reflect(conic.center);
+    return c;
+}
+
+Conic symmetric_conic(const Conic& conic, const SymmetryPlane& plane) {
+    Conic c = conic;
+    const Vec3& p = plane.normal;
+    const double along = c.axis.dot(p);
+    const bool cylinder = conic.kind() == SurfaceKind::Cylinder;
+    if (cylinder && std::abs(along) > std::sqrt(0.5)) {
+        // Axis orthogonal to the plane: any centre on the axis; the surface is symmetric.
+        c.axis = along > 0 ? p : Vec3(-p);
+        return c;
+    }
+    Vec3 a = c.axis - along * p;
+    if (a.norm() < 1e-12) a = conic.reference_direction();
+    c.axis = a.normalized();
+    if (conic.kind() == SurfaceKind::Plane) {
+        // Keep the plane through the point of the old plane nearest the old centre's foot.
+        const Vec3 foot = conic.center + conic.offset * conic.axis;
+        c.center = foot - plane.signed_distance(foot) * p;
+        c.offset = 0.0;
+    } else {
+        c.center = c.center - plane.signed_distance(c.center) * p;
+    }
+    return c;
+}
+
+MirrorSegmentation segment_mirrored(const MirroredMesh& mm, const MeshTopology& topology,
+                                    const std::vector<int>* half_labels, int num_labels,
+                                    const SegmentOptions& options) {
+    options.validate();
+    const TriMesh& mesh = mm.mesh;
+    const double L = bounding_box(mesh).longest_side();
+    const double bound = options.max_error * L;
+    TriMesh half;
+    half.V.assign(mesh.V.begin(), mesh.V.begin() + mm.half_vertices);
+    half.F.assign(mesh.F.begin(), mesh.F.begin() + mm.half_faces);
+    const MeshTopology half_topo(half);
+    const double L_half = bounding_box(half).longest_side();
+
+    SegmentOptions o = options;
+    if (options.target_parts > 0) o.target_parts = (options.target_parts + 1) / 2;
+    SegmentResult hr;
+    if (half_labels) {
+        // segment_within rescales by its own L: pass the bound relative to the half.
+        hr = segment_within(half, half_topo, *half_labels, num_labels, rescale_options(o, L, L_half));
+    } else {
+        hr = segment(half, half_topo, rescale_options(o, L, L_half));
+    }
+
+    MirrorSegmentation out;
+    out.half_parts = static_cast<int>(hr.segmentation.parts.size());
+    // Labels on the whole mesh: a half label that meets the plane spans both sides; the others
+    // get a mirror label.
+    std::vector<int> label_half(mm.half_faces, 0);
+    if (half_labels) label_half = *half_labels;
+    const int nl = half_labels ? num_labels : 1;
+    std::vector<bool> label_crosses(nl, false);
+    for (int f = 0; f < mm.half_faces; ++f)
+        for (int g : topology.neighbors(f))
+            if (g >= mm.half_faces) label_crosses[label_half[f]] = true;  // across the plane
+    std::vector<int> mirror_label(nl);
+    int next_label = nl;
+    for (int l = 0; l < nl; ++l) mirror_label[l] = label_crosses[l] ? l : next_label++;
+    out.face_label.resize(mesh.num_faces());
+    for (int f = 0; f < mm.half_faces; ++f) {
+        out.face_label[f] = label_half[f];
+        out.face_label[mm.mirror_face(f)] = mirror_label[label_half[f]];
+    }
+
+    // Closed components of the whole mesh, by face count, to refuse whole-component unions.
+    std::vector<int> comp_faces(topology.num_components(), 0);
+    for (int c : topology.face_component()) ++comp_faces[c];
+    std::vector<bool> comp_closed(topology.num_components(), true);
+    for (int f = 0; f < mesh.num_faces(); ++f)
+        for (int g : topology.neighbors(f))
+            if (g < 0) comp_closed[topology.face_component()[f]] = false;
+
+    std::vector<Part> parts;
+    std::vector<int> mirror_of;  // index into parts
+    for (const Part& hp : hr.segmentation.parts) {
+        // A neighbour across the plane edge of f is f's own mirror.
+        bool touches = false;
+        for (int f : hp.faces)
+            for (int g : topology.neighbors(f)) touches |= g >= mm.half_faces;
+        if (touches) {
+            Part u;
+            u.faces = hp.faces;
+            for (int f : hp.faces) u.faces.push_back(mm.mirror_face(f));
+            std::sort(u.faces.begin(), u.faces.end());
+            const int comp = topology.face_component()[u.faces.front()];
+            bool ok = !(comp_closed[comp] && static_cast<int>(u.faces.size()) == comp_faces[comp]);
+            if (ok) {
+                FitOptions fo{.lambda = options.lambda, .warm_start = &hp.conic, .accept_error = bound};
+                const FitResult fit = fit_surface(mesh, u.faces, fo);
+                double best = std::numeric_limits<double>::infinity();
+                for (const Conic& cand : {symmetric_conic(hp.conic, mm.plane),
+                                          symmetric_conic(fit.conic, mm.plane)}) {
+                    const double e = vertex_error(cand, mesh, u.faces).max;
+                    if (e < best) best = e, u.conic = cand;
+                }
+                ok = best <= bound;
+            }
+            if (ok) {
+                u.kind = u.conic.kind();
+                parts.push_back(std::move(u));
+                mirror_of.push_back(static_cast<int>(parts.size()) - 1);
+                ++out.crossing_whole;
+                continue;
+            }
+            ++out.crossing_split;
+        }
+        Part m = hp;
+        for (int& f : m.faces) f = mm.mirror_face(f);
+        m.conic = reflect(hp.conic, mm.plane);
+        const int i = static_cast<int>(parts.size());
+        parts.push_back(hp);
+        parts.push_back(std::move(m));
+        mirror_of.push_back(i + 1);
+        mirror_of.push_back(i);
+    }
+
+    out.result = hr;
+    std::vector<int> order;
+    finish(mesh, topology, out.face_label, std::move(parts), out.result, &order);
+    std::vector<int> new_id(order.size());
+    for (size_t k = 0; k < order.size(); ++k) new_id[order[k]] = static_cast<int>(k);
+    out.part_mirror.resize(order.size());
+    for (size_t k = 0; k < order.size(); ++k) out.part_mirror[k] = new_id[mirror_of[order[k]]];
+    const int np = static_cast<int>(out.result.segmentation.parts.size());
+    out.result.status = SegmentStatus::Ok;
+    out.result.message.clear();
+    if (options.target_parts > 0 && np > options.target_parts) {
+        out.result.status = SegmentStatus::TargetNotReached;
+        out.result.message = std::to_string(np) + " parts: the error bound allows no fewer than "
+                             "that with the symmetry (asked " + std::to_string(options.target_parts) +
+                             "); raise --max-error for fewer";
+    }
+    return out;
+}
+
+void enforce_symmetry(const MirroredMesh& mm, const std::vector<int>& part_mirror,
+                      Segmentation& seg) {
+    for (size_t i = 0; i < seg.parts.size(); ++i) {
+        Part& p = seg.parts[i];
+        const int j = part_mirror[i];
+        if (j == static_cast<int>(i)) {
+            p.conic = symmetric_conic(p.conic, mm.plane);
+        } else if (mm.in_half(p.faces.front())) {
+            seg.parts[j].conic = reflect(p.conic, mm.plane);
+            seg.parts[j].kind = p.kind;
+        }
+    }
+    for (Part& p : seg.parts) measure_part(mm.mesh, p);
+}
+
+}  // namespace papercraft

@@ -1,0 +1,63 @@
+#pragma once
+/// The segmentation under the preprocessing's constraints (paper §2 "Pre-processing"): fixed
+/// cuts between meaningful components, and mirror symmetry (one half segmented, the result
+/// mirrored onto the other).
+
+#include <vector>
+
+#include "papercraft/preprocess/symmetry.hpp"
+#include "papercraft/segment/segmentation.hpp"
+
+namespace papercraft {
+
+/// Options with their lengths moved from a mesh of size `L_from` to one of size `L_to` (the
+/// same absolute bounds; the relative ones clamped to their ranges, which only tightens them).
+SegmentOptions rescale_options(const SegmentOptions& options, double L_from, double L_to);
+
+/// Sets every part's `neighbors` from the face adjacency.
+void update_neighbors(const MeshTopology& topology, Segmentation& seg);
+
+/// Segments every label's faces separately (their boundaries are fixed cuts), with the bound of
+/// `options` taken relative to the whole mesh's size. Parts are numbered by label, then by
+/// smallest face id. `face_label` #F in [0, num_labels). A target part count is shared among
+/// the labels by area. Throws InvalidOptionError.
+SegmentResult segment_within(const TriMesh& mesh, const MeshTopology& topology,
+                             const std::vector<int>& face_label, int num_labels,
+                             const SegmentOptions& options = {});
+
+/// The mirror image of a conic: s'(R x) = s(x).
+Conic reflect(const Conic& conic, const SymmetryPlane& plane);
+
+/// The nearest conic that is its own mirror image: the axis (plane normal) turned into the
+/// plane, or onto its normal for a cylinder that is nearly orthogonal to it, and the centre
+/// moved onto the plane.
+Conic symmetric_conic(const Conic& conic, const SymmetryPlane& plane);
+
+/// A segmentation of a MirroredMesh that is its own mirror image.
+struct MirrorSegmentation {
+    SegmentResult result;          ///< on the whole mirrored mesh
+    std::vector<int> part_mirror;  ///< the mirror of every part (itself for a crossing part)
+    std::vector<int> face_label;   ///< #F component label on the whole mesh (all 0 without)
+    int half_parts = 0;            ///< parts of the half's segmentation
+    int crossing_whole = 0;        ///< half parts touching the plane kept whole across it
+    int crossing_split = 0;        ///< half parts touching the plane whose symmetric union did
+                                   ///< not fit one surface within the bound: left as a pair
+};
+
+/// Segments the half of `mirrored` (faces [0, half_faces)), optionally within fixed cuts
+/// (`half_labels`, one per half face, in [0, num_labels); null for none), and mirrors the
+/// result: a half part and its mirror become a pair with reflected conics, except that a part
+/// that touches the plane along an edge is joined with its mirror into one symmetric part when
+/// a symmetric surface fits the union within the bound. The bound of `options` is relative to
+/// the whole mirrored mesh. Throws InvalidOptionError.
+MirrorSegmentation segment_mirrored(const MirroredMesh& mirrored, const MeshTopology& topology,
+                                    const std::vector<int>* half_labels, int num_labels,
+                                    const SegmentOptions& options = {});
+
+/// Restores exact symmetry of the surfaces after a stage that moved them independently
+/// (boundary refinement): the part of a pair that lies in the half keeps its conic and its
+/// mirror gets the reflection; a crossing part gets symmetric_conic(). Errors re-measured.
+void enforce_symmetry(const MirroredMesh& mirrored, const std::vector<int>& part_mirror,
+                      Segmentation& seg);
+
+}  // namespace papercraft

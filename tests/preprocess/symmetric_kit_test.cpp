@@ -1,0 +1,174 @@
+// Symmetry through the stages: a mirror-symmetric shape segmented by halves gives a segmentation
+// that is its own mirror image, with parts crossing the plane kept whole, and mirrored parts
+// whose flat outlines are congruent (the unfolder's own output, within 1e-6·L) and identical
+// after mirror_unfold.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "papercraft/core/geometry.hpp"
+#include "papercraft/core/topology.hpp"
+#include "papercraft/preprocess/symmetry.hpp"
+#include "papercraft/seams/mirror.hpp"
+#include "papercraft/seams/refine.hpp"
+#include "papercraft/seams/seams.hpp"
+#include "papercraft/segment/constrained.hpp"
+#include "papercraft/unfold/mirror.hpp"
+#include "papercraft/unfold/unfold.hpp"
+#include "support/shapes.hpp"
+
+namespace papercraft {
+namespace {
+
+// Largest distance between loop a and loop b reflected (x ↦ −x, order reversed), after the best
+// rigid motion and cyclic shift; +∞ if the point counts differ.
+double congruence_error(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
+    const size_t n = a.size();
+    if (b.size() != n || n == 0) return std::numeric_limits<double>::infinity();
+    std::vector<Vec2> r(n);
+    for (size_t k = 0; k < n; ++k) r[k] = Vec2(-b[(n - k) % n].x(), b[(n - k) % n].y());
+    Vec2 ca = Vec2::Zero(), cr = Vec2::Zero();
+    for (size_t k = 0; k < n; ++k) ca += a[k], cr += r[k];
+    ca /= n, cr /= n;
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t s = 0; s < n; ++s) {
+        Eigen::Matrix2d H = Eigen::Matrix2d::Zero();
+        for (size_t k = 0; k < n; ++k) H += (r[(k + s) % n] - cr) * (a[k] - ca).transpose();
+        const Eigen::JacobiSVD<Eigen::Matrix2d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+        Eigen::Matrix2d R = svd.matrixV() * svd.matrixU().transpose();
+        if (R.determinant() < 0) {
+            Eigen::Matrix2d V = svd.matrixV();
+            V.col(1) *= -1;
+            R = V * svd.matrixU().transpose();
+        }
+        double worst = 0.0;
+        for (size_t k = 0; k < n && worst < best; ++k)
+            worst = std::max(worst, (R * (r[(k + s) % n] - cr) + ca - a[k]).norm());
+        best = std::min(best, worst);
+    }
+    return best;
+}
+
+struct Kit {
+    MirroredMesh mm;
+    MirrorSegmentation ms;
+    RefineResult refined;
+    SeamResult seams;
+    std::vector<int> seam_mirror;
+    UnfoldResult raw;
+    UnfoldResult mirrored;
+    double L = 0;
+};
+
+Kit make_kit() {
+    test::Shape s = test::stadium_prism(1.0, 0.6, 2.5, 0.5);
+    const Mat3 rot = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+    for (Vec3& v : s.mesh.V) v = rot * v + Vec3(0.3, -0.2, 0.5);
+    Kit k;
+    const SymmetryResult sym = find_symmetry(s.mesh);
+    EXPECT_TRUE(sym.found) << sym.message;
+    k.mm = mirror_half(s.mesh, sym.plane);
+    k.L = bounding_box(k.mm.mesh).longest_side();
+    const MeshTopology topo(k.mm.mesh);
+    k.ms = segment_mirrored(k.mm, topo, nullptr, 1, {.max_error = 0.01});
+    k.refined = refine_boundaries(k.mm.mesh, topo, k.ms.result.segmentation);
+    enforce_symmetry(k.mm, k.ms.part_mirror, k.refined.segmentation);
+    k.seams = extract_seams(k.mm.mesh, topo, k.refined.segmentation);
+    k.seam_mirror = mirror_seams(k.seams.graph, k.mm.plane, k.ms.part_mirror);
+    k.raw = unfold(k.mm.mesh, k.refined.segmentation, k.seams.graph);
+    k.mirrored = k.raw;
+    std::vector<bool> primary;
+    for (const Part& p : k.refined.segmentation.parts) primary.push_back(k.mm.in_half(p.faces.front()));
+    if (!k.seam_mirror.empty())
+        mirror_unfold(k.mirrored, k.seams.graph, k.mm.plane, k.ms.part_mirror, k.seam_mirror, primary);
+    return k;
+}
+
+const Kit& kit() {
+    static const Kit k = make_kit();
+    return k;
+}
+
+TEST(SymmetricKit, SegmentationIsItsOwnMirrorImage) {
+    const Kit& k = kit();
+    const Segmentation& seg = k.ms.result.segmentation;
+    const MeshTopology topo(k.mm.mesh);
+    EXPECT_EQ(check_segmentation(k.mm.mesh, topo, seg, 0.01 * k.L * (1 + 1e-9)), "");
+    ASSERT_EQ(k.ms.part_mirror.size(), seg.parts.size());
+    int pairs = 0;
+    for (size_t i = 0; i < seg.parts.size(); ++i) {
+        const int j = k.ms.part_mirror[i];
+        EXPECT_EQ(k.ms.part_mirror[j], static_cast<int>(i));
+        std::vector<int> mirrored;
+        for (int f : seg.parts[i].faces) mirrored.push_back(k.mm.mirror_face(f));
+        std::sort(mirrored.begin(), mirrored.end());
+        EXPECT_EQ(mirrored, seg.parts[j].faces) << "part " << i;
+        if (j != static_cast<int>(i)) ++pairs;
+        // Mirrored surfaces: s_j(R x) = s_i(x) at every vertex of part i.
+        for (int f : seg.parts[i].faces)
+            for (int v : k.mm.mesh.F[f]) {
+                const Vec3& x = k.mm.mesh.V[v];
+                EXPECT_NEAR(seg.parts[j].conic.signed_distance(k.mm.plane.reflect(x)),
+                            seg.parts[i].conic.signed_distance(x), 1e-9 * k.L);
+            }
+    }
+    // The half-cylinder ends are a pair; the sides and caps cross the plane and are kept whole.
+    EXPECT_GE(pairs, 2);
+    EXPECT_GE(k.ms.crossing_whole, 4);
+}
+
+TEST(SymmetricKit, NoMorePartsThanWithoutSymmetry) {
+    const Kit& k = kit();
+    const MeshTopology topo(k.mm.mesh);
+    const SegmentResult plain = segment(k.mm.mesh, topo, {.max_error = 0.01});
+    EXPECT_LE(k.ms.result.segmentation.parts.size(), plain.segmentation.parts.size());
+}
+
+TEST(SymmetricKit, SeamsAreMirroredAndStillAGraph) {
+    const Kit& k = kit();
+    ASSERT_FALSE(k.seam_mirror.empty());
+    EXPECT_EQ(check_seam_graph(k.seams.graph, static_cast<int>(k.ms.part_mirror.size())), "");
+    for (size_t s = 0; s < k.seam_mirror.size(); ++s) {
+        const Seam& a = k.seams.graph.seams[s];
+        const Seam& b = k.seams.graph.seams[k.seam_mirror[s]];
+        ASSERT_EQ(a.points.size(), b.points.size());
+        const bool rev = mirror_reverses(k.seams.graph, k.ms.part_mirror, k.seam_mirror, static_cast<int>(s));
+        const size_t n = a.points.size();
+        if (static_cast<int>(s) == k.seam_mirror[s]) continue;
+        for (size_t i = 0; i < n; ++i)
+            EXPECT_LT((k.mm.plane.reflect(a.points[i]) - b.points[rev ? n - 1 - i : i]).norm(), 1e-12 * k.L);
+    }
+}
+
+TEST(SymmetricKit, MirroredPartsHaveEqualFlatOutlines) {
+    const Kit& k = kit();
+    int compared = 0;
+    for (size_t i = 0; i < k.ms.part_mirror.size(); ++i) {
+        const int j = k.ms.part_mirror[i];
+        if (j == static_cast<int>(i) || !k.mm.in_half(k.ms.result.segmentation.parts[i].faces.front())) continue;
+        ASSERT_EQ(k.raw.parts[i].loops.size(), k.raw.parts[j].loops.size());
+        for (size_t l = 0; l < k.raw.parts[i].loops.size(); ++l) {
+            // The unfolder's own development of the mirrored 3D data: congruent.
+            const double e_raw = congruence_error(k.raw.parts[i].loops[l], k.raw.parts[j].loops[l]);
+            EXPECT_LT(e_raw, 1e-6 * k.L) << "parts " << i << ", " << j;
+            // After mirroring: identical up to the reflection.
+            const double e = congruence_error(k.mirrored.parts[i].loops[l], k.mirrored.parts[j].loops[l]);
+            EXPECT_LT(e, 1e-12 * k.L);
+            ++compared;
+        }
+        EXPECT_NEAR(k.mirrored.parts[i].area, k.mirrored.parts[j].area, 1e-12 * k.L * k.L);
+    }
+    EXPECT_GE(compared, 1);  // the half-cylinder ends
+    // Seam lengths still agree on both sides of every seam, as without mirroring.
+    EXPECT_LE(k.mirrored.seam_mismatch_max, std::max(1e-6, k.raw.seam_mismatch_max * 1.01));
+    // The paper model of a mirrored part is its twin's, reflected.
+    auto faces_of = [](const UnfoldResult& u, int p) {
+        return std::count(u.model.face_part.begin(), u.model.face_part.end(), p);
+    };
+    for (size_t i = 0; i < k.ms.part_mirror.size(); ++i)
+        EXPECT_EQ(faces_of(k.mirrored, static_cast<int>(i)), faces_of(k.mirrored, k.ms.part_mirror[i]));
+}
+
+}  // namespace
+}  // namespace papercraft
