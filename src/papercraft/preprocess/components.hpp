@@ -15,10 +15,12 @@ struct ComponentsOptions {
     /// merged into a neighbour), N ≥ 1 = the smallest pieces merged until N remain (fewer if the
     /// SDF segmentation finds fewer, or if the mesh has more connected pieces).
     int count = -1;
-    /// SDF clusters of the segmentation (CGAL's default 5). Range [2, 15].
-    int clusters = 5;
-    /// Graph-cut smoothing λ of the segmentation (CGAL's default 0.26). Range [0, 1].
-    double smoothing = 0.26;
+    /// SDF clusters of the segmentation. Range [2, 15]. (CGAL's default is 5.)
+    int clusters = 4;
+    /// Graph-cut smoothing λ of the segmentation. Range [0, 1]. CGAL's default 0.26 leaves
+    /// spot_low_resolution.obj as one piece; 0.1 separates legs, ears and horns on it and the
+    /// fingers of hand_closed.obj.
+    double smoothing = 0.1;
     /// In auto mode, pieces below this fraction of the total area are merged into the
     /// neighbour they share the longest boundary with. Range [0, 0.5].
     double min_area = 0.02;
