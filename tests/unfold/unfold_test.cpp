@@ -86,3 +86,47 @@ TEST(Unfold, CappedCylinderSideIsCutOpen) {
 
 }  // namespace
 }  // namespace papercraft
+
+namespace papercraft {
+namespace {
+
+// A unit square whose two seam pieces meet at a corner with a small overshoot: the end of the
+// first piece runs past the corner and the second starts behind it, so the outline crosses
+// itself in a tiny loop there (what a branch point a little off the seams' curves gives).
+FlatPart overshooting_square() {
+    FlatPart fp;
+    fp.loops = {{Vec2(0, 0), Vec2(1, 0), Vec2(1.0, 0.5), Vec2(1.0, 1.03), Vec2(1.03, 1.0),
+                 Vec2(0.5, 1.0), Vec2(0, 1)}};
+    // Piece 0: points 0..4 (up the right side past the corner), piece 1: points 4..0 (back
+    // along the top from beyond the corner, round to the start).
+    fp.pieces = {{.seam = 0, .loop = 0, .begin = 0, .count = 5},
+                 {.seam = 1, .loop = 0, .begin = 4, .count = 4}};
+    return fp;
+}
+
+TEST(Unfold, LocalCrossingAtABranchPointIsCutOut) {
+    FlatPart fp = overshooting_square();
+    ASSERT_TRUE(polygons_self_intersect(fp.loops));
+    EXPECT_EQ(remove_local_crossings(fp), 1);
+    EXPECT_FALSE(polygons_self_intersect(fp.loops));
+    EXPECT_NEAR(std::abs(signed_area(fp.loops[0])), 1.0, 1e-12);
+    EXPECT_EQ(fp.loops[0].size(), 6u);
+    // The pieces still cover the loop in order, each with its own points.
+    const int n = static_cast<int>(fp.loops[0].size());
+    ASSERT_EQ(fp.pieces.size(), 2u);
+    EXPECT_EQ(fp.pieces[0].begin, 0);
+    EXPECT_EQ((fp.pieces[0].begin + fp.pieces[0].count - 1) % n, fp.pieces[1].begin);
+    EXPECT_EQ((fp.pieces[1].begin + fp.pieces[1].count - 1) % n, fp.pieces[0].begin);
+}
+
+TEST(Unfold, LargeSelfOverlapIsLeftAndReported) {
+    // A bow tie: the two halves are half of the loop each, not a local loop.
+    FlatPart fp;
+    fp.loops = {{Vec2(0, 0), Vec2(1, 1), Vec2(1, 0), Vec2(0, 1)}};
+    fp.pieces = {{.seam = 0, .loop = 0, .begin = 0, .count = 5}};
+    EXPECT_EQ(remove_local_crossings(fp), 0);
+    EXPECT_TRUE(polygons_self_intersect(fp.loops));
+}
+
+}  // namespace
+}  // namespace papercraft

@@ -350,10 +350,16 @@ RunResult run_pipeline(const PipelineOptions& options) {
         report.timings_s.emplace_back("metric", metro_clock.seconds());
     }
     report.metrics["seam_mismatch_max"] = unfolded.seam_mismatch_max;
+    for (size_t i = 0; i < unfolded.parts.size() && i < report.parts.size(); ++i) {
+        report.parts[i]["unrolls_onto_itself"] = unfolded.parts[i].overlaps;
+        report.parts[i]["ring_cut"] = unfolded.parts[i].ring_cut;
+    }
     report.metrics["overlaps_in_parts"] = unfolded.overlapping_parts;
     report.metrics["ring_cuts"] = unfolded.ring_cuts;
     report.metrics["unprinted_parts"] = unfolded.empty_parts;
     report.metrics["model_edge_change_max"] = unfolded.model.max_edge_change;
+    report.metrics["model_edge_change_max_off_apex"] = unfolded.model.max_edge_change_off_apex;
+    report.metrics["local_crossings_removed"] = unfolded.local_crossings_removed;
     for (size_t i = 0; i < report.seams.size(); ++i)
         report.seams[i]["flat_length_abs"] = {unfolded.seam_lengths[i][0], unfolded.seam_lengths[i][1]};
 

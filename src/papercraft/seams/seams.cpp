@@ -27,6 +27,12 @@
 
 namespace papercraft {
 
+namespace {
+// How far a seam point may move from its mesh vertex, in units of the larger of its two parts'
+// largest vertex errors (the distance a boundary vertex can be from either surface).
+constexpr double kSeamReach = 1.5;
+}  // namespace
+
 void SeamOptions::validate() const {
     auto fail = [](const std::string& m) { throw InvalidOptionError(m); };
     if (!(spacing > 0.0 && spacing <= 0.1)) fail("seam spacing must be in (0, 0.1]");
@@ -298,6 +304,14 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
         };
         // A border seam is the mesh border projected onto its one surface (DESIGN §7): its
         // corners are the border's, so it is neither smoothed nor resampled.
+        // Points stay within `reach` of their mesh vertex: where the two surfaces are nearly
+        // tangent or miss each other there, alternating projections would carry the curve far
+        // from the boundary and back (a spike in the printed outline).
+        const double reach =
+            B ? kSeamReach * std::max({seg.parts[s.part_a].max_error, seg.parts[s.part_b].max_error,
+                                       options.spacing * L})
+              : 0.0;
+        const std::vector<Vec3> anchor = pts;
         const int rounds = B ? options.smoothing_rounds : 0;
         for (int round = 0; round < rounds; ++round) {
             double moved = 0.0;
@@ -307,7 +321,9 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
             for (size_t k = first; k < last; ++k) {
                 const Vec3& prev = s.closed && k == 0 ? proj[n - 2] : proj[k - 1];
                 const Vec3& next = proj[k + 1];
-                const Vec3 x = (prev + proj[k] + next) / 3.0;
+                Vec3 x = (prev + proj[k] + next) / 3.0;
+                const Vec3 away = x - anchor[k];
+                if (away.norm() > reach) x = anchor[k] + away * (reach / away.norm());
                 moved = std::max(moved, (x - pts[k]).norm());
                 pts[k] = x;
             }

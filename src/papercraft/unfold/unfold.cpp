@@ -19,6 +19,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <numbers>
 
 #include "papercraft/core/error.hpp"
@@ -220,7 +221,16 @@ void append_loop(FlatPart& fp, const std::vector<Piece2>& pieces) {
 
 }  // namespace
 
-bool polygons_self_intersect(const std::vector<std::vector<Vec2>>& loops) {
+namespace {
+
+// Two non-adjacent edges that cross: edge `i` (points i, i+1) of loop `loop_i` and edge `j` of
+// loop `loop_j`.
+struct Crossing {
+    int loop_i, i, loop_j, j;
+};
+
+// The first crossing a sweep over x finds, if any.
+std::optional<Crossing> find_crossing(const std::vector<std::vector<Vec2>>& loops) {
     struct Seg {
         Vec2 a, b;
         int loop, index, n;
@@ -231,7 +241,6 @@ bool polygons_self_intersect(const std::vector<std::vector<Vec2>>& loops) {
         for (int i = 0; i < n; ++i)
             segs.push_back({loops[l][i], loops[l][(i + 1) % n], static_cast<int>(l), i, n});
     }
-    // Sweep over x: sort by min x, test against active segments.
     std::vector<int> order(segs.size());
     for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
     std::sort(order.begin(), order.end(), [&](int x, int y) {
@@ -250,11 +259,89 @@ bool polygons_self_intersect(const std::vector<std::vector<Vec2>>& loops) {
                 const int d = std::abs(s.index - t.index);
                 if (d <= 1 || d == s.n - 1) continue;  // adjacent edges share a vertex
             }
-            if (segments_intersect(s.a, s.b, t.a, t.b)) return true;
+            if (segments_intersect(s.a, s.b, t.a, t.b))
+                return Crossing{s.loop, std::min(s.index, t.index), t.loop, std::max(s.index, t.index)};
         }
         active.push_back(i);
     }
-    return false;
+    return std::nullopt;
+}
+
+}  // namespace
+
+int remove_local_crossings(FlatPart& fp) {
+    int removed = 0;
+    for (int pass = 0; pass < 256; ++pass) {
+        const std::optional<Crossing> c = find_crossing(fp.loops);
+        if (!c || c->loop_i != c->loop_j) break;
+        std::vector<Vec2>& loop = fp.loops[c->loop_i];
+        const int n = static_cast<int>(loop.size());
+        // The run of points cut out: i+1 … j, or (the other way round) j+1 … i, modulo n.
+        const int inner = c->j - c->i;
+        const bool forward = inner <= n - inner;
+        const int first = forward ? c->i + 1 : c->j + 1;
+        const int count = forward ? inner : n - inner;
+        if (count > std::max(8, n / 4)) break;
+        const Vec2 &p1 = loop[c->i], &p2 = loop[(c->i + 1) % n];
+        const Vec2 &q1 = loop[c->j], &q2 = loop[(c->j + 1) % n];
+        const Vec2 d = p2 - p1, e = q2 - q1;
+        const double t = cross2(q1 - p1, e) / cross2(d, e);
+        const Vec2 x = p1 + t * d;
+        std::vector<Vec2> cut = {x};
+        for (int k = 0; k < count; ++k) cut.push_back(loop[(first + k) % n]);
+        if (std::abs(signed_area(cut)) > 0.02 * std::abs(signed_area(loop))) break;
+        // Owner piece of every point of this loop (each piece owns its points but its last,
+        // which is the next piece's first).
+        std::vector<int> owner(n, -1);
+        for (size_t pc = 0; pc < fp.pieces.size(); ++pc) {
+            const FlatSeamPiece& piece = fp.pieces[pc];
+            if (piece.loop != c->loop_i) continue;
+            for (int k = 0; k + 1 < piece.count; ++k) owner[(piece.begin + k) % n] = static_cast<int>(pc);
+        }
+        std::vector<char> drop(n, 0);
+        for (int k = 0; k < count; ++k) drop[(first + k) % n] = 1;
+        std::vector<int> kept(fp.pieces.size(), 0);
+        for (int k = 0; k < n; ++k)
+            if (!drop[k] && owner[k] >= 0) ++kept[owner[k]];
+        bool piece_lost = false;
+        for (size_t pc = 0; pc < fp.pieces.size(); ++pc)
+            piece_lost |= fp.pieces[pc].loop == c->loop_i && kept[pc] == 0;
+        if (piece_lost) break;
+        // The crossing point takes the place of the first dropped point, with its owner.
+        std::vector<Vec2> pts;
+        std::vector<int> own;
+        for (int k = 0; k < n; ++k) {
+            if (k == first % n) {
+                pts.push_back(x);
+                own.push_back(owner[k]);
+            }
+            if (drop[k]) continue;
+            pts.push_back(loop[k]);
+            own.push_back(owner[k]);
+        }
+        // Rebuild the pieces of this loop from their owned runs (runs are contiguous and in
+        // loop order; the one that wraps round the end starts late).
+        for (size_t pc = 0; pc < fp.pieces.size(); ++pc) {
+            FlatSeamPiece& piece = fp.pieces[pc];
+            if (piece.loop != c->loop_i) continue;
+            const int m = static_cast<int>(pts.size());
+            int begin = -1, cnt = 0;
+            for (int k = 0; k < m; ++k) {
+                if (own[k] != static_cast<int>(pc)) continue;
+                ++cnt;
+                if (own[(k + m - 1) % m] != static_cast<int>(pc)) begin = k;
+            }
+            piece.begin = begin;
+            piece.count = cnt + 1;
+        }
+        loop = std::move(pts);
+        ++removed;
+    }
+    return removed;
+}
+
+bool polygons_self_intersect(const std::vector<std::vector<Vec2>>& loops) {
+    return find_crossing(loops).has_value();
 }
 
 UnfoldResult unfold(const TriMesh& mesh, const Segmentation& seg, const SeamGraph& graph,
@@ -418,7 +505,10 @@ UnfoldResult unfold(const TriMesh& mesh, const Segmentation& seg, const SeamGrap
             fp.area = signed_area(fp.loops[0]);
             for (size_t l = 1; l < fp.loops.size(); ++l) fp.area += signed_area(fp.loops[l]);
         }
-        if (!fp.overlaps) fp.overlaps = polygons_self_intersect(fp.loops);
+        if (!fp.overlaps) {
+            result.local_crossings_removed += remove_local_crossings(fp);
+            fp.overlaps = polygons_self_intersect(fp.loops);
+        }
         const bool counted_overlap = fp.overlaps;
         if (counted_overlap) ++result.overlapping_parts;
 
@@ -486,7 +576,13 @@ UnfoldResult unfold(const TriMesh& mesh, const Segmentation& seg, const SeamGrap
             for (int i = 0; i < 3; ++i) {
                 const Vec2& a = tri.vertices[t[i]];
                 const Vec2& b = tri.vertices[t[(i + 1) % 3]];
-                result.model.max_edge_change = std::max(result.model.max_edge_change, change(a, b));
+                const double ch = change(a, b);
+                result.model.max_edge_change = std::max(result.model.max_edge_change, ch);
+                const bool at_apex =
+                    grading && std::min((a - grading->apex).norm(), (b - grading->apex).norm()) <
+                                   2.0 * grading->min_radius;
+                if (!at_apex)
+                    result.model.max_edge_change_off_apex = std::max(result.model.max_edge_change_off_apex, ch);
             }
         }
         result.parts.push_back(std::move(fp));

@@ -60,6 +60,10 @@ struct PaperModel {
     std::vector<int> face_part;
     /// Largest relative difference between a 3D edge length and its flat length.
     double max_edge_change = 0.0;
+    /// The same over edges farther than 2·min_edge·L from a cone's apex (within it the fan of
+    /// triangles round the apex cannot follow the surface's curvature, which grows without
+    /// bound there).
+    double max_edge_change_off_apex = 0.0;
     /// Flat triangles (2D) with the same indices as mesh.F, for the layout.
     std::vector<Vec2> flat_vertices;
 };
@@ -71,6 +75,9 @@ struct UnfoldResult {
     std::vector<std::array<double, 2>> seam_lengths;
     double seam_mismatch_max = 0.0;  ///< largest |l_a − l_b| / max(l_a, l_b)
     int overlapping_parts = 0;
+    /// Small loops cut out of flat outlines where they crossed themselves locally (at branch
+    /// points, short zigzags of a seam); see unfold.cpp.
+    int local_crossings_removed = 0;
     int empty_parts = 0;  ///< parts whose outline collapsed (no loop of three points): not printed
     int ring_cuts = 0;
     double seconds = 0.0;
@@ -79,6 +86,14 @@ struct UnfoldResult {
 /// Develops every part. Throws InvalidOptionError.
 UnfoldResult unfold(const TriMesh& mesh, const Segmentation& segmentation, const SeamGraph& seams,
                     const UnfoldOptions& options = {});
+
+/// Removes small loops where a flat outline crosses itself locally: typically at a branch point,
+/// where the seams of a part meet at a point a little off their curves, or at a short zigzag of
+/// a seam. Edges i and j of one loop cross; the shorter way round between them (at most a
+/// quarter of the loop's points, or 8, and 2 % of its area) is replaced by their crossing point, and
+/// the pieces are renumbered. Stops at the first crossing it may not remove (two loops, a long
+/// or large way round, or a piece that would lose all its points). Returns the loops removed.
+int remove_local_crossings(FlatPart& part);
 
 /// Signed area of a closed polygon (no repeated last point); positive counter-clockwise.
 double signed_area(const std::vector<Vec2>& polygon);
