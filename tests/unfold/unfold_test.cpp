@@ -119,6 +119,17 @@ TEST(Unfold, LocalCrossingAtABranchPointIsCutOut) {
     EXPECT_EQ((fp.pieces[1].begin + fp.pieces[1].count - 1) % n, fp.pieces[0].begin);
 }
 
+TEST(Unfold, LocalCrossingInALoopOfOneSeamIsCutOut) {
+    // A hole whose one closed seam zigzags: the piece is the whole loop before and after.
+    FlatPart fp = overshooting_square();
+    fp.pieces = {{.seam = 3, .loop = 0, .begin = 0, .count = 8}};
+    EXPECT_EQ(remove_local_crossings(fp), 1);
+    EXPECT_FALSE(polygons_self_intersect(fp.loops));
+    ASSERT_EQ(fp.pieces.size(), 1u);
+    EXPECT_EQ(fp.pieces[0].begin, 0);
+    EXPECT_EQ(fp.pieces[0].count, static_cast<int>(fp.loops[0].size()) + 1);
+}
+
 TEST(Unfold, LargeSelfOverlapIsLeftAndReported) {
     // A bow tie: the two halves are half of the loop each, not a local loop.
     FlatPart fp;

@@ -320,20 +320,32 @@ int remove_local_crossings(FlatPart& fp) {
             own.push_back(owner[k]);
         }
         // Rebuild the pieces of this loop from their owned runs (runs are contiguous and in
-        // loop order; the one that wraps round the end starts late).
-        for (size_t pc = 0; pc < fp.pieces.size(); ++pc) {
-            FlatSeamPiece& piece = fp.pieces[pc];
+        // loop order; the one that wraps round the end starts late; a piece that is the whole
+        // loop starts at 0). The result must tile the loop, else the removal is not made.
+        std::vector<FlatSeamPiece> pieces = fp.pieces;
+        const int m = static_cast<int>(pts.size());
+        int covered = 0;
+        for (size_t pc = 0; pc < pieces.size(); ++pc) {
+            FlatSeamPiece& piece = pieces[pc];
             if (piece.loop != c->loop_i) continue;
-            const int m = static_cast<int>(pts.size());
             int begin = -1, cnt = 0;
             for (int k = 0; k < m; ++k) {
                 if (own[k] != static_cast<int>(pc)) continue;
                 ++cnt;
                 if (own[(k + m - 1) % m] != static_cast<int>(pc)) begin = k;
             }
-            piece.begin = begin;
+            piece.begin = begin < 0 ? 0 : begin;
             piece.count = cnt + 1;
+            covered += cnt;
         }
+        bool tiles = covered == m;
+        for (const FlatSeamPiece& piece : pieces)
+            if (piece.loop == c->loop_i)
+                tiles &= own[piece.begin] == own[(piece.begin + piece.count - 2) % m] &&
+                         (piece.count - 1 == m || own[(piece.begin + piece.count - 1) % m] !=
+                                                      own[piece.begin]);
+        if (!tiles) break;
+        fp.pieces = std::move(pieces);
         loop = std::move(pts);
         ++removed;
     }
