@@ -48,12 +48,18 @@ papercraft_add_test(layout_test
   DEPS papercraft::layout)
 
 papercraft_add_test(render_test
-  SOURCES render/pages_test.cpp
+  SOURCES render/pages_test.cpp render/guide_test.cpp
   DEPS papercraft::render nlohmann_json::nlohmann_json)
 
 # A sample kit for looking at the pages and timing the layout (not a test).
 add_executable(kit_demo render/kit_demo.cpp)
 target_link_libraries(kit_demo PRIVATE papercraft::render papercraft_test_support papercraft_warnings)
+
+papercraft_add_test(assembly_test SOURCES assembly/assembly_test.cpp DEPS papercraft::assembly)
+
+# A generated shape as OBJ, for running the program on it (not a test).
+add_executable(write_shape support/write_shape.cpp)
+target_link_libraries(write_shape PRIVATE papercraft_test_support papercraft_warnings)
 
 # The adapter from UnfoldResult/SeamGraph: needs the unfold library (io and surface merged).
 papercraft_add_test(layout_unfold_test

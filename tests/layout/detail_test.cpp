@@ -120,7 +120,7 @@ TEST(Labels, EdgeLabelsSitInsideAlongTheirEdgeAndReadUpright) {
     const Loop& l = sq[0];
     for (int k = 0; k < 4; ++k)
         req.push_back({{l[k], l[(k + 1) % 4]}, {"\u2192" + std::to_string(k) + " s1"}});
-    const PartLabels pl = place_labels(sq, "7", req, {});
+    const PartLabels pl = place_labels(sq, "7", "", req, {});
     ASSERT_TRUE(pl.has_part_label);
     const Region inner(offset(sq, -0.3));
     for (int k = 0; k < 4; ++k) {
@@ -147,9 +147,31 @@ TEST(Labels, EdgeLabelsSitInsideAlongTheirEdgeAndReadUpright) {
             EXPECT_EQ(intersection_area({boxes[i]}, {boxes[j]}), 0.0);
 }
 
+TEST(Labels, StepLineSitsUnderThePartNumberInsideThePart) {
+    const Loops sq = {rect(0, 0, 40, 40)};
+    const PartLabels pl = place_labels(sq, "7", "step 3", {}, {});
+    ASSERT_TRUE(pl.has_part_label);
+    ASSERT_TRUE(pl.has_step_label);
+    EXPECT_EQ(pl.step_label.text, "step 3");
+    EXPECT_EQ(pl.shrunk, 0);
+    // Under the number (y up), smaller, not overlapping it, inside the part.
+    EXPECT_LT(pl.step_label.center.y(), pl.part_label.center.y());
+    EXPECT_LT(pl.step_label.size_mm, pl.part_label.size_mm);
+    EXPECT_GE(pl.step_label.size_mm, 0.45 * pl.part_label.size_mm - 1e-12);
+    const auto a = pl.part_label.corners(), b = pl.step_label.corners();
+    EXPECT_EQ(intersection_area({Loop(a.begin(), a.end())}, {Loop(b.begin(), b.end())}), 0.0);
+    EXPECT_EQ(Region(offset(sq, -0.3)).area_outside({Loop(b.begin(), b.end())}), 0.0);
+    // A sliver too thin for two lines keeps the number and drops the step, counted as shrunk.
+    const Loops thin = {rect(0, 0, 40, 3.2)};
+    const PartLabels t = place_labels(thin, "7", "step 3", {}, {});
+    ASSERT_TRUE(t.has_part_label);
+    EXPECT_FALSE(t.has_step_label);
+    EXPECT_EQ(t.shrunk, 1);
+}
+
 TEST(Labels, TooShortEdgeIsSkipped) {
     const Loops sq = {rect(0, 0, 40, 40)};
-    const PartLabels pl = place_labels(sq, "1", {{{{0, 0}, {2, 0}}, {"\u219299 s999"}}}, {});
+    const PartLabels pl = place_labels(sq, "1", "", {{{{0, 0}, {2, 0}}, {"\u219299 s999"}}}, {});
     EXPECT_EQ(pl.edge_labels[0].size_mm, 0.0);
 }
 

@@ -74,12 +74,16 @@ void expect_valid(const LayoutInput& in, const LayoutResult& L) {
     const int dropped_seams =
         static_cast<int>(dropped.size()) - static_cast<int>(dropped.count(-1));
     EXPECT_EQ(with_tab + dropped_seams, glued);
+    EXPECT_EQ(c.seams_without_tab, dropped_seams);
+    EXPECT_LE(c.seam_print_mismatch_max, 1e-3);
+    EXPECT_EQ(L.metrics.seams_without_tab, c.seams_without_tab);
     // Counts agree with what is there.
     int trapezoids = 0;
     for (const PlacedPart& p : L.parts) trapezoids += static_cast<int>(p.tabs.size());
     EXPECT_EQ(trapezoids, L.metrics.tab_pieces);
     int labels = 0;
-    for (const PlacedPart& p : L.parts) labels += static_cast<int>(p.labels.size());
+    for (const PlacedPart& p : L.parts)
+        for (const Label& l : p.labels) labels += l.kind != LabelKind::Step;  // with its number
     EXPECT_EQ(labels, L.metrics.labels_placed);
     EXPECT_GT(L.metrics.paper_used, 0.0);
     EXPECT_LE(L.metrics.paper_used, 1.0);
@@ -343,6 +347,36 @@ TEST(Layout, LampAndIcosahedronKit) {
                 EXPECT_TRUE(c > 0.05 || (std::abs(c) <= 0.05 && s < 0.0)) << l.text;
             }
     }
+}
+
+TEST(Layout, StepNumbersGoUnderThePartNumbers) {
+    LayoutInput in = test::lamp_kit();
+    test::append_input(in, test::icosahedron_net(0.6));
+    for (size_t k = 0; k < in.parts.size(); ++k) in.parts[k].step = static_cast<int>(k) + 1;
+    const LayoutResult L = lay_out(in, options(60.0));
+    expect_valid(in, L);
+    int steps = 0;
+    for (size_t k = 0; k < L.parts.size(); ++k) {
+        const PlacedPart& p = L.parts[k];
+        ASSERT_GE(p.labels.size(), 2u);
+        ASSERT_EQ(p.labels[0].kind, LabelKind::Part);
+        if (p.labels[1].kind != LabelKind::Step) continue;
+        ++steps;
+        EXPECT_EQ(p.labels[1].text, "step " + std::to_string(k + 1));
+        // Under the number on the page (y down), horizontal.
+        EXPECT_GT(p.labels[1].center.y(), p.labels[0].center.y());
+        EXPECT_EQ(p.labels[1].angle, 0.0);
+    }
+    // At 60 mm per unit every part of this kit has room for both lines.
+    EXPECT_EQ(steps, static_cast<int>(L.parts.size()));
+    // Without steps there are no step labels and the same number of labels placed.
+    LayoutInput plain = in;
+    for (FlatOutline& p : plain.parts) p.step = 0;
+    const LayoutResult P = lay_out(plain, options(60.0));
+    for (const PlacedPart& p : P.parts)
+        for (const Label& l : p.labels) EXPECT_NE(l.kind, LabelKind::Step);
+    EXPECT_EQ(P.metrics.labels_placed + P.metrics.labels_skipped,
+              L.metrics.labels_placed + L.metrics.labels_skipped);
 }
 
 TEST(Layout, JigsawWavySeams) {

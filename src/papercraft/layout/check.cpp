@@ -2,6 +2,7 @@
 // writers print, with exact polygon intersections on Clipper's 1 µm grid (an area > 0 counts).
 // It trusts nothing the packer or the tab builder decided.
 #include <algorithm>
+#include <map>
 #include <sstream>
 
 #include "papercraft/layout/detail/polygon.hpp"
@@ -114,6 +115,32 @@ LayoutCheck check_layout(const LayoutResult& L) {
                 }
             }
         }
+    }
+    // Seams: both printed edges measured again from the placed parts' edge polylines (a seam
+    // split by a ring cut is two pieces on its part, summed), and a tab on one of them.
+    std::map<std::pair<int, int>, double> printed;  // (seam, part id) → length
+    for (const PlacedPart& p : L.parts)
+        for (const PlacedEdge& e : p.edges) {
+            if (e.seam < 0) continue;
+            double& l = printed[{e.seam, p.id}];
+            for (size_t k = 1; k < e.points.size(); ++k) l += (e.points[k] - e.points[k - 1]).norm();
+        }
+    for (const SeamEdges& s : L.seams) {
+        if (s.part_b < 0 || s.part_b == s.part_a) continue;
+        const auto ia = printed.find({s.id, s.part_a}), ib = printed.find({s.id, s.part_b});
+        if (ia == printed.end() || ib == printed.end()) continue;  // a part not printed
+        const double la = ia->second, lb = ib->second;
+        const double top = std::max(la, lb);
+        const double rel = top > 0.0 ? std::abs(la - lb) / top : 0.0;
+        if (rel > out.seam_print_mismatch_max) out.seam_print_mismatch_max = rel;
+        if (rel > 1e-3) {
+            std::ostringstream m;
+            m << "seam " << s.id << " is " << la << " mm on part " << s.part_a << " but " << lb
+              << " mm on part " << s.part_b;
+            problem(m.str());
+        }
+        // Not a problem line: a dropped tab is reported with its reason in tab_issues.
+        if (s.tab_part < 0) ++out.seams_without_tab;
     }
     return out;
 }

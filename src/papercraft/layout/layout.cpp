@@ -100,6 +100,7 @@ void check_input(const LayoutInput& in) {
     for (const FlatOutline& p : in.parts) {
         const std::string name = "part " + std::to_string(p.id);
         if (p.id < 0) bad("negative part id");
+        if (p.step < 0) bad(name + " has a negative step");
         if (!ids.insert(p.id).second) bad("duplicate part id " + std::to_string(p.id));
         if (p.loops.empty() || p.loops[0].size() < 3) bad(name + " has no outline");
         for (const Loop& l : p.loops) {
@@ -501,7 +502,10 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
             requests.push_back(std::move(r));
             request_piece.push_back(static_cast<int>(k));
         }
-        const PartLabels labels = place_labels(sheet, std::to_string(part.id), requests, lp);
+        const PartLabels labels =
+            place_labels(sheet, std::to_string(part.id),
+                         part.step > 0 ? "step " + std::to_string(part.step) : std::string(),
+                         requests, lp);
         labels_shrunk += labels.shrunk;
         auto emit = [&](LabelKind kind, int seam, const TextBox& b) {
             Label L;
@@ -522,6 +526,7 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         };
         if (labels.has_part_label) {
             emit(LabelKind::Part, -1, labels.part_label);
+            if (labels.has_step_label) emit(LabelKind::Step, -1, labels.step_label);
             ++labels_placed;
         } else {
             ++labels_skipped;
@@ -640,6 +645,8 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
     const LayoutCheck check = check_layout(res);
     m.overlaps = check.overlaps + check.labels_outside;
     m.outside_margins = check.outside_margins;
+    m.seam_print_mismatch_max = check.seam_print_mismatch_max;
+    m.seams_without_tab = check.seams_without_tab;
     report_progress(o.progress, "layout", 1.0);
     res.seconds = clock.seconds();
     return res;

@@ -47,6 +47,8 @@ struct FlatOutline {
     std::vector<std::vector<Vec2>> loops;
     /// The pieces covering every loop, in loop order.
     std::vector<OutlinePiece> pieces;
+    /// Assembly step (1-based), printed as "step N" under the part number; 0 = none.
+    int step = 0;
 };
 
 /// A seam of the seam graph (only its parts matter here).
@@ -130,6 +132,7 @@ enum class LayoutStatus {
 enum class LabelKind {
     Part,  ///< the part number, inside the part
     Seam,  ///< along an edge: the neighbour's number and the seam id, e.g. "→12 s34"
+    Step,  ///< under the part number: its assembly step, e.g. "step 5"
 };
 
 /// A text on the page. Its box is the text's cap-height box with a small padding.
@@ -172,7 +175,8 @@ struct PlacedPart {
     /// Loops in page mm: outer first, then holes (same order and points as the input).
     std::vector<std::vector<Vec2>> loops;
     std::vector<Tab> tabs;
-    std::vector<Label> labels;      ///< the part number first (if placed), then seam labels
+    /// The part number first (if placed), then its step (if any and placed), then seam labels.
+    std::vector<Label> labels;
     std::vector<PlacedEdge> edges;  ///< one per outline piece, same order
     /// Closed cut contours (page mm): each loop with its tabs' outer edges spliced in.
     std::vector<std::vector<Vec2>> cut_contours;
@@ -211,6 +215,9 @@ struct LayoutMetrics {
     int labels_skipped = 0;   ///< part numbers or seam labels that found no room
     int labels_shrunk = 0;    ///< placed below their nominal size or without the seam id
     int outside_margins = 0;  ///< items not inside the printable area (check_layout)
+    /// Largest |l_a − l_b| / max(l_a, l_b) of a seam's two printed edges (check_layout).
+    double seam_print_mismatch_max = 0.0;
+    int seams_without_tab = 0;  ///< seams between two placed parts with no tab (check_layout)
 };
 
 struct LayoutResult {
@@ -241,6 +248,10 @@ struct LayoutCheck {
     int outside_margins = 0;  ///< parts, tabs or labels not inside the printable area (the
                               ///< legend strip excluded)
     int labels_outside = 0;   ///< labels not inside their own part
+    /// Largest relative difference between the printed lengths of a seam's two edges, over the
+    /// seams between two placed parts, measured on the printed polylines.
+    double seam_print_mismatch_max = 0.0;
+    int seams_without_tab = 0;  ///< seams between two placed parts whose tab_part is −1
     std::vector<std::string> problems;  ///< one line per finding (at most 50)
 };
 LayoutCheck check_layout(const LayoutResult& layout);

@@ -16,6 +16,9 @@
 #include "papercraft/layout/from_unfold.hpp"
 #include "papercraft/layout/layout.hpp"
 #include "papercraft/render/pages.hpp"
+#include "papercraft/assembly/assembly.hpp"
+
+#include <map>
 
 #include <tbb/global_control.h>
 #include <tbb/info.h>
@@ -80,6 +83,64 @@ nlohmann::json seams_json(const SeamGraph& graph, double L) {
         });
     }
     return seams;
+}
+
+// The assembly order's input: the printed parts (area and centroid on the input mesh) and the
+// seams between two of them.
+AssemblyInput assembly_input(const TriMesh& mesh, const Segmentation& seg, const SeamGraph& graph,
+                             const UnfoldResult& unfolded) {
+    const size_t np = seg.parts.size();
+    std::vector<char> printed(np, 0);
+    for (const FlatPart& fp : unfolded.parts)
+        if (fp.part >= 0 && static_cast<size_t>(fp.part) < np && !fp.loops.empty())
+            printed[fp.part] = 1;
+    std::vector<Vec3> centroid(np, Vec3::Zero());
+    std::vector<double> area(np, 0.0);
+    for (int f = 0; f < mesh.num_faces(); ++f) {
+        const Face& F = mesh.F[f];
+        const Vec3 &a = mesh.V[F[0]], &b = mesh.V[F[1]], &c = mesh.V[F[2]];
+        const double A = 0.5 * (b - a).cross(c - a).norm();
+        const int p = seg.face_part[f];
+        area[p] += A;
+        centroid[p] += A * (a + b + c) / 3.0;
+    }
+    AssemblyInput in;
+    for (size_t p = 0; p < np; ++p)
+        if (printed[p])
+            in.parts.push_back({.id = static_cast<int>(p),
+                                .area = seg.parts[p].area,
+                                .centroid = area[p] > 0.0 ? Vec3(centroid[p] / area[p])
+                                                          : Vec3::Zero()});
+    for (size_t s = 0; s < graph.seams.size(); ++s) {
+        const Seam& sm = graph.seams[s];
+        if (sm.part_b < 0 || !printed[sm.part_a] || !printed[sm.part_b]) continue;
+        in.seams.push_back({.id = static_cast<int>(s),
+                            .part_a = sm.part_a,
+                            .part_b = sm.part_b,
+                            .length = sm.length});
+    }
+    return in;
+}
+
+nlohmann::json assembly_json(const AssemblyOrder& order) {
+    nlohmann::json steps = nlohmann::json::array();
+    for (const AssemblyStep& st : order.steps)
+        steps.push_back({{"step", st.step},
+                         {"part", st.part},
+                         {"glue_to", st.glue_to},
+                         {"seams", st.seams},
+                         {"glued_length_abs", st.glued_length},
+                         {"starts_piece", st.starts_piece},
+                         {"closes", st.closes}});
+    nlohmann::json order_ids = nlohmann::json::array();
+    for (const AssemblyStep& st : order.steps) order_ids.push_back(st.part);
+    return {{"order", order_ids}, {"pieces", order.pieces}, {"steps", steps}};
+}
+
+std::string paper_display_name(const std::string& name) {
+    if (name == "a4" || name == "a3") return "A" + name.substr(1);
+    if (name == "letter") return "Letter";
+    return name;
 }
 
 }  // namespace
@@ -238,9 +299,18 @@ RunResult run_pipeline(const PipelineOptions& options) {
     for (size_t i = 0; i < report.seams.size(); ++i)
         report.seams[i]["flat_length_abs"] = {unfolded.seam_lengths[i][0], unfolded.seam_lengths[i][1]};
 
+    // The assembly order, printed under every part number.
+    const AssemblyOrder order =
+        plan_assembly(assembly_input(mesh, refined.segmentation, seams.graph, unfolded));
+    report.assembly = assembly_json(order);
+    for (size_t i = 0; i < report.parts.size(); ++i)
+        report.parts[i]["step"] = order.step_of(static_cast<int>(i));
+
     clock = Stopwatch();
+    LayoutInput kit_input = layout_input_from(unfolded, seams.graph);
+    for (FlatOutline& p : kit_input.parts) p.step = order.step_of(p.id);
     const LayoutResult kit = lay_out(
-        layout_input_from(unfolded, seams.graph),
+        kit_input,
         {.scale_mm_per_unit = options.size_mm / L,
          .size_mm = options.size_mm,
          .paper_name = options.paper.name,
@@ -265,6 +335,9 @@ RunResult run_pipeline(const PipelineOptions& options) {
     report.metrics["tabs_dropped"] = kit.metrics.tabs_dropped;
     report.metrics["labels_skipped"] = kit.metrics.labels_skipped;
     report.metrics["outside_margins"] = kit.metrics.outside_margins;
+    report.metrics["seam_print_mismatch_max"] = kit.metrics.seam_print_mismatch_max;
+    report.metrics["seams_without_tab"] = kit.metrics.seams_without_tab;
+    report.metrics["labels_shrunk"] = kit.metrics.labels_shrunk;
     for (size_t i = 0; i < report.seams.size() && i < kit.seams.size(); ++i)
         report.seams[i]["length_mm"] = kit.seams[i].length_mm;
 
@@ -303,7 +376,35 @@ RunResult run_pipeline(const PipelineOptions& options) {
                   [&](std::ostream& os) { write_polylines_obj(os, lines, names); });
     }
     clock = Stopwatch();
-    if (options.formats.count("pdf")) write_pdf(out.staged(stem + ".pdf"), kit);
+    Guide guide;
+    guide.title = stem;
+    guide.model = unfolded.model.mesh;
+    guide.face_part = unfolded.model.face_part;
+    {
+        std::map<int, int> sheet_of;
+        for (const PlacedPart& p : kit.parts) sheet_of[p.id] = p.page + 1;
+        for (const AssemblyStep& st : order.steps)
+            guide.steps.push_back({.step = st.step,
+                                   .part = st.part,
+                                   .sheet = sheet_of.count(st.part) ? sheet_of[st.part] : 0,
+                                   .glue_to = st.glue_to,
+                                   .starts_piece = st.starts_piece,
+                                   .closes = st.closes,
+                                   .ring_cut = unfolded.parts[st.part].ring_cut});
+    }
+    guide.size_mm = options.size_mm;
+    guide.scale_mm_per_unit = options.size_mm / L;
+    guide.paper_name = paper_display_name(options.paper.name);
+    guide.page_width_mm = options.paper.width_mm;
+    guide.page_height_mm = options.paper.height_mm;
+    guide.margin_mm = options.margin_mm;
+    guide.parts = static_cast<int>(kit.parts.size());
+    guide.sheets = kit.metrics.pages;
+    guide.rms_error = report.metrics["rms_error"].get<double>();
+    guide.max_error = report.metrics["hausdorff"].get<double>();
+    guide.instructions_on_back = options.instructions == Instructions::Back;
+    if (options.formats.count("pdf")) write_pdf(out.staged(stem + ".pdf"), kit, {}, &guide);
+    write_guide_png(out.staged(stem + "-guide.png"), guide);
     for (int k = 0; k < pdf_page_count(kit); ++k) {
         if (options.formats.count("svg"))
             write_page_svg(out.staged(page_file_name(stem, k, "svg")), kit, k);

@@ -149,11 +149,19 @@ class CairoCanvas : public Canvas {
 
 }  // namespace
 
-void write_pdf(const std::filesystem::path& path, const LayoutResult& L, const PageStyle& style) {
+void write_pdf(const std::filesystem::path& path, const LayoutResult& L, const PageStyle& style,
+               const Guide* guide) {
     style.validate();
     CairoCanvas canvas(CairoCanvas::Kind::Pdf, path, style.png_dpi);
     const int n = pdf_page_count(L);
-    if (n == 0) {  // an empty kit still gets a (blank) page, so the file is a valid PDF
+    if (guide) {
+        draw_guide(*guide, canvas);
+        if (L.instructions == InstructionSide::Back) {
+            canvas.begin_page(L.page_width_mm, L.page_height_mm);
+            canvas.end_page();
+        }
+    }
+    if (n == 0 && !guide) {  // an empty kit still gets a (blank) page, so the file is a valid PDF
         canvas.begin_page(L.page_width_mm, L.page_height_mm);
         canvas.end_page();
     }
@@ -176,6 +184,12 @@ MeasuredText measure_text(const std::string& utf8, double size_mm) {
     cairo_destroy(cr);
     cairo_surface_destroy(s);
     return {e.x_advance, -e.y_bearing, e.height + e.y_bearing};
+}
+
+void write_guide_png(const std::filesystem::path& path, const Guide& guide, const PageStyle& style) {
+    style.validate();
+    CairoCanvas canvas(CairoCanvas::Kind::Png, path, style.png_dpi);
+    draw_guide(guide, canvas);
 }
 
 void write_page_png(const std::filesystem::path& path, const LayoutResult& L, int pdf_page,

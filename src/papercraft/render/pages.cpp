@@ -101,7 +101,7 @@ void draw_page(const LayoutResult& L, int pdf_page, Canvas& canvas, const PageSt
                     a = upright(std::numbers::pi - a);
                 }
                 canvas.text(Layer::Print, l.text, c, a, l.size_mm,
-                            l.kind == LabelKind::Part ? style.part_number : style.seam_label);
+                            l.kind == LabelKind::Seam ? style.seam_label : style.part_number);
             }
         }
     }
@@ -289,7 +289,9 @@ nlohmann::json layout_to_json(const LayoutResult& L) {
             for (const Tab& t : p.tabs) tabs.push_back(polyline(t.polygon));
             for (const Label& l : p.labels)
                 labels.push_back({{"text", l.text},
-                                  {"kind", l.kind == LabelKind::Part ? "part" : "seam"},
+                                  {"kind", l.kind == LabelKind::Part   ? "part"
+                                           : l.kind == LabelKind::Step ? "step"
+                                                                       : "seam"},
                                   {"seam", l.seam},
                                   {"box", {r3(l.box[0]), r3(l.box[1]), r3(l.box[2]), r3(l.box[3])}},
                                   {"center", point(l.center)},
@@ -336,6 +338,8 @@ nlohmann::json layout_to_json(const LayoutResult& L) {
               {"pdf_pages", pdf_page_count(L)},
               {"overlaps", m.overlaps},
               {"outside_margins", m.outside_margins},
+              {"seam_print_mismatch_max", m.seam_print_mismatch_max},
+              {"seams_without_tab", m.seams_without_tab},
               {"paper_used", r3(m.paper_used)},
               {"tabs", m.tabs},
               {"tab_pieces", m.tab_pieces},

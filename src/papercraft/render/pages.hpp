@@ -18,6 +18,7 @@
 
 #include "papercraft/layout/layout.hpp"
 #include "papercraft/render/canvas.hpp"
+#include "papercraft/render/guide.hpp"
 
 namespace papercraft {
 
@@ -45,9 +46,14 @@ std::string page_file_name(const std::string& stem, int pdf_page, const std::str
 void draw_page(const LayoutResult& layout, int pdf_page, Canvas& canvas,
                const PageStyle& style = {});
 
-/// All pages in one PDF. Throws IoError.
+/// All pages in one PDF, after the assembly guide when `guide` is given (followed by a blank
+/// page with instructions on the back, so that every sheet's front and back stay one leaf).
+/// Throws IoError.
 void write_pdf(const std::filesystem::path& path, const LayoutResult& layout,
-               const PageStyle& style = {});
+               const PageStyle& style = {}, const Guide* guide = nullptr);
+/// The assembly guide as a PNG at style.png_dpi. Throws IoError.
+void write_guide_png(const std::filesystem::path& path, const Guide& guide,
+                     const PageStyle& style = {});
 /// One page as SVG with groups id="print", id="fold", id="cut" (in that drawing order).
 void write_page_svg(std::ostream& out, const LayoutResult& layout, int pdf_page,
                     const PageStyle& style = {});

@@ -44,6 +44,7 @@ nlohmann::json to_json(const RunReport& r) {
         {"preprocess", r.preprocess},
         {"parts", r.parts},
         {"seams", r.seams},
+        {"assembly", r.assembly},
         {"metrics", r.metrics},
         {"timings_s", timings},
         {"skipped_stages", r.skipped_stages},

@@ -40,6 +40,8 @@ struct RunReport {
     nlohmann::json preprocess = nlohmann::json::object();
     nlohmann::json parts = nlohmann::json::array();
     nlohmann::json seams = nlohmann::json::array();
+    /// The gluing order: {order: [part ids], pieces, steps: [{step, part, glue_to, ...}]}.
+    nlohmann::json assembly = nlohmann::json::object();
     nlohmann::json metrics = nlohmann::json::object();
     std::vector<std::pair<std::string, double>> timings_s;  ///< stage name, seconds, in order
     std::vector<std::string> skipped_stages;

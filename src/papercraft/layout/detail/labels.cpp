@@ -50,7 +50,7 @@ Vec2 text_box_size(const std::string& text, double size) {
             (kTextTopEm + kTextBottomEm + 2.0 * kLabelPadEm) * size};
 }
 
-PartLabels place_labels(const Loops& part, const std::string& number,
+PartLabels place_labels(const Loops& part, const std::string& number, const std::string& step,
                         const std::vector<EdgeLabelRequest>& edges, const LabelParams& p) {
     const Region inner(offset(part, -p.inset_mm));
     const double band = p.gap_mm + text_box_size("0", p.seam_size_mm).y() + p.inset_mm;
@@ -67,25 +67,58 @@ PartLabels place_labels(const Loops& part, const std::string& number,
     seam_sizes.push_back(p.seam_min_mm);
     const double fractions[] = {0.5, 0.35, 0.65, 0.2, 0.8};
 
+    // The part number at `size`, and the step line under it (y up) when `with_step`; the pair
+    // is centred on the pole.
+    auto number_boxes = [&](double size, bool with_step) {
+        std::vector<TextBox> boxes(1);
+        TextBox& b = boxes[0];
+        b.text = number;
+        b.size_mm = size;
+        const Vec2 wh = text_box_size(number, size);
+        b.width = wh.x();
+        b.height = wh.y();
+        b.center = pole.center;
+        if (with_step) {
+            TextBox s;
+            s.text = step;
+            s.size_mm = std::max(0.45 * size, p.seam_min_mm);
+            const Vec2 sh = text_box_size(step, s.size_mm);
+            s.width = sh.x();
+            s.height = sh.y();
+            const double h = b.height + s.height;
+            b.center = pole.center + Vec2(0.0, h / 2.0 - b.height / 2.0);
+            s.center = pole.center - Vec2(0.0, h / 2.0 - s.height / 2.0);
+            boxes.push_back(s);
+        }
+        return boxes;
+    };
+
     // One attempt with the part number no larger than part_sizes[first].
     auto attempt = [&](size_t first) {
         PartLabels out;
         out.edge_labels.resize(edges.size());
         Region taken;
-        for (int pass = 0; pass < 2 && !out.has_part_label; ++pass) {
+        // Passes: with the step line inside the band, then inside the inset only; then the
+        // number alone (no room for the step) the same two ways.
+        const int passes = step.empty() ? 2 : 4;
+        for (int pass = 0; pass < passes && !out.has_part_label; ++pass) {
+            const bool with_step = !step.empty() && pass < 2;
+            const Region& room = pass % 2 == 0 ? banded : inner;
             for (size_t k = first; k < part_sizes.size(); ++k) {
-                TextBox b;
-                b.text = number;
-                b.center = pole.center;
-                b.size_mm = part_sizes[k];
-                const Vec2 wh = text_box_size(number, b.size_mm);
-                b.width = wh.x();
-                b.height = wh.y();
-                const Loop loop = box_loop(b);
-                if ((pass == 0 ? banded : inner).area_outside({loop}) > 0.0) continue;
-                out.part_label = b;
+                const std::vector<TextBox> boxes = number_boxes(part_sizes[k], with_step);
+                bool fits = true;
+                for (const TextBox& b : boxes) fits = fits && room.area_outside({box_loop(b)}) <= 0.0;
+                if (!fits) continue;
+                out.part_label = boxes[0];
                 out.has_part_label = true;
-                taken.add({loop});
+                taken.add({box_loop(boxes[0])});
+                if (boxes.size() > 1) {
+                    out.step_label = boxes[1];
+                    out.has_step_label = true;
+                    taken.add({box_loop(boxes[1])});
+                } else if (!step.empty()) {
+                    ++out.shrunk;
+                }
                 break;
             }
         }

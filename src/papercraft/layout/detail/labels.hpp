@@ -43,17 +43,22 @@ struct EdgeLabelRequest {
 struct PartLabels {
     bool has_part_label = false;
     TextBox part_label;
+    /// The assembly step, on a second line under the part number at about half its size.
+    bool has_step_label = false;
+    TextBox step_label;
     /// One per request, in request order; size_mm 0 when no place was found.
     std::vector<TextBox> edge_labels;
     int shrunk = 0;  ///< placed smaller than nominal or with a later (shorter) text variant
 };
 
 /// Places the part number (horizontal, at the pole of inaccessibility, as large as fits up to
-/// part_max_mm while leaving a band for the seam labels) and then one label per edge, just
+/// part_max_mm while leaving a band for the seam labels) with `step` (may be empty) on a line
+/// under it — dropped, and counted in `shrunk`, only when the part has no room for both — and
+/// then one label per edge, just
 /// inside the edge and along it, readable (never upside down), tried at several positions along
 /// the edge and sizes down to seam_min_mm; labels stay `inset_mm` inside the part and never
 /// overlap each other.
-PartLabels place_labels(const Loops& part, const std::string& number,
+PartLabels place_labels(const Loops& part, const std::string& number, const std::string& step,
                         const std::vector<EdgeLabelRequest>& edges, const LabelParams& params);
 
 }  // namespace papercraft::layout_detail
