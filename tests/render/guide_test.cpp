@@ -127,6 +127,29 @@ TEST(Guide, NearerTrianglesAreDrawnLast) {
               fills[0].loops[0][0].x() + fills[0].loops[0][1].x() + fills[0].loops[0][2].x());
 }
 
+// Seams are drawn where they are not behind the surface: a line in front of a square shows, the
+// same line behind it does not, one beside it (off the surface) does.
+TEST(Guide, SeamsBehindTheSurfaceAreHidden) {
+    Guide g;
+    g.views = {{"front", 0.0, 0.0}};
+    g.model.V = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)};
+    g.model.F = {{0, 1, 2}, {0, 2, 3}};
+    g.face_part = {0, 0};
+    auto seams_drawn = [&](double z, double x) {
+        Guide h = g;
+        h.seams = {{Vec3(x, 0.2, z), Vec3(x, 0.5, z), Vec3(x, 0.8, z)}};
+        RecordingCanvas c;
+        const int polylines_before = 2;  // one stroke per triangle
+        const GuideSummary sum = draw_guide(h, c);
+        EXPECT_EQ(static_cast<int>(c.pages[0].polylines.size()), polylines_before + sum.seam_lines_drawn);
+        return sum.seam_lines_drawn;
+    };
+    EXPECT_EQ(seams_drawn(0.0, 0.5), 1);    // on the surface
+    EXPECT_EQ(seams_drawn(0.2, 0.5), 1);    // in front
+    EXPECT_EQ(seams_drawn(-0.5, 0.5), 0);   // behind
+    EXPECT_EQ(seams_drawn(-0.5, 1.3), 1);   // behind the plane but beside the square
+}
+
 TEST(Guide, BottomDiscIsHiddenFromViewsAbove) {
     // The bottom disc (part 0) faces −y; every default view is 25° above the horizon, so none of
     // its triangles is drawn and its number is not written.

@@ -380,6 +380,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
     guide.title = stem;
     guide.model = unfolded.model.mesh;
     guide.face_part = unfolded.model.face_part;
+    for (const Seam& sm : seams.graph.seams) guide.seams.push_back(sm.points);
     {
         std::map<int, int> sheet_of;
         for (const PlacedPart& p : kit.parts) sheet_of[p.id] = p.page + 1;

@@ -11,13 +11,13 @@
 // that is the size of a thumbnail. Shading is Lambert's cosine law with one light from above
 // the camera's left shoulder plus an ambient term, per triangle (flat shading shows the facets
 // of the paper, which is what the builder will hold). Each triangle is also stroked with its own
-// colour, 0.12 mm wide, so that anti-aliasing leaves no light hairlines between triangles; part
-// boundaries (edges used by one triangle of the part) are stroked dark on top.
+// colour, 0.12 mm wide, so that anti-aliasing leaves no light hairlines between triangles.
 //
-// Part numbers: a coarse item buffer (the index of the nearest triangle per cell, filled in
-// drawing order) gives each part's visible cells; the number goes on the visible cell with the
-// most cells of the same part around it, if the part shows at least kMinCells cells and the
-// number does not overlap one already written.
+// A coarse item and depth buffer (per cell the nearest triangle and its depth) serves twice.
+// Seams — the part boundaries, drawn dark over the triangles — are shown where they are not
+// behind the surface. Part numbers: each part's visible cells; the number goes on the cell
+// farthest from the part's visible border (a city-block distance transform), if the part shows
+// at least kMinCells cells and the number does not overlap one already written.
 #include "papercraft/render/guide.hpp"
 
 #include <algorithm>
@@ -39,7 +39,7 @@ namespace {
 
 constexpr int kGrid = 120;      // item-buffer cells across a view
 constexpr int kMinCells = 24;   // visible cells a part needs to get its number
-constexpr int kNeighborhood = 3;
+constexpr double kSeamDepthTolerance = 0.03;  // fraction of the model's bounding radius
 constexpr double kPreviewCellMm = 0.9;  // vertex clustering cell, page mm at preview scale
 
 struct ArrayHash {
@@ -144,7 +144,7 @@ PreviewMesh cluster(const TriMesh& M, const std::vector<int>& face_part, const V
 // One view of the model into the box [x, x + w] × [y, y + h] (page mm). `radius` and `center`
 // fix the scale, the same in every view.
 void draw_view(Canvas& canvas, const TriMesh& M, const std::vector<int>& face_part,
-               const PreviewView& view, double x, double y, double w, double h,
+               const std::vector<std::vector<Vec3>>& seams, const PreviewView& view, double x, double y, double w, double h,
                const Vec3& center, double radius, GuideSummary& sum) {
     const double az = view.azimuth_deg * std::numbers::pi / 180.0;
     const double el = view.elevation_deg * std::numbers::pi / 180.0;
@@ -177,15 +177,10 @@ void draw_view(Canvas& canvas, const TriMesh& M, const std::vector<int>& face_pa
     std::stable_sort(tris.begin(), tris.end(),
                      [&](int a, int b) { return tri_depth[a] < tri_depth[b]; });
 
-    // Edges used once within their part: the part's outline on the model.
-    std::map<std::pair<int, int>, int> uses;
-    for (const Face& F : M.F)
-        for (int k = 0; k < 3; ++k) ++uses[{std::min(F[k], F[(k + 1) % 3]), std::max(F[k], F[(k + 1) % 3])}];
-    const Pen outline{.width_mm = 0.18, .dash_mm = {}, .color = {0.15, 0.15, 0.15}};
-
     const double cell = w / kGrid;
     const int gw = kGrid, gh = std::max(1, static_cast<int>(std::ceil(h / cell)));
     std::vector<int> item(static_cast<size_t>(gw) * gh, -1);
+    std::vector<double> zbuf(item.size(), -1e300);  // depth of the nearest surface per cell
     for (int f : tris) {
         const Face& F = M.F[f];
         const Rgb base = preview_color(face_part[f]);
@@ -193,11 +188,6 @@ void draw_view(Canvas& canvas, const TriMesh& M, const std::vector<int>& face_pa
         const std::vector<Vec2> tri = {P[F[0]], P[F[1]], P[F[2]]};
         canvas.fill(Layer::Print, {tri}, c);
         canvas.polyline(Layer::Print, tri, true, {.width_mm = 0.12, .dash_mm = {}, .color = c});
-        for (int k = 0; k < 3; ++k) {
-            const int a = F[k], b = F[(k + 1) % 3];
-            if (uses[{std::min(a, b), std::max(a, b)}] == 1)
-                canvas.polyline(Layer::Print, {P[a], P[b]}, false, outline);
-        }
         ++sum.triangles_drawn;
         // Item buffer: cells whose centre the triangle covers.
         const double bx0 = std::min({tri[0].x(), tri[1].x(), tri[2].x()}) - x,
@@ -216,9 +206,53 @@ void draw_view(Canvas& canvas, const TriMesh& M, const std::vector<int>& face_pa
                 const Vec2 p(x + (i + 0.5) * cell, y + (j + 0.5) * cell);
                 const double d0 = side(tri[0], tri[1], p), d1 = side(tri[1], tri[2], p),
                              d2 = side(tri[2], tri[0], p);
-                if ((d0 >= 0 && d1 >= 0 && d2 >= 0) || (d0 <= 0 && d1 <= 0 && d2 <= 0))
-                    item[static_cast<size_t>(j) * gw + i] = f;
+                if (!((d0 >= 0 && d1 >= 0 && d2 >= 0) || (d0 <= 0 && d1 <= 0 && d2 <= 0)))
+                    continue;
+                const double area = d0 + d1 + d2;  // barycentric weights d1, d2, d0 over it
+                const double z = area != 0.0 ? (d1 * depth[F[0]] + d2 * depth[F[1]] +
+                                                 d0 * depth[F[2]]) / area
+                                             : tri_depth[f];
+                const size_t cidx = static_cast<size_t>(j) * gw + i;
+                if (z >= zbuf[cidx]) {
+                    item[cidx] = f;
+                    zbuf[cidx] = z;
+                }
             }
+    }
+
+    // Seams (the part boundaries), where they are not behind the surface: a segment is drawn
+    // when its midpoint is within kSeamDepthTolerance·radius of the nearest surface there (or
+    // off the surface, on the silhouette).
+    const Pen seam_pen{.width_mm = 0.2, .dash_mm = {}, .color = {0.1, 0.1, 0.1}};
+    for (const std::vector<Vec3>& line : seams) {
+        std::vector<Vec2> run;
+        auto flush = [&]() {
+            if (run.size() >= 2) {
+                canvas.polyline(Layer::Print, run, false, seam_pen);
+                ++sum.seam_lines_drawn;
+            }
+            run.clear();
+        };
+        for (size_t k = 1; k < line.size(); ++k) {
+            const Vec3 a = line[k - 1] - center, b = line[k] - center;
+            const Vec2 pa = mid + s * Vec2(a.dot(R), -a.dot(U)), pb = mid + s * Vec2(b.dot(R), -b.dot(U));
+            const Vec2 pm = (pa + pb) / 2.0;
+            const double zm = (a + b).dot(E) / 2.0;
+            const int i = static_cast<int>(std::floor((pm.x() - x) / cell));
+            const int j = static_cast<int>(std::floor((pm.y() - y) / cell));
+            bool shown = true;
+            if (i >= 0 && j >= 0 && i < gw && j < gh) {
+                const size_t cidx = static_cast<size_t>(j) * gw + i;
+                shown = item[cidx] < 0 || zm >= zbuf[cidx] - kSeamDepthTolerance * radius;
+            }
+            if (!shown) {
+                flush();
+                continue;
+            }
+            if (run.empty()) run.push_back(pa);
+            run.push_back(pb);
+        }
+        flush();
     }
 
     // Part numbers on the parts.
@@ -229,24 +263,36 @@ void draw_view(Canvas& canvas, const TriMesh& M, const std::vector<int>& face_pa
     std::vector<Box2> taken;
     for (const auto& [part, count] : visible) {
         if (count < kMinCells) continue;
-        int best = -1, best_score = -1;
+        // City-block distance of every cell of the part to the nearest cell not of the part
+        // (two passes); the number goes where it is largest (first in scan order on ties).
+        std::vector<int> dist(item.size(), 0);
+        auto own = [&](int i, int j) {
+            const int f = item[static_cast<size_t>(j) * gw + i];
+            return f >= 0 && face_part[f] == part;
+        };
         for (int j = 0; j < gh; ++j)
             for (int i = 0; i < gw; ++i) {
-                const int f = item[static_cast<size_t>(j) * gw + i];
-                if (f < 0 || face_part[f] != part) continue;
-                int score = 0;
-                for (int dj = -kNeighborhood; dj <= kNeighborhood; ++dj)
-                    for (int di = -kNeighborhood; di <= kNeighborhood; ++di) {
-                        const int ii = i + di, jj = j + dj;
-                        if (ii < 0 || jj < 0 || ii >= gw || jj >= gh) continue;
-                        const int q = item[static_cast<size_t>(jj) * gw + ii];
-                        score += q >= 0 && face_part[q] == part;
-                    }
-                if (score > best_score) {
-                    best_score = score;
+                if (!own(i, j)) continue;
+                const int up = j > 0 ? dist[static_cast<size_t>(j - 1) * gw + i] : 0;
+                const int left = i > 0 ? dist[static_cast<size_t>(j) * gw + i - 1] : 0;
+                dist[static_cast<size_t>(j) * gw + i] = std::min(up, left) + 1;
+            }
+        int best = -1, best_d = 0;
+        for (int j = gh - 1; j >= 0; --j)
+            for (int i = gw - 1; i >= 0; --i) {
+                int& d = dist[static_cast<size_t>(j) * gw + i];
+                if (d == 0) continue;
+                const int down = j + 1 < gh ? dist[static_cast<size_t>(j + 1) * gw + i] : 0;
+                const int right = i + 1 < gw ? dist[static_cast<size_t>(j) * gw + i + 1] : 0;
+                d = std::min(d, std::min(down, right) + 1);
+            }
+        for (int j = 0; j < gh; ++j)
+            for (int i = 0; i < gw; ++i)
+                if (dist[static_cast<size_t>(j) * gw + i] > best_d) {
+                    best_d = dist[static_cast<size_t>(j) * gw + i];
                     best = j * gw + i;
                 }
-            }
+        if (best < 0) continue;
         const std::string text = std::to_string(part);
         const Vec2 c(x + (best % gw + 0.5) * cell, y + (best / gw + 0.5) * cell);
         const double tw = text_width_em(text) * size, th = (kTextTopEm + 0.1) * size;
@@ -359,7 +405,7 @@ GuideSummary draw_guide(const Guide& g, Canvas& canvas) {
         sum.preview_triangles = pm.mesh.num_faces();
         for (size_t k = 0; k < g.views.size(); ++k) {
             const int r = static_cast<int>(k) / cols, c = static_cast<int>(k) % cols;
-            draw_view(canvas, pm.mesh, pm.face_part, g.views[k], m + c * (cw + gap),
+            draw_view(canvas, pm.mesh, pm.face_part, g.seams, g.views[k], m + c * (cw + gap),
                       y + r * (ch + gap), cw, ch, center, radius, sum);
         }
         y += total_h + 2.0;

@@ -37,6 +37,7 @@ struct Guide {
     std::string title;                ///< e.g. the input stem
     TriMesh model;                    ///< the 3D paper model
     std::vector<int> face_part;       ///< per model face: part id, ≥ 0
+    std::vector<std::vector<Vec3>> seams;  ///< seam polylines (model units), drawn as part borders
     std::vector<GuideStep> steps;     ///< in gluing order
     std::vector<PreviewView> views = default_views();
     double size_mm = 0.0;             ///< printed longest side
@@ -56,6 +57,7 @@ struct GuideSummary {
     int preview_triangles = 0;   ///< triangles of the model after clustering for the preview
     int triangles_drawn = 0;     ///< preview triangles filled, over all views
     int numbers_drawn = 0;       ///< part numbers written on the previews, over all views
+    int seam_lines_drawn = 0;    ///< visible seam runs stroked, over all views
     double step_font_mm = 0.0;   ///< font size the step list got
 };
 
