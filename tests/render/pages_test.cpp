@@ -214,6 +214,29 @@ TEST(Pages, SameLayoutSameBytes) {
         pdf_page_count(a));
 }
 
+TEST(Pages, GuideIsTheFirstPdfPageAndKeepsDuplexLeavesTogether) {
+    const fs::path dir = test::temp_dir("pages-guide");
+    Guide g;
+    g.model.V = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
+    g.model.F = {{0, 1, 2}};
+    g.face_part = {0};
+    g.steps = {{.step = 1, .part = 0, .sheet = 1, .glue_to = {}}};
+    auto pages = [&](InstructionSide side) {
+        const LayoutResult L = lay(test::l_prism_net(0.6), 35.0, side);
+        write_pdf(dir / "g.pdf", L, {}, &g);
+        const std::string pdf = read_all(dir / "g.pdf");
+        return std::pair{count(pdf, "/Type /Page\n") + count(pdf, "/Type /Page\r") +
+                             count(pdf, "/Type /Page "),
+                         pdf_page_count(L)};
+    };
+    const auto [front, front_kit] = pages(InstructionSide::Front);
+    EXPECT_EQ(front, 1 + front_kit);
+    const auto [back, back_kit] = pages(InstructionSide::Back);
+    EXPECT_EQ(back, 2 + back_kit);  // the guide and a blank back, then front/back pairs
+    write_guide_png(dir / "g.png", g);
+    EXPECT_EQ(read_all(dir / "g.png").substr(1, 3), "PNG");
+}
+
 TEST(Pages, PngPreview) {
     const fs::path dir = test::temp_dir("pages-png");
     const LayoutResult L = lay(test::cube_net(), 40.0);
