@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -149,6 +150,26 @@ TEST(Cli, RunWritesReportWithDocumentedKeysAndNoTemporaries) {
     EXPECT_TRUE(j["timings_s"].contains("load"));
     EXPECT_TRUE(j["timings_s"].contains("total"));
     EXPECT_GT(j["peak_memory_mb"].get<double>(), 0.0);
+    // The assembly order: every printed part once, each step after the first glued to an earlier
+    // part, parts[].step agreeing; the guide page written beside the PDF.
+    ASSERT_TRUE(j.contains("assembly"));
+    const auto& steps = j["assembly"]["steps"];
+    ASSERT_EQ(steps.size(), j["parts"].size());
+    std::set<int> built;
+    for (size_t k = 0; k < steps.size(); ++k) {
+        const int part = steps[k]["part"].get<int>();
+        EXPECT_EQ(steps[k]["step"].get<int>(), static_cast<int>(k) + 1);
+        EXPECT_EQ(j["parts"][part]["step"].get<int>(), static_cast<int>(k) + 1);
+        EXPECT_EQ(j["assembly"]["order"][k].get<int>(), part);
+        if (k > 0 && !steps[k]["starts_piece"].get<bool>()) {
+            bool glued = false;
+            for (const auto& q : steps[k]["glue_to"]) glued = glued || built.count(q.get<int>());
+            EXPECT_TRUE(glued) << "step " << k + 1;
+        }
+        built.insert(part);
+    }
+    EXPECT_TRUE(fs::exists(out / "t-guide.png"));
+    EXPECT_EQ(j["metrics"]["seams_without_tab"].get<int>(), 0);
     for (const auto& e : fs::directory_iterator(out))
         EXPECT_EQ(e.path().filename().string().rfind(".papercraft-tmp", 0), std::string::npos)
             << e.path();
