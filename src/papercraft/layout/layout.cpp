@@ -451,7 +451,36 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
     report_progress(o.progress, "layout", 0.4);
 
     // 4. Packing.
-    const std::vector<Placement> places = pack(items, pp);
+    // First fit decreasing; then, while that leaves more sheets than the shapes' area needs at
+    // full use, up to three repacks that place the parts of the last sheet first (the hardest
+    // to fit, as it turned out) before the rest by area, keeping the packing with the fewest
+    // sheets (the first on ties). A fixed sequence: deterministic.
+    auto sheets = [](const std::vector<Placement>& pl) {
+        int n = 0;
+        for (const Placement& x : pl) n = std::max(n, x.page + 1);
+        return n;
+    };
+    double shapes_area = 0.0;
+    for (const PackItem& it : items) shapes_area += region_area(it.shape);
+    const int full_use =
+        std::max(1, static_cast<int>(std::ceil(shapes_area / (pw * ph) - 1e-9)));
+    std::vector<Placement> places = pack(items, pp);
+    {
+        std::vector<Placement> current = places;
+        PackParams q = pp;
+        for (int round = 0; round < 3 && sheets(places) > full_use; ++round) {
+            const int last = sheets(current) - 1;
+            std::vector<int> moved;
+            for (int i = 0; i < np; ++i)
+                if (current[i].page == last &&
+                    std::find(q.first.begin(), q.first.end(), i) == q.first.end())
+                    moved.push_back(i);
+            if (moved.empty()) break;
+            q.first.insert(q.first.end(), moved.begin(), moved.end());
+            current = pack(items, q);
+            if (sheets(current) < sheets(places)) places = current;
+        }
+    }
     report_progress(o.progress, "layout", 0.8);
 
     // 5. Placed parts, labels, page coordinates.

@@ -183,6 +183,19 @@ std::vector<Placement> pack(const std::vector<PackItem>& items, const PackParams
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(),
                      [&](size_t a, size_t b) { return area[a] > area[b]; });
+    if (!p.first.empty()) {
+        std::vector<char> early(items.size(), 0);
+        std::vector<size_t> front;
+        for (int k : p.first) {
+            PAPERCRAFT_ASSERT(k >= 0 && static_cast<size_t>(k) < items.size() && !early[k],
+                              "pack: bad index in PackParams::first");
+            early[k] = 1;
+            front.push_back(static_cast<size_t>(k));
+        }
+        for (size_t k : order)
+            if (!early[k]) front.push_back(k);
+        order = std::move(front);
+    }
 
     std::vector<Placement> out(items.size());
     std::vector<Page> pages;

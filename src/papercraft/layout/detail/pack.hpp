@@ -17,6 +17,9 @@ struct PackParams {
     double gap_mm = 2.0;             ///< shapes on a page end up at least this far apart
     double resolution_mm = 0.5;      ///< raster cell size
     double reserve_bottom_mm = 0.0;  ///< kept free at the bottom of the printable area
+    /// Items placed before all others, in this order (indices into the items); the rest follow
+    /// largest area first.
+    std::vector<int> first;
 };
 
 struct PackItem {
