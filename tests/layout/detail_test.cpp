@@ -175,6 +175,26 @@ TEST(Labels, TooShortEdgeIsSkipped) {
     EXPECT_EQ(pl.edge_labels[0].size_mm, 0.0);
 }
 
+TEST(Pack, ItemsListedFirstArePlacedFirst) {
+    // Two 70 × 35 rectangles fit an 80 × 80 printable area, three do not.
+    std::vector<PackItem> items;
+    for (int k = 0; k < 3; ++k) items.push_back({{rect(0, 0, 70, 35)}, {0.0}});
+    PackParams p{.page_width_mm = 100,
+                 .page_height_mm = 100,
+                 .margin_mm = 10,
+                 .gap_mm = 0,
+                 .resolution_mm = 0.5};
+    const std::vector<Placement> plain = pack(items, p);
+    EXPECT_EQ(plain[0].page, 0);
+    EXPECT_EQ(plain[1].page, 0);
+    EXPECT_EQ(plain[2].page, 1);
+    p.first = {2};
+    const std::vector<Placement> moved = pack(items, p);
+    EXPECT_EQ(moved[2].page, 0);
+    EXPECT_EQ(moved[0].page, 0);
+    EXPECT_EQ(moved[1].page, 1);
+}
+
 TEST(Pack, RectanglesFillPagesInOrder) {
     // 12 rectangles of 60 × 40 on a page with a 180 × 180 printable area and no gap: 3 × 4 fit
     // per page, exactly.
