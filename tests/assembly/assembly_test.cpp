@@ -41,7 +41,8 @@ AssemblyInput input_from(const test::Shape& s) {
                 shared[{std::min(p, q), std::max(p, q)}] += (s.mesh.V[u] - s.mesh.V[v]).norm();
         }
     }
-    for (int p = 0; p < np; ++p) in.parts[p] = {.id = p, .area = area[p], .centroid = c[p] / area[p]};
+    for (int p = 0; p < np; ++p)
+        in.parts[p] = {.id = p, .area = area[p], .centroid = c[p] / area[p]};
     int id = 0;
     for (const auto& [pq, len] : shared)
         in.seams.push_back({.id = id++, .part_a = pq.first, .part_b = pq.second, .length = len});
@@ -176,7 +177,8 @@ TEST(Assembly, SeparatePiecesAreBuiltOneAfterTheOther) {
     AssemblyInput in;
     // Piece A: parts 0-1 (areas 1, 2); piece B: parts 2-3-4 (areas 3, 1, 1), 5 alone (area 0.5).
     const double area[6] = {1, 2, 3, 1, 1, 0.5};
-    for (int p = 0; p < 6; ++p) in.parts.push_back({.id = p, .area = area[p], .centroid = Vec3(p, 0, 0)});
+    for (int p = 0; p < 6; ++p)
+        in.parts.push_back({.id = p, .area = area[p], .centroid = Vec3(p, 0, 0)});
     in.seams = {{.id = 0, .part_a = 0, .part_b = 1, .length = 1},
                 {.id = 1, .part_a = 2, .part_b = 3, .length = 1},
                 {.id = 2, .part_a = 3, .part_b = 4, .length = 1}};

@@ -14,9 +14,8 @@ namespace {
 
 // Standing on its bottom disc, y up (the previews' up).
 test::Shape standing_cylinder() {
-    return test::capped_cylinder(1.0, 3.0, {},
-                                 {.origin = Vec3(0, 0, 0), .axis = Vec3(0, 1, 0),
-                                  .reference = Vec3(1, 0, 0)});
+    return test::capped_cylinder(
+        1.0, 3.0, {}, {.origin = Vec3(0, 0, 0), .axis = Vec3(0, 1, 0), .reference = Vec3(1, 0, 0)});
 }
 
 Guide capped_cylinder_guide() {
@@ -45,7 +44,8 @@ bool has_text(const RecordingCanvas::Page& p, const std::string& t) {
 }
 
 TEST(Guide, StepLinesSayWhatToGlueToWhat) {
-    EXPECT_EQ(step_line({.step = 1, .part = 7, .sheet = 2, .glue_to = {}}), "1. part 7: start here (sheet 2)");
+    EXPECT_EQ(step_line({.step = 1, .part = 7, .sheet = 2, .glue_to = {}}),
+              "1. part 7: start here (sheet 2)");
     EXPECT_EQ(step_line({.step = 5, .part = 7, .sheet = 2, .glue_to = {3, 12}}),
               "5. part 7 \u2192 3, 12 (sheet 2)");
     EXPECT_EQ(step_line({.step = 9, .part = 4, .glue_to = {1, 2, 3, 5, 6}, .closes = true}),
@@ -141,13 +141,14 @@ TEST(Guide, SeamsBehindTheSurfaceAreHidden) {
         RecordingCanvas c;
         const int polylines_before = 2;  // one stroke per triangle
         const GuideSummary sum = draw_guide(h, c);
-        EXPECT_EQ(static_cast<int>(c.pages[0].polylines.size()), polylines_before + sum.seam_lines_drawn);
+        EXPECT_EQ(static_cast<int>(c.pages[0].polylines.size()),
+                  polylines_before + sum.seam_lines_drawn);
         return sum.seam_lines_drawn;
     };
-    EXPECT_EQ(seams_drawn(0.0, 0.5), 1);    // on the surface
-    EXPECT_EQ(seams_drawn(0.2, 0.5), 1);    // in front
-    EXPECT_EQ(seams_drawn(-0.5, 0.5), 0);   // behind
-    EXPECT_EQ(seams_drawn(-0.5, 1.3), 1);   // behind the plane but beside the square
+    EXPECT_EQ(seams_drawn(0.0, 0.5), 1);   // on the surface
+    EXPECT_EQ(seams_drawn(0.2, 0.5), 1);   // in front
+    EXPECT_EQ(seams_drawn(-0.5, 0.5), 0);  // behind
+    EXPECT_EQ(seams_drawn(-0.5, 1.3), 1);  // behind the plane but beside the square
 }
 
 TEST(Guide, BottomDiscIsHiddenFromViewsAbove) {
@@ -186,7 +187,8 @@ TEST(Guide, LongStepListsShrinkAndSayWhereTheRestIs) {
     EXPECT_GT(sum.steps_listed, 100);
     EXPECT_DOUBLE_EQ(sum.step_font_mm, 1.4);
     bool rest = false;
-    for (const auto& t : c.pages[0].texts) rest = rest || t.text.find("see report.json") != std::string::npos;
+    for (const auto& t : c.pages[0].texts)
+        rest = rest || t.text.find("see report.json") != std::string::npos;
     EXPECT_TRUE(rest);
     // Every text stays on the page.
     for (const auto& t : c.pages[0].texts) {
@@ -204,8 +206,9 @@ TEST(Guide, FineMeshesAreClusteredForThePreview) {
     g.model = s.mesh;
     g.face_part.resize(g.model.F.size());
     for (size_t f = 0; f < g.model.F.size(); ++f) {
-        const Vec3 c = (g.model.V[g.model.F[f][0]] + g.model.V[g.model.F[f][1]] +
-                        g.model.V[g.model.F[f][2]]) / 3.0;
+        const Vec3 c =
+            (g.model.V[g.model.F[f][0]] + g.model.V[g.model.F[f][1]] + g.model.V[g.model.F[f][2]]) /
+            3.0;
         g.face_part[f] = c.x() < 0.5 ? 0 : 1;
     }
     RecordingCanvas rc;

@@ -225,9 +225,9 @@ TEST(Pages, GuideIsTheFirstPdfPageAndKeepsDuplexLeavesTogether) {
         const LayoutResult L = lay(test::l_prism_net(0.6), 35.0, side);
         write_pdf(dir / "g.pdf", L, {}, &g);
         const std::string pdf = read_all(dir / "g.pdf");
-        return std::pair{count(pdf, "/Type /Page\n") + count(pdf, "/Type /Page\r") +
-                             count(pdf, "/Type /Page "),
-                         pdf_page_count(L)};
+        return std::pair{
+            count(pdf, "/Type /Page\n") + count(pdf, "/Type /Page\r") + count(pdf, "/Type /Page "),
+            pdf_page_count(L)};
     };
     const auto [front, front_kit] = pages(InstructionSide::Front);
     EXPECT_EQ(front, 1 + front_kit);

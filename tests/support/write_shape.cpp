@@ -17,8 +17,8 @@ int main(int argc, char** argv) {
     }
     const std::string name = argv[1];
     // Axes along y: standing upright in viewers (and in the guide's previews), as OBJ models do.
-    const test::AxisFrame up{.origin = Vec3(0, 0, 0), .axis = Vec3(0, 1, 0),
-                             .reference = Vec3(1, 0, 0)};
+    const test::AxisFrame up{
+        .origin = Vec3(0, 0, 0), .axis = Vec3(0, 1, 0), .reference = Vec3(1, 0, 0)};
     test::Shape s;
     if (name == "capped_cylinder")
         s = test::capped_cylinder(1.0, 3.0, {}, up);
@@ -35,7 +35,8 @@ int main(int argc, char** argv) {
     std::ofstream out(argv[2]);
     out.precision(17);
     for (const Vec3& v : s.mesh.V) out << "v " << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
-    for (const Face& f : s.mesh.F) out << "f " << f[0] + 1 << ' ' << f[1] + 1 << ' ' << f[2] + 1 << '\n';
+    for (const Face& f : s.mesh.F)
+        out << "f " << f[0] + 1 << ' ' << f[1] + 1 << ' ' << f[2] + 1 << '\n';
     out.flush();
     if (!out) {
         std::fprintf(stderr, "write_shape: cannot write %s\n", argv[2]);

@@ -72,7 +72,8 @@ AssemblyOrder plan_assembly(const AssemblyInput& in, const AssemblyOptions& opti
         if (b == index.end())
             throw InvalidInputError("assembly: seam " + std::to_string(s.id) +
                                     " names unknown part " + std::to_string(s.part_b));
-        for (const auto& [u, v] : {std::pair{a->second, b->second}, std::pair{b->second, a->second}}) {
+        for (const auto& [u, v] :
+             {std::pair{a->second, b->second}, std::pair{b->second, a->second}}) {
             Link& l = adj[u][v];
             l.length += s.length;
             l.seams.push_back(s.id);
@@ -122,9 +123,9 @@ AssemblyOrder plan_assembly(const AssemblyInput& in, const AssemblyOptions& opti
         // A new piece: the one holding the largest unbuilt part (lower id on ties).
         int seed = -1;
         for (int i = 0; i < n; ++i)
-            if (!built[i] && (seed < 0 || in.parts[i].area > in.parts[seed].area ||
-                              (in.parts[i].area == in.parts[seed].area &&
-                               in.parts[i].id < in.parts[seed].id)))
+            if (!built[i] &&
+                (seed < 0 || in.parts[i].area > in.parts[seed].area ||
+                 (in.parts[i].area == in.parts[seed].area && in.parts[i].id < in.parts[seed].id)))
                 seed = i;
         std::vector<int> piece = {seed};
         std::vector<char> in_piece(n, 0);

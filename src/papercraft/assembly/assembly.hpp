@@ -20,15 +20,15 @@
 namespace papercraft {
 
 struct AssemblyPart {
-    int id = -1;                     ///< part id, ≥ 0, unique
-    double area = 0.0;               ///< 3D area, ≥ 0 (any unit, the same for every part)
-    Vec3 centroid = Vec3::Zero();    ///< area centroid, model units
+    int id = -1;                   ///< part id, ≥ 0, unique
+    double area = 0.0;             ///< 3D area, ≥ 0 (any unit, the same for every part)
+    Vec3 centroid = Vec3::Zero();  ///< area centroid, model units
 };
 
 struct AssemblySeam {
-    int id = -1;        ///< seam id (printed on the pages as `s<id>`)
-    int part_a = -1;    ///< ≥ 0
-    int part_b = -1;    ///< −1: along the mesh border (ignored); equal to part_a: ignored
+    int id = -1;          ///< seam id (printed on the pages as `s<id>`)
+    int part_a = -1;      ///< ≥ 0
+    int part_b = -1;      ///< −1: along the mesh border (ignored); equal to part_a: ignored
     double length = 0.0;  ///< ≥ 0
 };
 
@@ -48,13 +48,13 @@ struct AssemblyOptions {
 
 /// One step: glue `part` to the parts built before it.
 struct AssemblyStep {
-    int step = 0;                 ///< 1-based
+    int step = 0;  ///< 1-based
     int part = -1;
-    std::vector<int> glue_to;     ///< earlier parts it shares a seam with, ascending
-    std::vector<int> seams;       ///< the seams it is glued along at this step, ascending
-    double glued_length = 0.0;    ///< total length of those seams
-    bool starts_piece = false;    ///< first part of a connected piece (glue_to is empty)
-    bool closes = false;          ///< every neighbour was already built (closes a ring or hole)
+    std::vector<int> glue_to;   ///< earlier parts it shares a seam with, ascending
+    std::vector<int> seams;     ///< the seams it is glued along at this step, ascending
+    double glued_length = 0.0;  ///< total length of those seams
+    bool starts_piece = false;  ///< first part of a connected piece (glue_to is empty)
+    bool closes = false;        ///< every neighbour was already built (closes a ring or hole)
 };
 
 struct AssemblyOrder {
@@ -62,7 +62,7 @@ struct AssemblyOrder {
     int pieces = 0;                   ///< connected pieces of the part adjacency
     /// step_of(id): the 1-based step of a part id; 0 for an id not in the input.
     int step_of(int part) const;
-    std::vector<int> step_by_id;      ///< indexed by part id
+    std::vector<int> step_by_id;  ///< indexed by part id
 };
 
 /// Orders the parts. Throws InvalidInputError for duplicate or negative part ids, a seam naming

@@ -123,7 +123,8 @@ LayoutCheck check_layout(const LayoutResult& L) {
         for (const PlacedEdge& e : p.edges) {
             if (e.seam < 0) continue;
             double& l = printed[{e.seam, p.id}];
-            for (size_t k = 1; k < e.points.size(); ++k) l += (e.points[k] - e.points[k - 1]).norm();
+            for (size_t k = 1; k < e.points.size(); ++k)
+                l += (e.points[k] - e.points[k - 1]).norm();
         }
     for (const SeamEdges& s : L.seams) {
         if (s.part_b < 0 || s.part_b == s.part_a) continue;

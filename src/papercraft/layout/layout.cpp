@@ -462,8 +462,7 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
     };
     double shapes_area = 0.0;
     for (const PackItem& it : items) shapes_area += region_area(it.shape);
-    const int full_use =
-        std::max(1, static_cast<int>(std::ceil(shapes_area / (pw * ph) - 1e-9)));
+    const int full_use = std::max(1, static_cast<int>(std::ceil(shapes_area / (pw * ph) - 1e-9)));
     std::vector<Placement> places = pack(items, pp);
     {
         std::vector<Placement> current = places;
@@ -531,10 +530,9 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
             requests.push_back(std::move(r));
             request_piece.push_back(static_cast<int>(k));
         }
-        const PartLabels labels =
-            place_labels(sheet, std::to_string(part.id),
-                         part.step > 0 ? "step " + std::to_string(part.step) : std::string(),
-                         requests, lp);
+        const PartLabels labels = place_labels(
+            sheet, std::to_string(part.id),
+            part.step > 0 ? "step " + std::to_string(part.step) : std::string(), requests, lp);
         labels_shrunk += labels.shrunk;
         auto emit = [&](LabelKind kind, int seam, const TextBox& b) {
             Label L;

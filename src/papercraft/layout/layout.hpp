@@ -251,7 +251,7 @@ struct LayoutCheck {
     /// Largest relative difference between the printed lengths of a seam's two edges, over the
     /// seams between two placed parts, measured on the printed polylines.
     double seam_print_mismatch_max = 0.0;
-    int seams_without_tab = 0;  ///< seams between two placed parts whose tab_part is −1
+    int seams_without_tab = 0;          ///< seams between two placed parts whose tab_part is −1
     std::vector<std::string> problems;  ///< one line per finding (at most 50)
 };
 LayoutCheck check_layout(const LayoutResult& layout);

@@ -186,7 +186,8 @@ MeasuredText measure_text(const std::string& utf8, double size_mm) {
     return {e.x_advance, -e.y_bearing, e.height + e.y_bearing};
 }
 
-void write_guide_png(const std::filesystem::path& path, const Guide& guide, const PageStyle& style) {
+void write_guide_png(const std::filesystem::path& path, const Guide& guide,
+                     const PageStyle& style) {
     style.validate();
     CairoCanvas canvas(CairoCanvas::Kind::Png, path, style.png_dpi);
     draw_guide(guide, canvas);

@@ -37,10 +37,10 @@ namespace papercraft {
 
 namespace {
 
-constexpr int kGrid = 120;      // item-buffer cells across a view
-constexpr int kMinCells = 24;   // visible cells a part needs to get its number
+constexpr int kGrid = 120;                    // item-buffer cells across a view
+constexpr int kMinCells = 24;                 // visible cells a part needs to get its number
 constexpr double kSeamDepthTolerance = 0.03;  // fraction of the model's bounding radius
-constexpr double kPreviewCellMm = 0.9;  // vertex clustering cell, page mm at preview scale
+constexpr double kPreviewCellMm = 0.9;        // vertex clustering cell, page mm at preview scale
 
 struct ArrayHash {
     size_t operator()(const std::array<int, 3>& a) const {
@@ -116,7 +116,8 @@ PreviewMesh cluster(const TriMesh& M, const std::vector<int>& face_part, const V
             const Vec3& p = M.V[M.F[f][k]];
             const Vec3 q = (p - lo) / cell;
             const Key key{face_part[f], static_cast<long>(std::floor(q.x())),
-                          static_cast<long>(std::floor(q.y())), static_cast<long>(std::floor(q.z()))};
+                          static_cast<long>(std::floor(q.y())),
+                          static_cast<long>(std::floor(q.z()))};
             const auto [it, fresh] = ids.emplace(key, static_cast<int>(sum.size()));
             if (fresh) {
                 sum.push_back(Vec3::Zero());
@@ -144,8 +145,8 @@ PreviewMesh cluster(const TriMesh& M, const std::vector<int>& face_part, const V
 // One view of the model into the box [x, x + w] × [y, y + h] (page mm). `radius` and `center`
 // fix the scale, the same in every view.
 void draw_view(Canvas& canvas, const TriMesh& M, const std::vector<int>& face_part,
-               const std::vector<std::vector<Vec3>>& seams, const PreviewView& view, double x, double y, double w, double h,
-               const Vec3& center, double radius, GuideSummary& sum) {
+               const std::vector<std::vector<Vec3>>& seams, const PreviewView& view, double x,
+               double y, double w, double h, const Vec3& center, double radius, GuideSummary& sum) {
     const double az = view.azimuth_deg * std::numbers::pi / 180.0;
     const double el = view.elevation_deg * std::numbers::pi / 180.0;
     const Vec3 E(std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az));
@@ -206,12 +207,11 @@ void draw_view(Canvas& canvas, const TriMesh& M, const std::vector<int>& face_pa
                 const Vec2 p(x + (i + 0.5) * cell, y + (j + 0.5) * cell);
                 const double d0 = side(tri[0], tri[1], p), d1 = side(tri[1], tri[2], p),
                              d2 = side(tri[2], tri[0], p);
-                if (!((d0 >= 0 && d1 >= 0 && d2 >= 0) || (d0 <= 0 && d1 <= 0 && d2 <= 0)))
-                    continue;
+                if (!((d0 >= 0 && d1 >= 0 && d2 >= 0) || (d0 <= 0 && d1 <= 0 && d2 <= 0))) continue;
                 const double area = d0 + d1 + d2;  // barycentric weights d1, d2, d0 over it
-                const double z = area != 0.0 ? (d1 * depth[F[0]] + d2 * depth[F[1]] +
-                                                 d0 * depth[F[2]]) / area
-                                             : tri_depth[f];
+                const double z =
+                    area != 0.0 ? (d1 * depth[F[0]] + d2 * depth[F[1]] + d0 * depth[F[2]]) / area
+                                : tri_depth[f];
                 const size_t cidx = static_cast<size_t>(j) * gw + i;
                 if (z >= zbuf[cidx]) {
                     item[cidx] = f;
@@ -235,7 +235,8 @@ void draw_view(Canvas& canvas, const TriMesh& M, const std::vector<int>& face_pa
         };
         for (size_t k = 1; k < line.size(); ++k) {
             const Vec3 a = line[k - 1] - center, b = line[k] - center;
-            const Vec2 pa = mid + s * Vec2(a.dot(R), -a.dot(U)), pb = mid + s * Vec2(b.dot(R), -b.dot(U));
+            const Vec2 pa = mid + s * Vec2(a.dot(R), -a.dot(U)),
+                       pb = mid + s * Vec2(b.dot(R), -b.dot(U));
             const Vec2 pm = (pa + pb) / 2.0;
             const double zm = (a + b).dot(E) / 2.0;
             const int i = static_cast<int>(std::floor((pm.x() - x) / cell));
@@ -370,10 +371,12 @@ GuideSummary draw_guide(const Guide& g, Canvas& canvas) {
                           "sheet (print long-edge duplex). Fold tabs back on the dashed lines."
                         : "Cut the solid lines, fold the grey tabs back on the dashed lines, "
                           "glue each tab under the edge of the part it names.");
-    facts.push_back("Edge labels: \u219212 s34 = glue to part 12 along edge s34 (the same s34 is "
-                    "printed on both edges). \u21925 c = close part 5 along its cut.");
-    facts.push_back("Glue the parts in the order below: each new part joins the parts listed "
-                    "after the arrow, already built. Every part shows its step under its number.");
+    facts.push_back(
+        "Edge labels: \u219212 s34 = glue to part 12 along edge s34 (the same s34 is "
+        "printed on both edges). \u21925 c = close part 5 along its cut.");
+    facts.push_back(
+        "Glue the parts in the order below: each new part joins the parts listed "
+        "after the arrow, already built. Every part shows its step under its number.");
     for (const std::string& f : facts) {
         text_left(canvas, f, m, y, fit(f, 2.8, room), ink);
         y += 4.3;
@@ -435,8 +438,8 @@ GuideSummary draw_guide(const Guide& g, Canvas& canvas) {
     int listed = n;
     if (n > capacity) {
         listed = capacity - 1;
-        lines[listed] = "\u2026 steps " + std::to_string(listed + 1) + "\u2013" + std::to_string(n) +
-                        ": see report.json (assembly)";
+        lines[listed] = "\u2026 steps " + std::to_string(listed + 1) + "\u2013" +
+                        std::to_string(n) + ": see report.json (assembly)";
     }
     const double colw = cols > 1 ? (room + 4.0) / cols : room;
     // Column-major: read down the first column, then the next.

@@ -14,13 +14,13 @@ namespace papercraft {
 
 /// One step of the gluing order as the guide lists it.
 struct GuideStep {
-    int step = 0;                ///< 1-based
+    int step = 0;  ///< 1-based
     int part = -1;
-    int sheet = 0;               ///< 1-based sheet the part is printed on; 0: not printed
-    std::vector<int> glue_to;    ///< earlier parts it is glued to
-    bool starts_piece = false;   ///< the first part of a separate piece of the model
-    bool closes = false;         ///< all its neighbours are built: it closes a ring or a gap
-    bool ring_cut = false;       ///< the part is cut open: close its own cut (→N c) first
+    int sheet = 0;              ///< 1-based sheet the part is printed on; 0: not printed
+    std::vector<int> glue_to;   ///< earlier parts it is glued to
+    bool starts_piece = false;  ///< the first part of a separate piece of the model
+    bool closes = false;        ///< all its neighbours are built: it closes a ring or a gap
+    bool ring_cut = false;      ///< the part is cut open: close its own cut (→N c) first
 };
 
 /// A view of the preview: the camera direction seen from the model, degrees (y is up).
@@ -34,31 +34,31 @@ struct PreviewView {
 std::vector<PreviewView> default_views();
 
 struct Guide {
-    std::string title;                ///< e.g. the input stem
-    TriMesh model;                    ///< the 3D paper model
-    std::vector<int> face_part;       ///< per model face: part id, ≥ 0
+    std::string title;                     ///< e.g. the input stem
+    TriMesh model;                         ///< the 3D paper model
+    std::vector<int> face_part;            ///< per model face: part id, ≥ 0
     std::vector<std::vector<Vec3>> seams;  ///< seam polylines (model units), drawn as part borders
-    std::vector<GuideStep> steps;     ///< in gluing order
+    std::vector<GuideStep> steps;          ///< in gluing order
     std::vector<PreviewView> views = default_views();
-    double size_mm = 0.0;             ///< printed longest side
+    double size_mm = 0.0;  ///< printed longest side
     double scale_mm_per_unit = 0.0;
-    std::string paper_name;           ///< e.g. "a4"
+    std::string paper_name;  ///< e.g. "a4"
     double page_width_mm = 210.0, page_height_mm = 297.0, margin_mm = 10.0;
     int parts = 0;
     int sheets = 0;
-    double rms_error = -1.0;          ///< Metro RMS distance, fraction of L; < 0: unknown
-    double max_error = -1.0;          ///< Hausdorff distance, fraction of L; < 0: unknown
+    double rms_error = -1.0;  ///< Metro RMS distance, fraction of L; < 0: unknown
+    double max_error = -1.0;  ///< Hausdorff distance, fraction of L; < 0: unknown
     bool instructions_on_back = false;
 };
 
 /// What draw_guide() put on the page, for tests and the report.
 struct GuideSummary {
-    int steps_listed = 0;        ///< step lines drawn (all unless the page ran out of room)
-    int preview_triangles = 0;   ///< triangles of the model after clustering for the preview
-    int triangles_drawn = 0;     ///< preview triangles filled, over all views
-    int numbers_drawn = 0;       ///< part numbers written on the previews, over all views
-    int seam_lines_drawn = 0;    ///< visible seam runs stroked, over all views
-    double step_font_mm = 0.0;   ///< font size the step list got
+    int steps_listed = 0;       ///< step lines drawn (all unless the page ran out of room)
+    int preview_triangles = 0;  ///< triangles of the model after clustering for the preview
+    int triangles_drawn = 0;    ///< preview triangles filled, over all views
+    int numbers_drawn = 0;      ///< part numbers written on the previews, over all views
+    int seam_lines_drawn = 0;   ///< visible seam runs stroked, over all views
+    double step_font_mm = 0.0;  ///< font size the step list got
 };
 
 /// Draws the guide as one page of the guide's page size. Throws InvalidInputError when

@@ -107,7 +107,8 @@ PartLabels place_labels(const Loops& part, const std::string& number, const std:
             for (size_t k = first; k < part_sizes.size(); ++k) {
                 const std::vector<TextBox> boxes = number_boxes(part_sizes[k], with_step);
                 bool fits = true;
-                for (const TextBox& b : boxes) fits = fits && room.area_outside({box_loop(b)}) <= 0.0;
+                for (const TextBox& b : boxes)
+                    fits = fits && room.area_outside({box_loop(b)}) <= 0.0;
                 if (!fits) continue;
                 out.part_label = boxes[0];
                 out.has_part_label = true;
