@@ -12,6 +12,8 @@
 // the camera's left shoulder plus an ambient term, per triangle (flat shading shows the facets
 // of the paper, which is what the builder will hold). Each triangle is also stroked with its own
 // colour, 0.12 mm wide, so that anti-aliasing leaves no light hairlines between triangles.
+// Before any of this the model is clustered to about a millimetre on the page (cluster()): the
+// paper model has up to a million triangles, and each becomes a path in the PDF.
 //
 // A coarse item and depth buffer (per cell the nearest triangle and its depth) serves twice.
 // Seams — the part boundaries, drawn dark over the triangles — are shown where they are not
