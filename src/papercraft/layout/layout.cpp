@@ -100,6 +100,7 @@ void check_input(const LayoutInput& in) {
     for (const FlatOutline& p : in.parts) {
         const std::string name = "part " + std::to_string(p.id);
         if (p.id < 0) bad("negative part id");
+        if (p.step < 0) bad(name + " has a negative step");
         if (!ids.insert(p.id).second) bad("duplicate part id " + std::to_string(p.id));
         if (p.loops.empty() || p.loops[0].size() < 3) bad(name + " has no outline");
         for (const Loop& l : p.loops) {
@@ -450,7 +451,35 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
     report_progress(o.progress, "layout", 0.4);
 
     // 4. Packing.
-    const std::vector<Placement> places = pack(items, pp);
+    // First fit decreasing; then, while that leaves more sheets than the shapes' area needs at
+    // full use, up to three repacks that place the parts of the last sheet first (the hardest
+    // to fit, as it turned out) before the rest by area, keeping the packing with the fewest
+    // sheets (the first on ties). A fixed sequence: deterministic.
+    auto sheets = [](const std::vector<Placement>& pl) {
+        int n = 0;
+        for (const Placement& x : pl) n = std::max(n, x.page + 1);
+        return n;
+    };
+    double shapes_area = 0.0;
+    for (const PackItem& it : items) shapes_area += region_area(it.shape);
+    const int full_use = std::max(1, static_cast<int>(std::ceil(shapes_area / (pw * ph) - 1e-9)));
+    std::vector<Placement> places = pack(items, pp);
+    {
+        std::vector<Placement> current = places;
+        PackParams q = pp;
+        for (int round = 0; round < 3 && sheets(places) > full_use; ++round) {
+            const int last = sheets(current) - 1;
+            std::vector<int> moved;
+            for (int i = 0; i < np; ++i)
+                if (current[i].page == last &&
+                    std::find(q.first.begin(), q.first.end(), i) == q.first.end())
+                    moved.push_back(i);
+            if (moved.empty()) break;
+            q.first.insert(q.first.end(), moved.begin(), moved.end());
+            current = pack(items, q);
+            if (sheets(current) < sheets(places)) places = current;
+        }
+    }
     report_progress(o.progress, "layout", 0.8);
 
     // 5. Placed parts, labels, page coordinates.
@@ -501,7 +530,9 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
             requests.push_back(std::move(r));
             request_piece.push_back(static_cast<int>(k));
         }
-        const PartLabels labels = place_labels(sheet, std::to_string(part.id), requests, lp);
+        const PartLabels labels = place_labels(
+            sheet, std::to_string(part.id),
+            part.step > 0 ? "step " + std::to_string(part.step) : std::string(), requests, lp);
         labels_shrunk += labels.shrunk;
         auto emit = [&](LabelKind kind, int seam, const TextBox& b) {
             Label L;
@@ -522,6 +553,7 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         };
         if (labels.has_part_label) {
             emit(LabelKind::Part, -1, labels.part_label);
+            if (labels.has_step_label) emit(LabelKind::Step, -1, labels.step_label);
             ++labels_placed;
         } else {
             ++labels_skipped;
@@ -640,6 +672,8 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
     const LayoutCheck check = check_layout(res);
     m.overlaps = check.overlaps + check.labels_outside;
     m.outside_margins = check.outside_margins;
+    m.seam_print_mismatch_max = check.seam_print_mismatch_max;
+    m.seams_without_tab = check.seams_without_tab;
     report_progress(o.progress, "layout", 1.0);
     res.seconds = clock.seconds();
     return res;
