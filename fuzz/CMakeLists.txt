@@ -19,3 +19,9 @@ foreach(format obj off ply stl)
   target_link_libraries(fuzz_read_${format} PRIVATE papercraft::io papercraft::preprocess
                         papercraft_warnings)
 endforeach()
+
+# The command-line parser: NUL-separated arguments → parse_command_line → validated options.
+add_executable(fuzz_command_line fuzz_command_line.cpp)
+target_compile_options(fuzz_command_line PRIVATE -fsanitize=fuzzer)
+target_link_options(fuzz_command_line PRIVATE -fsanitize=fuzzer)
+target_link_libraries(fuzz_command_line PRIVATE papercraft_command_line papercraft_warnings)

@@ -31,6 +31,8 @@ papercraft_add_test(core_test SOURCES core/topology_test.cpp core/output_dir_tes
 
 papercraft_add_test(cli_test SOURCES apps/cli_test.cpp DEPS nlohmann_json::nlohmann_json)
 add_dependencies(cli_test papercraft)
+target_compile_definitions(cli_test PRIVATE
+  PAPERCRAFT_FUZZ_REGRESSIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/fuzz-regressions")
 
 papercraft_add_test(report_test SOURCES report/metro_test.cpp DEPS papercraft::report)
 papercraft_add_test(io_test
@@ -72,3 +74,7 @@ papercraft_add_test(surface_test
 
 papercraft_add_test(seams_test SOURCES seams/seams_test.cpp DEPS papercraft::seams)
 papercraft_add_test(unfold_test SOURCES unfold/unfold_test.cpp DEPS papercraft::unfold)
+
+# The whole pipeline in-process on generated shapes: determinism, scale invariance, components,
+# cancellation.
+papercraft_add_test(pipeline_test SOURCES pipeline/pipeline_test.cpp DEPS papercraft::pipeline)

@@ -1,17 +1,17 @@
-// The papercraft command line (DESIGN §11). Parses and validates options (CLI11 lives here
-// only), runs the pipeline or `info`, draws progress on stderr, and maps every failure to one
-// line and an exit code:
+// The papercraft command line (DESIGN §11). Parses and validates options (command_line.cpp),
+// runs the pipeline or `info`, draws progress on stderr, and maps every failure to one line
+// and an exit code:
 //   0 done · 1 internal error · 2 usage error · 3 unreadable or invalid input ·
 //   4 the pipeline could not produce a valid result · 130 interrupted (Ctrl-C).
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <string>
 
+#include "command_line.hpp"
 #include "papercraft/core/error.hpp"
 #include "papercraft/core/resources.hpp"
 #include "papercraft/pipeline/run.hpp"
@@ -109,89 +109,15 @@ int run_info(const std::string& input, bool json) {
 }
 
 int run_main(int argc, char** argv) {
-    // `papercraft info INPUT [--json]`
-    if (argc >= 2 && std::string(argv[1]) == "info") {
-        CLI::App app{"papercraft info: print what was read from a mesh file and how it was repaired"};
-        app.name("papercraft info");
-        std::string input;
-        bool json = false;
-        app.add_option("INPUT", input, "Mesh file (.obj, .off, .ply, .stl)")->required();
-        app.add_flag("--json", json, "Print the summary as JSON");
-        try {
-            app.parse(argc - 1, argv + 1);
-        } catch (const CLI::ParseError& e) {
-            return app.exit(e) == 0 ? kExitOk : kExitUsage;
-        }
-        return run_info(input, json);
+    cli::Command command = cli::parse_command_line(argc, argv, std::cout, std::cerr);
+    switch (command.action) {
+        case cli::Command::Action::Exit: return command.exit_code;
+        case cli::Command::Action::Info:
+            return run_info(command.options.input.string(), command.json);
+        case cli::Command::Action::Run: break;
     }
-
-    CLI::App app{
-        "papercraft: turn a triangle mesh into a paper-craft kit of smooth developable parts\n"
-        "(planes, cylinders, cones) with glue tabs, printed at a physical scale.\n\n"
-        "Usage: papercraft INPUT [-o OUTDIR] [options]\n"
-        "       papercraft info INPUT [--json]\n\n"
-        "Lengths given as fractions are fractions of L, the longest side of the mesh's bounding\n"
-        "box. Physical lengths take mm, cm or in (no unit means mm).\n"
-        "Exit codes: 0 done, 1 internal error, 2 usage error, 3 unreadable or invalid input,\n"
-        "4 no valid result (the message says what to change), 130 interrupted."};
-    app.name("papercraft");
-    app.set_version_flag("--version", std::string("papercraft ") + PAPERCRAFT_VERSION);
-
-    PipelineOptions o;
-    std::string input, output, size = "200mm", paper = "a4", margin = "10mm", tab = "6mm";
-    std::string instructions = "front", symmetry = "off", components = "off";
-    std::string formats = "pdf,svg,obj,ply";
-    bool quiet = false;
-    app.add_option("INPUT", input, "Mesh file to turn into a kit (.obj, .off, .ply, .stl)")
-        ->required();
-    app.add_option("-o,--output", output, "Output folder (default ./<input stem>-papercraft/)");
-    app.add_option("--max-error", o.max_error,
-                   "Largest distance of any input vertex from its part's surface, as a fraction "
-                   "of L (default 0.05)");
-    app.add_option("--lambda", o.lambda,
-                   "Weight of normal agreement in the face distance, the paper's lambda (default 5)");
-    app.add_option("--parts", o.parts, "Target number of parts; the error bound still holds");
-    app.add_option("--size", size,
-                   "Printed length of the model's longest side, e.g. 200mm, 20cm, 8in (default 200mm)");
-    app.add_option("--paper", paper, "Page size: a4, letter, a3 or WxH in mm, e.g. 210x297 (default a4)");
-    app.add_option("--margin", margin, "Page margin, a length (default 10mm)");
-    app.add_option("--tab-width", tab, "Width of glue tabs, a length (default 6mm)");
-    app.add_option("--instructions", instructions,
-                   "Where part and neighbour numbers are printed: front, or back (on the reverse "
-                   "of each sheet for duplex printing) (default front)")
-        ->check(CLI::IsMember({"front", "back"}));
-    app.add_option("--symmetry", symmetry,
-                   "Reflection-symmetry preprocessing: auto (find a plane and mirror the parts) "
-                   "or off (default off)")
-        ->check(CLI::IsMember({"auto", "off"}));
-    app.add_option("--components", components,
-                   "Meaningful-component preprocessing: auto, off or a component count (default off)");
-    app.add_option("--max-faces", o.max_faces,
-                   "Refuse meshes with more faces than this (default 5000000)");
-    app.add_option("--threads", o.threads, "Worker threads, 0 = all cores (default 0)");
-    app.add_option("--seed", o.seed, "Seed for randomised steps; results are deterministic (default 1)");
-    app.add_option("--formats", formats,
-                   "Comma-separated outputs among pdf,svg,png,obj,glb,ply (default pdf,svg,obj,ply)");
-    app.add_option("--weld", o.weld_tolerance,
-                   "Merge vertices closer than this fraction of L when repairing (default 1e-6)");
-    app.add_flag("-q,--quiet", quiet, "Print nothing but errors");
-
-    try {
-        app.parse(argc, argv);
-        o.input = input;
-        o.output_dir = output;
-        o.size_mm = parse_length_mm(size);
-        o.paper = parse_paper(paper);
-        o.margin_mm = parse_length_mm(margin);
-        o.tab_width_mm = parse_length_mm(tab);
-        o.instructions = instructions == "back" ? Instructions::Back : Instructions::Front;
-        o.symmetry = symmetry == "auto" ? SymmetryMode::Auto : SymmetryMode::Off;
-        o.components = parse_components(components);
-        o.formats = parse_formats(formats);
-        o.validate();
-    } catch (const CLI::ParseError& e) {
-        return app.exit(e) == 0 ? kExitOk : kExitUsage;
-    }
+    PipelineOptions& o = command.options;
+    const bool quiet = command.quiet;
 
     ProgressPrinter printer(quiet);
     o.progress = [&printer](std::string_view stage, double fraction) {

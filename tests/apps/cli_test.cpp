@@ -2,13 +2,23 @@
 // all-or-nothing output rule.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <array>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
+#include "support/shapes.hpp"
 #include "support/test_paths.hpp"
 
 namespace fs = std::filesystem;
@@ -30,6 +40,35 @@ CliRun run(const std::string& args) {
     size_t n;
     while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
     const int status = ::pclose(pipe);
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
+}
+
+// Runs the program with exactly these arguments (no shell), stdout and stderr together.
+CliRun run_argv(const std::vector<std::string>& args) {
+    CliRun r;
+    int fd[2];
+    if (::pipe(fd) != 0) return r;
+    const std::string binary = test::papercraft_binary().string();
+    std::vector<char*> argv = {const_cast<char*>(binary.c_str())};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+        ::dup2(fd[1], STDOUT_FILENO);
+        ::dup2(fd[1], STDERR_FILENO);
+        ::close(fd[0]);
+        ::close(fd[1]);
+        ::execv(binary.c_str(), argv.data());
+        ::_exit(127);
+    }
+    ::close(fd[1]);
+    std::array<char, 4096> buf{};
+    ssize_t n;
+    while ((n = ::read(fd[0], buf.data(), buf.size())) > 0) r.out.append(buf.data(), static_cast<size_t>(n));
+    ::close(fd[0]);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
     r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return r;
 }
@@ -167,6 +206,98 @@ TEST(Cli, FailedRunKeepsEarlierOutputs) {
     int entries = 0;
     for ([[maybe_unused]] const auto& e : fs::directory_iterator(out)) ++entries;
     EXPECT_EQ(entries, 1);
+}
+
+TEST(Cli, CtrlCExits130AndWritesNothing) {
+    // A mesh big enough that segmentation runs for a while; SIGINT arrives once the program
+    // says loading is done (stderr is not a terminal: one line per finished stage).
+    const fs::path dir = test::temp_dir("cli-sigint");
+    const test::Shape s =
+        test::capped_cylinder(0.5, 2.0, {.n_around = 200, .n_along = 80, .n_radial = 20});
+    {
+        std::ofstream obj(dir / "big.obj");
+        for (const Vec3& p : s.mesh.V) obj << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+        for (const Face& f : s.mesh.F) obj << "f " << f[0] + 1 << ' ' << f[1] + 1 << ' ' << f[2] + 1 << '\n';
+    }
+    const fs::path out = dir / "kit";
+    fs::create_directories(out);
+    write_file(out, "report.json", "{\"earlier\": true}\n");
+
+    int pipe_fd[2];
+    ASSERT_EQ(::pipe(pipe_fd), 0);
+    const std::string binary = test::papercraft_binary().string();
+    const std::string input = (dir / "big.obj").string(), outdir = out.string();
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        ::dup2(pipe_fd[1], STDERR_FILENO);
+        ::close(pipe_fd[0]);
+        ::close(pipe_fd[1]);
+        ::execl(binary.c_str(), binary.c_str(), input.c_str(), "-o", outdir.c_str(), "--threads",
+                "1", static_cast<char*>(nullptr));
+        ::_exit(127);
+    }
+    ::close(pipe_fd[1]);
+    std::string err;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    bool sent = false;
+    std::array<char, 1024> buf{};
+    while (std::chrono::steady_clock::now() < deadline) {
+        pollfd p{pipe_fd[0], POLLIN, 0};
+        if (::poll(&p, 1, 100) <= 0) continue;
+        const ssize_t n = ::read(pipe_fd[0], buf.data(), buf.size());
+        if (n <= 0) break;
+        err.append(buf.data(), static_cast<size_t>(n));
+        if (!sent && err.find("papercraft: load") != std::string::npos) {
+            ::kill(pid, SIGINT);
+            sent = true;
+        }
+    }
+    ::close(pipe_fd[0]);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ASSERT_TRUE(sent) << err;
+    ASSERT_TRUE(WIFEXITED(status)) << err;
+    EXPECT_EQ(WEXITSTATUS(status), 130) << err;
+    EXPECT_NE(err.find("interrupted"), std::string::npos) << err;
+    std::vector<std::string> left;
+    for (const auto& e : fs::directory_iterator(out)) left.push_back(e.path().filename().string());
+    EXPECT_EQ(left, std::vector<std::string>{"report.json"});
+    std::ifstream in(out / "report.json");
+    EXPECT_EQ(nlohmann::json::parse(in)["earlier"], true);
+}
+
+TEST(Cli, FuzzRegressions) {
+    // Every command line kept in tests/data/fuzz-regressions/cli/ (NUL-separated arguments:
+    // crashers of fuzz_command_line and hand-made hostile ones) ends with exit 0, 2 or 3 and,
+    // when refused, one line (CLI11 adds its "Run with --help" hint).
+    const fs::path root = fs::path(PAPERCRAFT_FUZZ_REGRESSIONS_DIR) / "cli";
+    ASSERT_TRUE(fs::is_directory(root)) << root;
+    int inputs = 0;
+    for (const auto& entry : fs::directory_iterator(root)) {
+        if (!entry.is_regular_file() || entry.path().filename() == "README.md") continue;
+        std::ifstream in(entry.path(), std::ios::binary);
+        const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        std::vector<std::string> args(1);
+        for (char c : bytes) {
+            if (c == '\0')
+                args.emplace_back();
+            else
+                args.back().push_back(c);
+        }
+        if (args.back().empty()) args.pop_back();
+        ++inputs;
+        const CliRun r = run_argv(args);
+        EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 2 || r.exit_code == 3)
+            << entry.path() << ": exit " << r.exit_code << "\n" << r.out;
+        if (r.exit_code != 0) {
+            std::string text = r.out;
+            const std::string hint = "Run with --help for more information.\n";
+            if (const auto at = text.find(hint); at != std::string::npos) text.erase(at, hint.size());
+            EXPECT_EQ(count_lines(text), 1) << entry.path() << "\n" << r.out;
+        }
+    }
+    EXPECT_GT(inputs, 0);
 }
 
 }  // namespace

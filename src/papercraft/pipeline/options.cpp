@@ -24,6 +24,15 @@ std::string trim(const std::string& s) {
     return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
 }
 
+// The user's text in quotes for an error message: control characters (a newline would break
+// the one-line rule) shown as '?', and at most 40 characters.
+std::string shown(const std::string& text) {
+    std::string q = text.size() > 40 ? text.substr(0, 40) + "..." : text;
+    for (char& c : q)
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+    return "'" + q + "'";
+}
+
 // Number followed by an optional unit; `what` names the option in errors.
 double length_mm(const std::string& raw, const std::string& what) {
     const std::string text = lower(trim(raw));
@@ -32,18 +41,21 @@ double length_mm(const std::string& raw, const std::string& what) {
     const char* end = text.data() + text.size();
     auto [ptr, ec] = std::from_chars(begin, end, value);
     if (ec != std::errc() || ptr == begin || !std::isfinite(value))
-        throw InvalidOptionError(what + ": '" + raw + "' is not a length (e.g. 200mm, 20cm, 8in)");
+        throw InvalidOptionError(what + ": " + shown(raw) +
+                                 " is not a length (e.g. 200mm, 20cm, 8in)");
     const std::string unit = trim(std::string(ptr, end));
     if (unit.empty() || unit == "mm") return value;
     if (unit == "cm") return value * 10.0;
     if (unit == "in" || unit == "\"") return value * 25.4;
-    throw InvalidOptionError(what + ": unknown unit '" + unit + "' in '" + raw +
-                             "' (use mm, cm or in)");
+    throw InvalidOptionError(what + ": unknown unit " + shown(unit) + " in " + shown(raw) +
+                             " (use mm, cm or in)");
 }
 
 }  // namespace
 
-double parse_length_mm(const std::string& text) { return length_mm(text, "length"); }
+double parse_length_mm(const std::string& text, const std::string& option) {
+    return length_mm(text, option);
+}
 
 PaperSize parse_paper(const std::string& text) {
     const std::string t = lower(trim(text));
@@ -52,8 +64,8 @@ PaperSize parse_paper(const std::string& text) {
     if (t == "letter") return {"letter", 215.9, 279.4};
     const auto x = t.find('x');
     if (x == std::string::npos || x == 0 || x + 1 == t.size())
-        throw InvalidOptionError("--paper: '" + text +
-                                 "' is not a paper size (a4, a3, letter or WxH in mm, e.g. 210x297)");
+        throw InvalidOptionError("--paper: " + shown(text) +
+                                 " is not a paper size (a4, a3, letter or WxH in mm, e.g. 210x297)");
     PaperSize p;
     p.name = t;
     p.width_mm = length_mm(t.substr(0, x), "--paper");
@@ -68,7 +80,8 @@ int parse_components(const std::string& text) {
     int n = 0;
     auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), n);
     if (ec != std::errc() || ptr != t.data() + t.size() || n <= 0)
-        throw InvalidOptionError("--components: '" + text + "' must be auto, off or a count ≥ 1");
+        throw InvalidOptionError("--components: " + shown(text) +
+                                 " must be auto, off or a count ≥ 1");
     return n;
 }
 
@@ -80,8 +93,8 @@ std::set<std::string> parse_formats(const std::string& text) {
         item = lower(trim(item));
         if (item.empty()) continue;
         if (!known_formats().count(item))
-            throw InvalidOptionError("--formats: unknown format '" + item +
-                                     "' (choose from pdf,svg,png,obj,glb,ply)");
+            throw InvalidOptionError("--formats: unknown format " + shown(item) +
+                                     " (choose from pdf,svg,png,obj,glb,ply)");
         formats.insert(item);
     }
     return formats;
@@ -105,7 +118,8 @@ void PipelineOptions::validate() const {
     if (threads < 0 || threads > 1024) fail("--threads must be in [0, 1024] (0 = all cores)");
     if (!(weld_tolerance >= 0.0 && weld_tolerance <= 1e-2)) fail("--weld must be in [0, 0.01]");
     for (const std::string& f : formats)
-        if (!known_formats().count(f)) fail("--formats: unknown format '" + f + "'");
+        if (!known_formats().count(f)) fail("--formats: unknown format " + shown(f));
+    if (formats.empty()) fail("--formats: no format given (choose from pdf,svg,png,obj,glb,ply)");
 }
 
 std::filesystem::path PipelineOptions::effective_output_dir() const {

@@ -56,14 +56,15 @@ struct PipelineOptions {
 };
 
 /// Parses a length with a unit: "200mm", "20cm", "8in", "200" (mm). Returns millimetres.
-/// Throws InvalidOptionError.
-double parse_length_mm(const std::string& text);
+/// Throws InvalidOptionError whose message starts with `option`.
+double parse_length_mm(const std::string& text, const std::string& option = "length");
 /// Parses "a4", "a3", "letter" (case-insensitive) or "WxH" (mm, or with units: "8.5inx11in").
 /// Throws InvalidOptionError.
 PaperSize parse_paper(const std::string& text);
 /// Parses "auto", "off" or a positive count for --components (auto = −1, off = 0).
 int parse_components(const std::string& text);
-/// Parses a comma-separated list of known formats. Throws InvalidOptionError.
+/// Parses a comma-separated list of known formats (possibly empty: validate() refuses that).
+/// Throws InvalidOptionError.
 std::set<std::string> parse_formats(const std::string& text);
 
 }  // namespace papercraft

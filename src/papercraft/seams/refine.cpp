@@ -317,6 +317,10 @@ RefineResult refine_boundaries(const TriMesh& mesh, const MeshTopology& topology
         so.num_threads = 1;
         so.function_tolerance = 1e-8;
         so.parameter_tolerance = 1e-10;
+        // Ceres' gradient tolerance is absolute and the gradient scales with the model's size:
+        // its default (1e-10) stopped the solve early on a model 1e-6 units across, so the
+        // kit depended on the input's unit. The relative tolerances above decide instead.
+        so.gradient_tolerance = 1e-20;
         so.logging_type = ceres::SILENT;
         ceres::Solver::Summary summary;
         ceres::Solve(so, &problem, &summary);

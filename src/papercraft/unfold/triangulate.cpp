@@ -9,6 +9,8 @@
 #include <CGAL/Delaunay_mesh_vertex_base_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
+#include <cmath>
+#include <limits>
 #include <map>
 #include <queue>
 
@@ -50,6 +52,48 @@ FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loop
                 const auto a = vh[i], b = vh[(i + 1) % vh.size()];
                 if (a != b) cdt.insert_constraint(a, b);
             }
+        }
+        // Interior points on a square grid of spacing h = max_edge/√2, so that the Delaunay
+        // triangles away from the outline have edges ≤ max_edge and the outline's close-spaced
+        // seam points are joined to the interior by short edges. Without them the
+        // triangulation of a long strip is made of slivers spanning the strip, and splitting
+        // each into n² (n from its longest edge) made millions of triangles for a few hundred
+        // faces. Points within h/2 of an outline point are left out (no needles there); the
+        // grid is coarsened to stay within the budget.
+        Vec2 lo(std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity());
+        Vec2 hi = -lo;
+        std::vector<Vec2> outline;
+        for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
+            const Vec2 p(v->point().x(), v->point().y());
+            outline.push_back(p);
+            lo = lo.cwiseMin(p);
+            hi = hi.cwiseMax(p);
+        }
+        if (!outline.empty() && max_edge > 0.0) {
+            const Vec2 span = hi - lo;
+            double h = max_edge / std::sqrt(2.0);
+            const double budget = 0.25 * static_cast<double>(max_vertices);
+            if ((span.x() / h + 1) * (span.y() / h + 1) > budget)
+                h = std::sqrt(span.x() * span.y() / budget) + std::max(span.x(), span.y()) / budget;
+            const long nx = static_cast<long>(span.x() / h), ny = static_cast<long>(span.y() / h);
+            // Outline points binned by grid cell, for the h/2 exclusion.
+            std::map<std::pair<long, long>, std::vector<Vec2>> bins;
+            for (const Vec2& p : outline)
+                bins[{std::lround((p.x() - lo.x()) / h), std::lround((p.y() - lo.y()) / h)}]
+                    .push_back(p);
+            for (long j = 1; j <= ny; ++j)
+                for (long i = 1; i <= nx; ++i) {
+                    const Vec2 g = lo + Vec2(static_cast<double>(i) * h, static_cast<double>(j) * h);
+                    bool near = false;
+                    for (long dj = -1; dj <= 1 && !near; ++dj)
+                        for (long di = -1; di <= 1 && !near; ++di) {
+                            const auto it = bins.find({i + di, j + dj});
+                            if (it == bins.end()) continue;
+                            for (const Vec2& p : it->second)
+                                if ((p - g).norm() < 0.5 * h) near = true;
+                        }
+                    if (!near) cdt.insert(Point(g.x(), g.y()));
+                }
         }
     } catch (const CDT::Intersection_of_constraints_exception&) {
         out.crossing = true;

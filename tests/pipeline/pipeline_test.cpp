@@ -1,0 +1,273 @@
+// The whole pipeline on generated shapes: byte-identical outputs for the same input and options
+// whatever the thread count, the same kit at any absolute size, many components numbered
+// across them, and cancellation at every stage leaving no file behind.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "papercraft/core/error.hpp"
+#include "papercraft/pipeline/run.hpp"
+#include "support/shapes.hpp"
+#include "support/test_paths.hpp"
+
+namespace fs = std::filesystem;
+
+namespace papercraft {
+namespace {
+
+using test::Shape;
+
+// Writes the mesh as OBJ with every coordinate scaled by `scale`, printed exactly (%.17g).
+fs::path write_obj(const fs::path& path, const TriMesh& mesh, double scale = 1.0) {
+    std::ofstream out(path, std::ios::binary);
+    char buf[128];
+    for (const Vec3& p : mesh.V) {
+        std::snprintf(buf, sizeof buf, "v %.17g %.17g %.17g\n", p.x() * scale, p.y() * scale,
+                      p.z() * scale);
+        out << buf;
+    }
+    for (const Face& f : mesh.F) out << "f " << f[0] + 1 << ' ' << f[1] + 1 << ' ' << f[2] + 1 << '\n';
+    return path;
+}
+
+// A small shape with every surface kind (two discs, a cylinder, a frustum), a little noise so
+// that no fit or merge is decided by an exact tie.
+Shape test_shape() {
+    Shape s = test::cylinder_with_frustum(0.5, 1.0, 0.25, 0.6,
+                                          {.n_around = 16, .n_along = 3, .n_radial = 2});
+    test::add_noise(s, {.amplitude = 0.001});
+    return s;
+}
+
+std::string read_all(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+// Every regular file in `dir`, name → bytes.
+std::map<std::string, std::string> files_in(const fs::path& dir) {
+    std::map<std::string, std::string> files;
+    if (!fs::exists(dir)) return files;
+    for (const auto& e : fs::directory_iterator(dir)) files[e.path().filename().string()] = read_all(e.path());
+    return files;
+}
+
+// report.json without what legitimately differs between two runs: timings (timings_s, the
+// `*_s` keys of metrics.segmentation_stats), peak memory, the output folder and, when
+// `drop_threads`, the thread count itself.
+nlohmann::json comparable_report(const std::string& text, bool drop_threads) {
+    nlohmann::json j = nlohmann::json::parse(text);
+    j.erase("timings_s");
+    j.erase("peak_memory_mb");
+    j["options"].erase("output_dir");
+    if (drop_threads) j["options"].erase("threads");
+    nlohmann::json& stats = j["metrics"]["segmentation_stats"];
+    for (auto it = stats.begin(); it != stats.end();) {
+        const std::string& key = it.key();
+        if (key.size() > 2 && key.compare(key.size() - 2, 2, "_s") == 0)
+            it = stats.erase(it);
+        else
+            ++it;
+    }
+    return j;
+}
+
+PipelineOptions options_for(const fs::path& input, const fs::path& out, int threads) {
+    PipelineOptions o;
+    o.input = input;
+    o.output_dir = out;
+    o.threads = threads;
+    o.formats = {"pdf", "svg", "obj", "ply"};
+    o.size_mm = 80.0;  // every part of test_shape() fits an A4 page
+    return o;
+}
+
+TEST(Pipeline, SameInputSameBytesWithOneAndTwoThreads) {
+    const fs::path dir = test::temp_dir("pipeline-determinism");
+    const fs::path input = write_obj(dir / "shape.obj", test_shape().mesh);
+    std::vector<std::map<std::string, std::string>> runs;
+    for (int threads : {1, 1, 2, 2}) {
+        const fs::path out = dir / ("out-" + std::to_string(runs.size()));
+        const RunResult r = run_pipeline(options_for(input, out, threads));
+        ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
+        runs.push_back(files_in(out));
+    }
+    const auto& first = runs[0];
+    for (const char* name : {"shape.pdf", "shape-page-01.svg", "shape-model.obj", "shape-seams.obj",
+                             "shape-segments.ply", "layout.json", "report.json"})
+        EXPECT_TRUE(first.count(name)) << name;
+    for (size_t k = 1; k < runs.size(); ++k) {
+        const auto& other = runs[k];
+        ASSERT_EQ(first.size(), other.size()) << "run " << k;
+        for (const auto& [name, bytes] : first) {
+            ASSERT_TRUE(other.count(name)) << name << " missing from run " << k;
+            if (name == "report.json") {
+                // Runs 0/1 and 2/3 share the thread count: only timings may differ there.
+                const bool same_threads = k == 1 || k == 3;
+                const auto& base = same_threads ? runs[k - 1].at(name) : bytes;
+                EXPECT_EQ(comparable_report(base, !same_threads),
+                          comparable_report(other.at(name), !same_threads))
+                    << "report.json of run " << k;
+            } else {
+                EXPECT_TRUE(bytes == other.at(name)) << name << " differs in run " << k;
+            }
+        }
+    }
+    EXPECT_EQ(first.at("shape.pdf").find("/CreationDate"), std::string::npos);
+}
+
+// Largest |a − b| over two layout.json documents of the same structure (every number
+// compared); -1 if the structures differ.
+double layout_difference(const nlohmann::json& a, const nlohmann::json& b) {
+    if (a.type() != b.type()) return -1;
+    if (a.is_number()) return std::abs(a.get<double>() - b.get<double>());
+    if (a.is_array() || a.is_object()) {
+        if (a.size() != b.size()) return -1;
+        double worst = 0;
+        auto ia = a.begin();
+        auto ib = b.begin();
+        for (; ia != a.end(); ++ia, ++ib) {
+            if (a.is_object() && ia.key() != ib.key()) return -1;
+            const double d = layout_difference(*ia, *ib);
+            if (d < 0) return -1;
+            worst = std::max(worst, d);
+        }
+        return worst;
+    }
+    return a == b ? 0 : -1;
+}
+
+TEST(Pipeline, AbsoluteSizeDoesNotChangeTheKit) {
+    // Everything is relative to L: the shape at 1e-6 and 1e6 times its size gives the same
+    // parts and the same printed layout (in mm), up to rounding.
+    const fs::path dir = test::temp_dir("pipeline-scale");
+    const Shape shape = test_shape();
+    std::map<double, nlohmann::json> layout, report;
+    for (double scale : {1.0, 1e-6, 1e6}) {
+        const fs::path input = write_obj(dir / "shape.obj", shape.mesh, scale);
+        const fs::path out = dir / ("out-" + std::to_string(report.size()));
+        const RunResult r = run_pipeline(options_for(input, out, 1));
+        ASSERT_EQ(r.status, RunStatus::Ok) << "scale " << scale << ": " << r.message;
+        layout[scale] = nlohmann::json::parse(read_all(out / "layout.json"));
+        report[scale] = nlohmann::json::parse(read_all(out / "report.json"));
+        EXPECT_NEAR(report[scale]["input"]["model_size_abs"].get<double>(), shape.size() * scale,
+                    1e-9 * shape.size() * scale);
+    }
+    for (double scale : {1e-6, 1e6}) {
+        SCOPED_TRACE("scale " + std::to_string(scale));
+        const nlohmann::json& a = report[1.0];
+        const nlohmann::json& b = report[scale];
+        ASSERT_EQ(a["parts"].size(), b["parts"].size());
+        for (size_t i = 0; i < a["parts"].size(); ++i) {
+            EXPECT_EQ(a["parts"][i]["surface"], b["parts"][i]["surface"]) << "part " << i;
+            EXPECT_EQ(a["parts"][i]["faces"], b["parts"][i]["faces"]) << "part " << i;
+        }
+        EXPECT_EQ(a["metrics"]["pages"], b["metrics"]["pages"]);
+        EXPECT_EQ(a["metrics"]["overlaps"], b["metrics"]["overlaps"]);
+        EXPECT_EQ(a["metrics"]["unprinted_parts"], b["metrics"]["unprinted_parts"]);
+        // The Metro estimate samples the paper model, whose triangulation may differ by a few
+        // triangles (grid points at rounding distance from the outline): a relative bound.
+        const double rms = a["metrics"]["rms_error"].get<double>();
+        EXPECT_NEAR(b["metrics"]["rms_error"].get<double>(), rms, 0.05 * rms);
+        for (size_t i = 0; i < a["seams"].size(); ++i)
+            EXPECT_EQ(a["seams"][i]["points"], b["seams"][i]["points"]) << "seam " << i;
+        // layout.json is in mm: every part at the same place with the same outline, every seam
+        // drawn the same. (Tabs are left out: whether a tab is shortened is decided by a
+        // clearance test that rounding can tip either way.)
+        const nlohmann::json& la = layout[1.0];
+        const nlohmann::json& lb = layout[scale];
+        EXPECT_NEAR(la["scale_mm_per_unit"].get<double>() / lb["scale_mm_per_unit"].get<double>(),
+                    scale, 1e-9 * scale);
+        ASSERT_EQ(la["pages"].size(), lb["pages"].size());
+        for (size_t k = 0; k < la["pages"].size(); ++k) {
+            const nlohmann::json& pa = la["pages"][k]["parts"];
+            const nlohmann::json& pb = lb["pages"][k]["parts"];
+            ASSERT_EQ(pa.size(), pb.size()) << "page " << k;
+            for (size_t i = 0; i < pa.size(); ++i) {
+                EXPECT_EQ(pa[i]["id"], pb[i]["id"]);
+                EXPECT_EQ(pa[i]["rotation_deg"], pb[i]["rotation_deg"]);
+                const double d = layout_difference(pa[i]["outline"], pb[i]["outline"]);
+                EXPECT_GE(d, 0.0) << "part " << pa[i]["id"] << ": outline of another shape";
+                EXPECT_LE(d, 1.5e-3) << "part " << pa[i]["id"] << " (mm, written to 0.001)";
+            }
+        }
+        const double d = layout_difference(la["seams"], lb["seams"]);
+        EXPECT_GE(d, 0.0) << "seams of another shape";
+        EXPECT_LE(d, 1.5e-3) << "seams (mm, written to 0.001)";
+    }
+}
+
+TEST(Pipeline, PartsAreNumberedAcrossComponents) {
+    // Three separate closed boxes of different sizes (and a tiny one): each is segmented on its
+    // own and the part ids run 0 … N−1 over all of them, every part printed once.
+    TriMesh mesh;
+    const std::vector<std::pair<Vec3, Vec3>> boxes = {
+        {{1.0, 0.6, 0.4}, {0, 0, 0}}, {{0.5, 0.5, 0.5}, {2, 0, 0}}, {{0.02, 0.02, 0.02}, {0, 2, 0}}};
+    for (const auto& [extent, origin] : boxes) {
+        const Shape b = test::closed_box(extent, 2, origin);
+        const int base = mesh.num_vertices();
+        for (const Vec3& p : b.mesh.V) mesh.V.push_back(p);
+        for (const Face& f : b.mesh.F) mesh.F.push_back({f[0] + base, f[1] + base, f[2] + base});
+    }
+    const fs::path dir = test::temp_dir("pipeline-components");
+    const fs::path input = write_obj(dir / "boxes.obj", mesh);
+    const RunResult r = run_pipeline(options_for(input, dir / "out", 1));
+    ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
+    const auto report = nlohmann::json::parse(read_all(dir / "out" / "report.json"));
+    EXPECT_EQ(report["input"]["components"], 3);
+    EXPECT_EQ(report["input"]["faces"], mesh.num_faces());  // nothing dropped
+    const size_t n = report["parts"].size();
+    EXPECT_GE(n, 3u * 2u);  // a closed component is never one part
+    int faces = 0;
+    for (size_t i = 0; i < n; ++i) {
+        EXPECT_EQ(report["parts"][i]["id"], i);
+        faces += report["parts"][i]["faces"].get<int>();
+    }
+    EXPECT_EQ(faces, mesh.num_faces());
+    const auto layout = nlohmann::json::parse(read_all(dir / "out" / "layout.json"));
+    std::multiset<int> printed;
+    for (const auto& page : layout["pages"])
+        for (const auto& part : page["parts"]) printed.insert(part["id"].get<int>());
+    EXPECT_EQ(printed.size(), n - report["metrics"]["unprinted_parts"].get<size_t>());
+    for (int id : printed) EXPECT_EQ(printed.count(id), 1u) << "part " << id;
+}
+
+TEST(Pipeline, CancelledAtAnyStageLeavesNoFile) {
+    const fs::path dir = test::temp_dir("pipeline-cancel");
+    const fs::path input = write_obj(dir / "shape.obj", test_shape().mesh);
+    // The stages that report progress, in order, from a run that is not cancelled.
+    std::vector<std::string> stages;
+    PipelineOptions o = options_for(input, dir / "full", 1);
+    o.progress = [&](std::string_view stage, double) {
+        if (stages.empty() || stages.back() != stage) stages.emplace_back(stage);
+        return true;
+    };
+    ASSERT_EQ(run_pipeline(o).status, RunStatus::Ok);
+    ASSERT_GE(stages.size(), 5u);
+    for (const std::string& stop_at : stages) {
+        SCOPED_TRACE("cancelled in " + stop_at);
+        const fs::path out = dir / ("cancel-" + stop_at);
+        fs::create_directories(out);
+        std::ofstream(out / "report.json") << "{\"earlier\": true}\n";
+        PipelineOptions c = options_for(input, out, 1);
+        c.progress = [&](std::string_view stage, double) { return stage != stop_at; };
+        EXPECT_THROW(run_pipeline(c), CancelledError);
+        const auto left = files_in(out);
+        ASSERT_EQ(left.size(), 1u) << "a file (or the staging folder) was left behind";
+        EXPECT_EQ(left.begin()->second, "{\"earlier\": true}\n");
+    }
+}
+
+}  // namespace
+}  // namespace papercraft
