@@ -5,6 +5,8 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "papercraft/core/error.hpp"
+
 namespace papercraft::cli {
 
 namespace {
@@ -29,6 +31,7 @@ Command parse_info(int argc, const char* const* argv, std::ostream& out, std::os
     } catch (const CLI::ParseError& e) {
         return exit_with(app, e, out, err);
     }
+    if (input.empty()) throw InvalidOptionError("INPUT is an empty file name");
     c.action = Command::Action::Info;
     c.options.input = input;
     return c;
@@ -98,6 +101,7 @@ Command parse_command_line(int argc, const char* const* argv, std::ostream& out,
     } catch (const CLI::ParseError& e) {
         return exit_with(app, e, out, err);
     }
+    if (input.empty()) throw InvalidOptionError("INPUT is an empty file name");
     o.input = input;
     o.output_dir = output;
     o.size_mm = parse_length_mm(size, "--size");

@@ -26,7 +26,8 @@ struct Command {
 
 /// Parses argv (argv[0] is the program). Help and version text go to `out`, usage errors (one
 /// line naming the option, then a hint) to `err`. Throws InvalidOptionError for values the
-/// parsers of pipeline/options.hpp reject or that fail PipelineOptions::validate().
+/// parsers of pipeline/options.hpp reject, that fail PipelineOptions::validate(), or an empty
+/// INPUT.
 Command parse_command_line(int argc, const char* const* argv, std::ostream& out,
                            std::ostream& err);
 

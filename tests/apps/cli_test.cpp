@@ -103,7 +103,7 @@ TEST(Cli, UsageErrorsExitTwo) {
     const fs::path dir = test::temp_dir("cli-usage");
     const fs::path mesh = write_file(dir, "t.obj", kTetraObj);
     for (const std::string args :
-         {std::string(""), "--no-such-option " + mesh.string(), mesh.string() + " --max-error -1",
+         {std::string(""), std::string("''"), "--no-such-option " + mesh.string(), mesh.string() + " --max-error -1",
           mesh.string() + " --size 20furlongs", mesh.string() + " --paper a9x",
           mesh.string() + " --formats pdf,docx", mesh.string() + " --instructions sideways",
           mesh.string() + " --components -3", mesh.string() + " --threads -1"}) {
