@@ -160,7 +160,7 @@ def run_one(binary, path, stem, extra, timeout_s):
         m = rep.get("metrics", {})
         rec.update({k: m.get(k) for k in ("parts", "pages", "overlaps", "overlaps_in_parts",
                                           "seam_mismatch_max", "unprinted_parts", "rms_error",
-                                          "tabs_dropped", "outside_margins")})
+                                          "tabs_dropped", "outside_margins", "hausdorff")})
         rec["faces"] = rep["input"]["faces"]
         rec["faces_in_file"] = rep["input"].get("faces_in_file")
         rec["components"] = rep["input"]["components"]
@@ -182,8 +182,8 @@ def fmt(v, digits=2):
 
 def table(rows):
     lines = ["| input | faces | exit | parts | pages | overlaps (layout / in parts) | "
-             "seam mismatch mm | unprinted | wall s | message |",
-             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
+             "seam mismatch mm | unprinted | Hausdorff (L) | wall s | message |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
     for row in rows:
         for k, rec in enumerate(row["runs"]):
             name = row["id"] if k == 0 else "↳ " + " ".join(rec["options"])
@@ -192,11 +192,23 @@ def table(rows):
             msg = rec["message"].replace("|", "\\|") if rec["exit_code"] != 0 else ""
             if rec.get("leftovers"):
                 msg += " **left files: %s**" % ", ".join(rec["leftovers"])
-            lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %.1f | %s |" % (
+            lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %.1f | %s |" % (
                 name, fmt(rec.get("faces")), rec["exit_code"], fmt(rec.get("parts")),
                 fmt(rec.get("pages")), ov, fmt(rec.get("seam_mismatch_max")),
-                fmt(rec.get("unprinted_parts")), rec["wall_s"], msg))
+                fmt(rec.get("unprinted_parts")), fmt(rec.get("hausdorff"), 3), rec["wall_s"],
+                msg))
     return "\n".join(lines)
+
+
+def write_markdown(path, commit, elapsed, notes, rows):
+    block = ("<!-- sweep -->\nProduced by `python3 bench/robustness.py` at commit `%s` in %.0f s "
+             "(Release build, one run per input, shared 2-core machine). Raw records: "
+             "`bench/robustness.json`.%s\n\n%s\n<!-- /sweep -->" % (
+                 commit, elapsed, "".join(" " + n + "." for n in notes), table(rows)))
+    text = open(path).read() if os.path.isfile(path) else ""
+    text = SWEEP_RE.sub(lambda _: block, text) if SWEEP_RE.search(text) else text + "\n" + block + "\n"
+    with open(path, "w") as f:
+        f.write(text)
 
 
 def main(argv):
@@ -209,7 +221,15 @@ def main(argv):
     ap.add_argument("--papercraft", default=os.path.join(rb.BUILD_DIR, "bin", "papercraft"))
     ap.add_argument("--results", default=os.path.join(ROOT, "bench", "robustness.json"))
     ap.add_argument("--markdown", default=os.path.join(ROOT, "docs", "robustness.md"))
+    ap.add_argument("--table-only", action="store_true",
+                    help="rewrite the table from --results without running anything")
     args = ap.parse_args(argv)
+    if args.table_only:
+        with open(args.results) as f:
+            saved = json.load(f)
+        write_markdown(args.markdown, saved["commit"], saved["elapsed_s"], saved["notes"],
+                       saved["inputs"])
+        return 0
     notes = []
     inputs = [(m["id"], m["path"], m["source"]) for m in rb.shared_meshes(args.shared_dir, notes)]
     inputs += [(m["id"], m["path"], m["source"]) for m in rb.cgal_demo_meshes(notes)]
@@ -233,14 +253,7 @@ def main(argv):
     with open(args.results, "w") as f:
         json.dump({"commit": commit, "elapsed_s": elapsed, "notes": notes, "inputs": rows}, f,
                   indent=1)
-    block = ("<!-- sweep -->\nProduced by `python3 bench/robustness.py` at commit `%s` in %.0f s "
-             "(Release build, one run per input, shared 2-core machine). Raw records: "
-             "`bench/robustness.json`.%s\n\n%s\n<!-- /sweep -->" % (
-                 commit, elapsed, "".join(" " + n + "." for n in notes), table(rows)))
-    text = open(args.markdown).read() if os.path.isfile(args.markdown) else "<!-- sweep -->\n<!-- /sweep -->\n"
-    text = SWEEP_RE.sub(lambda _: block, text) if SWEEP_RE.search(text) else text + "\n" + block + "\n"
-    with open(args.markdown, "w") as f:
-        f.write(text)
+    write_markdown(args.markdown, commit, elapsed, notes, rows)
     rb.log("robustness: %d inputs in %.0f s; wrote %s and %s" % (len(rows), elapsed, args.results,
                                                                  args.markdown))
     return 0

@@ -243,6 +243,25 @@ TEST(Pipeline, PartsAreNumberedAcrossComponents) {
     for (int id : printed) EXPECT_EQ(printed.count(id), 1u) << "part " << id;
 }
 
+TEST(Pipeline, SaysSoWhenThePaperModelMissesTheInput) {
+    // The message warns exactly when the input is farther than 2·max_error from the paper
+    // model (metrics.distance_input_to_model.max): not on a fine box; on xcylinder.obj (80
+    // faces), whose cylinder part passes through the input's vertices at a tilt and whose
+    // kit leaves half of the input uncovered.
+    PAPERCRAFT_REQUIRE_SHARED_MESHES();
+    const fs::path dir = test::temp_dir("pipeline-coverage");
+    const fs::path box = write_obj(dir / "box.obj", test::closed_box({1.0, 0.8, 0.6}, 4).mesh);
+    for (const fs::path& input : {box, test::shared_mesh("xcylinder.obj")}) {
+        SCOPED_TRACE(input.string());
+        const RunResult r = run_pipeline(options_for(input, dir / input.stem(), 1));
+        ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
+        const double miss = r.report.metrics["distance_input_to_model"]["max"].get<double>();
+        const bool warned = r.report.message.find("from the input") != std::string::npos;
+        EXPECT_EQ(warned, miss > 2 * 0.05) << "distance " << miss << ", message: " << r.report.message;
+        EXPECT_EQ(warned, input != box);
+    }
+}
+
 TEST(Pipeline, CancelledAtAnyStageLeavesNoFile) {
     const fs::path dir = test::temp_dir("pipeline-cancel");
     const fs::path input = write_obj(dir / "shape.obj", test_shape().mesh);

@@ -17,6 +17,8 @@
 #include "papercraft/layout/layout.hpp"
 #include "papercraft/render/pages.hpp"
 
+#include <cstdio>
+
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
@@ -275,6 +277,18 @@ RunResult run_pipeline(const PipelineOptions& options) {
     if (unfolded.empty_parts > 0)
         report.message += std::to_string(unfolded.empty_parts) +
                           " part(s) have no printable outline (metrics.unprinted_parts). ";
+    // The error bound holds at the input's vertices; on a coarse mesh a part's surface can pass
+    // through all of them and still miss the faces between (a tilted cylinder through a
+    // polygonal cylinder's corners), or a part can go unprinted. Say so rather than stay quiet.
+    if (const double miss = report.metrics["distance_input_to_model"]["max"].get<double>();
+        miss > 2.0 * options.max_error) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "%.3g", miss);
+        report.message += std::string("the paper model is up to ") + buf +
+                          "·L from the input, more than twice --max-error: some of the input "
+                          "is not covered (a mesh too coarse for its parts' surfaces, or "
+                          "unprinted parts; subdividing the mesh can help). ";
+    }
     if (unfolded.overlapping_parts > 0)
         report.message += std::to_string(unfolded.overlapping_parts) +
                           " part(s) unroll onto themselves (metrics.overlaps_in_parts); their "
