@@ -23,7 +23,8 @@ function(papercraft_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} papercraft_test_support GTest::gtest_main
                         papercraft_warnings)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 endfunction()
 
 papercraft_add_test(core_test SOURCES core/topology_test.cpp core/output_dir_test.cpp
@@ -31,6 +32,8 @@ papercraft_add_test(core_test SOURCES core/topology_test.cpp core/output_dir_tes
 
 papercraft_add_test(cli_test SOURCES apps/cli_test.cpp DEPS nlohmann_json::nlohmann_json)
 add_dependencies(cli_test papercraft)
+target_compile_definitions(cli_test PRIVATE
+  PAPERCRAFT_FUZZ_REGRESSIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/fuzz-regressions")
 
 papercraft_add_test(report_test SOURCES report/metro_test.cpp DEPS papercraft::report)
 papercraft_add_test(io_test
@@ -84,3 +87,7 @@ papercraft_add_test(surface_test
 
 papercraft_add_test(seams_test SOURCES seams/seams_test.cpp DEPS papercraft::seams)
 papercraft_add_test(unfold_test SOURCES unfold/unfold_test.cpp DEPS papercraft::unfold)
+
+# The whole pipeline in-process on generated shapes: determinism, scale invariance, components,
+# cancellation.
+papercraft_add_test(pipeline_test SOURCES pipeline/pipeline_test.cpp DEPS papercraft::pipeline)
