@@ -359,7 +359,7 @@ def summarize(records, report):
             break
     s["segmentation_rms_error"] = get(report, "metrics", "segmentation_rms_error")
     s["segmentation_max_error"] = get(report, "metrics", "segmentation_max_error")
-    for key in ("seam_mismatch_max", "overlaps", "pages"):
+    for key in ("seam_mismatch_max", "overlaps", "overlaps_in_parts", "pages"):
         s[key] = get(report, "metrics", key)
     s["skipped_stages"] = report.get("skipped_stages") or []
     s["status"] = report.get("status")
@@ -674,12 +674,14 @@ def render_markdown(results, manual_blocks):
         s = r["summary"]
         rows.append([r["mesh"]["name"], f_num(s.get("faces"), "%d"), f_parts(s),
                      f_error(s, "rms_error"), f_error(s, "max_error"),
-                     f_num(s.get("seam_mismatch_max"), "%.2g"), f_num(s.get("overlaps"), "%d"),
+                     f_num(s.get("seam_mismatch_max"), "%.2g"),
+                     f_num(s.get("overlaps_in_parts"), "%d"), f_num(s.get("overlaps"), "%d"),
                      f_num(s.get("pages"), "%d"), f_time(s.get("wall_s")),
                      "%d/%d" % (s["ok_runs"], s["runs"]), f_num(s.get("peak_mb"), "%.0f"),
                      failure_text(s)])
     out.append(table(["mesh", "faces", "parts (plane/cyl/cone)", "RMS", "max",
-                      "seam mismatch", "overlaps", "pages", "wall s", "ok runs", "peak MiB",
+                      "seam mismatch", "parts over themselves", "page overlaps", "pages",
+                      "wall s", "ok runs", "peak MiB",
                       "failure"], rows, left={"failure"}))
     cols = stage_columns(summaries)
     if cols:
