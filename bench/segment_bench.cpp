@@ -1,6 +1,6 @@
 // Benchmarks of the segmentation (paper stages 1 and 2) and of its kernels on a real mesh,
 // single thread, CPU time. The mesh is $PAPERCRAFT_BENCH_MESH, else ../shared/meshes/bunny.obj
-// beside the source tree. Run in Release:
+// beside the source tree; λ is $PAPERCRAFT_BENCH_LAMBDA, else the default 5. Run in Release:
 //   build/release/bin/bench_segment --benchmark_repetitions=3
 //   --benchmark_report_aggregates_only=true
 // Counters: parts, RMS vertex error (fraction of L), ranking fits and refits per run.
@@ -49,10 +49,7 @@ const tbb::global_control one_thread(tbb::global_control::max_allowed_parallelis
 SegmentOptions options() {
     SegmentOptions o;
     o.threads = 1;
-    if (const char* e = std::getenv("INITIAL")) o.initial_error = std::atof(e);
-    if (const char* e = std::getenv("RS")) o.ranking_sample_faces = std::atoi(e);
-    if (const char* e = std::getenv("LAMBDA")) o.lambda = std::atof(e);
-    if (const char* e = std::getenv("MAXERR")) o.max_error = std::atof(e);
+    if (const char* e = std::getenv("PAPERCRAFT_BENCH_LAMBDA")) o.lambda = std::atof(e);
     return o;
 }
 

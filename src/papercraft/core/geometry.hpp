@@ -1,4 +1,6 @@
 #pragma once
+
+#include <vector>
 /// Geometric helpers on triangles and meshes.
 
 #include "papercraft/core/mesh.hpp"
@@ -17,5 +19,10 @@ Vec3 face_centroid(const TriMesh& mesh, int f);
 BoundingBox bounding_box(const TriMesh& mesh);
 /// Total surface area.
 double surface_area(const TriMesh& mesh);
+/// Points of a surface for distance measures (Metro's sampling): every vertex that a face uses,
+/// plus about `target` points spread uniformly by area (each face gets its area's share,
+/// fractions carried to the next face, placed on the R2 low-discrepancy sequence folded into
+/// the triangle). Deterministic.
+std::vector<Vec3> sample_surface(const TriMesh& mesh, long long target);
 
 }  // namespace papercraft

@@ -51,37 +51,6 @@ void SymmetryOptions::validate() const {
 
 namespace {
 
-// Every vertex, plus about `target` points uniform by area (R2 low-discrepancy sequence folded
-// into each triangle, fractions carried from face to face): deterministic.
-std::vector<Vec3> surface_samples(const TriMesh& mesh, long long target) {
-    const double total = surface_area(mesh);
-    std::vector<bool> used(mesh.V.size(), false);
-    for (const Face& t : mesh.F)
-        for (int v : t) used[v] = true;
-    std::vector<Vec3> points;
-    for (size_t v = 0; v < mesh.V.size(); ++v)
-        if (used[v]) points.push_back(mesh.V[v]);
-    if (!(total > 0.0)) return points;
-    constexpr double g = 1.32471795724474602596;
-    const double a1 = 1.0 / g, a2 = 1.0 / (g * g);
-    double carry = 0.0;
-    long long index = 0;
-    for (int f = 0; f < mesh.num_faces(); ++f) {
-        const double want = face_area(mesh, f) / total * static_cast<double>(target) + carry;
-        const long long n = static_cast<long long>(std::floor(want));
-        carry = want - static_cast<double>(n);
-        const Face& t = mesh.F[f];
-        const Vec3 &p0 = mesh.V[t[0]], &p1 = mesh.V[t[1]], &p2 = mesh.V[t[2]];
-        for (long long k = 0; k < n; ++k, ++index) {
-            double u = std::fmod(0.5 + a1 * static_cast<double>(index), 1.0);
-            double v = std::fmod(0.5 + a2 * static_cast<double>(index), 1.0);
-            if (u + v > 1.0) u = 1.0 - u, v = 1.0 - v;
-            points.push_back(p0 + u * (p1 - p0) + v * (p2 - p0));
-        }
-    }
-    return points;
-}
-
 // Largest distance from the reflected points to the surface (order-independent maximum).
 double max_reflected_distance(const detail::ClosestPointIndex& index, const std::vector<Vec3>& pts,
                               const SymmetryPlane& plane) {
@@ -155,7 +124,7 @@ int refine_plane(const TriMesh& mesh, const detail::ClosestPointIndex& index,
 
 double reflection_hausdorff(const TriMesh& mesh, const SymmetryPlane& plane, int samples) {
     const detail::ClosestPointIndex index(mesh);
-    return max_reflected_distance(index, surface_samples(mesh, samples), plane);
+    return max_reflected_distance(index, sample_surface(mesh, samples), plane);
 }
 
 SymmetryResult find_symmetry(const TriMesh& mesh, const SymmetryOptions& options) {
@@ -187,7 +156,7 @@ SymmetryResult find_symmetry(const TriMesh& mesh, const SymmetryOptions& options
     TriMesh centred = mesh;
     for (Vec3& v : centred.V) v -= c;
     const detail::ClosestPointIndex index(centred);
-    const std::vector<Vec3> pts = surface_samples(centred, options.samples);
+    const std::vector<Vec3> pts = sample_surface(centred, options.samples);
     std::vector<Vec3> refine_pts;
     const size_t stride = std::max<size_t>(1, pts.size() / static_cast<size_t>(options.refine_samples));
     for (size_t i = 0; i < pts.size(); i += stride) refine_pts.push_back(pts[i]);

@@ -1,7 +1,5 @@
-// Metro-style sampling distance. Samples: every vertex, plus per face a number of points
-// proportional to its area (the fractional parts carried from face to face so the total is
-// exact), placed on the R2 low-discrepancy sequence folded into the triangle — uniform by area,
-// deterministic, no random generator. Closest points come from CGAL's AABB tree; this is one of
+// Metro-style sampling distance. Samples from sample_surface (core/geometry): every vertex,
+// plus points uniform by area on a low-discrepancy sequence, deterministic. Closest points come from CGAL's AABB tree; this is one of
 // the few translation units that include CGAL (compile time).
 #include "papercraft/report/metro.hpp"
 
@@ -32,30 +30,6 @@ using Primitive = CGAL::AABB_triangle_primitive<K, std::vector<Triangle>::const_
 using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
 
 }  // namespace
-
-std::vector<Vec3> sample_surface(const TriMesh& mesh, long long target) {
-    const double total = surface_area(mesh);
-    std::vector<Vec3> points(mesh.V.begin(), mesh.V.end());
-    if (!(total > 0.0)) return points;
-    constexpr double g = 1.32471795724474602596;  // plastic number: the R2 sequence
-    const double a1 = 1.0 / g, a2 = 1.0 / (g * g);
-    double carry = 0.0;
-    long long index = 0;
-    for (int f = 0; f < mesh.num_faces(); ++f) {
-        const double want = face_area(mesh, f) / total * static_cast<double>(target) + carry;
-        const long long n = static_cast<long long>(std::floor(want));
-        carry = want - static_cast<double>(n);
-        const Face& t = mesh.F[f];
-        const Vec3 &p0 = mesh.V[t[0]], &p1 = mesh.V[t[1]], &p2 = mesh.V[t[2]];
-        for (long long k = 0; k < n; ++k, ++index) {
-            double u = std::fmod(0.5 + a1 * static_cast<double>(index), 1.0);
-            double v = std::fmod(0.5 + a2 * static_cast<double>(index), 1.0);
-            if (u + v > 1.0) u = 1.0 - u, v = 1.0 - v;
-            points.push_back(p0 + u * (p1 - p0) + v * (p2 - p0));
-        }
-    }
-    return points;
-}
 
 OneSidedDistance one_sided_distance(const TriMesh& from, const TriMesh& to,
                                     const MetroOptions& options) {

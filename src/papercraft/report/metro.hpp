@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include "papercraft/core/geometry.hpp"  // sample_surface
 #include "papercraft/core/mesh.hpp"
 
 namespace papercraft {
@@ -38,10 +39,6 @@ struct SurfaceDistance {
 /// samples are placed by a fixed low-discrepancy rule, queries run in parallel into fixed slots.
 /// Throws InvalidInputError if either mesh has no face of positive area.
 SurfaceDistance metro_distance(const TriMesh& a, const TriMesh& b, const MetroOptions& options = {});
-
-/// The sample points of a surface: every vertex, plus about `target` points spread uniformly by
-/// area (each face gets its area's share, fractions carried to the next face).
-std::vector<Vec3> sample_surface(const TriMesh& mesh, long long target);
 
 /// The one-sided distance from the samples of `from` to the surface `to`.
 OneSidedDistance one_sided_distance(const TriMesh& from, const TriMesh& to,
