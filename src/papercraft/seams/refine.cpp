@@ -29,6 +29,7 @@
 #include "papercraft/core/error.hpp"
 #include "papercraft/core/geometry.hpp"
 #include "papercraft/core/resources.hpp"
+#include "papercraft/surface/fit.hpp"
 
 namespace papercraft {
 
@@ -88,19 +89,27 @@ struct FitResidual {
     }
 };
 
+// Distance from u to the intersection of the two surfaces, linearised at u: with s = s(u),
+// c = <N_i, N_k> there, D² = (s_i² − 2c·s_i·s_k + s_k²) / (1 − c²), written as the two residuals
+// (s_i − c·s_k, √(1 − c²)·s_k) / √(1 − c² + ε²). For nearly tangent surfaces (a flat boundary)
+// this is |s_i − s_k| / √(sin²φ + ε²): the distance the seam runs from the mesh boundary (eq. 8);
+// for a sharp one about |s|. Independent of the surfaces' orientations.
 struct GapResidual {
     Vec3 u;
-    double weight, eps2;
+    double weight, eps2, flat_eps2;
 
     template <typename T>
     bool operator()(const T* ni, const T* ci, const T* di, const T* ti, const T* nk, const T* ck,
                     const T* dk, const T* tk, T* res) const {
         const T x[3] = {T(u.x()), T(u.y()), T(u.z())};
-        T ui[3], uk[3], back[3];
-        project(ni, ci, di, ti, x, eps2, ui);
-        project(nk, ck, dk, tk, x, eps2, uk);
-        project(ni, ci, di, ti, uk, eps2, back);
-        for (int i = 0; i < 3; ++i) res[i] = T(weight) * (ui[i] - back[i]);
+        T Ni[3], Nk[3];
+        const T si = conic_eval(ni, ci, di, ti, x, eps2, Ni);
+        const T sk = conic_eval(nk, ck, dk, tk, x, eps2, Nk);
+        const T c = Ni[0] * Nk[0] + Ni[1] * Nk[1] + Ni[2] * Nk[2];
+        const T sin2 = T(1.0) - c * c;
+        const T scale = T(weight) / sqrt(sin2 + T(flat_eps2));
+        res[0] = scale * (si - c * sk);
+        res[1] = scale * sqrt(sin2 + T(1e-30)) * sk;
         return true;
     }
 };
@@ -253,6 +262,8 @@ RefineResult refine_boundaries(const TriMesh& mesh, const MeshTopology& topology
 
     std::vector<Params> params(np);
     for (int p = 0; p < np; ++p) params[p] = Params::of(seg.parts[p].conic);
+    std::vector<DevelopmentCheck> develops;
+    for (int p = 0; p < np; ++p) develops.emplace_back(mesh, seg.parts[p].faces);
     const double half_pi = std::numbers::pi / 2;
 
     for (int round = 1; round <= options.max_rounds; ++round) {
@@ -302,10 +313,9 @@ RefineResult refine_boundaries(const TriMesh& mesh, const MeshTopology& topology
             const double n_used = std::ceil(count / stride);
             for (double x = 0.0; x < count; x += stride) {
                 const Vec3& u = mesh.V[boundary[b + static_cast<size_t>(x)].vertex];
-                const double cross = ci.normal_at(u).cross(ck.normal_at(u)).norm();
-                const double w = std::sqrt(beta / n_used) / (cross + options.flat_epsilon);
-                auto* cost = new ceres::AutoDiffCostFunction<GapResidual, 3, 3, 3, 1, 1, 3, 3, 1, 1>(
-                    new GapResidual{u, w, eps2});
+                const double w = std::sqrt(beta / n_used);
+                auto* cost = new ceres::AutoDiffCostFunction<GapResidual, 2, 3, 3, 1, 1, 3, 3, 1, 1>(
+                    new GapResidual{u, w, eps2, options.flat_epsilon * options.flat_epsilon});
                 problem.AddResidualBlock(cost, nullptr, params[i].n, params[i].c, params[i].d,
                                          params[i].theta, params[k].n, params[k].c, params[k].d,
                                          params[k].theta);
@@ -337,7 +347,8 @@ RefineResult refine_boundaries(const TriMesh& mesh, const MeshTopology& topology
             k.fix_gauge(centroid[p]);
             if (seg.parts[p].kind == SurfaceKind::Plane) k.angle = 0.0;
             if (seg.parts[p].kind == SurfaceKind::Cylinder) k.angle = half_pi;
-            trial.parts[p].conic = k;
+            // A surface moved so that the part no longer develops keeps its old place.
+            if (develops[p](k) || !develops[p](seg.parts[p].conic)) trial.parts[p].conic = k;
         }
         const double rms = finite ? update_errors(mesh, trial) : 0.0;
         if (!finite || rms > options.max_rms_growth * result.rms_before) {

@@ -9,14 +9,20 @@
 // 3. Junctions become branch points: s_i(p) = 0 for all parts i there, solved by damped
 //    Gauss–Newton from the mesh vertex (a small pull towards the vertex fixes the free
 //    directions and keeps nearly tangent surfaces from sending the point away).
-// 4. Seam curves: the chain's vertices, iterated (project onto E_a, onto E_b, average with the
-//    neighbours), then resampled at the requested spacing and finished with a minimum-norm
-//    Gauss–Newton step onto s_a = s_b = 0, so every point lies on both surfaces. Where that
-//    exact point lies farther than max_pull from the smoothed one (a flat boundary), the smoothed
-//    point is kept and counted.
+// 4. Seam curves: a spine (the chain's vertices smoothed, resampled at the requested spacing)
+//    and one sparse least-squares problem per seam: every point moves in the plane normal to the
+//    spine at its place, onto both surfaces, held smooth by a bending term and within reach of
+//    the mesh boundary (solve_seam_curve). Solved twice, the second time along the first
+//    solution, then finished with a Newton step onto s_a = s_b = 0 in each point's plane, so
+//    that the points lie on both surfaces wherever the surfaces meet within reach. Where they
+//    miss each other (a flat boundary with a gap) the curve runs smoothly between them; such
+//    points are counted. (The paper's alternating projections and averaging, §5, are the
+//    fixed-point iteration of a problem like this one; they converge slowly on flat boundaries
+//    and, where the intersection runs far from the chain, fold the curve back on itself.)
 #include "papercraft/seams/seams.hpp"
 
 #include <Eigen/Dense>
+#include <Eigen/Sparse>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -24,6 +30,7 @@
 #include "papercraft/core/error.hpp"
 #include "papercraft/core/geometry.hpp"
 #include "papercraft/core/resources.hpp"
+#include "papercraft/surface/detail/frame.hpp"
 
 namespace papercraft {
 
@@ -31,13 +38,16 @@ namespace {
 // How far a seam point may move from its mesh vertex, in units of the larger of its two parts'
 // largest vertex errors (the distance a boundary vertex can be from either surface).
 constexpr double kSeamReach = 1.5;
+// The length, as a fraction of L, below which a seam does not bend away from the intersection
+// of its surfaces: where they cross only here and there (a flat boundary), it runs smoothly
+// past instead of spiking out to each crossing. A circle of radius R is followed within
+// about kBendingLength⁴ / R³.
+constexpr double kBendingLength = 0.01;
 }  // namespace
 
 void SeamOptions::validate() const {
     auto fail = [](const std::string& m) { throw InvalidOptionError(m); };
     if (!(spacing > 0.0 && spacing <= 0.1)) fail("seam spacing must be in (0, 0.1]");
-    if (smoothing_rounds < 0 || smoothing_rounds > 1000) fail("smoothing_rounds must be in [0, 1000]");
-    if (!(max_pull > 0.0 && max_pull <= 1.0)) fail("max_pull must be in (0, 1]");
 }
 
 std::vector<Vec3> SeamGraph::loop_points(int part, int loop) const {
@@ -93,6 +103,13 @@ std::vector<Vec3> resample(const std::vector<Vec3>& p, double h) {
     return out;
 }
 
+// Resamples a polyline at `segments` equal arc-length steps, keeping both ends.
+std::vector<Vec3> resample_n(const std::vector<Vec3>& p, int segments) {
+    const double total = polyline_length(p);
+    if (p.size() < 2 || !(total > 0.0)) return std::vector<Vec3>(segments + 1, p.front());
+    return resample(p, total / segments * (1.0 + 1e-12));
+}
+
 // Damped Gauss–Newton on s_i(x) = 0 for the given surfaces, pulled weakly towards `anchor`:
 // minimises Σ s_i(x)² + μ|x − anchor|². Returns x.
 Vec3 solve_on_surfaces(const std::vector<const Conic*>& surfaces, const Vec3& start,
@@ -115,21 +132,199 @@ Vec3 solve_on_surfaces(const std::vector<const Conic*>& surfaces, const Vec3& st
     return x;
 }
 
-// Minimum-norm Gauss–Newton onto s_a = s_b = 0 from x (the nearest point of the intersection
-// curve, for surfaces that are not tangent there).
-Vec3 onto_intersection(const Conic& a, const Conic& b, Vec3 x, double tolerance) {
-    for (int it = 0; it < 30; ++it) {
-        Eigen::Matrix<double, 2, 3> J;
-        J.row(0) = a.normal_at(x).transpose();
-        J.row(1) = b.normal_at(x).transpose();
-        const Eigen::Vector2d r(a.signed_distance(x), b.signed_distance(x));
-        const Eigen::Matrix2d JJ = J * J.transpose() + 1e-12 * Eigen::Matrix2d::Identity();
-        const Vec3 step = -J.transpose() * JJ.ldlt().solve(r);
-        if (!step.allFinite()) break;
-        x += step;
-        if (step.norm() < tolerance) break;
+// Laplacian smoothing of an open polyline (ends fixed) or a closed one (last point = first).
+std::vector<Vec3> smoothed(std::vector<Vec3> p, bool ring, int rounds) {
+    const size_t n = p.size();
+    if (n < 3) return p;
+    const size_t m = ring ? n - 1 : n;
+    for (int r = 0; r < rounds; ++r) {
+        std::vector<Vec3> q = p;
+        for (size_t k = ring ? 0 : 1; k < (ring ? m : n - 1); ++k)
+            q[k] = 0.25 * p[(k + m - 1) % m] + 0.5 * p[k] + 0.25 * p[(k + 1) % m];
+        if (ring) q[n - 1] = q[0];
+        p = std::move(q);
     }
-    return x;
+    return p;
+}
+
+// For every point of `x`, the nearest point of the polyline `chain`.
+std::vector<Vec3> nearest_on(const std::vector<Vec3>& chain, const std::vector<Vec3>& x) {
+    std::vector<Vec3> out;
+    out.reserve(x.size());
+    for (const Vec3& p : x) {
+        Vec3 best = chain.front();
+        double best_d = (p - best).squaredNorm();
+        for (size_t i = 1; i < chain.size(); ++i) {
+            const Vec3 a = chain[i - 1], d = chain[i] - a;
+            const double len2 = d.squaredNorm();
+            const double t = len2 > 0.0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+            const Vec3 q = a + t * d;
+            const double dq = (p - q).squaredNorm();
+            if (dq < best_d) best_d = dq, best = q;
+        }
+        out.push_back(best);
+    }
+    return out;
+}
+
+// The seam curve between surfaces a and b along the spine x (a smooth curve near the mesh
+// boundary, resampled at the seam spacing; x[0] and x[n−1] are the fixed branch points unless
+// `ring`, where x[n−1] repeats x[0]). Every point moves only in the plane normal to the spine
+// at its spine point, so the points keep their order and spacing along the curve: the curve
+// cannot fold back on itself. In that plane two unknowns (u, v) meet two equations
+// s_a = s_b = 0, a well-posed solve where the surfaces cross at an angle. Gauss–Newton with
+// Levenberg damping on
+//   Σ_k s_a(x_k)² + s_b(x_k)²                    (on both surfaces)
+//   + Σ_k |x_{k−1} − 2x_k + x_{k+1}|²             (bending: where the surfaces barely cross or
+//                                                  miss each other, the curve stays smooth)
+//   + kAnchorWeight² Σ_k |x_k − a_k|²            (fixes what the rest leaves free)
+//   + Σ_k max(0, |x_k − a_k| − reach)²           (stays within reach of the mesh boundary)
+// with a_k the spine points. One sparse, banded least-squares problem per seam.
+std::vector<Vec3> solve_seam_curve(const Conic& a, const Conic& b, const std::vector<Vec3>& spine,
+                                   const std::vector<Vec3>& anchor, bool ring, double reach,
+                                   double bending, double tolerance) {
+    constexpr double kAnchorWeight = 1e-3;
+    const int n = static_cast<int>(spine.size());
+    const int m = ring ? n - 1 : n;      // distinct points
+    const int first = ring ? 0 : 1;      // first unknown point
+    const int count = ring ? m : n - 2;  // unknown points
+    if (count <= 0 || m < 3) return spine;
+    // Normal-plane frames of the spine.
+    std::vector<Eigen::Matrix<double, 3, 2>> frame(n);
+    for (int k = first; k < first + count; ++k) {
+        const Vec3 t = (spine[(k + 1) % m] - spine[(k + m - 1) % m]);
+        const Vec3 e1 = t.norm() > 0.0 ? detail::perpendicular(t.normalized()) : Vec3::UnitX();
+        const Vec3 e2 = t.norm() > 0.0 ? Vec3(t.normalized().cross(e1)) : Vec3::UnitY();
+        frame[k].col(0) = e1;
+        frame[k].col(1) = e2;
+    }
+    std::vector<Eigen::Vector2d> uv(n, Eigen::Vector2d::Zero());
+    auto position = [&](const std::vector<Eigen::Vector2d>& q, int k) -> Vec3 {
+        k = (k + m) % m;
+        if (!ring && (k == 0 || k == n - 1)) return spine[k];
+        return spine[k] + frame[k] * q[k];
+    };
+    auto unknown = [&](int k) {
+        if (ring) return (k + m) % m;
+        return k >= 1 && k <= n - 2 ? k - 1 : -1;
+    };
+    const int bend_begin = ring ? 0 : 1, bend_end = ring ? m : n - 1;
+    const double w2 = bending * bending;
+    auto cost = [&](const std::vector<Eigen::Vector2d>& q) {
+        double c = 0.0;
+        for (int k = first; k < first + count; ++k) {
+            const Vec3 x = position(q, k);
+            c += std::pow(a.signed_distance(x), 2) + std::pow(b.signed_distance(x), 2);
+            c += std::pow(kAnchorWeight * q[k].norm(), 2) +
+                 std::pow(std::max(0.0, (x - anchor[k]).norm() - reach), 2);
+        }
+        for (int k = bend_begin; k < bend_end; ++k)
+            c += w2 * (position(q, k - 1) - 2.0 * position(q, k) + position(q, k + 1)).squaredNorm();
+        return c;
+    };
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
+    bool analysed = false;
+    double damping = 1e-9;
+    double current = cost(uv);
+    for (int it = 0; it < 60; ++it) {
+        std::vector<Eigen::Triplet<double>> t;
+        t.reserve(static_cast<size_t>(count) * 40);
+        Eigen::VectorXd g = Eigen::VectorXd::Zero(2 * count);
+        for (int k = first; k < first + count; ++k) {
+            const int u = unknown(k);
+            const Vec3 x = position(uv, k);
+            Eigen::Matrix2d H = (kAnchorWeight * kAnchorWeight + damping) * Eigen::Matrix2d::Identity();
+            Eigen::Vector2d grad = kAnchorWeight * kAnchorWeight * uv[k];
+            for (const Conic* c : {&a, &b}) {
+                const Eigen::Vector2d j = frame[k].transpose() * c->normal_at(x);
+                H += j * j.transpose();
+                grad += c->signed_distance(x) * j;
+            }
+            const Vec3 away = x - anchor[k];
+            const double dist = away.norm();
+            if (dist > reach) {
+                const Vec3 dir = away / dist;
+                const Eigen::Matrix<double, 3, 2> J =
+                    (Mat3::Identity() - (reach / dist) * (Mat3::Identity() - dir * dir.transpose())) * frame[k];
+                H += J.transpose() * J;
+                grad += J.transpose() * (away - reach * dir);
+            }
+            for (int i = 0; i < 2; ++i)
+                for (int j = 0; j < 2; ++j) t.emplace_back(2 * u + i, 2 * u + j, H(i, j));
+            g.segment<2>(2 * u) += grad;
+        }
+        for (int k = bend_begin; k < bend_end; ++k) {
+            const Vec3 r = position(uv, k - 1) - 2.0 * position(uv, k) + position(uv, k + 1);
+            const int idx[3] = {unknown(k - 1), unknown(k), unknown(k + 1)};
+            const int pt[3] = {(k - 1 + m) % m, k, (k + 1) % m};
+            const double coef[3] = {1.0, -2.0, 1.0};
+            for (int i = 0; i < 3; ++i) {
+                if (idx[i] < 0) continue;
+                const Eigen::Matrix<double, 3, 2> Ji = coef[i] * frame[pt[i]];
+                g.segment<2>(2 * idx[i]) += w2 * Ji.transpose() * r;
+                for (int j = 0; j < 3; ++j) {
+                    if (idx[j] < 0) continue;
+                    const Eigen::Matrix2d B = w2 * Ji.transpose() * (coef[j] * frame[pt[j]]);
+                    for (int r1 = 0; r1 < 2; ++r1)
+                        for (int c1 = 0; c1 < 2; ++c1) t.emplace_back(2 * idx[i] + r1, 2 * idx[j] + c1, B(r1, c1));
+                }
+            }
+        }
+        Eigen::SparseMatrix<double> H(2 * count, 2 * count);
+        H.setFromTriplets(t.begin(), t.end());
+        if (!analysed) {
+            solver.analyzePattern(H);
+            analysed = true;
+        }
+        solver.factorize(H);
+        if (solver.info() != Eigen::Success) break;
+        const Eigen::VectorXd step = solver.solve(-g);
+        if (!step.allFinite()) break;
+        std::vector<Eigen::Vector2d> trial = uv;
+        double largest = 0.0;
+        for (int k = first; k < first + count; ++k) {
+            trial[k] += step.segment<2>(2 * unknown(k));
+            largest = std::max(largest, step.segment<2>(2 * unknown(k)).norm());
+        }
+        const double next = cost(trial);
+        if (next <= current) {
+            uv = std::move(trial);
+            current = next;
+            damping = std::max(damping * 0.1, 1e-15);
+            if (largest < tolerance) break;
+        } else {
+            damping = std::max(damping * 10.0, 1e-12);
+            if (damping > 1e6) break;
+        }
+    }
+    // Finish exactly: Newton on s_a = s_b = 0 in each point's plane, a small step (the bending
+    // leaves the curve about h²/R off the intersection; a larger one would go to another branch
+    // of the intersection, or across a gap between surfaces that miss each other).
+    const double snap = 2.0 * (spine[1] - spine[0]).norm();
+    std::vector<Vec3> out(n);
+    for (int k = 0; k < n; ++k) out[k] = position(uv, k);
+    for (int k = first; k < first + count; ++k) {
+        Eigen::Vector2d q = uv[k];
+        bool ok = true;
+        for (int it = 0; it < 30 && ok; ++it) {
+            const Vec3 x = spine[k] + frame[k] * q;
+            Eigen::Matrix2d J;
+            J.row(0) = (frame[k].transpose() * a.normal_at(x)).transpose();
+            J.row(1) = (frame[k].transpose() * b.normal_at(x)).transpose();
+            const Eigen::Vector2d r(a.signed_distance(x), b.signed_distance(x));
+            const Eigen::Vector2d step = J.fullPivLu().solve(-r);
+            ok = step.allFinite() && J.fullPivLu().rank() == 2;
+            if (!ok) break;
+            q += step;
+            if (step.norm() < tolerance) break;
+        }
+        const Vec3 x = spine[k] + frame[k] * q;
+        if (ok && (x - anchor[k]).norm() <= reach && std::abs(a.signed_distance(x)) <= 1e3 * tolerance &&
+            std::abs(b.signed_distance(x)) <= 1e3 * tolerance && (q - uv[k]).norm() <= snap)
+            out[k] = x;
+    }
+    if (ring) out[n - 1] = out[0];
+    return out;
 }
 
 }  // namespace
@@ -144,7 +339,6 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
     const double L = std::max(bounding_box(mesh).longest_side(), 1e-300);
     const double tol = 1e-13 * L;
     const double h = options.spacing * L;
-    const double max_pull = options.max_pull * L;
     const std::vector<int>& fp = seg.face_part;
 
     // Parts (and −1 for the border) around every vertex.
@@ -272,11 +466,15 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
     for (BranchPoint& b : graph.branches) {
         std::vector<const Conic*> surfaces;
         for (int q : b.parts) surfaces.push_back(&seg.parts[q].conic);
+        // As far from its mesh vertex as the seams that end there may go.
         const Vec3 v = mesh.V[b.mesh_vertex];
+        double reach = h;
+        for (int q : b.parts) reach = std::max(reach, seg.parts[q].max_error);
+        reach *= kSeamReach;
         Vec3 x = v;
         for (double mu = 1e-10; mu <= 1e2; mu *= 100.0) {
             x = solve_on_surfaces(surfaces, v, v, mu, tol);
-            if ((x - v).norm() <= max_pull) break;
+            if ((x - v).norm() <= reach) break;
         }
         b.position = x;
         for (const Conic* c : surfaces) b.residual = std::max(b.residual, std::abs(c->signed_distance(x)));
@@ -297,51 +495,32 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
         // In a ring the last point repeats the first; it moves with it.
         const size_t first = s.closed ? 0 : 1;
         const size_t last = n - 1;  // exclusive: the end is a branch point, or the ring's repeat
-        auto project_both = [&](Vec3 x) {
-            x = A.project(x);
-            if (B) x = B->project(x);
-            return x;
-        };
         // A border seam is the mesh border projected onto its one surface (DESIGN §7): its
         // corners are the border's, so it is neither smoothed nor resampled.
-        // Points stay within `reach` of their mesh vertex: where the two surfaces are nearly
-        // tangent or miss each other there, alternating projections would carry the curve far
-        // from the boundary and back (a spike in the printed outline).
-        const double reach =
-            B ? kSeamReach * std::max({seg.parts[s.part_a].max_error, seg.parts[s.part_b].max_error,
-                                       options.spacing * L})
-              : 0.0;
-        const std::vector<Vec3> anchor = pts;
-        const int rounds = B ? options.smoothing_rounds : 0;
-        for (int round = 0; round < rounds; ++round) {
-            double moved = 0.0;
-            std::vector<Vec3> proj = pts;
-            for (size_t k = first; k < last; ++k) proj[k] = project_both(pts[k]);
-            if (s.closed) proj[n - 1] = proj[0];
-            for (size_t k = first; k < last; ++k) {
-                const Vec3& prev = s.closed && k == 0 ? proj[n - 2] : proj[k - 1];
-                const Vec3& next = proj[k + 1];
-                Vec3 x = (prev + proj[k] + next) / 3.0;
-                const Vec3 away = x - anchor[k];
-                if (away.norm() > reach) x = anchor[k] + away * (reach / away.norm());
-                moved = std::max(moved, (x - pts[k]).norm());
-                pts[k] = x;
-            }
-            if (s.closed) pts[n - 1] = pts[0];
-            if (moved < 1e-9 * L) break;
+        if (!B) {
+            for (size_t k = first; k < last; ++k) pts[k] = A.project(pts[k]);
+        } else {
+            // Points stay within `reach` of the mesh boundary: where the two surfaces are nearly
+            // tangent or miss each other there, the curve would otherwise run far from it.
+            const double reach = kSeamReach * std::max({seg.parts[s.part_a].max_error,
+                                                        seg.parts[s.part_b].max_error, h});
+            // The first spine is the mesh boundary with its staircase of edges smoothed away;
+            // the second is the first solution, smoothed, so that its normal planes are the
+            // seam's own (the boundary's can cross each other within reach of it where it turns
+            // sharply, which would fold the curve). Reach is measured from the mesh boundary.
+            const std::vector<Vec3> spine = resample(smoothed(pts, s.closed, 10), h);
+            const double bending = std::pow(kBendingLength * L / h, 2);
+            const std::vector<Vec3> first_pass =
+                solve_seam_curve(A, *B, spine, nearest_on(pts, spine), s.closed, reach, bending, tol);
+            const std::vector<Vec3> spine2 = resample_n(smoothed(first_pass, s.closed, 20),
+                                                        static_cast<int>(spine.size()) - 1);
+            pts = solve_seam_curve(A, *B, spine2, nearest_on(pts, spine2), s.closed, reach, bending, tol);
+            for (size_t k = first; k + 1 < pts.size(); ++k)
+                if (std::max(std::abs(A.signed_distance(pts[k])), std::abs(B->signed_distance(pts[k]))) >
+                    1e3 * tol)
+                    ++s.pulled_back;
         }
-        if (B) pts = resample(pts, h);
         const size_t m = pts.size();
-        for (size_t k = (s.closed ? 0 : 1); k + (s.closed ? 0 : 1) < m; ++k) {
-            if (s.closed && k == m - 1) break;
-            const Vec3 smooth = project_both(pts[k]);
-            Vec3 exact = B ? onto_intersection(A, *B, smooth, tol) : A.project(pts[k]);
-            if ((exact - smooth).norm() > max_pull || !exact.allFinite()) {
-                exact = smooth;
-                ++s.pulled_back;
-            }
-            pts[k] = exact;
-        }
         if (s.closed) pts[m - 1] = pts[0];
         s.points = std::move(pts);
         s.length = polyline_length(s.points);

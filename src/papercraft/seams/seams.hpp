@@ -17,12 +17,6 @@ struct SeamOptions {
     /// Spacing of the resampled seam points, fraction of L, (0, 0.1]. The pipeline sets it from
     /// the print scale so that points are well under a millimetre apart on paper.
     double spacing = 1.0 / 400.0;
-    /// Alternating projection + smoothing rounds (paper §5 steps a–c). Range [0, 1000].
-    int smoothing_rounds = 30;
-    /// A seam point whose exact intersection lies farther than this (fraction of L) from where
-    /// smoothing left it keeps the smoothed point (a flat boundary must not run away).
-    /// Range (0, 1].
-    double max_pull = 0.002;
     ProgressCallback progress;
 
     /// Throws InvalidOptionError.
@@ -50,7 +44,7 @@ struct Seam {
     double length = 0.0;        ///< absolute
     double residual_a = 0.0;    ///< largest |s_a| over its points, absolute
     double residual_b = 0.0;    ///< largest |s_b| over its points (0 for a border seam)
-    int pulled_back = 0;        ///< points kept off the exact intersection (flat boundary)
+    int pulled_back = 0;        ///< points off the exact intersection (the surfaces miss each other there)
 };
 
 /// One seam of a loop, in the direction the loop runs (the part on the left, seen from the

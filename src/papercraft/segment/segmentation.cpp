@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <queue>
 #include <span>
@@ -106,6 +107,7 @@ struct UnionFit {
     Conic conic;
     SurfaceKind kind = SurfaceKind::Plane;
     ErrorStats errors;
+    bool develops = true;       // has_development(conic) on the union's faces
 };
 
 struct Candidate {
@@ -303,6 +305,8 @@ struct Segmenter::State {
         u.conic = fr.conic;
         u.kind = fr.kind;
         u.errors = vertex_errors(mesh, fr.conic, union_faces());
+        // The fit saw a subsample, whose boundary says nothing of the union's.
+        u.develops = has_development(fr.conic, mesh, union_faces());
         return u;
     }
 
@@ -327,7 +331,7 @@ struct Segmenter::State {
         c.kind = shortcut ? SurfaceKind::Plane : u.kind;
         c.sq = e.sq;
         c.max = e.max;
-        c.valid = std::isfinite(e.sq) && e.max <= bound;
+        c.valid = std::isfinite(e.sq) && e.max <= bound && (shortcut || u.develops);
         c.delta = e.sq - sa.sq_error - sb.sq_error;
         return c;
     }
@@ -572,10 +576,12 @@ void Segmenter::fit(double bound) {
         ++st.refits;
         const FitResult fr = st.fit_faces(s.faces, &s.conic, false);
         const ErrorStats e = vertex_errors(st.mesh, fr.conic, s.faces);
-        // The new surface replaces the old one when it is within the bound and lowers eq. 4, or
-        // when the old one is outside the bound and the new one is less so.
+        // The new surface replaces the old one when the old one no longer develops (the faces
+        // moved round its axis: fit_surface's surfaces always do), when it is within the bound
+        // and lowers eq. 4, or when the old one is outside the bound and the new one is less so.
         const bool new_ok = e.max <= bound, old_ok = s.max_error <= bound;
-        const bool better = (new_ok && (!old_ok || e.sq <= s.sq_error)) ||
+        const bool develops = has_development(s.conic, st.mesh, s.faces);  // its faces moved
+        const bool better = !develops || (new_ok && (!old_ok || e.sq <= s.sq_error)) ||
                             (!new_ok && !old_ok && e.max < s.max_error);
         if (std::isfinite(e.sq) && better) {
             s.conic = fr.conic;
@@ -584,6 +590,9 @@ void Segmenter::fit(double bound) {
             s.max_error = e.max;
             changed[i] = 1;
         }
+        // A part that no longer develops and has no surface within the bound fails the round,
+        // which is undone (round()).
+        if (!develops && !new_ok) s.max_error = std::numeric_limits<double>::infinity();
     });
     for (size_t i = 0; i < st.segs.size(); ++i) {
         Seg& s = st.segs[i];

@@ -327,6 +327,76 @@ const char* to_string(FitStatus status) {
     return "unknown";
 }
 
+namespace {
+// How far towards the axis a vertex may lie, as a fraction of the distance from the surface to
+// the axis along the normal (the focal distance): nearest-point projection onto the surface
+// stretches the region around it by 1 / (1 − fraction), 2 at one half.
+constexpr double kMaxFocalFraction = 0.5;
+}  // namespace
+
+DevelopmentCheck::DevelopmentCheck(const TriMesh& mesh, std::span<const int> faces) : mesh_(&mesh) {
+    std::vector<std::pair<int, int>> half_edges;
+    half_edges.reserve(3 * faces.size());
+    for (int f : faces)
+        for (int i = 0; i < 3; ++i) half_edges.emplace_back(mesh.F[f][i], mesh.F[f][(i + 1) % 3]);
+    std::sort(half_edges.begin(), half_edges.end());
+    for (const auto& [a, b] : half_edges)
+        if (!std::binary_search(half_edges.begin(), half_edges.end(), std::make_pair(b, a)))
+            boundary_.emplace_back(a, b);
+    for (const auto& [a, b] : half_edges) vertices_.push_back(a);
+    std::sort(vertices_.begin(), vertices_.end());
+    vertices_.erase(std::unique(vertices_.begin(), vertices_.end()), vertices_.end());
+    if (!vertices_.empty()) {
+        Vec3 lo = mesh.V[vertices_[0]], hi = lo;
+        for (int v : vertices_) lo = lo.cwiseMin(mesh.V[v]), hi = hi.cwiseMax(mesh.V[v]);
+        diagonal_ = (hi - lo).norm();
+    }
+}
+
+bool DevelopmentCheck::operator()(const Conic& conic) const {
+    if (conic.kind() == SurfaceKind::Plane || vertices_.empty()) return true;
+    const TriMesh& mesh = *mesh_;
+    const Vec3 e1 = detail::perpendicular(conic.axis), e2 = conic.axis.cross(e1);
+    auto angle = [&](int v) {
+        const Vec3 w = mesh.V[v] - conic.center;
+        return std::atan2(w.dot(e2), w.dot(e1));
+    };
+    constexpr double kTurn = 2.0 * std::numbers::pi;
+    double total = 0.0;
+    for (const auto& [a, b] : boundary_) {
+        const double d = angle(b) - angle(a);
+        total += d - kTurn * std::round(d / kTurn);
+    }
+    const bool winds = std::abs(std::round(total / kTurn)) >= 1.0;
+    const std::optional<Vec3> apex = conic.apex();
+    if (winds && !apex) return false;
+    double max_error = 0.0;
+    for (int v : vertices_) max_error = std::max(max_error, std::abs(conic.signed_distance(mesh.V[v])));
+    const double reach = std::max(2.0 * max_error, 0.02 * diagonal_);
+    const double sin_theta = std::sin(conic.angle);
+    bool reaches_apex = false;
+    for (int v : vertices_) {
+        const Vec3& x = mesh.V[v];
+        if (apex && (x - *apex).norm() <= reach) {
+            reaches_apex = true;
+            continue;
+        }
+        // Halfway or more from the surface to the axis, along the normal: the focal distance
+        // there is r/sinθ for the foot of the normal, r from the axis.
+        const double s = conic.signed_distance(x);
+        if (s >= 0.0) continue;
+        const Vec3 w = x - conic.center;
+        const double r = (w - w.dot(conic.axis) * conic.axis).norm();
+        const double focal = (r - s * sin_theta) / sin_theta;
+        if (-s > kMaxFocalFraction * focal) return false;
+    }
+    return !winds || reaches_apex;
+}
+
+bool has_development(const Conic& conic, const TriMesh& mesh, std::span<const int> faces) {
+    return DevelopmentCheck(mesh, faces)(conic);
+}
+
 FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces, const FitOptions& options) {
     const auto start_time = std::chrono::steady_clock::now();
     options.validate();
@@ -623,6 +693,10 @@ FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces, const Fit
         cyl_index = solve_conic(best_cyl.conic, SurfaceKind::Cylinder);
     if (cone_index && gave_up[*cone_index]) cone_index.reset();
     if (cyl_index && gave_up[*cyl_index]) cyl_index.reset();
+    // A curved surface the part winds round without reaching its apex has no development.
+    const DevelopmentCheck develops(mesh, faces);
+    for (std::optional<size_t>* i : {&cone_index, &cyl_index})
+        if (*i && !develops(to_absolute(work[**i].solved, work[**i].kind, p).conic)) i->reset();
 
     // The rule (see the top of this file), on the current metrics; `boosted` pretends that
     // candidate's errors were `boost` times smaller.

@@ -4,6 +4,7 @@
 
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "papercraft/surface/conic.hpp"
@@ -34,6 +35,32 @@ VertexError vertex_error(const Conic& conic, const TriMesh& mesh, std::span<cons
 /// What FitCandidate::cost reports; for comparing surfaces on the same faces.
 double surface_cost(const Conic& conic, const TriMesh& mesh, std::span<const int> faces,
                     double lambda);
+
+/// Whether `faces` (indices into mesh.F, unchecked; a connected patch) can be the part of
+/// `conic` that unrolls: false when the patch's boundary winds round the axis of a cylinder or
+/// cone (the total winding of its boundary edges about the axis is not zero, as for a tube
+/// closed at one end or a cap; a band's two loops cancel) and it does not reach the apex of a
+/// cone (a cone's cap develops to a sector): it reaches it when a vertex lies within
+/// max(2 × its largest vertex error, 2 % of its bounding-box diagonal). Such a surface fits a
+/// thin closed shape, e.g. an ear, with the axis inside it. Also false when a vertex (not near
+/// the apex) lies halfway or more from the surface towards the axis along the normal: the part
+/// would be the surface's projection of a shape much narrower than its radius, magnified.
+/// Planes: always true.
+bool has_development(const Conic& conic, const TriMesh& mesh, std::span<const int> faces);
+
+/// has_development() for one patch and many surfaces: the patch's boundary and vertices are
+/// gathered once. Keeps a pointer to the mesh.
+class DevelopmentCheck {
+  public:
+    DevelopmentCheck(const TriMesh& mesh, std::span<const int> faces);
+    bool operator()(const Conic& conic) const;
+
+  private:
+    const TriMesh* mesh_;
+    std::vector<std::pair<int, int>> boundary_;  ///< boundary half-edges (from, to)
+    std::vector<int> vertices_;
+    double diagonal_ = 0.0;
+};
 
 /// Options of fit_surface().
 struct FitOptions {
