@@ -3,6 +3,7 @@
 // across them, and cancellation at every stage leaving no file behind.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -260,6 +261,30 @@ TEST(Pipeline, SaysSoWhenThePaperModelMissesTheInput) {
         EXPECT_EQ(warned, miss > 2 * 0.05) << "distance " << miss << ", message: " << r.report.message;
         EXPECT_EQ(warned, input != box);
     }
+}
+
+TEST(Pipeline, SeamEdgesMatchOnTheBunny) {
+    // The two printed edges of a seam have the lengths of one 3D curve developed on each of its
+    // two surfaces: equal where the curve lies on both. On bunny.obj most seams do (measured:
+    // median mismatch 0.3 %, 90th percentile 7 %; before the seams were solved on both
+    // surfaces, 6 % and 19 %).
+    PAPERCRAFT_REQUIRE_SHARED_MESHES();
+    const fs::path dir = test::temp_dir("pipeline-bunny-seams");
+    PipelineOptions o = options_for(test::shared_mesh("bunny.obj"), dir / "bunny", 0);
+    o.size_mm = 200.0;
+    o.formats = {"obj"};
+    const RunResult r = run_pipeline(o);
+    ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
+    std::vector<double> mismatch;
+    for (const auto& s : r.report.seams) {
+        if (s["parts"].size() < 2) continue;
+        const double a = s["flat_length_abs"][0].get<double>(), b = s["flat_length_abs"][1].get<double>();
+        mismatch.push_back(std::abs(a - b) / std::max({a, b, 1e-300}));
+    }
+    ASSERT_GE(mismatch.size(), 20u);
+    std::sort(mismatch.begin(), mismatch.end());
+    EXPECT_LT(mismatch[mismatch.size() / 2], 0.01);
+    EXPECT_LT(mismatch[mismatch.size() * 9 / 10], 0.10);
 }
 
 TEST(Pipeline, CancelledAtAnyStageLeavesNoFile) {

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "papercraft/core/geometry.hpp"
 #include "papercraft/seams/refine.hpp"
 #include "support/shapes.hpp"
 
@@ -95,6 +96,65 @@ TEST(Seams, OpenHalfCylinderHasBorderSeams) {
     double length = 0.0;
     for (const Seam& s : k.seams.graph.seams) length += s.length;
     EXPECT_NEAR(length, 2 * 3.0 + 2 * M_PI, 1e-2);
+}
+
+}  // namespace
+}  // namespace papercraft
+
+namespace papercraft {
+namespace {
+
+// Two planes 2° apart meeting along y = 1 (a "flat boundary", paper §4 Fig. 3), with one
+// surface lifted by 0.002·L: their exact intersection then runs 0.057 L away from the mesh
+// boundary. The seam must stay near the mesh boundary (within the reach the stage allows,
+// 1.5 × the larger of the part errors and the spacing), and stay smooth, not run out to the
+// intersection.
+TEST(Seams, NearlyFlatBoundaryStaysNearTheMeshBoundary) {
+    const int nx = 20, ny = 20;
+    const double t = std::tan(2.0 * M_PI / 180.0);
+    TriMesh mesh;
+    for (int j = 0; j <= ny; ++j)
+        for (int i = 0; i <= nx; ++i) {
+            const double x = 2.0 * i / nx, y = 2.0 * j / ny;
+            mesh.V.emplace_back(x, y, y > 1.0 ? (y - 1.0) * t : 0.0);
+        }
+    Segmentation seg;
+    for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+            const int a = j * (nx + 1) + i, b = a + 1, c = a + nx + 1, d = c + 1;
+            mesh.F.push_back({a, b, d});
+            mesh.F.push_back({a, d, c});
+            const int part = j < ny / 2 ? 0 : 1;
+            seg.face_part.push_back(part);
+            seg.face_part.push_back(part);
+        }
+    const double L = bounding_box(mesh).longest_side();
+    const double lift = 0.002 * L;
+    seg.parts.resize(2);
+    seg.parts[0].conic = Conic::plane(Vec3(0, 0, 1), Vec3(0, 0, lift));
+    seg.parts[1].conic = Conic::plane(Vec3(0, -t, 1).normalized(), Vec3(0, 1, 0));
+    for (int f = 0; f < mesh.num_faces(); ++f) seg.parts[seg.face_part[f]].faces.push_back(f);
+    for (int p = 0; p < 2; ++p) {
+        seg.parts[p].kind = SurfaceKind::Plane;
+        seg.parts[p].neighbors = {1 - p};
+        measure_part(mesh, seg.parts[p]);
+    }
+    const MeshTopology topo(mesh);
+    const SeamOptions options;
+    const SeamResult r = extract_seams(mesh, topo, seg, options);
+    EXPECT_TRUE(check_seam_graph(r.graph, 2).empty()) << check_seam_graph(r.graph, 2);
+    const double h = options.spacing * L;
+    const double reach = 1.5 * std::max({seg.parts[0].max_error, seg.parts[1].max_error, h});
+    int between = 0;
+    for (const Seam& s : r.graph.seams) {
+        if (s.part_b < 0) continue;
+        ++between;
+        for (size_t k = 0; k < s.points.size(); ++k) {
+            EXPECT_LT(std::abs(s.points[k].y() - 1.0), 1.05 * reach) << k;  // a soft bound
+            if (k > 0) EXPECT_LT((s.points[k] - s.points[k - 1]).norm(), 2.0 * h) << k;
+        }
+    }
+    EXPECT_EQ(between, 1);
 }
 
 }  // namespace

@@ -544,3 +544,60 @@ TEST(FaceDistance, IsEquationFive) {
 
 }  // namespace
 }  // namespace papercraft
+
+namespace papercraft {
+namespace {
+
+std::vector<int> faces_of(const test::Shape& s, std::initializer_list<int> parts) {
+    std::vector<int> out;
+    for (int p : parts)
+        for (int f : s.faces_of(p)) out.push_back(f);
+    return out;
+}
+
+TEST(HasDevelopment, BandsAndConeCapsDevelopClosedTubesDoNot) {
+    // An open tube: its two boundary loops wind round the axis in opposite senses.
+    const test::Shape band = test::cylinder_patch({.radius = 1.0, .length = 2.0});
+    EXPECT_TRUE(has_development(band.parts[0], band.mesh, band.all_faces()));
+    // A tube closed at one end (side and top disc of a capped cylinder) as one cylinder: its
+    // one loop winds round the axis, and a cylinder has no apex to close it.
+    const test::Shape can = test::capped_cylinder(0.5, 2.0);
+    EXPECT_TRUE(has_development(can.parts[1], can.mesh, can.faces_of(1)));
+    EXPECT_FALSE(has_development(can.parts[1], can.mesh, faces_of(can, {1, 2})));
+    // A cone reaching its apex (a cap) develops to a sector.
+    const test::Shape cone = test::cone_with_base(1.0, 1.5);
+    EXPECT_TRUE(has_development(cone.parts[1], cone.mesh, cone.faces_of(1)));
+    // A frustum closed by its top disc, as that cone: it winds and stops short of the apex.
+    const test::Shape frustum = test::cylinder_with_frustum(1.0, 1.0, 0.8, 0.5);
+    EXPECT_TRUE(has_development(frustum.parts[2], frustum.mesh, frustum.faces_of(2)));
+    EXPECT_FALSE(has_development(frustum.parts[2], frustum.mesh, faces_of(frustum, {2, 3})));
+    // Planes always do.
+    EXPECT_TRUE(has_development(Conic::plane(Vec3::UnitZ(), Vec3::Zero()), can.mesh, can.all_faces()));
+}
+
+TEST(HasDevelopment, VerticesHalfwayToTheAxisDoNot) {
+    // A half-cylinder of radius 1 against coaxial cylinders: of radius 1.5 (its vertices a
+    // third of the way to the axis) it develops; of radius 3 (two thirds) it does not.
+    const test::Shape half = test::half_cylinder(1.0, 2.0);
+    Conic c = half.parts[0];
+    c.offset = 1.5;
+    EXPECT_TRUE(has_development(c, half.mesh, half.all_faces()));
+    c.offset = 3.0;
+    EXPECT_FALSE(has_development(c, half.mesh, half.all_faces()));
+    const DevelopmentCheck check(half.mesh, half.all_faces());
+    EXPECT_FALSE(check(c));
+    c.offset = 1.0;
+    EXPECT_TRUE(check(c));
+}
+
+TEST(FitSurface, NeverReturnsASurfaceThePartDoesNotDevelopOn) {
+    // A can closed at one end is fitted by a cylinder within a few per cent, but that cylinder
+    // cannot be unrolled; a cone or a plane is returned instead.
+    test::Shape can = test::capped_cylinder(0.5, 3.0, {.n_around = 32, .n_along = 12, .n_radial = 3});
+    const std::vector<int> faces = faces_of(can, {1, 2});
+    const FitResult r = fit_surface(can.mesh, faces);
+    EXPECT_TRUE(has_development(r.conic, can.mesh, faces)) << r.message;
+}
+
+}  // namespace
+}  // namespace papercraft
