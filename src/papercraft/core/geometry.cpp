@@ -1,6 +1,8 @@
 #include "papercraft/core/geometry.hpp"
 
 #include <Eigen/Geometry>  // Vec3::cross is defined there, not in Eigen/Core
+#include <algorithm>
+#include <tuple>
 #include <cmath>
 #include <limits>
 
@@ -76,6 +78,54 @@ std::vector<Vec3> sample_surface(const TriMesh& mesh, long long target) {
         }
     }
     return points;
+}
+
+bool segments_cross(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& q2) {
+    const double d1 = cross2(p2 - p1, q1 - p1), d2 = cross2(p2 - p1, q2 - p1);
+    const double d3 = cross2(q2 - q1, p1 - q1), d4 = cross2(q2 - q1, p2 - q1);
+    return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
+}
+
+std::optional<PolylineCrossing> find_crossing(const std::vector<std::vector<Vec2>>& lines, bool closed) {
+    struct Seg {
+        Vec2 a, b;
+        int line, index, n;
+    };
+    std::vector<Seg> segs;
+    for (size_t l = 0; l < lines.size(); ++l) {
+        const int n = static_cast<int>(lines[l].size());
+        const int edges = closed ? n : n - 1;
+        for (int i = 0; i < edges; ++i)
+            segs.push_back({lines[l][i], lines[l][(i + 1) % n], static_cast<int>(l), i, n});
+    }
+    std::vector<int> order(segs.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+    std::sort(order.begin(), order.end(), [&](int x, int y) {
+        return std::min(segs[x].a.x(), segs[x].b.x()) < std::min(segs[y].a.x(), segs[y].b.x());
+    });
+    std::vector<int> active;
+    for (int i : order) {
+        const Seg& s = segs[i];
+        const double xmin = std::min(s.a.x(), s.b.x());
+        active.erase(std::remove_if(active.begin(), active.end(),
+                                    [&](int j) { return std::max(segs[j].a.x(), segs[j].b.x()) < xmin; }),
+                     active.end());
+        for (int j : active) {
+            const Seg& t = segs[j];
+            if (s.line == t.line) {
+                const int d = std::abs(s.index - t.index);
+                if (d <= 1 || (closed && d == s.n - 1)) continue;  // adjacent edges share a point
+            }
+            if (segments_cross(s.a, s.b, t.a, t.b)) {
+                const bool first = std::tie(s.line, s.index) < std::tie(t.line, t.index);
+                const Seg& u = first ? s : t;
+                const Seg& v = first ? t : s;
+                return PolylineCrossing{u.line, u.index, v.line, v.index};
+            }
+        }
+        active.push_back(i);
+    }
+    return std::nullopt;
 }
 
 }  // namespace papercraft

@@ -1,7 +1,8 @@
 #pragma once
+/// Geometric helpers on triangles, meshes and plane polylines.
 
+#include <optional>
 #include <vector>
-/// Geometric helpers on triangles and meshes.
 
 #include "papercraft/core/mesh.hpp"
 
@@ -24,5 +25,20 @@ double surface_area(const TriMesh& mesh);
 /// fractions carried to the next face, placed on the R2 low-discrepancy sequence folded into
 /// the triangle). Deterministic.
 std::vector<Vec3> sample_surface(const TriMesh& mesh, long long target);
+
+/// z of the 2D cross product.
+inline double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+/// Whether segments p1p2 and q1q2 cross at a point inside both (touching and collinear
+/// overlaps are not crossings).
+bool segments_cross(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& q2);
+/// Two edges that cross: edge i (points i, i+1) of lines[line_i] and edge j of lines[line_j];
+/// in one line i < j.
+struct PolylineCrossing {
+    int line_i, i, line_j, j;
+};
+/// The first crossing a sweep over x finds between edges of the polylines that do not share a
+/// point, if any. `closed`: each line also has the edge from its last point to its first.
+/// O(n log n + pairs of edges overlapping in x).
+std::optional<PolylineCrossing> find_crossing(const std::vector<std::vector<Vec2>>& lines, bool closed);
 
 }  // namespace papercraft

@@ -388,6 +388,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
     report.metrics["branch_points"] = seams.graph.branches.size();
     report.metrics["seam_max_residual"] = seams.max_residual / L;
     report.metrics["seam_points_off_intersection"] = seams.pulled_back;
+    report.metrics["seams_replaced"] = seams.replaced;
 
     UnfoldResult unfolded =
         unfold(mesh, refined.segmentation, seams.graph, {.progress = options.progress});

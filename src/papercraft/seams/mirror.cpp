@@ -104,6 +104,7 @@ std::vector<int> mirror_seams(SeamGraph& graph, const SymmetryPlane& plane,
         c.points = std::move(r);
         c.length = a.length;
         c.pulled_back = a.pulled_back;
+        c.replaced = a.replaced;
         const bool same_a = c.part_a == mapped(part_mirror, a.part_a);
         c.residual_a = same_a ? a.residual_a : a.residual_b;
         c.residual_b = same_a ? a.residual_b : a.residual_a;

@@ -26,11 +26,13 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numbers>
 
 #include "papercraft/core/error.hpp"
 #include "papercraft/core/geometry.hpp"
 #include "papercraft/core/resources.hpp"
 #include "papercraft/surface/detail/frame.hpp"
+#include "papercraft/surface/development.hpp"
 
 namespace papercraft {
 
@@ -327,6 +329,31 @@ std::vector<Vec3> solve_seam_curve(const Conic& a, const Conic& b, const std::ve
     return out;
 }
 
+// The points developed on `conic` with continuous angles (a curve round the axis develops to
+// a line longer than a turn, never with a jump at the cut).
+std::vector<Vec2> developed(const Conic& conic, const std::vector<Vec3>& pts) {
+    const double start = Development(conic).angle_of(pts.front());
+    const Development dev(conic, {.angle_origin = start - std::numbers::pi});
+    std::vector<Vec2> out;
+    out.reserve(pts.size());
+    double psi = std::numbers::pi, last = start;
+    for (const Vec3& x : pts) {
+        const double phi = dev.angle_of(x);
+        double d = std::fmod(phi - last + 3.0 * std::numbers::pi, 2.0 * std::numbers::pi);
+        if (d < 0.0) d += 2.0 * std::numbers::pi;
+        psi += d - std::numbers::pi;
+        last = phi;
+        out.push_back(dev.develop(x, psi));
+    }
+    return out;
+}
+
+// Whether the curve, developed on either surface, crosses itself: it folds back somewhere.
+bool folds(const Conic& a, const Conic& b, const std::vector<Vec3>& pts) {
+    return pts.size() >= 4 && (find_crossing({developed(a, pts)}, false).has_value() ||
+                               find_crossing({developed(b, pts)}, false).has_value());
+}
+
 }  // namespace
 
 SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Segmentation& seg,
@@ -515,6 +542,14 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
             const std::vector<Vec3> spine2 = resample_n(smoothed(first_pass, s.closed, 20),
                                                         static_cast<int>(spine.size()) - 1);
             pts = solve_seam_curve(A, *B, spine2, nearest_on(pts, spine2), s.closed, reach, bending, tol);
+            // Where the intersection of the two surfaces does not follow the mesh boundary
+            // (it turns back, or loops where the boundary does not), the solved curve can
+            // fold back on itself; the spine, which follows the boundary, replaces it.
+            if (folds(A, *B, pts) && !folds(A, *B, spine)) {
+                pts = spine;
+                s.replaced = true;
+                ++result.replaced;
+            }
             for (size_t k = first; k + 1 < pts.size(); ++k)
                 if (std::max(std::abs(A.signed_distance(pts[k])), std::abs(B->signed_distance(pts[k]))) >
                     1e3 * tol)

@@ -45,6 +45,9 @@ struct Seam {
     double residual_a = 0.0;    ///< largest |s_a| over its points, absolute
     double residual_b = 0.0;    ///< largest |s_b| over its points (0 for a border seam)
     int pulled_back = 0;        ///< points off the exact intersection (the surfaces miss each other there)
+    /// The curve solved onto both surfaces folded back on itself (their intersection does not
+    /// follow the mesh boundary here); the smoothed mesh boundary was taken instead.
+    bool replaced = false;
 };
 
 /// One seam of a loop, in the direction the loop runs (the part on the left, seen from the
@@ -72,7 +75,8 @@ struct SeamGraph {
 struct SeamResult {
     SeamGraph graph;
     double max_residual = 0.0;  ///< largest distance of a seam point from either of its surfaces, absolute
-    int pulled_back = 0;        ///< seam points kept off the exact intersection
+    int pulled_back = 0;        ///< seam points off the exact intersection
+    int replaced = 0;           ///< seams whose solved curve folded (Seam::replaced)
     double seconds = 0.0;
 };
 

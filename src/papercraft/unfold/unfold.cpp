@@ -52,16 +52,6 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
-
-bool segments_intersect(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& q2) {
-    const double d1 = cross2(p2 - p1, q1 - p1), d2 = cross2(p2 - p1, q2 - p1);
-    const double d3 = cross2(q2 - q1, p1 - q1), d4 = cross2(q2 - q1, p2 - q1);
-    if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
-        return true;
-    return false;  // touching and collinear cases are not counted as crossings
-}
-
 // A stretch of 3D outline belonging to one seam (seam −1: a ring cut), with both end points.
 struct Piece3 {
     int seam = -1;
@@ -221,60 +211,12 @@ void append_loop(FlatPart& fp, const std::vector<Piece2>& pieces) {
 
 }  // namespace
 
-namespace {
-
-// Two non-adjacent edges that cross: edge `i` (points i, i+1) of loop `loop_i` and edge `j` of
-// loop `loop_j`.
-struct Crossing {
-    int loop_i, i, loop_j, j;
-};
-
-// The first crossing a sweep over x finds, if any.
-std::optional<Crossing> find_crossing(const std::vector<std::vector<Vec2>>& loops) {
-    struct Seg {
-        Vec2 a, b;
-        int loop, index, n;
-    };
-    std::vector<Seg> segs;
-    for (size_t l = 0; l < loops.size(); ++l) {
-        const int n = static_cast<int>(loops[l].size());
-        for (int i = 0; i < n; ++i)
-            segs.push_back({loops[l][i], loops[l][(i + 1) % n], static_cast<int>(l), i, n});
-    }
-    std::vector<int> order(segs.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-    std::sort(order.begin(), order.end(), [&](int x, int y) {
-        return std::min(segs[x].a.x(), segs[x].b.x()) < std::min(segs[y].a.x(), segs[y].b.x());
-    });
-    std::vector<int> active;
-    for (int i : order) {
-        const Seg& s = segs[i];
-        const double xmin = std::min(s.a.x(), s.b.x());
-        active.erase(std::remove_if(active.begin(), active.end(),
-                                    [&](int j) { return std::max(segs[j].a.x(), segs[j].b.x()) < xmin; }),
-                     active.end());
-        for (int j : active) {
-            const Seg& t = segs[j];
-            if (s.loop == t.loop) {
-                const int d = std::abs(s.index - t.index);
-                if (d <= 1 || d == s.n - 1) continue;  // adjacent edges share a vertex
-            }
-            if (segments_intersect(s.a, s.b, t.a, t.b))
-                return Crossing{s.loop, std::min(s.index, t.index), t.loop, std::max(s.index, t.index)};
-        }
-        active.push_back(i);
-    }
-    return std::nullopt;
-}
-
-}  // namespace
-
 int remove_local_crossings(FlatPart& fp) {
     int removed = 0;
     for (int pass = 0; pass < 256; ++pass) {
-        const std::optional<Crossing> c = find_crossing(fp.loops);
-        if (!c || c->loop_i != c->loop_j) break;
-        std::vector<Vec2>& loop = fp.loops[c->loop_i];
+        const std::optional<PolylineCrossing> c = find_crossing(fp.loops, true);
+        if (!c || c->line_i != c->line_j) break;
+        std::vector<Vec2>& loop = fp.loops[c->line_i];
         const int n = static_cast<int>(loop.size());
         // The run of points cut out: i+1 … j, or (the other way round) j+1 … i, modulo n.
         const int inner = c->j - c->i;
@@ -295,7 +237,7 @@ int remove_local_crossings(FlatPart& fp) {
         std::vector<int> owner(n, -1);
         for (size_t pc = 0; pc < fp.pieces.size(); ++pc) {
             const FlatSeamPiece& piece = fp.pieces[pc];
-            if (piece.loop != c->loop_i) continue;
+            if (piece.loop != c->line_i) continue;
             for (int k = 0; k + 1 < piece.count; ++k) owner[(piece.begin + k) % n] = static_cast<int>(pc);
         }
         std::vector<char> drop(n, 0);
@@ -305,7 +247,7 @@ int remove_local_crossings(FlatPart& fp) {
             if (!drop[k] && owner[k] >= 0) ++kept[owner[k]];
         bool piece_lost = false;
         for (size_t pc = 0; pc < fp.pieces.size(); ++pc)
-            piece_lost |= fp.pieces[pc].loop == c->loop_i && kept[pc] == 0;
+            piece_lost |= fp.pieces[pc].loop == c->line_i && kept[pc] == 0;
         if (piece_lost) break;
         // The crossing point takes the place of the first dropped point, with its owner.
         std::vector<Vec2> pts;
@@ -327,7 +269,7 @@ int remove_local_crossings(FlatPart& fp) {
         int covered = 0;
         for (size_t pc = 0; pc < pieces.size(); ++pc) {
             FlatSeamPiece& piece = pieces[pc];
-            if (piece.loop != c->loop_i) continue;
+            if (piece.loop != c->line_i) continue;
             int begin = -1, cnt = 0;
             for (int k = 0; k < m; ++k) {
                 if (own[k] != static_cast<int>(pc)) continue;
@@ -340,7 +282,7 @@ int remove_local_crossings(FlatPart& fp) {
         }
         bool tiles = covered == m;
         for (const FlatSeamPiece& piece : pieces)
-            if (piece.loop == c->loop_i)
+            if (piece.loop == c->line_i)
                 tiles &= own[piece.begin] == own[(piece.begin + piece.count - 2) % m] &&
                          (piece.count - 1 == m || own[(piece.begin + piece.count - 1) % m] !=
                                                       own[piece.begin]);
@@ -353,7 +295,7 @@ int remove_local_crossings(FlatPart& fp) {
 }
 
 bool polygons_self_intersect(const std::vector<std::vector<Vec2>>& loops) {
-    return find_crossing(loops).has_value();
+    return find_crossing(loops, true).has_value();
 }
 
 UnfoldResult unfold(const TriMesh& mesh, const Segmentation& seg, const SeamGraph& graph,
