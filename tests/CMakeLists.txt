@@ -27,7 +27,7 @@ function(papercraft_add_test name)
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 endfunction()
 
-papercraft_add_test(core_test SOURCES core/topology_test.cpp core/output_dir_test.cpp
+papercraft_add_test(core_test SOURCES core/topology_test.cpp core/output_dir_test.cpp core/geometry_test.cpp
   DEPS papercraft::core)
 
 papercraft_add_test(cli_test SOURCES apps/cli_test.cpp DEPS nlohmann_json::nlohmann_json)
