@@ -216,6 +216,7 @@ struct Segmenter::State {
         fo.lambda = opt.lambda;
         fo.warm_start = warm;
         if (subsample) {
+            fo.check_development = false;  // fit_union checks the union's faces
             // Ranking a candidate needs its error, not the last digit of its parameters.
             fo.axis_candidates = 4;
             fo.max_iterations = 15;

@@ -36,6 +36,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -334,63 +335,100 @@ namespace {
 constexpr double kMaxFocalFraction = 0.5;
 }  // namespace
 
-DevelopmentCheck::DevelopmentCheck(const TriMesh& mesh, std::span<const int> faces) : mesh_(&mesh) {
-    std::vector<std::pair<int, int>> half_edges;
-    half_edges.reserve(3 * faces.size());
-    for (int f : faces)
-        for (int i = 0; i < 3; ++i) half_edges.emplace_back(mesh.F[f][i], mesh.F[f][(i + 1) % 3]);
+DevelopmentCheck::DevelopmentCheck(const TriMesh& mesh, std::span<const int> faces)
+    : mesh_(&mesh), faces_(faces.begin(), faces.end()) {
+    if (faces_.empty()) return;
+    Vec3 lo = mesh.V[mesh.F[faces_[0]][0]], hi = lo;
+    for (int f : faces_)
+        for (int v : mesh.F[f]) lo = lo.cwiseMin(mesh.V[v]), hi = hi.cwiseMax(mesh.V[v]);
+    diagonal_ = (hi - lo).norm();
+}
+
+const std::vector<std::pair<int, int>>& DevelopmentCheck::boundary() const {
+    if (boundary_ready_) return boundary_;
+    // Half-edges as 64-bit keys (from, to): sorting those is several times faster than pairs.
+    auto key = [](int a, int b) { return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b); };
+    std::vector<std::uint64_t> half_edges;
+    half_edges.reserve(3 * faces_.size());
+    for (int f : faces_)
+        for (int i = 0; i < 3; ++i) half_edges.push_back(key(mesh_->F[f][i], mesh_->F[f][(i + 1) % 3]));
     std::sort(half_edges.begin(), half_edges.end());
-    for (const auto& [a, b] : half_edges)
-        if (!std::binary_search(half_edges.begin(), half_edges.end(), std::make_pair(b, a)))
-            boundary_.emplace_back(a, b);
-    for (const auto& [a, b] : half_edges) vertices_.push_back(a);
-    std::sort(vertices_.begin(), vertices_.end());
-    vertices_.erase(std::unique(vertices_.begin(), vertices_.end()), vertices_.end());
-    if (!vertices_.empty()) {
-        Vec3 lo = mesh.V[vertices_[0]], hi = lo;
-        for (int v : vertices_) lo = lo.cwiseMin(mesh.V[v]), hi = hi.cwiseMax(mesh.V[v]);
-        diagonal_ = (hi - lo).norm();
+    for (const std::uint64_t e : half_edges) {
+        const int a = static_cast<int>(e >> 32), b = static_cast<int>(e & 0xffffffffu);
+        if (!std::binary_search(half_edges.begin(), half_edges.end(), key(b, a))) boundary_.emplace_back(a, b);
     }
+    boundary_ready_ = true;
+    return boundary_;
 }
 
 bool DevelopmentCheck::operator()(const Conic& conic) const {
-    if (conic.kind() == SurfaceKind::Plane || vertices_.empty()) return true;
+    if (conic.kind() == SurfaceKind::Plane || faces_.empty()) return true;
     const TriMesh& mesh = *mesh_;
     const Vec3 e1 = detail::perpendicular(conic.axis), e2 = conic.axis.cross(e1);
-    auto angle = [&](int v) {
-        const Vec3 w = mesh.V[v] - conic.center;
+    constexpr double kTurn = 2.0 * std::numbers::pi;
+    auto angle = [&](const Vec3& x) {
+        const Vec3 w = x - conic.center;
         return std::atan2(w.dot(e2), w.dot(e1));
     };
-    constexpr double kTurn = 2.0 * std::numbers::pi;
+    const std::optional<Vec3> apex = conic.apex();
+    const double sin_theta = std::sin(conic.angle);
+    // One pass over the vertices (each once per face using it): the largest error (for the
+    // apex reach), vertices halfway to the axis, and which of 64 sectors about the axis the
+    // patch's edges sweep (a boundary can wind round the axis only if they sweep them all).
+    constexpr int kSectors = 64;
+    std::array<bool, kSectors> covered{};
+    auto sector = [&](double phi) {
+        return std::clamp(static_cast<int>((phi + std::numbers::pi) / kTurn * kSectors), 0, kSectors - 1);
+    };
+    for (int f : faces_) {
+        const double phi[3] = {angle(mesh.V[mesh.F[f][0]]), angle(mesh.V[mesh.F[f][1]]),
+                               angle(mesh.V[mesh.F[f][2]])};
+        for (int i = 0; i < 3; ++i) {
+            double d = phi[(i + 1) % 3] - phi[i];
+            d -= kTurn * std::round(d / kTurn);  // the short way round
+            const int first = sector(phi[i]), steps = static_cast<int>(std::abs(d) / kTurn * kSectors) + 1;
+            for (int k = 0; k <= steps; ++k) covered[(first + (d >= 0 ? k : -k) + 2 * kSectors) % kSectors] = true;
+        }
+    }
+    double max_error = 0.0, nearest_apex = std::numeric_limits<double>::infinity();
+    bool halfway = false;
+    for (int f : faces_)
+        for (int v : mesh.F[f]) {
+            const Vec3& x = mesh.V[v];
+            const double s = conic.signed_distance(x);
+            max_error = std::max(max_error, std::abs(s));
+            if (apex) nearest_apex = std::min(nearest_apex, (x - *apex).norm());
+            // Halfway or more from the surface to the axis, along the normal: the focal
+            // distance there is r/sinθ for the foot of the normal, r from the axis.
+            if (s >= 0.0) continue;
+            const Vec3 w = x - conic.center;
+            const double r = (w - w.dot(conic.axis) * conic.axis).norm();
+            const double focal = (r - s * sin_theta) / sin_theta;
+            if (-s > kMaxFocalFraction * focal && !(apex && (x - *apex).norm() <= 0.02 * diagonal_))
+                halfway = true;
+        }
+    const double reach = std::max(2.0 * max_error, 0.02 * diagonal_);
+    if (halfway) {
+        // Vertices near the apex are exempt: there every vertex is near the axis.
+        for (int f : faces_)
+            for (int v : mesh.F[f]) {
+                const Vec3& x = mesh.V[v];
+                if (apex && (x - *apex).norm() <= reach) continue;
+                const double s = conic.signed_distance(x);
+                if (s >= 0.0) continue;
+                const Vec3 w = x - conic.center;
+                const double r = (w - w.dot(conic.axis) * conic.axis).norm();
+                if (-s > kMaxFocalFraction * (r - s * sin_theta) / sin_theta) return false;
+            }
+    }
+    if (!std::all_of(covered.begin(), covered.end(), [](bool c) { return c; })) return true;
     double total = 0.0;
-    for (const auto& [a, b] : boundary_) {
-        const double d = angle(b) - angle(a);
+    for (const auto& [a, b] : boundary()) {
+        const double d = angle(mesh.V[b]) - angle(mesh.V[a]);
         total += d - kTurn * std::round(d / kTurn);
     }
     const bool winds = std::abs(std::round(total / kTurn)) >= 1.0;
-    const std::optional<Vec3> apex = conic.apex();
-    if (winds && !apex) return false;
-    double max_error = 0.0;
-    for (int v : vertices_) max_error = std::max(max_error, std::abs(conic.signed_distance(mesh.V[v])));
-    const double reach = std::max(2.0 * max_error, 0.02 * diagonal_);
-    const double sin_theta = std::sin(conic.angle);
-    bool reaches_apex = false;
-    for (int v : vertices_) {
-        const Vec3& x = mesh.V[v];
-        if (apex && (x - *apex).norm() <= reach) {
-            reaches_apex = true;
-            continue;
-        }
-        // Halfway or more from the surface to the axis, along the normal: the focal distance
-        // there is r/sinθ for the foot of the normal, r from the axis.
-        const double s = conic.signed_distance(x);
-        if (s >= 0.0) continue;
-        const Vec3 w = x - conic.center;
-        const double r = (w - w.dot(conic.axis) * conic.axis).norm();
-        const double focal = (r - s * sin_theta) / sin_theta;
-        if (-s > kMaxFocalFraction * focal) return false;
-    }
-    return !winds || reaches_apex;
+    return !winds || (apex && nearest_apex <= reach);
 }
 
 bool has_development(const Conic& conic, const TriMesh& mesh, std::span<const int> faces) {
@@ -693,10 +731,12 @@ FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces, const Fit
         cyl_index = solve_conic(best_cyl.conic, SurfaceKind::Cylinder);
     if (cone_index && gave_up[*cone_index]) cone_index.reset();
     if (cyl_index && gave_up[*cyl_index]) cyl_index.reset();
-    // A curved surface the part winds round without reaching its apex has no development.
-    const DevelopmentCheck develops(mesh, faces);
-    for (std::optional<size_t>* i : {&cone_index, &cyl_index})
-        if (*i && !develops(to_absolute(work[**i].solved, work[**i].kind, p).conic)) i->reset();
+    // A curved surface the part does not develop on cannot be chosen.
+    if (options.check_development && (cone_index || cyl_index)) {
+        const DevelopmentCheck develops(mesh, faces);
+        for (std::optional<size_t>* i : {&cone_index, &cyl_index})
+            if (*i && !develops(to_absolute(work[**i].solved, work[**i].kind, p).conic)) i->reset();
+    }
 
     // The rule (see the top of this file), on the current metrics; `boosted` pretends that
     // candidate's errors were `boost` times smaller.

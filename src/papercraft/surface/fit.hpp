@@ -48,18 +48,22 @@ double surface_cost(const Conic& conic, const TriMesh& mesh, std::span<const int
 /// Planes: always true.
 bool has_development(const Conic& conic, const TriMesh& mesh, std::span<const int> faces);
 
-/// has_development() for one patch and many surfaces: the patch's boundary and vertices are
-/// gathered once. Keeps a pointer to the mesh.
+/// has_development() for one patch and many surfaces: the patch's boundary is gathered once,
+/// and only for surfaces the patch goes all the way round. Keeps a pointer to the mesh; not
+/// thread-safe (one per thread).
 class DevelopmentCheck {
   public:
     DevelopmentCheck(const TriMesh& mesh, std::span<const int> faces);
     bool operator()(const Conic& conic) const;
 
   private:
+    const std::vector<std::pair<int, int>>& boundary() const;  ///< computed when first needed
+
     const TriMesh* mesh_;
-    std::vector<std::pair<int, int>> boundary_;  ///< boundary half-edges (from, to)
-    std::vector<int> vertices_;
+    std::vector<int> faces_;
     double diagonal_ = 0.0;
+    mutable std::vector<std::pair<int, int>> boundary_;  ///< boundary half-edges (from, to)
+    mutable bool boundary_ready_ = false;
 };
 
 /// Options of fit_surface().
@@ -108,6 +112,10 @@ struct FitOptions {
     /// on all faces (the surfaces that could be chosen); 0 solves on all faces directly. The
     /// result is the optimum on all faces either way, up to the solver tolerances.
     int subsample_faces = 2000;
+    /// Skip cylinders and cones `faces` does not develop on (has_development()). A caller
+    /// fitting a subsample (whose boundary says nothing of the whole) turns it off and checks
+    /// the whole itself.
+    bool check_development = true;
     /// Relative decrease of the cost at which a solve stops (Ceres' function_tolerance); > 0.
     double function_tolerance = 1e-10;
     /// Relative step size at which a solve stops (Ceres' parameter_tolerance); > 0.
