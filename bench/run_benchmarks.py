@@ -361,6 +361,12 @@ def summarize(records, report):
     s["segmentation_max_error"] = get(report, "metrics", "segmentation_max_error")
     for key in ("seam_mismatch_max", "overlaps", "overlaps_in_parts", "pages"):
         s[key] = get(report, "metrics", key)
+    # Median over the seams between two parts of |a − b| / max(a, b), a and b the seam's
+    # printed lengths on its two parts.
+    mismatch = sorted(abs(a - b) / max(a, b) for a, b in
+                      (t.get("flat_length_abs", [0, 0]) for t in report.get("seams") or []
+                       if len(t.get("parts", [])) == 2) if max(a, b) > 0)
+    s["seam_mismatch_median"] = mismatch[len(mismatch) // 2] if mismatch else None
     s["skipped_stages"] = report.get("skipped_stages") or []
     s["status"] = report.get("status")
     return s
@@ -674,13 +680,14 @@ def render_markdown(results, manual_blocks):
         s = r["summary"]
         rows.append([r["mesh"]["name"], f_num(s.get("faces"), "%d"), f_parts(s),
                      f_error(s, "rms_error"), f_error(s, "max_error"),
-                     f_num(s.get("seam_mismatch_max"), "%.2g"),
+                     "%s / %s" % (f_num(s.get("seam_mismatch_median"), "%.2g"),
+                                  f_num(s.get("seam_mismatch_max"), "%.2g")),
                      f_num(s.get("overlaps_in_parts"), "%d"), f_num(s.get("overlaps"), "%d"),
                      f_num(s.get("pages"), "%d"), f_time(s.get("wall_s")),
                      "%d/%d" % (s["ok_runs"], s["runs"]), f_num(s.get("peak_mb"), "%.0f"),
                      failure_text(s)])
     out.append(table(["mesh", "faces", "parts (plane/cyl/cone)", "RMS", "max",
-                      "seam mismatch", "parts over themselves", "page overlaps", "pages",
+                      "seam mismatch median / max", "parts over themselves", "page overlaps", "pages",
                       "wall s", "ok runs", "peak MiB",
                       "failure"], rows, left={"failure"}))
     cols = stage_columns(summaries)
