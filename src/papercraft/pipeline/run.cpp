@@ -365,10 +365,14 @@ RunResult run_pipeline(const PipelineOptions& options) {
             report.parts[i]["component"] = face_component[refined.segmentation.parts[i].faces.front()];
         if (pre.mirrored) report.parts[i]["mirror"] = pre.mirror.part_mirror[i];
     }
-    report.metrics["boundary_gap_before"] = {{"mean", refined.gap_before.mean / L},
-                                             {"max", refined.gap_before.max / L}};
-    report.metrics["boundary_gap_after"] = {{"mean", refined.gap_after.mean / L},
-                                            {"max", refined.gap_after.max / L}};
+    auto gap_json = [&](const BoundaryGap& g) {
+        return nlohmann::json{{"mean", g.mean / L},
+                              {"max", g.max / L},
+                              {"to_intersection_mean", g.to_intersection_mean / L},
+                              {"to_intersection_max", g.to_intersection_max / L}};
+    };
+    report.metrics["boundary_gap_before"] = gap_json(refined.gap_before);
+    report.metrics["boundary_gap_after"] = gap_json(refined.gap_after);
     report.metrics["refined_rms_error"] = refined.rms_after / L;
     report.metrics["refine_rounds"] = refined.rounds;
 

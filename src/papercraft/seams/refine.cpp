@@ -199,16 +199,26 @@ double update_errors(const TriMesh& mesh, Segmentation& seg) {
 }  // namespace
 
 BoundaryGap boundary_gap(const TriMesh& mesh, const MeshTopology& topology,
-                         const Segmentation& seg) {
+                         const Segmentation& seg, double flat_epsilon) {
     BoundaryGap gap;
-    double sum = 0.0;
+    double sum = 0.0, sum_d = 0.0;
     for (const BoundaryVertex& b : boundary_vertices(mesh, topology, seg.face_part)) {
-        const double e = proj_error(seg.parts[b.i].conic, seg.parts[b.k].conic, mesh.V[b.vertex]);
+        const Conic& ci = seg.parts[b.i].conic;
+        const Conic& ck = seg.parts[b.k].conic;
+        const Vec3& u = mesh.V[b.vertex];
+        const double e = proj_error(ci, ck, u);
         sum += e;
         gap.max = std::max(gap.max, e);
+        const double si = ci.signed_distance(u), sk = ck.signed_distance(u);
+        const double c = ci.normal_at(u).dot(ck.normal_at(u));
+        const double d = std::sqrt(std::max(0.0, si * si - 2.0 * c * si * sk + sk * sk) /
+                                   (1.0 - c * c + flat_epsilon * flat_epsilon));
+        sum_d += d;
+        gap.to_intersection_max = std::max(gap.to_intersection_max, d);
         ++gap.vertices;
     }
     gap.mean = gap.vertices > 0 ? sum / gap.vertices : 0.0;
+    gap.to_intersection_mean = gap.vertices > 0 ? sum_d / gap.vertices : 0.0;
     return gap;
 }
 
@@ -224,7 +234,7 @@ RefineResult refine_boundaries(const TriMesh& mesh, const MeshTopology& topology
     const double eps2 = std::pow(1e-9 * L, 2);
 
     result.rms_before = update_errors(mesh, seg);
-    result.gap_before = boundary_gap(mesh, topology, seg);
+    result.gap_before = boundary_gap(mesh, topology, seg, options.flat_epsilon);
     result.gap_after = result.gap_before;
     result.rms_after = result.rms_before;
 
@@ -360,7 +370,7 @@ RefineResult refine_boundaries(const TriMesh& mesh, const MeshTopology& topology
         result.rms_after = rms;
         result.rounds = round;
         result.final_beta = beta;
-        result.gap_after = boundary_gap(mesh, topology, seg);
+        result.gap_after = boundary_gap(mesh, topology, seg, options.flat_epsilon);
         if (result.gap_after.mean <= options.target_gap * L) break;
     }
     update_errors(mesh, seg);

@@ -32,14 +32,19 @@ struct RefineOptions {
 /// Gap between neighbouring surfaces over the boundary vertices: ProjError(u) = |u_i −
 /// Proj_i(u_k)| with u_i = Proj_i(u), u_k = Proj_k(u), for every vertex u on the boundary of
 /// two parts i and k (each pair at vertices where more meet). Absolute units.
+/// Beside it, the distance from u to the intersection of the two surfaces, linearised at u (the
+/// refinement's gap residual, with ε = flat_epsilon): how far the seam must run from the mesh
+/// boundary to lie on both surfaces.
 struct BoundaryGap {
     double mean = 0.0;
     double max = 0.0;
+    double to_intersection_mean = 0.0;
+    double to_intersection_max = 0.0;
     int vertices = 0;
 };
 
 BoundaryGap boundary_gap(const TriMesh& mesh, const MeshTopology& topology,
-                         const Segmentation& segmentation);
+                         const Segmentation& segmentation, double flat_epsilon = 0.05);
 
 struct RefineResult {
     Segmentation segmentation;  ///< the same parts with moved surfaces and updated errors
