@@ -13,7 +13,8 @@
 //     change the surface (along the axis; within the plane for planes).
 // Planes keep θ = 0 and cylinders θ = π/2 (constant blocks); cones keep θ inside (0, π/2).
 // β grows by beta_step per round, each round warm-started from the last, until the mean gap is
-// small; a round that lets the RMS vertex error grow beyond max_rms_growth is undone.
+// small; a round that lets the RMS vertex error grow beyond max_rms_growth is undone and tried
+// again with half the step (twice at most).
 // Large parts and long boundaries are subsampled with a fixed stride (deterministic); Ceres runs
 // single-threaded so that results are bit-identical whatever the machine.
 #include "papercraft/seams/refine.hpp"
@@ -47,6 +48,8 @@ void RefineOptions::validate() const {
 }
 
 namespace {
+
+constexpr int kMaxHalvings = 2;
 
 // s(x) and N(x) of the conic (n, c, d, θ) (DESIGN §2), with r = sqrt(|w|² + eps²) so that the
 // derivatives stay finite on the axis.
@@ -276,9 +279,14 @@ RefineResult refine_boundaries(const TriMesh& mesh, const MeshTopology& topology
     for (int p = 0; p < np; ++p) develops.emplace_back(mesh, seg.parts[p].faces);
     const double half_pi = std::numbers::pi / 2;
 
+    // β of the last kept round, and the step to the next; a round that fails the RMS bound is
+    // tried again with half the step, twice, before the stage ends (a CAD model's surfaces fit so
+    // closely that the first full step already moves them too far).
+    double kept_beta = 0.0, step = options.beta_step;
+    int halvings = 0;
     for (int round = 1; round <= options.max_rounds; ++round) {
         report_progress(options.progress, "refine", static_cast<double>(round - 1) / options.max_rounds);
-        const double beta = round * options.beta_step;
+        const double beta = kept_beta + step;
         const std::vector<Params> saved = params;
 
         ceres::Problem::Options po;
@@ -363,12 +371,15 @@ RefineResult refine_boundaries(const TriMesh& mesh, const MeshTopology& topology
         const double rms = finite ? update_errors(mesh, trial) : 0.0;
         if (!finite || rms > options.max_rms_growth * result.rms_before) {
             params = saved;
-            break;
+            if (++halvings > kMaxHalvings) break;
+            step *= 0.5;
+            continue;
         }
+        kept_beta = beta;
         seg = std::move(trial);
         for (int p = 0; p < np; ++p) params[p] = Params::of(seg.parts[p].conic);
         result.rms_after = rms;
-        result.rounds = round;
+        ++result.rounds;
         result.final_beta = beta;
         result.gap_after = boundary_gap(mesh, topology, seg, options.flat_epsilon);
         if (result.gap_after.mean <= options.target_gap * L) break;

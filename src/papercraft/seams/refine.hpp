@@ -17,7 +17,8 @@ struct RefineOptions {
     /// Stop when the mean boundary gap is below this fraction of L. [0, 1]
     double target_gap = 1e-4;
     /// A round that raises the RMS vertex error above this factor of its value before the
-    /// refinement is undone and ends the stage. [1, 10]
+    /// refinement is undone and tried again with half the β step, twice, before the stage
+    /// ends. [1, 10]
     double max_rms_growth = 1.1;
     double flat_epsilon = 0.05;  ///< ε of the flat-boundary weight 1/(|n_i × n_k| + ε), (0, 1]
     int max_faces_per_part = 250;         ///< fit residuals per part (deterministic subsample), ≥ 16
@@ -52,7 +53,7 @@ struct RefineResult {
     BoundaryGap gap_after;
     double rms_before = 0.0;  ///< RMS vertex error over vertex–part incidences, absolute
     double rms_after = 0.0;
-    int rounds = 0;
+    int rounds = 0;  ///< rounds kept
     double final_beta = 0.0;
     double seconds = 0.0;
 };
