@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <fstream>
+#include <string>
 
 #include "support/test_paths.hpp"
 
@@ -41,6 +44,24 @@ TEST(OutputDir, WithoutCommitNothingIsLeftAndOldFilesSurvive) {
     int entries = 0;
     for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;
     EXPECT_EQ(entries, 1);
+}
+
+TEST(OutputDir, StagingOfAGoneRunIsRemovedOthersKept) {
+    // A run stopped by a second Ctrl-C (or killed) leaves its staging folder; the next run in
+    // the folder removes it. One of a live process (this one's parent), and other hidden
+    // folders, stay.
+    const fs::path dir = test::temp_dir("outdir-stale");
+    const fs::path gone = dir / ".papercraft-tmp-999999999-0";  // above any pid_max
+    const fs::path live = dir / (".papercraft-tmp-" + std::to_string(::getppid()) + "-0");
+    const fs::path other = dir / ".papercraft-tmp-notapid";
+    for (const fs::path& p : {gone, live, other}) {
+        fs::create_directories(p);
+        std::ofstream(p / "x.pdf") << "partial";
+    }
+    { OutputDir out(dir); }
+    EXPECT_FALSE(fs::exists(gone));
+    EXPECT_TRUE(fs::exists(live / "x.pdf"));
+    EXPECT_TRUE(fs::exists(other / "x.pdf"));
 }
 
 }  // namespace
