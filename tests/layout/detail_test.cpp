@@ -1,7 +1,9 @@
 // The layout's steps on their own: polygon helpers, tab strips, label placement, packing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "papercraft/layout/detail/labels.hpp"
@@ -247,6 +249,106 @@ TEST(Pack, ShapesInterlockByTrueShape) {
     const std::vector<Placement> pl = pack(items, p);
     EXPECT_EQ(pl[0].page, 0);
     EXPECT_EQ(pl[1].page, 0);  // 140 × 140 area: two 100 × 100 boxes do not fit, the Ls do
+}
+
+// Smallest distance between the boundaries of two polygons (0 if they cross).
+double polygon_distance(const Loop& a, const Loop& b) {
+    auto seg_point = [](const Vec2& p, const Vec2& u, const Vec2& v) {
+        const Vec2 d = v - u;
+        const double t = std::clamp((p - u).dot(d) / d.squaredNorm(), 0.0, 1.0);
+        return (u + t * d - p).norm();
+    };
+    auto cross = [](const Vec2& u, const Vec2& v) { return u.x() * v.y() - u.y() * v.x(); };
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < a.size(); ++i)
+        for (size_t j = 0; j < b.size(); ++j) {
+            const Vec2 &p = a[i], &q = a[(i + 1) % a.size()];
+            const Vec2 &r = b[j], &s = b[(j + 1) % b.size()];
+            const double d1 = cross(q - p, r - p), d2 = cross(q - p, s - p);
+            const double d3 = cross(s - r, p - r), d4 = cross(s - r, q - r);
+            if (((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0))) return 0.0;
+            best = std::min({best, seg_point(p, r, s), seg_point(q, r, s), seg_point(r, p, q),
+                             seg_point(s, p, q)});
+        }
+    return best;
+}
+
+// A star with sharp spikes (where a mitred growth and the true distance differ most).
+Loop star(int spikes, double r_out, double r_in, double phase) {
+    Loop l;
+    for (int k = 0; k < 2 * spikes; ++k) {
+        const double a = phase + std::numbers::pi * k / spikes;
+        const double r = k % 2 == 0 ? r_out : r_in;
+        l.emplace_back(r * std::cos(a), r * std::sin(a));
+    }
+    return l;
+}
+
+TEST(Pack, ShapesKeepTheGapByTrueDistance) {
+    // Spiky stars and thin slivers at odd rotations: every pair on a page stays gap_mm apart,
+    // measured exactly between the placed polygons, and inside the printable area.
+    std::vector<PackItem> items;
+    std::vector<double> rots;
+    for (int k = 0; k < 8; ++k) rots.push_back(2.0 * std::numbers::pi * k / 8 + 0.1);
+    for (int k = 0; k < 10; ++k)
+        items.push_back({{star(5 + k % 3, 18.0 + 2 * (k % 4), 4.0 + k % 2, 0.3 * k)}, rots});
+    for (int k = 0; k < 6; ++k) items.push_back({{{{0, 0}, {60.0 - 5 * k, 1.0}, {0, 2.5}}}, rots});
+    const PackParams p{.page_width_mm = 140,
+                       .page_height_mm = 140,
+                       .margin_mm = 8,
+                       .gap_mm = 2,
+                       .resolution_mm = 0.5,
+                       .first = {}};
+    const std::vector<Placement> pl = pack(items, p);
+    std::vector<Loop> placed;
+    for (size_t a = 0; a < items.size(); ++a) {
+        Loop q;
+        for (const Vec2& v : items[a].shape[0])
+            q.push_back(rotate(v, pl[a].rotation) + pl[a].translation);
+        const Box b = bounds({q});
+        EXPECT_GE(b.x0, 8 - 1e-9);
+        EXPECT_GE(b.y0, 8 - 1e-9);
+        EXPECT_LE(b.x1, 132 + 1e-9);
+        EXPECT_LE(b.y1, 132 + 1e-9);
+        placed.push_back(std::move(q));
+    }
+    int pairs = 0;
+    for (size_t a = 0; a < items.size(); ++a)
+        for (size_t c = a + 1; c < items.size(); ++c) {
+            if (pl[a].page != pl[c].page) continue;
+            ++pairs;
+            EXPECT_GE(polygon_distance(placed[a], placed[c]), 2.0 - 1e-9) << a << " " << c;
+            EXPECT_FALSE(contains({placed[a]}, placed[c][0]));
+            EXPECT_FALSE(contains({placed[c]}, placed[a][0]));
+        }
+    EXPECT_GT(pairs, 10);
+}
+
+TEST(Pack, PackerRepacksLikePack) {
+    // One Packer (each shape rasterised once) gives what pack() gives, for any `first`.
+    std::vector<PackItem> items;
+    const std::vector<double> rots = {0.0, std::numbers::pi / 2, 0.7};
+    for (int k = 0; k < 9; ++k) items.push_back({{star(4 + k % 4, 25.0 - k, 8.0, 0.2 * k)}, rots});
+    PackParams p{.page_width_mm = 120,
+                 .page_height_mm = 120,
+                 .margin_mm = 5,
+                 .gap_mm = 1.5,
+                 .resolution_mm = 0.5,
+                 .first = {}};
+    const Packer packer(items, p);
+    for (const std::vector<int>& first :
+         std::vector<std::vector<int>>{{}, {8}, {3, 1}, {8, 7, 6, 5, 4, 3, 2, 1, 0}}) {
+        p.first = first;
+        const std::vector<Placement> a = pack(items, p), b = packer.pack(first);
+        ASSERT_EQ(a.size(), b.size());
+        for (size_t k = 0; k < a.size(); ++k) {
+            EXPECT_EQ(a[k].page, b[k].page);
+            EXPECT_EQ(a[k].rotation, b[k].rotation);
+            EXPECT_EQ(a[k].translation, b[k].translation);
+        }
+    }
+    for (size_t k = 0; k < items.size(); ++k)
+        EXPECT_EQ(packer.area(static_cast<int>(k)), region_area(items[k].shape));
 }
 
 }  // namespace

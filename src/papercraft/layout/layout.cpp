@@ -329,7 +329,8 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
                         .margin_mm = o.margin_mm,
                         .gap_mm = o.gap_mm,
                         .resolution_mm = o.pack_resolution_mm,
-                        .reserve_bottom_mm = o.legend_mm};
+                        .reserve_bottom_mm = o.legend_mm,
+                        .first = {}};
     const double pw = o.page_width_mm - 2 * o.margin_mm;
     const double ph = o.page_height_mm - 2 * o.margin_mm - o.legend_mm;
     std::vector<PackItem> items(np);
@@ -460,23 +461,25 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         for (const Placement& x : pl) n = std::max(n, x.page + 1);
         return n;
     };
+    // Every shape is rasterised once, in all its rotations; the repacks reuse the rasters.
+    const Packer packer(items, pp);
     double shapes_area = 0.0;
-    for (const PackItem& it : items) shapes_area += region_area(it.shape);
+    for (int i = 0; i < np; ++i) shapes_area += packer.area(i);
     const int full_use = std::max(1, static_cast<int>(std::ceil(shapes_area / (pw * ph) - 1e-9)));
-    std::vector<Placement> places = pack(items, pp);
+    std::vector<Placement> places = packer.pack();
     {
         std::vector<Placement> current = places;
-        PackParams q = pp;
+        std::vector<int> first;
         for (int round = 0; round < 3 && sheets(places) > full_use; ++round) {
             const int last = sheets(current) - 1;
             std::vector<int> moved;
             for (int i = 0; i < np; ++i)
                 if (current[i].page == last &&
-                    std::find(q.first.begin(), q.first.end(), i) == q.first.end())
+                    std::find(first.begin(), first.end(), i) == first.end())
                     moved.push_back(i);
             if (moved.empty()) break;
-            q.first.insert(q.first.end(), moved.begin(), moved.end());
-            current = pack(items, q);
+            first.insert(first.end(), moved.begin(), moved.end());
+            current = packer.pack(first);
             if (sheets(current) < sheets(places)) places = current;
         }
     }

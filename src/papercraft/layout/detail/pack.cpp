@@ -1,10 +1,19 @@
 // Raster packing.
 //
 // Page and shapes live on one grid of square cells (resolution r). A shape's raster marks every
-// cell whose centre lies inside the shape grown by gap/2 + r·√2/2: the shape grown by gap/2 is
-// then inside the marked cells, so two shapes with disjoint rasters are at least `gap` apart.
-// A placement is a whole-cell offset (i, j) of the raster on the page grid; the page border is
-// tested exactly on the shape's bounding box, not on the raster, so shapes reach the margins.
+// cell whose centre lies within distance gap/2 + r·√2/2 of the shape (inside it, or near its
+// boundary): every point of the shape grown by gap/2 is then in a marked cell, so two shapes
+// with disjoint rasters are at least `gap` apart. A placement is a whole-cell offset (i, j) of
+// the raster on the page grid; the page border is tested exactly on the shape's bounding box,
+// not on the raster, so shapes reach the margins.
+//
+// Rasterising is direct, without polygon offsetting: per row of cell centres, the spans inside
+// the shape (even-odd crossings of the row with every edge) and, per edge, the span of the row
+// within the growth distance of the edge (the row's chord of the capsule round the segment:
+// its two end discs and the band between them). The spans of a row are merged into runs. An
+// edge only visits the rows it crosses or comes near, so a raster costs O(edges · rows near an
+// edge), not O(edges · rows). Each item is rasterised once per rotation (`Packer`) and the
+// rasters are reused by every repack.
 //
 // The search for one rotation scans rows from the top of the page down and, in each row,
 // columns from the left; a collision of a raster run with an occupied page run skips the column
@@ -14,6 +23,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numeric>
 
 #include "papercraft/core/error.hpp"
@@ -76,6 +86,48 @@ struct Page {
     long free_cells;
 };
 
+// The chord of the row y through the capsule of radius R round the segment [A, B]: false if
+// the row misses it.
+bool capsule_chord(const Vec2& A, const Vec2& B, double R, double y, double& lo, double& hi) {
+    lo = std::numeric_limits<double>::infinity();
+    hi = -lo;
+    for (const Vec2* P : {&A, &B}) {
+        const double dy = y - P->y();
+        if (std::abs(dy) <= R) {
+            const double h = std::sqrt(R * R - dy * dy);
+            lo = std::min(lo, P->x() - h);
+            hi = std::max(hi, P->x() + h);
+        }
+    }
+    // The band: points X = (A.x + s, y) with 0 ≤ (X − A)·d ≤ |d|² and |(X − A) × d| ≤ R|d|,
+    // each a linear condition α·s + β ∈ [c0, c1] on s.
+    const Vec2 d = B - A;
+    const double len2 = d.squaredNorm();
+    if (len2 > 0.0) {
+        const double len = std::sqrt(len2);
+        const double ey = y - A.y();
+        double s0 = -std::numeric_limits<double>::infinity(), s1 = -s0;
+        bool empty = false;
+        auto limit = [&](double alpha, double beta, double c0, double c1) {
+            if (alpha == 0.0) {
+                if (beta < c0 || beta > c1) empty = true;
+                return;
+            }
+            double t0 = (c0 - beta) / alpha, t1 = (c1 - beta) / alpha;
+            if (t0 > t1) std::swap(t0, t1);
+            s0 = std::max(s0, t0);
+            s1 = std::min(s1, t1);
+        };
+        limit(d.x(), ey * d.y(), 0.0, len2);
+        limit(-d.y(), ey * d.x(), -R * len, R * len);
+        if (!empty && s0 <= s1) {
+            lo = std::min(lo, A.x() + s0);
+            hi = std::max(hi, A.x() + s1);
+        }
+    }
+    return lo <= hi;
+}
+
 // Rasterises `shape` rotated by `rotation`; pad cells around the bounding box.
 Raster rasterize(const Loops& shape, double rotation, const PackParams& p, int pad) {
     Raster r;
@@ -89,37 +141,76 @@ Raster rasterize(const Loops& shape, double rotation, const PackParams& p, int p
     }
     r.box = bounds(rotated);
     const double res = p.resolution_mm;
-    const Loops grown = offset(rotated, p.gap_mm / 2.0 + res * std::sqrt(0.5) + 1e-3);
+    const double grow = p.gap_mm / 2.0 + res * std::sqrt(0.5) + 1e-3;
     const double ox = r.box.x0 - pad * res, oy = r.box.y0 - pad * res;
     r.width = static_cast<int>(std::ceil(r.box.width() / res)) + 2 * pad;
     r.height = static_cast<int>(std::ceil(r.box.height() / res)) + 2 * pad;
     r.rows.assign(r.height, {});
-    std::vector<double> xs;
-    for (int v = 0; v < r.height; ++v) {
-        const double y = oy + (v + 0.5) * res;
-        xs.clear();
-        for (const Loop& l : grown)
-            for (size_t i = 0, k = l.size() - 1; i < l.size(); k = i++) {
-                const Vec2& a = l[k];
-                const Vec2& b = l[i];
+    auto row_y = [&](int v) { return oy + (v + 0.5) * res; };
+    // Rows whose centre may lie in [y0, y1] (a superset; callers test exactly).
+    auto rows_of = [&](double y0, double y1, int& v0, int& v1) {
+        v0 = std::max(0, static_cast<int>(std::floor((y0 - oy) / res - 0.5)));
+        v1 = std::min(r.height - 1, static_cast<int>(std::ceil((y1 - oy) / res - 0.5)));
+    };
+    // Marked cells per row as +1 at a span's first cell and −1 after its last: the runs are
+    // where the running sum is positive.
+    const int stride = r.width + 1;
+    std::vector<int> cover(static_cast<size_t>(r.height) * stride, 0);
+    auto add_span = [&](int v, double x0, double x1) {
+        // Cells whose centre ox + (u + 0.5)·res lies in [x0, x1].
+        const int u0 = std::max(0, static_cast<int>(std::ceil((x0 - ox) / res - 0.5)));
+        const int u1 = std::min(r.width - 1, static_cast<int>(std::floor((x1 - ox) / res - 0.5)));
+        if (u0 > u1) return;
+        ++cover[static_cast<size_t>(v) * stride + u0];
+        --cover[static_cast<size_t>(v) * stride + u1 + 1];
+    };
+    // Inside: even-odd crossings of each row's centre line.
+    std::vector<std::pair<int, double>> crossings;  // (row, x)
+    for (const Loop& l : rotated)
+        for (size_t i = 0, k = l.size() - 1; i < l.size(); k = i++) {
+            const Vec2& a = l[k];
+            const Vec2& b = l[i];
+            if (a.y() == b.y()) continue;
+            int v0, v1;
+            rows_of(std::min(a.y(), b.y()), std::max(a.y(), b.y()), v0, v1);
+            for (int v = v0; v <= v1; ++v) {
+                const double y = row_y(v);
                 if ((a.y() > y) != (b.y() > y))
-                    xs.push_back(a.x() + (y - a.y()) * (b.x() - a.x()) / (b.y() - a.y()));
+                    crossings.emplace_back(v,
+                                           a.x() + (y - a.y()) * (b.x() - a.x()) / (b.y() - a.y()));
             }
-        std::sort(xs.begin(), xs.end());
-        for (size_t k = 0; k + 1 < xs.size(); k += 2) {
-            // Cells whose centre ox + (u + 0.5)·res lies in [xs[k], xs[k+1]].
-            int u0 = static_cast<int>(std::ceil((xs[k] - ox) / res - 0.5));
-            int u1 = static_cast<int>(std::floor((xs[k + 1] - ox) / res - 0.5));
-            u0 = std::max(u0, 0);
-            u1 = std::min(u1, r.width - 1);
-            if (u0 > u1) continue;
-            auto& row = r.rows[v];
-            if (!row.empty() && row.back().b >= u0 - 1)
-                row.back().b = std::max(row.back().b, u1);
-            else
-                row.push_back({u0, u1});
-            r.cells += u1 - u0 + 1;
         }
+    std::sort(crossings.begin(), crossings.end());
+    for (size_t k = 0; k < crossings.size();) {
+        size_t e = k;
+        while (e < crossings.size() && crossings[e].first == crossings[k].first) ++e;
+        for (size_t m = k; m + 1 < e; m += 2)
+            add_span(crossings[k].first, crossings[m].second, crossings[m + 1].second);
+        k = e;
+    }
+    // Near the boundary: each edge's capsule.
+    for (const Loop& l : rotated)
+        for (size_t i = 0, k = l.size() - 1; i < l.size(); k = i++) {
+            const Vec2& a = l[k];
+            const Vec2& b = l[i];
+            int v0, v1;
+            rows_of(std::min(a.y(), b.y()) - grow, std::max(a.y(), b.y()) + grow, v0, v1);
+            for (int v = v0; v <= v1; ++v) {
+                double x0, x1;
+                if (capsule_chord(a, b, grow, row_y(v), x0, x1)) add_span(v, x0, x1);
+            }
+        }
+    for (int v = 0; v < r.height; ++v) {
+        const int* c = &cover[static_cast<size_t>(v) * stride];
+        auto& row = r.rows[v];
+        int sum = 0;
+        for (int u = 0; u < r.width; ++u) {
+            const bool was = sum > 0;
+            sum += c[u];
+            if (sum > 0 && !was) row.push_back({u, u});
+            if (sum > 0) row.back().b = u;
+        }
+        for (const Run& run : row) r.cells += run.b - run.a + 1;
     }
     return r;
 }
@@ -168,26 +259,55 @@ bool fits_page(const Loops& shape, double rotation, const PackParams& p) {
            b.height() <= p.page_height_mm - 2 * p.margin_mm - p.reserve_bottom_mm;
 }
 
-std::vector<Placement> pack(const std::vector<PackItem>& items, const PackParams& p) {
-    const double res = p.resolution_mm;
-    const int pad = static_cast<int>(std::ceil((p.gap_mm / 2.0 + res * std::sqrt(0.5)) / res)) + 1;
-    const double pw = p.page_width_mm - 2 * p.margin_mm;
-    const double ph = p.page_height_mm - 2 * p.margin_mm - p.reserve_bottom_mm;
-    const double y0 = p.margin_mm + p.reserve_bottom_mm;  // bottom of the packing area, y up
-    const int cols = static_cast<int>(std::ceil(pw / res)) + 2 * pad + 2;
-    const int rows = static_cast<int>(std::ceil(ph / res)) + 2 * pad + 2;
+struct Packer::Impl {
+    PackParams p;
+    int pad = 0;
+    double pw = 0.0, ph = 0.0;  // printable area
+    double y0 = 0.0;            // bottom of the packing area, y up
+    int cols = 0, rows = 0;     // page grid
+    std::vector<double> area;
+    std::vector<std::vector<Raster>> rasters;  // per item, its fitting rotations in order
+};
 
-    std::vector<double> area(items.size());
-    for (size_t k = 0; k < items.size(); ++k) area[k] = region_area(items[k].shape);
-    std::vector<size_t> order(items.size());
+Packer::Packer(const std::vector<PackItem>& items, const PackParams& p)
+    : impl_(std::make_unique<Impl>()) {
+    Impl& m = *impl_;
+    m.p = p;
+    const double res = p.resolution_mm;
+    m.pad = static_cast<int>(std::ceil((p.gap_mm / 2.0 + res * std::sqrt(0.5)) / res)) + 1;
+    m.pw = p.page_width_mm - 2 * p.margin_mm;
+    m.ph = p.page_height_mm - 2 * p.margin_mm - p.reserve_bottom_mm;
+    m.y0 = p.margin_mm + p.reserve_bottom_mm;
+    m.cols = static_cast<int>(std::ceil(m.pw / res)) + 2 * m.pad + 2;
+    m.rows = static_cast<int>(std::ceil(m.ph / res)) + 2 * m.pad + 2;
+    m.area.resize(items.size());
+    m.rasters.resize(items.size());
+    for (size_t k = 0; k < items.size(); ++k) {
+        m.area[k] = region_area(items[k].shape);
+        for (double rot : items[k].rotations)
+            if (fits_page(items[k].shape, rot, p))
+                m.rasters[k].push_back(rasterize(items[k].shape, rot, p, m.pad));
+        PAPERCRAFT_ASSERT(!m.rasters[k].empty(), "pack: an item fits no page");
+    }
+}
+
+Packer::~Packer() = default;
+
+double Packer::area(int k) const { return impl_->area.at(k); }
+
+std::vector<Placement> Packer::pack(const std::vector<int>& first) const {
+    const Impl& m = *impl_;
+    const size_t n = m.area.size();
+    const double res = m.p.resolution_mm;
+    std::vector<size_t> order(n);
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(),
-                     [&](size_t a, size_t b) { return area[a] > area[b]; });
-    if (!p.first.empty()) {
-        std::vector<char> early(items.size(), 0);
+                     [&](size_t a, size_t b) { return m.area[a] > m.area[b]; });
+    if (!first.empty()) {
+        std::vector<char> early(n, 0);
         std::vector<size_t> front;
-        for (int k : p.first) {
-            PAPERCRAFT_ASSERT(k >= 0 && static_cast<size_t>(k) < items.size() && !early[k],
+        for (int k : first) {
+            PAPERCRAFT_ASSERT(k >= 0 && static_cast<size_t>(k) < n && !early[k],
                               "pack: bad index in PackParams::first");
             early[k] = 1;
             front.push_back(static_cast<size_t>(k));
@@ -197,23 +317,18 @@ std::vector<Placement> pack(const std::vector<PackItem>& items, const PackParams
         order = std::move(front);
     }
 
-    std::vector<Placement> out(items.size());
+    std::vector<Placement> out(n);
     std::vector<Page> pages;
     for (size_t k : order) {
-        std::vector<Raster> rasters;
-        for (double rot : items[k].rotations)
-            if (fits_page(items[k].shape, rot, p))
-                rasters.push_back(rasterize(items[k].shape, rot, p, pad));
-        PAPERCRAFT_ASSERT(!rasters.empty(), "pack: an item fits no page");
-
+        const std::vector<Raster>& rasters = m.rasters[k];
         auto try_page = [&](const Page& page, Spot& best, int& best_r) {
             best = {};
             best_r = -1;
             for (size_t ri = 0; ri < rasters.size(); ++ri) {
                 const Raster& r = rasters[ri];
                 if (r.cells > page.free_cells) continue;
-                const int imax = static_cast<int>(std::floor((pw - r.box.width()) / res + 1e-9));
-                const int jmax = static_cast<int>(std::floor((ph - r.box.height()) / res + 1e-9));
+                const int imax = static_cast<int>(std::floor((m.pw - r.box.width()) / res + 1e-9));
+                const int jmax = static_cast<int>(std::floor((m.ph - r.box.height()) / res + 1e-9));
                 if (imax < 0 || jmax < 0) continue;
                 const int min_j = best.found() ? best.j : 0;
                 const int max_i = best.found() ? best.i : imax + 1;
@@ -237,7 +352,7 @@ std::vector<Placement> pack(const std::vector<PackItem>& items, const PackParams
                 break;
             }
         if (page_index < 0) {
-            pages.push_back({PageGrid(cols, rows), static_cast<long>(cols) * rows});
+            pages.push_back({PageGrid(m.cols, m.rows), static_cast<long>(m.cols) * m.rows});
             page_index = static_cast<int>(pages.size()) - 1;
             const bool ok = try_page(pages.back(), spot, ri);
             PAPERCRAFT_ASSERT(ok, "pack: an item does not fit an empty page");
@@ -252,9 +367,14 @@ std::vector<Placement> pack(const std::vector<PackItem>& items, const PackParams
         Placement& pl = out[k];
         pl.page = page_index;
         pl.rotation = r.rotation;
-        pl.translation = Vec2(p.margin_mm + spot.i * res - r.box.x0, y0 + spot.j * res - r.box.y0);
+        pl.translation =
+            Vec2(m.p.margin_mm + spot.i * res - r.box.x0, m.y0 + spot.j * res - r.box.y0);
     }
     return out;
+}
+
+std::vector<Placement> pack(const std::vector<PackItem>& items, const PackParams& p) {
+    return Packer(items, p).pack(p.first);
 }
 
 }  // namespace papercraft::layout_detail

@@ -4,6 +4,7 @@
 /// could touch it), several rotations per shape. Deterministic. Coordinates: millimetres, y up,
 /// origin at the page's bottom-left corner.
 
+#include <memory>
 #include <vector>
 
 #include "papercraft/layout/detail/polygon.hpp"
@@ -41,6 +42,28 @@ struct Placement {
 /// index); each goes on the first page where it fits, at the lowest position (in page terms:
 /// its bottom edge as high up as possible), then leftmost, over its rotations.
 std::vector<Placement> pack(const std::vector<PackItem>& items, const PackParams& params);
+
+/// The same packing as a reusable object: every item is rasterised once in each of its
+/// rotations that fit the page, then `pack()` may run as often as wanted (repacks in another
+/// order cost only the search). `pack(items, p)` equals `Packer(items, p).pack(p.first)`.
+class Packer {
+  public:
+    /// Asserts when an item fits the page in none of its rotations.
+    Packer(const std::vector<PackItem>& items, const PackParams& params);
+    ~Packer();
+    Packer(const Packer&) = delete;
+    Packer& operator=(const Packer&) = delete;
+
+    /// Places every item: those in `first` (indices, no repeats) first and in that order, then
+    /// the rest largest area first (ties by index).
+    std::vector<Placement> pack(const std::vector<int>& first = {}) const;
+    /// Area of item k's shape, mm² (the packing order's key).
+    double area(int k) const;
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
 
 /// True if `shape` rotated by `rotation` fits in the printable area (its bounding box does).
 bool fits_page(const Loops& shape, double rotation, const PackParams& params);
