@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 
@@ -37,6 +38,75 @@ TEST(Polygon, AreasOnTheGrid) {
     EXPECT_EQ(intersection_area(frame, {rect(11, 11, 19, 19)}), 0.0);
     EXPECT_NEAR(region_area(offset(a, 1.0)), 144.0, 1e-6);
     EXPECT_NEAR(region_area(offset(a, -1.0)), 64.0, 1e-6);
+}
+
+TEST(Polygon, RegionTestsLookOnlyNearTheQueryAndAgreeWithTheWholeRegion) {
+    // A wavy outline of 1200 points with a hole, so that Region indexes its edges and tests
+    // only those near the query; the answers are Clipper's on the whole region, up to its own
+    // rounding of crossing points (well under 1e-2 mm² here), and never differ on zero.
+    Loop outer, hole;
+    for (int k = 0; k < 1200; ++k) {
+        const double a = 2 * std::numbers::pi * k / 1200;
+        const double r = 50 + 8 * std::sin(7 * a) + 3 * std::sin(23 * a);
+        outer.emplace_back(r * std::cos(a), r * std::sin(a));
+    }
+    for (int k = 0; k < 300; ++k) {
+        const double a = -2 * std::numbers::pi * k / 300;
+        const double r = 15 + 4 * std::sin(5 * a);
+        hole.emplace_back(5 + r * std::cos(a), r * std::sin(a));
+    }
+    const Loops shape = {outer, hole};
+    Region region(shape);
+    // A second piece (as the tab builder adds tabs): the union is what is tested.
+    const Loops extra = {rect(40, -5, 75, 5)};
+    Region both = region;
+    both.add(extra);
+    const Loops united = unite({shape, extra});
+    uint64_t seed = 12345;
+    auto uniform = [&](double lo, double hi) {
+        seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+        return lo + (hi - lo) * static_cast<double>(seed >> 11) / 9007199254740992.0;
+    };
+    int overlapping = 0, outside = 0;
+    for (int t = 0; t < 600; ++t) {
+        const Vec2 c(uniform(-75, 75), uniform(-75, 75));
+        const double size = uniform(0.2, 12), phase = uniform(0, 7);
+        Loop q;
+        const int n = 3 + t % 5;
+        for (int k = 0; k < n; ++k) {
+            const double b = phase + 2 * std::numbers::pi * k / n;
+            q.push_back(c + size * Vec2(std::cos(b) * (k % 2 ? 0.5 : 1.0), std::sin(b)));
+        }
+        const double in_whole = intersection_area(shape, {q});
+        const double in_region = region.intersection_area({q});
+        EXPECT_NEAR(in_region, in_whole, 1e-2) << t;
+        EXPECT_EQ(in_region > 0.0, in_whole > 0.0) << t;
+        const double out_whole = difference_area({q}, shape);
+        const double out_region = region.area_outside({q});
+        EXPECT_NEAR(out_region, out_whole, 1e-2) << t;
+        EXPECT_EQ(out_region > 0.0, out_whole > 0.0) << t;
+        EXPECT_NEAR(both.intersection_area({q}), intersection_area(united, {q}), 1e-2) << t;
+        EXPECT_NEAR(both.area_outside({q}), difference_area({q}, united), 1e-2) << t;
+        EXPECT_NEAR(region.intersection_area(Region({q})), in_whole, 1e-2) << t;
+        overlapping += in_whole > 0.0;
+        outside += out_whole > 0.0;
+    }
+    EXPECT_GT(overlapping, 150);
+    EXPECT_GT(outside, 150);
+    // Tab-like polygons sharing a run of the outline touch it only: exactly 0, as on the whole.
+    for (int start = 0; start < 1200; start += 97) {
+        Loop tab;
+        for (int k = 0; k <= 12; ++k) tab.push_back(outer[(start + 12 - k) % 1200]);
+        const Vec2 a = tab.front(), b = tab.back();
+        const Vec2 mid = (a + b) / 2.0;
+        tab.push_back(mid * 1.05);
+        EXPECT_EQ(intersection_area(shape, {tab}), 0.0) << start;
+        EXPECT_EQ(region.intersection_area({tab}), 0.0) << start;
+        // And a polygon holding a run of the outline inside it is not inside the region.
+        const Loop across = {a * 0.97, b * 0.97, b * 1.03, a * 1.03};
+        EXPECT_GT(region.area_outside({across}), 0.0) << start;
+        EXPECT_GT(region.intersection_area({across}), 0.0) << start;
+    }
 }
 
 TEST(Polygon, PoleOfInaccessibility) {

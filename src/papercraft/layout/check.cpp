@@ -1,6 +1,8 @@
 // check_layout(): an independent recount of a layout's overlaps, on the page coordinates the
 // writers print, with exact polygon intersections on Clipper's 1 µm grid (an area > 0 counts).
-// It trusts nothing the packer or the tab builder decided.
+// It trusts nothing the packer or the tab builder decided. Pairs are found by a sweep over the
+// items' bounding boxes; each item is a Region (normalised once, its large outlines indexed),
+// so a pair costs the edges near where their boxes meet, not the whole outlines.
 #include <algorithm>
 #include <map>
 #include <sstream>
@@ -20,7 +22,7 @@ struct Item {
     ItemKind kind;
     int part;   // index in layout.parts
     int index;  // tab or label index
-    Loops region;
+    Region region;
     Box box;
 };
 
@@ -56,20 +58,22 @@ LayoutCheck check_layout(const LayoutResult& L) {
     const double y1 = L.page_height_mm - L.margin_mm - L.legend_mm;
     constexpr double kTol = 1e-6;
 
+    std::vector<size_t> part_item(L.parts.size());  // index in `items` of each part on the page
     for (int page = 0; page < pages; ++page) {
         std::vector<Item> items;
         for (size_t i = 0; i < L.parts.size(); ++i) {
             const PlacedPart& p = L.parts[i];
             if (p.page != page) continue;
             const int pi = static_cast<int>(i);
-            items.push_back({ItemKind::Part, pi, 0, p.loops, bounds(p.loops)});
+            part_item[pi] = items.size();
+            items.push_back({ItemKind::Part, pi, 0, Region(p.loops), bounds(p.loops)});
             for (size_t t = 0; t < p.tabs.size(); ++t) {
                 const Loops r = {p.tabs[t].polygon};
-                items.push_back({ItemKind::Tab, pi, static_cast<int>(t), r, bounds(r)});
+                items.push_back({ItemKind::Tab, pi, static_cast<int>(t), Region(r), bounds(r)});
             }
             for (size_t l = 0; l < p.labels.size(); ++l) {
                 const Loops r = {Loop(p.labels[l].corners.begin(), p.labels[l].corners.end())};
-                items.push_back({ItemKind::Label, pi, static_cast<int>(l), r, bounds(r)});
+                items.push_back({ItemKind::Label, pi, static_cast<int>(l), Region(r), bounds(r)});
             }
         }
         for (const Item& it : items) {
@@ -80,7 +84,9 @@ LayoutCheck check_layout(const LayoutResult& L) {
                         std::to_string(page + 1));
             }
             if (it.kind == ItemKind::Label) {
-                const double outside = difference_area(it.region, L.parts[it.part].loops);
+                const Label& label = L.parts[it.part].labels[it.index];
+                const double outside = items[part_item[it.part]].region.area_outside(
+                    {Loop(label.corners.begin(), label.corners.end())});
                 if (outside > 0.0) {
                     ++out.labels_outside;
                     problem(describe(L, it) + " leaves its part");
@@ -105,7 +111,7 @@ LayoutCheck check_layout(const LayoutResult& L) {
                 if (same && ((A.kind == ItemKind::Label && B.kind == ItemKind::Part) ||
                              (A.kind == ItemKind::Part && B.kind == ItemKind::Label)))
                     continue;
-                const double area = intersection_area(A.region, B.region);
+                const double area = A.region.intersection_area(B.region);
                 if (area > 0.0) {
                     ++out.overlaps;
                     std::ostringstream s;

@@ -6,7 +6,10 @@
 #include <algorithm>
 #include <clipper.hpp>
 #include <cmath>
+#include <cstdlib>
+#include <limits>
 #include <queue>
+#include <utility>
 
 namespace papercraft::layout_detail {
 
@@ -316,10 +319,234 @@ Vec2 rotate(const Vec2& p, double angle) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Region: a union of normalised pieces, each tested only through its edges near the query.
+//
+// A test of a small polygon q against a region only depends on the region inside any window W
+// holding q. A piece with many vertices keeps its edges in horizontal bands; `crop` returns
+// paths with the same winding number as the piece at every point of W, built from the piece's
+// own edges that come near W (whole, with their exact grid end points, so that Clipper sees the
+// same edges near q as in the whole piece) joined outside W: each run of near edges leaves W
+// along an axis to a rectangle W' round W, follows W' counter-clockwise to where the next run
+// starts and comes back along an axis. The winding lost or gained outside W is the same at every
+// point of W (the dropped and added chains never enter it), so it is counted once, by a ray
+// from a point of W through the far edges and the joins, and made up with copies of W'.
+
+namespace {
+
+struct IBox {
+    cl::cInt x0, y0, x1, y1;
+    bool touches(const IBox& o) const {
+        return x0 <= o.x1 && o.x0 <= x1 && y0 <= o.y1 && o.y0 <= y1;
+    }
+    bool holds(const IBox& o) const { return x0 <= o.x0 && o.x1 <= x1 && y0 <= o.y0 && o.y1 <= y1; }
+    IBox grown(cl::cInt d) const { return {x0 - d, y0 - d, x1 + d, y1 + d}; }
+};
+
+IBox grid_bounds(const cl::Paths& paths) {
+    IBox b{std::numeric_limits<cl::cInt>::max(), std::numeric_limits<cl::cInt>::max(),
+           std::numeric_limits<cl::cInt>::min(), std::numeric_limits<cl::cInt>::min()};
+    for (const cl::Path& path : paths)
+        for (const cl::IntPoint& p : path) {
+            b.x0 = std::min(b.x0, p.X);
+            b.y0 = std::min(b.y0, p.Y);
+            b.x1 = std::max(b.x1, p.X);
+            b.y1 = std::max(b.y1, p.Y);
+        }
+    return b;
+}
+
+IBox edge_box(const cl::IntPoint& a, const cl::IntPoint& b) {
+    return {std::min(a.X, b.X), std::min(a.Y, b.Y), std::max(a.X, b.X), std::max(a.Y, b.Y)};
+}
+
+// Winding contribution of the edge a → b to the point c = (cx2 / 2, cy2 / 2) (cx2, cy2 odd,
+// so no grid point is on the ray), counted on the ray from c towards −x. The edge must not pass
+// through c.
+__extension__ using Wide = __int128;  // products of grid coordinates, exactly
+
+int ray_winding(const cl::IntPoint& a, const cl::IntPoint& b, cl::cInt cx2, cl::cInt cy2) {
+    const cl::cInt ay = 2 * a.Y, by = 2 * b.Y;
+    if ((ay < cy2) == (by < cy2)) return 0;
+    const Wide dy = by - ay;
+    const Wide num =
+        static_cast<Wide>(2 * a.X - cx2) * dy + static_cast<Wide>(cy2 - ay) * (2 * b.X - 2 * a.X);
+    // The crossing is at x_c = cx + num / dy / 2: left of c when num / dy < 0.
+    if ((num < 0) == (dy < 0)) return 0;
+    return dy > 0 ? -1 : 1;
+}
+
+// Pieces with at most this many vertices are used whole.
+constexpr size_t kWholePiece = 48;
+
+}  // namespace
+
+struct Region::Piece {
+    cl::Paths paths;  // normalised: outer loops positive, holes negative; winding 0 or 1
+    IBox box{};
+    size_t vertices = 0;
+    // Bands of height band_h from band_y0; each lists the edges (path, first point) whose y
+    // range meets it.
+    cl::cInt band_y0 = 0, band_h = 1;
+    std::vector<std::vector<std::pair<int, int>>> bands;
+
+    explicit Piece(cl::Paths p) : paths(std::move(p)) {
+        box = grid_bounds(paths);
+        for (const cl::Path& path : paths) vertices += path.size();
+        if (vertices <= kWholePiece) return;
+        const int nb = static_cast<int>(std::clamp<size_t>(vertices / 16, 1, 512));
+        band_y0 = box.y0;
+        band_h = std::max<cl::cInt>(1, (box.y1 - box.y0) / nb + 1);
+        bands.resize(static_cast<size_t>((box.y1 - box.y0) / band_h + 1));
+        for (int pi = 0; pi < static_cast<int>(paths.size()); ++pi) {
+            const cl::Path& path = paths[pi];
+            for (int i = 0; i < static_cast<int>(path.size()); ++i) {
+                const cl::IntPoint& a = path[i];
+                const cl::IntPoint& b = path[(i + 1) % path.size()];
+                const int b0 = band_of(std::min(a.Y, b.Y)), b1 = band_of(std::max(a.Y, b.Y));
+                for (int k = b0; k <= b1; ++k) bands[k].emplace_back(pi, i);
+            }
+        }
+    }
+
+    int band_of(cl::cInt y) const {
+        const cl::cInt k = (y - band_y0) / band_h;
+        return static_cast<int>(
+            std::clamp<cl::cInt>(k, 0, static_cast<cl::cInt>(bands.size()) - 1));
+    }
+
+    // Appends to `out` paths with this piece's winding number at every point of `w`.
+    void crop(const IBox& w, cl::Paths& out) const {
+        if (!box.touches(w)) return;  // winding 0 all over w
+        if (bands.empty() || w.holds(box)) {
+            out.insert(out.end(), paths.begin(), paths.end());
+            return;
+        }
+        // The edges near w, by path and index.
+        std::vector<std::pair<int, int>> near;
+        for (int k = band_of(w.y0); k <= band_of(w.y1); ++k)
+            for (const auto& e : bands[k]) {
+                const cl::Path& path = paths[e.first];
+                if (edge_box(path[e.second], path[(e.second + 1) % path.size()]).touches(w))
+                    near.push_back(e);
+            }
+        std::sort(near.begin(), near.end());
+        near.erase(std::unique(near.begin(), near.end()), near.end());
+
+        const IBox W = w.grown(2);  // the joins run along W's boundary
+        const cl::cInt X0 = W.x0, Y0 = W.y0, X1 = W.x1, Y1 = W.y1;
+        // Position along W's boundary, counter-clockwise from (X0, Y0).
+        auto along = [&](const cl::IntPoint& p) -> cl::cInt {
+            if (p.Y == Y0) return p.X - X0;
+            if (p.X == X1) return (X1 - X0) + (p.Y - Y0);
+            if (p.Y == Y1) return (X1 - X0) + (Y1 - Y0) + (X1 - p.X);
+            return 2 * (X1 - X0) + (Y1 - Y0) + (Y1 - p.Y);
+        };
+        const cl::cInt perimeter = 2 * (X1 - X0) + 2 * (Y1 - Y0);
+        const cl::IntPoint corners[4] = {{X1, Y0}, {X1, Y1}, {X0, Y1}, {X0, Y0}};
+        const cl::cInt corner_at[4] = {X1 - X0, (X1 - X0) + (Y1 - Y0), 2 * (X1 - X0) + (Y1 - Y0),
+                                       perimeter};
+        // From a point outside w to W's boundary without entering w.
+        auto leave = [&](const cl::IntPoint& q) -> cl::IntPoint {
+            if (q.X <= X0 || q.X >= X1 || q.Y <= Y0 || q.Y >= Y1)
+                return {std::clamp(q.X, X0, X1), std::clamp(q.Y, Y0, Y1)};
+            if (q.X < w.x0) return {X0, q.Y};
+            if (q.X > w.x1) return {X1, q.Y};
+            if (q.Y < w.y0) return {q.X, Y0};
+            return {q.X, Y1};
+        };
+        // The ray point: odd doubled coordinates inside w.
+        const cl::cInt cx2 = 2 * w.x0 + 1, cy2 = 2 * w.y0 + 1;
+        int joins_winding = 0;  // of the join segments only (the near edges are kept)
+        auto join_to = [&](cl::Path& path, const cl::IntPoint& p) {
+            joins_winding += ray_winding(path.back(), p, cx2, cy2);
+            path.push_back(p);
+        };
+        // path ends at q (outside w); walk round W towards r (outside w), which comes next.
+        auto join = [&](cl::Path& path, const cl::IntPoint& r) {
+            const cl::IntPoint qe = leave(path.back()), re = leave(r);
+            join_to(path, qe);
+            const cl::cInt tq = along(qe);
+            cl::cInt tr = along(re);
+            if (tr < tq) tr += perimeter;
+            for (int lap = 0; lap < 2; ++lap)
+                for (int c = 0; c < 4; ++c) {
+                    const cl::cInt t = corner_at[c] + lap * perimeter;
+                    if (t > tq && t < tr) join_to(path, corners[c]);
+                }
+            join_to(path, re);
+        };
+
+        std::vector<char> is_near;
+        size_t k = 0;
+        for (int pi = 0; pi < static_cast<int>(paths.size()); ++pi) {
+            const cl::Path& path = paths[pi];
+            const int n = static_cast<int>(path.size());
+            const size_t first = k;
+            while (k < near.size() && near[k].first == pi) ++k;
+            if (k == first) continue;  // no edge near: counted by the ray below
+            if (static_cast<int>(k - first) == n) {
+                out.push_back(path);
+                continue;
+            }
+            is_near.assign(n, 0);
+            for (size_t m = first; m < k; ++m) is_near[near[m].second] = 1;
+            // Start at a near edge whose predecessor is not near.
+            int start = -1;
+            for (int i = 0; i < n && start < 0; ++i)
+                if (is_near[i] && !is_near[(i + n - 1) % n]) start = i;
+            cl::Path cropped = {path[start]};
+            int i = start;
+            do {
+                // A run of near edges from point i, to the point ending it.
+                while (is_near[i]) {
+                    i = (i + 1) % n;
+                    cropped.push_back(path[i]);
+                }
+                // The next run starts at the next near edge.
+                int j = i;
+                while (!is_near[j]) j = (j + 1) % n;
+                join(cropped, path[j]);
+                i = j;
+                if (i != start) join_to(cropped, path[i]);
+            } while (i != start);
+            joins_winding += ray_winding(cropped.back(), cropped.front(), cx2, cy2);
+            out.push_back(std::move(cropped));
+        }
+        // The winding the far edges gave at the ray point, less what the joins give.
+        int far_winding = 0;
+        const cl::cInt cy = w.y0;  // the ray's y is w.y0 + 1/2
+        if (cy >= box.y0 && cy < box.y1)
+            for (const auto& e : bands[band_of(cy)]) {
+                const cl::Path& path = paths[e.first];
+                const cl::IntPoint& a = path[e.second];
+                const cl::IntPoint& b = path[(e.second + 1) % path.size()];
+                if (edge_box(a, b).touches(w)) continue;
+                far_winding += ray_winding(a, b, cx2, cy2);
+            }
+        const int missing = far_winding - joins_winding;
+        for (int m = 0; m < std::abs(missing); ++m) {
+            cl::Path rect = {{X0, Y0}, {X1, Y0}, {X1, Y1}, {X0, Y1}};  // counter-clockwise: +1
+            if (missing < 0) std::reverse(rect.begin(), rect.end());
+            out.push_back(std::move(rect));
+        }
+    }
+};
 
 struct Region::Impl {
-    cl::Paths paths;  // normalised
+    std::vector<std::shared_ptr<const Piece>> pieces;
+
+    // Paths with the region's winding (≥ 1 inside, 0 outside) everywhere in the window round
+    // `q`'s grid bounds; false if no piece reaches it.
+    bool near(const IBox& w, cl::Paths& out) const {
+        for (const auto& piece : pieces) piece->crop(w, out);
+        return !out.empty();
+    }
 };
+
+namespace {
+// The window of a query: its grid bounds and a margin of a few grid units.
+IBox window_of(const cl::Paths& q) { return grid_bounds(q).grown(4); }
+}  // namespace
 
 Region::Region() : impl_(std::make_unique<Impl>()) {}
 Region::Region(const Loops& region) : Region() { add(region); }
@@ -334,30 +561,52 @@ Region& Region::operator=(const Region& o) {
 }
 
 void Region::add(const Loops& region) {
-    const cl::Paths n = normalized(to_paths(region));
+    cl::Paths n = normalized(to_paths(region));
     if (n.empty()) return;
     box_.add(region);
-    if (impl_->paths.empty()) {
-        impl_->paths = n;
-        return;
-    }
-    cl::Paths out;
-    cl::Clipper c;
-    c.AddPaths(impl_->paths, cl::ptSubject, true);
-    c.AddPaths(n, cl::ptClip, true);
-    c.Execute(cl::ctUnion, out, cl::pftNonZero, cl::pftNonZero);
-    impl_->paths = std::move(out);
+    impl_->pieces.push_back(std::make_shared<const Piece>(std::move(n)));
 }
 
 double Region::intersection_area(const Loops& other) const {
     if (!box_.touches(bounds(other))) return 0.0;
-    return paths_area_mm2(boolean(impl_->paths, normalized(to_paths(other)), cl::ctIntersection));
+    const cl::Paths o = normalized(to_paths(other));
+    if (o.empty()) return 0.0;
+    cl::Paths mine;
+    if (!impl_->near(window_of(o), mine)) return 0.0;
+    return paths_area_mm2(boolean(mine, o, cl::ctIntersection));
+}
+
+double Region::intersection_area(const Region& other) const {
+    if (!box_.touches(other.box_)) return 0.0;
+    IBox w{std::numeric_limits<cl::cInt>::max(), std::numeric_limits<cl::cInt>::max(),
+           std::numeric_limits<cl::cInt>::min(), std::numeric_limits<cl::cInt>::min()};
+    auto extent = [](const Impl& r) {
+        IBox b{std::numeric_limits<cl::cInt>::max(), std::numeric_limits<cl::cInt>::max(),
+               std::numeric_limits<cl::cInt>::min(), std::numeric_limits<cl::cInt>::min()};
+        for (const auto& p : r.pieces) {
+            b.x0 = std::min(b.x0, p->box.x0);
+            b.y0 = std::min(b.y0, p->box.y0);
+            b.x1 = std::max(b.x1, p->box.x1);
+            b.y1 = std::max(b.y1, p->box.y1);
+        }
+        return b;
+    };
+    const IBox a = extent(*impl_), b = extent(*other.impl_);
+    w = {std::max(a.x0, b.x0), std::max(a.y0, b.y0), std::min(a.x1, b.x1), std::min(a.y1, b.y1)};
+    if (w.x0 > w.x1 || w.y0 > w.y1) return 0.0;
+    w = w.grown(4);
+    cl::Paths mine, theirs;
+    if (!impl_->near(w, mine) || !other.impl_->near(w, theirs)) return 0.0;
+    return paths_area_mm2(boolean(mine, theirs, cl::ctIntersection));
 }
 
 double Region::area_outside(const Loops& other) const {
     const cl::Paths o = normalized(to_paths(other));
+    if (o.empty()) return 0.0;
     if (!box_.touches(bounds(other))) return paths_area_mm2(o);
-    return paths_area_mm2(boolean(o, impl_->paths, cl::ctDifference));
+    cl::Paths mine;
+    if (!impl_->near(window_of(o), mine)) return paths_area_mm2(o);
+    return paths_area_mm2(boolean(o, mine, cl::ctDifference));
 }
 
 }  // namespace papercraft::layout_detail

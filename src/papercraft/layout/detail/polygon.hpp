@@ -72,7 +72,11 @@ std::vector<double> hull_edge_rotations(const Loop& hull);
 Vec2 rotate(const Vec2& p, double angle);
 
 /// A region kept on the Clipper grid for repeated tests against small polygons (the tabs and
-/// labels of one part).
+/// labels of one part). The results are those of Clipper on the whole region, but a test only
+/// costs the edges near the polygon: the region's large pieces keep their edges indexed by
+/// height, and a test uses the edges that come near the polygon's bounding box, joined outside
+/// it with the winding the rest of the region has there. Adding is cheap (no union is formed);
+/// copies share the pieces.
 class Region {
   public:
     Region();
@@ -85,11 +89,14 @@ class Region {
     void add(const Loops& region);
     /// Area of this ∩ other, mm².
     double intersection_area(const Loops& other) const;
+    /// Area of this ∩ other, mm², looking only where both bounding boxes meet.
+    double intersection_area(const Region& other) const;
     /// Area of other \ this, mm².
     double area_outside(const Loops& other) const;
     const Box& box() const { return box_; }
 
   private:
+    struct Piece;
     struct Impl;
     std::unique_ptr<Impl> impl_;
     Box box_;
