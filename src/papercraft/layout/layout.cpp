@@ -342,6 +342,8 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         // against the margin past it): the part and its tabs only touch, so even-odd is right.
         items[i].shape = work[i].loops;
         for (const WorkTab& t : work[i].tabs) items[i].shape.push_back(t.tab.polygon);
+        // The tabs only touch the part and each other: the areas add up.
+        items[i].area = region_area(work[i].loops) + work[i].tab_area;
         std::vector<Vec2> all;
         for (const Loop& l : items[i].shape) all.insert(all.end(), l.begin(), l.end());
         const Loop hull = convex_hull(all);
@@ -663,7 +665,7 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
     LayoutMetrics& m = res.metrics;
     for (const PlacedPart& p : res.parts) m.pages = std::max(m.pages, p.page + 1);
     double used = 0.0;
-    for (int i = 0; i < np; ++i) used += region_area(work[i].loops) + work[i].tab_area;
+    for (int i = 0; i < np; ++i) used += packer.area(i);
     m.paper_used = m.pages > 0 ? used / (m.pages * o.page_width_mm * o.page_height_mm) : 0.0;
     m.tabs = strips_made;
     m.tab_pieces = trapezoids;

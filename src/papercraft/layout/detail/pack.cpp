@@ -12,8 +12,9 @@
 // within the growth distance of the edge (the row's chord of the capsule round the segment:
 // its two end discs and the band between them). The spans of a row are merged into runs. An
 // edge only visits the rows it crosses or comes near, so a raster costs O(edges · rows near an
-// edge), not O(edges · rows). Each item is rasterised once per rotation (`Packer`) and the
-// rasters are reused by every repack.
+// edge), not O(edges · rows). The edges are those of the shape simplified by Douglas–Peucker
+// within r/10, the growth larger by as much; the bounding box is the exact shape's. Each item is
+// simplified once and rasterised once per rotation (`Packer`); the repacks reuse the rasters.
 //
 // The search for one rotation scans rows from the top of the page down and, in each row,
 // columns from the left; a collision of a raster run with an occupied page run skips the column
@@ -128,20 +129,25 @@ bool capsule_chord(const Vec2& A, const Vec2& B, double R, double y, double& lo,
     return lo <= hi;
 }
 
-// Rasterises `shape` rotated by `rotation`; pad cells around the bounding box.
-Raster rasterize(const Loops& shape, double rotation, const PackParams& p, int pad) {
+// Rasterises `shape` rotated by `rotation`, from `coarse`, its simplification within `slack`;
+// pad cells around the bounding box. Inside the coarse loops or within grow + slack of their
+// edges covers everything within `grow` of the shape: a point of the shape outside the coarse
+// loops lies in the slack-wide stadium round the coarse edge that replaced the points near it.
+Raster rasterize(const Loops& shape, const Loops& coarse, double slack, double rotation,
+                 const PackParams& p, int pad) {
     Raster r;
     r.rotation = rotation;
+    for (const Loop& l : shape)
+        for (const Vec2& v : l) r.box.add(rotate(v, rotation));
     Loops rotated;
-    for (const Loop& l : shape) {
+    for (const Loop& l : coarse) {
         Loop q;
         q.reserve(l.size());
         for (const Vec2& v : l) q.push_back(rotate(v, rotation));
         rotated.push_back(std::move(q));
     }
-    r.box = bounds(rotated);
     const double res = p.resolution_mm;
-    const double grow = p.gap_mm / 2.0 + res * std::sqrt(0.5) + 1e-3;
+    const double grow = p.gap_mm / 2.0 + res * std::sqrt(0.5) + slack + 1e-3;
     const double ox = r.box.x0 - pad * res, oy = r.box.y0 - pad * res;
     r.width = static_cast<int>(std::ceil(r.box.width() / res)) + 2 * pad;
     r.height = static_cast<int>(std::ceil(r.box.height() / res)) + 2 * pad;
@@ -274,7 +280,8 @@ Packer::Packer(const std::vector<PackItem>& items, const PackParams& p)
     Impl& m = *impl_;
     m.p = p;
     const double res = p.resolution_mm;
-    m.pad = static_cast<int>(std::ceil((p.gap_mm / 2.0 + res * std::sqrt(0.5)) / res)) + 1;
+    const double slack = res / 10.0;  // simplification of the shapes for their rasters
+    m.pad = static_cast<int>(std::ceil((p.gap_mm / 2.0 + res * std::sqrt(0.5) + slack) / res)) + 1;
     m.pw = p.page_width_mm - 2 * p.margin_mm;
     m.ph = p.page_height_mm - 2 * p.margin_mm - p.reserve_bottom_mm;
     m.y0 = p.margin_mm + p.reserve_bottom_mm;
@@ -283,10 +290,11 @@ Packer::Packer(const std::vector<PackItem>& items, const PackParams& p)
     m.area.resize(items.size());
     m.rasters.resize(items.size());
     for (size_t k = 0; k < items.size(); ++k) {
-        m.area[k] = region_area(items[k].shape);
+        m.area[k] = items[k].area >= 0.0 ? items[k].area : region_area(items[k].shape);
+        const Loops coarse = simplify(items[k].shape, slack);
         for (double rot : items[k].rotations)
             if (fits_page(items[k].shape, rot, p))
-                m.rasters[k].push_back(rasterize(items[k].shape, rot, p, m.pad));
+                m.rasters[k].push_back(rasterize(items[k].shape, coarse, slack, rot, p, m.pad));
         PAPERCRAFT_ASSERT(!m.rasters[k].empty(), "pack: an item fits no page");
     }
 }

@@ -28,6 +28,8 @@ struct PackItem {
     /// which only touch it); its exact points bound it on the page.
     Loops shape;
     std::vector<double> rotations;  ///< counter-clockwise, radians; tried in this order
+    /// The shape's area, mm², which orders the packing; < 0: region_area(shape) is used.
+    double area = -1.0;
 };
 
 /// Where an item went: its points p go to rotate(p, rotation) + translation on page `page`.
@@ -57,7 +59,7 @@ class Packer {
     /// Places every item: those in `first` (indices, no repeats) first and in that order, then
     /// the rest largest area first (ties by index).
     std::vector<Placement> pack(const std::vector<int>& first = {}) const;
-    /// Area of item k's shape, mm² (the packing order's key).
+    /// Area of item k's shape, mm² (the packing order's key: PackItem::area if given).
     double area(int k) const;
 
   private:

@@ -191,7 +191,7 @@ Loops simplify(const Loops& region, double tol) {
         Loop s;
         for (size_t k = 0; k + 1 < closed.size(); ++k)
             if (keep[k]) s.push_back(closed[k]);
-        if (s.size() >= 3) out.push_back(std::move(s));
+        out.push_back(std::move(s));
     }
     return out;
 }

@@ -46,7 +46,9 @@ double difference_area(const Loops& a, const Loops& b);
 Loops unite(const std::vector<Loops>& regions);
 /// Region grown (delta > 0) or shrunk (delta < 0) by |delta| mm; mitred corners (limit 2).
 Loops offset(const Loops& region, double delta_mm);
-/// Douglas–Peucker simplification of each loop with tolerance `tolerance_mm`.
+/// Douglas–Peucker simplification of each loop with tolerance `tolerance_mm`: every input
+/// point stays within the tolerance of its loop's simplified chain. A loop that collapses to a
+/// segment is kept as its two end points (no area, but its points are still covered).
 Loops simplify(const Loops& region, double tolerance_mm);
 
 /// Even-odd point-in-region test.
