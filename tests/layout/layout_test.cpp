@@ -416,6 +416,87 @@ TEST(Layout, SameInputSameLayout) {
     }
 }
 
+// 101 consecutive outline points (mm) of a part of stanford-bunny.obj's kit, round a place where
+// the unfolded outline doubles back on itself: points 33 → 34 → 35 run one way and 35 → 36 comes
+// back within 0.2–0.4 µm of them, finer than the 1 µm grid of the overlap tests.
+const std::vector<Vec2> kFoldedOutline = {
+    {0.000000, 0.000000},   {0.218546, 0.049545},   {0.436250, 0.099465},   {0.653116, 0.149761},
+    {0.869149, 0.200434},   {1.080939, 0.254358},   {1.291144, 0.309415},   {1.500607, 0.364914},
+    {1.709334, 0.420855},   {1.917330, 0.477238},   {2.124601, 0.534065},   {2.331842, 0.558124},
+    {2.538786, 0.550883},   {2.744706, 0.543912},   {2.949605, 0.537215},   {3.153486, 0.530795},
+    {3.356353, 0.524653},   {3.558210, 0.518794},   {3.759044, 0.513121},   {3.952935, 0.473699},
+    {4.145756, 0.434415},   {4.337512, 0.395270},   {4.528206, 0.356266},   {4.717842, 0.317405},
+    {4.906422, 0.278689},   {5.093952, 0.240118},   {5.243329, 0.169662},   {5.366596, 0.076990},
+    {5.494515, -0.014946},  {5.666605, -0.097335},  {5.837666, -0.179814},  {6.007703, -0.262386},
+    {6.176719, -0.345051},  {6.677793, -0.502327},  {6.653737, -0.643711},  {6.649804, -0.667840},
+    {6.689629, -0.434767},  {6.734625, -0.188586},  {6.782471, 0.057108},   {6.833146, 0.302216},
+    {6.886625, 0.546647},   {6.942922, 0.790486},   {7.002032, 1.033728},   {7.063927, 1.276279},
+    {7.128574, 1.518046},   {7.195959, 1.759021},   {7.266101, 1.999297},   {7.338965, 2.238790},
+    {7.414512, 2.477412},   {7.492702, 2.715089},   {7.573556, 2.951922},   {7.657053, 3.187896},
+    {7.743150, 3.422929},   {7.831799, 3.656940},   {7.922976, 3.889915},   {8.016701, 4.121958},
+    {8.112933, 4.353003},   {8.211620, 4.582978},   {8.312710, 4.811812},   {8.416207, 5.039568},
+    {8.522109, 5.266285},   {8.630364, 5.491895},   {8.740916, 5.716335},   {8.853717, 5.939557},
+    {8.968795, 6.161663},   {9.086118, 6.382637},   {9.205633, 6.602424},   {9.327284, 6.820967},
+    {9.451035, 7.038252},   {9.576917, 7.254376},   {9.704885, 7.469303},   {9.834883, 7.682983},
+    {9.966857, 7.895370},   {10.100791, 8.106483},  {10.236706, 8.316395},  {10.374549, 8.525062},
+    {10.514267, 8.732443},  {10.655806, 8.938500},  {10.799176, 9.143285},  {10.944377, 9.346834},
+    {11.091356, 9.549107},  {11.240062, 9.750071},  {11.390447, 9.949695},  {11.542541, 10.148055},
+    {11.696323, 10.345153}, {11.851742, 10.540956}, {12.008751, 10.735436}, {12.167313, 10.928580},
+    {12.327465, 11.120462}, {12.489172, 11.311066}, {12.652387, 11.500366}, {12.817065, 11.688337},
+    {12.983187, 11.874985}, {13.150784, 12.060369}, {13.319815, 12.244469}, {13.490236, 12.427261},
+    {13.662004, 12.608721}, {13.835122, 12.788878}, {14.009607, 12.967770}, {14.185415, 13.145374},
+    {14.362506, 13.321668},
+};
+
+TEST(Layout, TabOverAFoldFinerThanTheGridIsTestedWherePrinted) {
+    // The folded run closed into a band-shaped part; the tab goes on the ring-cut copy that
+    // starts at point 34 (its twin is too short for one), so the first trapezoid's hinge starts
+    // on the fold, its near side crosses the way back a fraction of a micrometre from point 34,
+    // and a speck of the part's fold lies inside the tab. In the part's frame the grid can hide
+    // that; in the page's frame, rounded differently, it can show as an overlap of ~1e-5 mm².
+    // Every variant must come out without overlaps, whatever had to be left out for it.
+    const Vec2 first = kFoldedOutline.front(), last = kFoldedOutline.back();
+    const Vec2 chord = last - first;
+    const Vec2 inward = Vec2(-chord.y(), chord.x()).normalized() * 25.0;
+    const Vec2 a = last + inward, b = first + inward;
+    const Vec2 a2 = a + (b - a).normalized() * 0.8;
+    int left_out = 0;
+    for (int variant = 0; variant < 40; ++variant) {
+        // The part turned, and the page's frame moved by fractions of the grid (the margin).
+        const double turn = 0.37 * variant;
+        LayoutInput in;
+        in.seams = {{0, 0, -1}, {1, 0, -1}, {2, 0, -1}};
+        FlatOutline p;
+        p.id = 0;
+        std::vector<Vec2> loop;
+        for (const Vec2& v : kFoldedOutline) loop.push_back(layout_detail::rotate(v, turn));
+        for (const Vec2& v : {a, a2, b}) loop.push_back(layout_detail::rotate(v, turn));
+        p.loops = {loop};
+        p.pieces = {{.seam = 0, .loop = 0, .begin = 0, .count = 35, .neighbor = -1},
+                    {.seam = -1, .loop = 0, .begin = 34, .count = 67, .neighbor = 0, .cut_twin = 3},
+                    {.seam = 1, .loop = 0, .begin = 100, .count = 2, .neighbor = -1},
+                    {.seam = -1, .loop = 0, .begin = 101, .count = 2, .neighbor = 0, .cut_twin = 1},
+                    {.seam = 2, .loop = 0, .begin = 102, .count = 3, .neighbor = -1}};
+        in.parts.push_back(p);
+        LayoutOptions o = options(1.0);
+        o.margin_mm = 10.0 + 0.000173 * variant;
+        const LayoutResult L = lay_out(in, o);
+        expect_valid(in, L);
+        ASSERT_EQ(L.parts.size(), 1u);
+        // The strip is on the copy with the fold; what was left out is counted and said.
+        EXPECT_GT(L.metrics.tab_pieces, 0) << variant;
+        for (const Tab& t : L.parts[0].tabs) EXPECT_EQ(t.piece, 1) << variant;
+        for (const TabIssue& t : L.tab_issues)
+            if (t.reason.find("where printed") != std::string::npos) {
+                ++left_out;
+                EXPECT_EQ(L.metrics.tabs_shortened, 1) << variant;
+                EXPECT_FALSE(t.dropped) << variant;
+            }
+    }
+    // The grid's rounding bit in some variants (else this test tests nothing).
+    EXPECT_GT(left_out, 0);
+}
+
 TEST(Layout, PartTooBigFailsNamingThePartAndASizeThatFits) {
     const LayoutInput in = test::lone_square();
     LayoutOptions o = options(400.0);

@@ -12,7 +12,9 @@
 // 4. Packing of the shapes (detail/pack): tabs are packed with their part, so they cannot
 //    meet another part; the raster keeps `gap_mm` between shapes.
 // 5. Labels are placed per part in page orientation (the part number horizontal, seam labels
-//    readable), then everything is turned into page coordinates (y down).
+//    readable), then everything is turned into page coordinates (y down). The tabs are tested
+//    again there, as check_layout tests them; one that overlaps by the page grid's rounding (a
+//    fold of the outline finer than 1 µm) is left out and counted.
 // 6. Metrics, with overlaps re-measured by check_layout().
 #include "papercraft/layout/layout.hpp"
 
@@ -76,6 +78,18 @@ struct WorkTab {
     int seam;
     int piece;
     LocalTab tab;  // first/last index into the piece's points
+    int strip;     // index of its StripRecord
+};
+
+// A strip as committed, for its counts and its entry in tab_issues.
+struct StripRecord {
+    int seam;                   // −1 for a ring cut
+    int part;                   // part index
+    std::string what;           // "seam 12", "ring cut of part 3"
+    int made = 0;               // trapezoids
+    int issue = -1;             // index in tab_issues, −1 none
+    int lost = 0;               // trapezoids left out once placed (see lay_out, step 5)
+    double lost_overlap = 0.0;  // the largest overlap that made one go, mm²
 };
 
 struct WorkPart {
@@ -84,6 +98,7 @@ struct WorkPart {
     std::vector<WorkTab> tabs;
     std::vector<char> piece_has_tab;
     double tab_area = 0.0;
+    double lost_tab_area = 0.0;  // of trapezoids left out once placed
 };
 
 std::vector<Vec2> piece_points(const Loops& loops, const OutlinePiece& pc) {
@@ -223,6 +238,7 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
             sides[pc.seam][on_a ? 0 : 1].pieces.emplace_back(i, static_cast<int>(k));
         }
     int strips_made = 0, strips_shortened = 0, strips_dropped = 0, trapezoids = 0;
+    std::vector<StripRecord> strip_records;
     auto build_side = [&](const Side& side) {
         std::vector<Strip> strips;
         Strip total;
@@ -245,18 +261,21 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
     auto commit = [&](int seam, const Side& side, std::vector<Strip>& strips, const Strip& total,
                       const std::string& what) {
         const int pi = side.pieces.front().first;
+        const int record = static_cast<int>(strip_records.size());
+        strip_records.push_back({.seam = seam, .part = pi, .what = what});
         int made = 0;
         for (size_t m = 0; m < side.pieces.size(); ++m) {
             const int k = side.pieces[m].second;
             for (LocalTab& t : strips[m].tabs) {
                 work[pi].blocked.add({t.polygon});
                 work[pi].tab_area += std::abs(signed_area(t.polygon));
-                work[pi].tabs.push_back({seam, k, std::move(t)});
+                work[pi].tabs.push_back({seam, k, std::move(t), record});
                 work[pi].piece_has_tab[k] = 1;
                 ++made;
             }
         }
         trapezoids += made;
+        strip_records[record].made = made;
         const int id = in.parts[pi].id;
         if (made == 0) {
             ++strips_dropped;
@@ -271,6 +290,7 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         ++strips_made;
         if (total.missing > 0 || total.reduced > 0) {
             ++strips_shortened;
+            strip_records[record].issue = static_cast<int>(res.tab_issues.size());
             res.tab_issues.push_back({seam, id, false,
                                       what + ": " + std::to_string(total.reduced) +
                                           " trapezoid(s) narrowed, " +
@@ -514,6 +534,42 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         auto sheet_pt = [&](const Vec2& p) -> Vec2 {
             return rotate(p, pl.rotation) + pl.translation;
         };
+        for (const Loop& l : sheet) {
+            Loop q;
+            for (const Vec2& v : l) q.push_back(to_page(v));
+            out.loops.push_back(std::move(q));
+        }
+
+        // The tabs again where they are printed, with check_layout's own test: in page
+        // coordinates the 1 µm grid rounds differently from the part's frame, and a fold of the
+        // outline finer than the grid (the outline doubling back on itself) can then make a tab
+        // overlap its part or a neighbouring tab. Such a trapezoid is left out and counted;
+        // leaving out only shrinks the packed shape.
+        {
+            const Region part_region(out.loops);
+            std::vector<WorkTab> kept;
+            std::vector<Region> kept_regions;
+            for (WorkTab& wt : work[i].tabs) {
+                Loop poly;
+                for (const Vec2& v : wt.tab.polygon) poly.push_back(to_page(sheet_pt(v)));
+                Region r({poly});
+                double overlap = part_region.intersection_area(r);
+                for (size_t u = 0; u < kept_regions.size() && overlap <= 0.0; ++u)
+                    overlap = kept_regions[u].intersection_area(r);
+                if (overlap > 0.0) {
+                    StripRecord& sr = strip_records[wt.strip];
+                    ++sr.lost;
+                    sr.lost_overlap = std::max(sr.lost_overlap, overlap);
+                    work[i].lost_tab_area += std::abs(signed_area(wt.tab.polygon));
+                    continue;
+                }
+                kept.push_back(std::move(wt));
+                kept_regions.push_back(std::move(r));
+            }
+            work[i].tabs = std::move(kept);
+            std::fill(work[i].piece_has_tab.begin(), work[i].piece_has_tab.end(), 0);
+            for (const WorkTab& wt : work[i].tabs) work[i].piece_has_tab[wt.piece] = 1;
+        }
 
         // Labels (sheet frame, y up).
         std::vector<EdgeLabelRequest> requests;
@@ -572,12 +628,7 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
             }
         }
 
-        // Outline, tabs, edges in page coordinates.
-        for (const Loop& l : sheet) {
-            Loop q;
-            for (const Vec2& v : l) q.push_back(to_page(v));
-            out.loops.push_back(std::move(q));
-        }
+        // Tabs, edges in page coordinates.
         for (size_t k = 0; k < part.pieces.size(); ++k) {
             const OutlinePiece& pc = part.pieces[k];
             PlacedEdge e;
@@ -661,11 +712,39 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
                 len += (e.points[k] - e.points[k - 1]).norm();
         }
 
+    // Strips that lost trapezoids once placed: counted, and said why.
+    for (const StripRecord& sr : strip_records) {
+        if (sr.lost == 0) continue;
+        trapezoids -= sr.lost;
+        std::ostringstream why;
+        why << sr.lost << " trapezoid(s) left out where printed (overlapping the part or its "
+            << "other tabs by " << sr.lost_overlap
+            << " mm² at the page's 1 µm grid, which the part's own frame rounded away: a detail "
+            << "of the outline finer than the grid, such as a fold)";
+        const int id = in.parts[sr.part].id;
+        if (sr.lost == sr.made) {
+            --strips_made;
+            ++strips_dropped;
+            if (sr.issue >= 0) --strips_shortened;
+            if (sr.seam >= 0) res.seams[sr.seam].tab_part = -1;
+            const TabIssue issue{sr.seam, id, true, sr.what + ": no tab: " + why.str()};
+            if (sr.issue >= 0)
+                res.tab_issues[sr.issue] = issue;
+            else
+                res.tab_issues.push_back(issue);
+        } else if (sr.issue >= 0) {
+            res.tab_issues[sr.issue].reason += "; " + why.str();
+        } else {
+            ++strips_shortened;
+            res.tab_issues.push_back({sr.seam, id, false, sr.what + ": " + why.str()});
+        }
+    }
+
     // 6. Metrics.
     LayoutMetrics& m = res.metrics;
     for (const PlacedPart& p : res.parts) m.pages = std::max(m.pages, p.page + 1);
     double used = 0.0;
-    for (int i = 0; i < np; ++i) used += packer.area(i);
+    for (int i = 0; i < np; ++i) used += packer.area(i) - work[i].lost_tab_area;
     m.paper_used = m.pages > 0 ? used / (m.pages * o.page_width_mm * o.page_height_mm) : 0.0;
     m.tabs = strips_made;
     m.tab_pieces = trapezoids;

@@ -544,6 +544,19 @@ struct Region::Impl {
 };
 
 namespace {
+// A strict order on path sets (sizes, then points), to order the operands of a symmetric test.
+bool paths_less(const cl::Paths& a, const cl::Paths& b) {
+    if (a.size() != b.size()) return a.size() < b.size();
+    for (size_t i = 0; i < a.size(); ++i) {
+        if (a[i].size() != b[i].size()) return a[i].size() < b[i].size();
+        for (size_t k = 0; k < a[i].size(); ++k) {
+            if (a[i][k].X != b[i][k].X) return a[i][k].X < b[i][k].X;
+            if (a[i][k].Y != b[i][k].Y) return a[i][k].Y < b[i][k].Y;
+        }
+    }
+    return false;
+}
+
 // The window of a query: its grid bounds and a margin of a few grid units.
 IBox window_of(const cl::Paths& q) { return grid_bounds(q).grown(4); }
 }  // namespace
@@ -597,6 +610,9 @@ double Region::intersection_area(const Region& other) const {
     w = w.grown(4);
     cl::Paths mine, theirs;
     if (!impl_->near(w, mine) || !other.impl_->near(w, theirs)) return 0.0;
+    // a.intersection_area(b) and b.intersection_area(a) run the same Clipper operation, so
+    // that callers testing a pair in either order (the layout, check_layout) agree exactly.
+    if (paths_less(theirs, mine)) std::swap(mine, theirs);
     return paths_area_mm2(boolean(mine, theirs, cl::ctIntersection));
 }
 

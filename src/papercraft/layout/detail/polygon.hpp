@@ -91,7 +91,8 @@ class Region {
     void add(const Loops& region);
     /// Area of this ∩ other, mm².
     double intersection_area(const Loops& other) const;
-    /// Area of this ∩ other, mm², looking only where both bounding boxes meet.
+    /// Area of this ∩ other, mm², looking only where both bounding boxes meet. Symmetric to
+    /// the last bit: a.intersection_area(b) == b.intersection_area(a).
     double intersection_area(const Region& other) const;
     /// Area of other \ this, mm².
     double area_outside(const Loops& other) const;
