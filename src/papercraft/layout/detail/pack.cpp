@@ -87,6 +87,13 @@ struct Page {
     long free_cells;
 };
 
+// rotate(·, angle) with the sine and cosine taken once: the same arithmetic, the same values.
+struct Turn {
+    double c, s;
+    explicit Turn(double angle) : c(std::cos(angle)), s(std::sin(angle)) {}
+    Vec2 operator()(const Vec2& p) const { return {c * p.x() - s * p.y(), s * p.x() + c * p.y()}; }
+};
+
 // The chord of the row y through the capsule of radius R round the segment [A, B]: false if
 // the row misses it.
 bool capsule_chord(const Vec2& A, const Vec2& B, double R, double y, double& lo, double& hi) {
@@ -137,13 +144,14 @@ Raster rasterize(const Loops& shape, const Loops& coarse, double slack, double r
                  const PackParams& p, int pad) {
     Raster r;
     r.rotation = rotation;
+    const Turn turn(rotation);
     for (const Loop& l : shape)
-        for (const Vec2& v : l) r.box.add(rotate(v, rotation));
+        for (const Vec2& v : l) r.box.add(turn(v));
     Loops rotated;
     for (const Loop& l : coarse) {
         Loop q;
         q.reserve(l.size());
-        for (const Vec2& v : l) q.push_back(rotate(v, rotation));
+        for (const Vec2& v : l) q.push_back(turn(v));
         rotated.push_back(std::move(q));
     }
     const double res = p.resolution_mm;
@@ -258,9 +266,10 @@ Spot search(const PageGrid& page, const Raster& r, int imax, int jmax, int min_j
 }  // namespace
 
 bool fits_page(const Loops& shape, double rotation, const PackParams& p) {
+    const Turn turn(rotation);
     Box b;
     for (const Loop& l : shape)
-        for (const Vec2& v : l) b.add(rotate(v, rotation));
+        for (const Vec2& v : l) b.add(turn(v));
     return b.width() <= p.page_width_mm - 2 * p.margin_mm &&
            b.height() <= p.page_height_mm - 2 * p.margin_mm - p.reserve_bottom_mm;
 }
