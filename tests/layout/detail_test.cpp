@@ -109,6 +109,20 @@ TEST(Polygon, RegionTestsLookOnlyNearTheQueryAndAgreeWithTheWholeRegion) {
     }
 }
 
+TEST(Polygon, FineGridRegionSeesOverlapsUnderAMicrometre) {
+    // Two squares overlapping by a 0.3 µm sliver (0.003 mm²): the 1 µm grid rounds it away,
+    // the 10 nm grid does not; and touching stays touching on both.
+    const Loops a = {rect(0, 0, 10, 10)};
+    const Loops b = {rect(9.9997, 0, 20, 10)};
+    const Loops c = {rect(10, 0, 20, 10)};
+    EXPECT_EQ(Region(a).intersection_area(b), 0.0);
+    EXPECT_NEAR(Region(a, kFineGridPerMm).intersection_area(b), 0.003, 1e-9);
+    EXPECT_NEAR(Region(a, kFineGridPerMm).intersection_area(Region(b, kFineGridPerMm)), 0.003,
+                1e-9);
+    EXPECT_EQ(Region(a, kFineGridPerMm).intersection_area(c), 0.0);
+    EXPECT_NEAR(Region(c, kFineGridPerMm).area_outside(b), 0.003, 1e-9);
+}
+
 TEST(Polygon, PoleOfInaccessibility) {
     const Pole sq = pole_of_inaccessibility({rect(0, 0, 10, 10)}, 0.01);
     EXPECT_NEAR(sq.center.x(), 5.0, 0.02);
@@ -255,7 +269,8 @@ TEST(Pack, ItemsListedFirstArePlacedFirst) {
                  .page_height_mm = 100,
                  .margin_mm = 10,
                  .gap_mm = 0,
-                 .resolution_mm = 0.5};
+                 .resolution_mm = 0.5,
+                 .first = {}};
     const std::vector<Placement> plain = pack(items, p);
     EXPECT_EQ(plain[0].page, 0);
     EXPECT_EQ(plain[1].page, 0);
@@ -277,7 +292,8 @@ TEST(Pack, RectanglesFillPagesInOrder) {
                        .page_height_mm = 200,
                        .margin_mm = 10,
                        .gap_mm = 0,
-                       .resolution_mm = 0.5};
+                       .resolution_mm = 0.5,
+                       .first = {}};
     const std::vector<Placement> pl = pack(items, p);
     int max_page = 0;
     for (const Placement& x : pl) max_page = std::max(max_page, x.page);
@@ -315,7 +331,8 @@ TEST(Pack, ShapesInterlockByTrueShape) {
                        .page_height_mm = 150,
                        .margin_mm = 5,
                        .gap_mm = 1,
-                       .resolution_mm = 0.5};
+                       .resolution_mm = 0.5,
+                       .first = {}};
     const std::vector<Placement> pl = pack(items, p);
     EXPECT_EQ(pl[0].page, 0);
     EXPECT_EQ(pl[1].page, 0);  // 140 × 140 area: two 100 × 100 boxes do not fit, the Ls do

@@ -448,42 +448,73 @@ const std::vector<Vec2> kFoldedOutline = {
     {14.362506, 13.321668},
 };
 
-TEST(Layout, TabOverAFoldFinerThanTheGridIsTestedWherePrinted) {
-    // The folded run closed into a band-shaped part; the tab goes on the ring-cut copy that
-    // starts at point 34 (its twin is too short for one), so the first trapezoid's hinge starts
-    // on the fold, its near side crosses the way back a fraction of a micrometre from point 34,
-    // and a speck of the part's fold lies inside the tab. In the part's frame the grid can hide
-    // that; in the page's frame, rounded differently, it can show as an overlap of ~1e-5 mm².
-    // Every variant must come out without overlaps, whatever had to be left out for it.
-    const Vec2 first = kFoldedOutline.front(), last = kFoldedOutline.back();
-    const Vec2 chord = last - first;
+// The folded run closed into a band-shaped part, turned by `turn`; the page's frame moved by
+// `margin_shift` through the margin. The tab goes on the ring-cut copy that starts at point 34
+// (its twin is too short for one), so a trapezoid on its first stretch would have its hinge
+// start on the fold, its near side cross the way back a fraction of a micrometre from point
+// 34, and a speck of the part's fold inside it. `squeeze` scales how far points 33 and 34 lie
+// from the way back (1: as on the mesh, 0.2–0.4 µm).
+LayoutInput folded_part(double turn, double squeeze) {
+    std::vector<Vec2> pts = kFoldedOutline;
+    const Vec2 a0 = pts[35], d = (pts[36] - pts[35]).normalized();
+    for (int k : {33, 34}) {
+        const Vec2 r = pts[k] - a0;
+        const Vec2 along = d * r.dot(d);
+        pts[k] = a0 + along + (r - along) * squeeze;
+    }
+    const Vec2 chord = pts.back() - pts.front();
     const Vec2 inward = Vec2(-chord.y(), chord.x()).normalized() * 25.0;
-    const Vec2 a = last + inward, b = first + inward;
-    const Vec2 a2 = a + (b - a).normalized() * 0.8;
-    int left_out = 0;
+    const Vec2 a = pts.back() + inward, b = pts.front() + inward;
+    pts.push_back(a);
+    pts.push_back(a + (b - a).normalized() * 0.8);
+    pts.push_back(b);
+    LayoutInput in;
+    in.seams = {{0, 0, -1}, {1, 0, -1}, {2, 0, -1}};
+    FlatOutline p;
+    p.id = 0;
+    std::vector<Vec2> loop;
+    for (const Vec2& v : pts) loop.push_back(layout_detail::rotate(v, turn));
+    p.loops = {loop};
+    p.pieces = {{.seam = 0, .loop = 0, .begin = 0, .count = 35, .neighbor = -1},
+                {.seam = -1, .loop = 0, .begin = 34, .count = 67, .neighbor = 0, .cut_twin = 3},
+                {.seam = 1, .loop = 0, .begin = 100, .count = 2, .neighbor = -1},
+                {.seam = -1, .loop = 0, .begin = 101, .count = 2, .neighbor = 0, .cut_twin = 1},
+                {.seam = 2, .loop = 0, .begin = 102, .count = 3, .neighbor = -1}};
+    in.parts.push_back(p);
+    return in;
+}
+
+TEST(Layout, TabOverAFoldFinerThanTheGridIsRefused) {
+    // The tab candidates are tested on the 10 nm grid, which sees the fold: no trapezoid over
+    // it, in any frame, and no overlap on the page (where the 1 µm grid rounds differently).
     for (int variant = 0; variant < 40; ++variant) {
-        // The part turned, and the page's frame moved by fractions of the grid (the margin).
-        const double turn = 0.37 * variant;
-        LayoutInput in;
-        in.seams = {{0, 0, -1}, {1, 0, -1}, {2, 0, -1}};
-        FlatOutline p;
-        p.id = 0;
-        std::vector<Vec2> loop;
-        for (const Vec2& v : kFoldedOutline) loop.push_back(layout_detail::rotate(v, turn));
-        for (const Vec2& v : {a, a2, b}) loop.push_back(layout_detail::rotate(v, turn));
-        p.loops = {loop};
-        p.pieces = {{.seam = 0, .loop = 0, .begin = 0, .count = 35, .neighbor = -1},
-                    {.seam = -1, .loop = 0, .begin = 34, .count = 67, .neighbor = 0, .cut_twin = 3},
-                    {.seam = 1, .loop = 0, .begin = 100, .count = 2, .neighbor = -1},
-                    {.seam = -1, .loop = 0, .begin = 101, .count = 2, .neighbor = 0, .cut_twin = 1},
-                    {.seam = 2, .loop = 0, .begin = 102, .count = 3, .neighbor = -1}};
-        in.parts.push_back(p);
+        const LayoutInput in = folded_part(0.37 * variant, 1.0);
         LayoutOptions o = options(1.0);
         o.margin_mm = 10.0 + 0.000173 * variant;
         const LayoutResult L = lay_out(in, o);
         expect_valid(in, L);
         ASSERT_EQ(L.parts.size(), 1u);
-        // The strip is on the copy with the fold; what was left out is counted and said.
+        EXPECT_GT(L.metrics.tab_pieces, 0) << variant;
+        const Vec2 tip = L.parts[0].loops[0][35];
+        for (const Tab& t : L.parts[0].tabs) {
+            EXPECT_EQ(t.piece, 1) << variant;
+            for (const Vec2& v : t.polygon) EXPECT_NE(v, tip) << variant;
+        }
+    }
+}
+
+TEST(Layout, TabOverAFoldFinerThanEvenTheFineGridIsTestedAgainWherePrinted) {
+    // Squeezed to about 3 nm the fold is below the 10 nm grid too, so the part's frame may let
+    // the trapezoid over it through; on the page the 1 µm grid can then show an overlap, and the
+    // tab test made again there (check_layout's own) leaves that trapezoid out, counted and said.
+    int left_out = 0;
+    for (int variant = 0; variant < 40; ++variant) {
+        const LayoutInput in = folded_part(0.37 * variant, 0.01);
+        LayoutOptions o = options(1.0);
+        o.margin_mm = 10.0 + 0.000173 * variant;
+        const LayoutResult L = lay_out(in, o);
+        expect_valid(in, L);
+        ASSERT_EQ(L.parts.size(), 1u);
         EXPECT_GT(L.metrics.tab_pieces, 0) << variant;
         for (const Tab& t : L.parts[0].tabs) EXPECT_EQ(t.piece, 1) << variant;
         for (const TabIssue& t : L.tab_issues)
@@ -493,8 +524,7 @@ TEST(Layout, TabOverAFoldFinerThanTheGridIsTestedWherePrinted) {
                 EXPECT_FALSE(t.dropped) << variant;
             }
     }
-    // The grid's rounding bit in some variants (else this test tests nothing).
-    EXPECT_GT(left_out, 0);
+    EXPECT_GT(left_out, 0);  // the page's grid bit in some variants (else this tests nothing)
 }
 
 TEST(Layout, PartTooBigFailsNamingThePartAndASizeThatFits) {

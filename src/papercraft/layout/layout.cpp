@@ -215,7 +215,9 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
             for (const Vec2& v : l) q.push_back(v * o.scale_mm_per_unit);
             work[i].loops.push_back(std::move(q));
         }
-        work[i].blocked = Region(work[i].loops);
+        // Tab candidates are tested on the fine grid: an outline that runs back along itself
+        // within a micrometre must block a tab over it (the page grid would see the overlap).
+        work[i].blocked = Region(work[i].loops, kFineGridPerMm);
         work[i].piece_has_tab.assign(in.parts[i].pieces.size(), 0);
     }
 

@@ -11,25 +11,27 @@
 #include <queue>
 #include <utility>
 
+#include "papercraft/core/error.hpp"
+
 namespace papercraft::layout_detail {
 
 namespace cl = ClipperLib;
 
 namespace {
 
-cl::IntPoint to_int(const Vec2& p) {
-    return {static_cast<cl::cInt>(std::llround(p.x() * kGridPerMm)),
-            static_cast<cl::cInt>(std::llround(p.y() * kGridPerMm))};
+cl::IntPoint to_int(const Vec2& p, double grid = kGridPerMm) {
+    return {static_cast<cl::cInt>(std::llround(p.x() * grid)),
+            static_cast<cl::cInt>(std::llround(p.y() * grid))};
 }
 
-cl::Paths to_paths(const Loops& loops) {
+cl::Paths to_paths(const Loops& loops, double grid = kGridPerMm) {
     cl::Paths paths;
     paths.reserve(loops.size());
     for (const Loop& l : loops) {
         if (l.size() < 3) continue;
         cl::Path path;
         path.reserve(l.size());
-        for (const Vec2& p : l) path.push_back(to_int(p));
+        for (const Vec2& p : l) path.push_back(to_int(p, grid));
         paths.push_back(std::move(path));
     }
     return paths;
@@ -58,10 +60,10 @@ cl::Paths normalized(const cl::Paths& paths) {
     return out;
 }
 
-double paths_area_mm2(const cl::Paths& paths) {
+double paths_area_mm2(const cl::Paths& paths, double grid = kGridPerMm) {
     double a = 0.0;
     for (const cl::Path& p : paths) a += cl::Area(p);
-    return a / (kGridPerMm * kGridPerMm);
+    return a / (grid * grid);
 }
 
 // Boolean of two normalised (oriented) path sets.
@@ -533,6 +535,7 @@ struct Region::Piece {
 };
 
 struct Region::Impl {
+    double grid = kGridPerMm;  // units per mm
     std::vector<std::shared_ptr<const Piece>> pieces;
 
     // Paths with the region's winding (≥ 1 inside, 0 outside) everywhere in the window round
@@ -561,8 +564,11 @@ bool paths_less(const cl::Paths& a, const cl::Paths& b) {
 IBox window_of(const cl::Paths& q) { return grid_bounds(q).grown(4); }
 }  // namespace
 
-Region::Region() : impl_(std::make_unique<Impl>()) {}
-Region::Region(const Loops& region) : Region() { add(region); }
+Region::Region(double grid_per_mm) : impl_(std::make_unique<Impl>()) {
+    PAPERCRAFT_ASSERT(grid_per_mm > 0.0, "Region: the grid must be positive");
+    impl_->grid = grid_per_mm;
+}
+Region::Region(const Loops& region, double grid_per_mm) : Region(grid_per_mm) { add(region); }
 Region::~Region() = default;
 Region::Region(const Region& o) : impl_(std::make_unique<Impl>(*o.impl_)), box_(o.box_) {}
 Region& Region::operator=(const Region& o) {
@@ -574,7 +580,7 @@ Region& Region::operator=(const Region& o) {
 }
 
 void Region::add(const Loops& region) {
-    cl::Paths n = normalized(to_paths(region));
+    cl::Paths n = normalized(to_paths(region, impl_->grid));
     if (n.empty()) return;
     box_.add(region);
     impl_->pieces.push_back(std::make_shared<const Piece>(std::move(n)));
@@ -582,14 +588,16 @@ void Region::add(const Loops& region) {
 
 double Region::intersection_area(const Loops& other) const {
     if (!box_.touches(bounds(other))) return 0.0;
-    const cl::Paths o = normalized(to_paths(other));
+    const double grid = impl_->grid;
+    const cl::Paths o = normalized(to_paths(other, grid));
     if (o.empty()) return 0.0;
     cl::Paths mine;
     if (!impl_->near(window_of(o), mine)) return 0.0;
-    return paths_area_mm2(boolean(mine, o, cl::ctIntersection));
+    return paths_area_mm2(boolean(mine, o, cl::ctIntersection), grid);
 }
 
 double Region::intersection_area(const Region& other) const {
+    PAPERCRAFT_ASSERT(impl_->grid == other.impl_->grid, "Region: tests need one grid");
     if (!box_.touches(other.box_)) return 0.0;
     IBox w{std::numeric_limits<cl::cInt>::max(), std::numeric_limits<cl::cInt>::max(),
            std::numeric_limits<cl::cInt>::min(), std::numeric_limits<cl::cInt>::min()};
@@ -613,16 +621,17 @@ double Region::intersection_area(const Region& other) const {
     // a.intersection_area(b) and b.intersection_area(a) run the same Clipper operation, so
     // that callers testing a pair in either order (the layout, check_layout) agree exactly.
     if (paths_less(theirs, mine)) std::swap(mine, theirs);
-    return paths_area_mm2(boolean(mine, theirs, cl::ctIntersection));
+    return paths_area_mm2(boolean(mine, theirs, cl::ctIntersection), impl_->grid);
 }
 
 double Region::area_outside(const Loops& other) const {
-    const cl::Paths o = normalized(to_paths(other));
+    const double grid = impl_->grid;
+    const cl::Paths o = normalized(to_paths(other, grid));
     if (o.empty()) return 0.0;
-    if (!box_.touches(bounds(other))) return paths_area_mm2(o);
+    if (!box_.touches(bounds(other))) return paths_area_mm2(o, grid);
     cl::Paths mine;
-    if (!impl_->near(window_of(o), mine)) return paths_area_mm2(o);
-    return paths_area_mm2(boolean(o, mine, cl::ctDifference));
+    if (!impl_->near(window_of(o), mine)) return paths_area_mm2(o, grid);
+    return paths_area_mm2(boolean(o, mine, cl::ctDifference), grid);
 }
 
 }  // namespace papercraft::layout_detail

@@ -15,6 +15,9 @@ using Loops = std::vector<Loop>;  ///< a region: loops filled even-odd (outer + 
 
 /// The Clipper grid: coordinates are rounded to this many units per millimetre (1 µm).
 inline constexpr double kGridPerMm = 1000.0;
+/// A finer grid (10 nm) for decisions that must see features under a micrometre, such as an
+/// outline that doubles back on itself 0.3 µm away (the tab candidates' tests).
+inline constexpr double kFineGridPerMm = 100000.0;
 
 /// Axis-aligned box; empty until a point is added.
 struct Box {
@@ -81,8 +84,9 @@ Vec2 rotate(const Vec2& p, double angle);
 /// copies share the pieces.
 class Region {
   public:
-    Region();
-    explicit Region(const Loops& region);
+    /// An empty region on a grid of `grid_per_mm` units per mm (> 0).
+    explicit Region(double grid_per_mm = kGridPerMm);
+    explicit Region(const Loops& region, double grid_per_mm = kGridPerMm);
     ~Region();
     Region(const Region&);
     Region& operator=(const Region&);
@@ -92,7 +96,7 @@ class Region {
     /// Area of this ∩ other, mm².
     double intersection_area(const Loops& other) const;
     /// Area of this ∩ other, mm², looking only where both bounding boxes meet. Symmetric to
-    /// the last bit: a.intersection_area(b) == b.intersection_area(a).
+    /// the last bit: a.intersection_area(b) == b.intersection_area(a). Both on one grid.
     double intersection_area(const Region& other) const;
     /// Area of other \ this, mm².
     double area_outside(const Loops& other) const;
