@@ -18,7 +18,9 @@
 //
 // The search for one rotation scans rows from the top of the page down and, in each row,
 // columns from the left; a collision of a raster run with an occupied page run skips the column
-// past that page run (no position in between can be free for that run).
+// past that page run (no position in between can be free for that run). A row offset is skipped
+// whole when some raster row is wider than the longest free run of the page row under it (kept
+// per page row), which is what makes a nearly full page fail fast.
 #include "papercraft/layout/detail/pack.hpp"
 
 #include <algorithm>
@@ -40,6 +42,7 @@ struct Run {
 struct Raster {
     int width = 0, height = 0;  // cells
     std::vector<std::vector<Run>> rows;
+    std::vector<int> widest;  // per row, its longest run (0: none)
     long cells = 0;
     Box box;  // the rotated shape's exact bounds
     double rotation = 0.0;
@@ -48,7 +51,10 @@ struct Raster {
 class PageGrid {
   public:
     PageGrid(int cols, int rows)
-        : cols_(cols), words_((cols + 63) / 64), bits_(static_cast<size_t>(rows) * words_, 0) {}
+        : cols_(cols),
+          words_((cols + 63) / 64),
+          bits_(static_cast<size_t>(rows) * words_, 0),
+          longest_free_(rows, cols) {}
 
     // First set bit in [lo, hi] of row y, or −1.
     int first_set(int y, int lo, int hi) const {
@@ -75,11 +81,25 @@ class PageGrid {
         uint64_t* row = &bits_[static_cast<size_t>(y) * words_];
         for (int c = lo; c <= hi; ++c) row[c >> 6] |= uint64_t(1) << (c & 63);
     }
+    // The longest run of free cells in row y (as of the last update(y)).
+    int longest_free(int y) const { return longest_free_[y]; }
+    // Recounts longest_free(y) after set() on row y.
+    void update(int y) {
+        int longest = 0;
+        for (int c = 0; c < cols_;) {
+            const int taken = first_set(y, c, cols_ - 1);
+            longest = std::max(longest, (taken < 0 ? cols_ : taken) - c);
+            if (taken < 0) break;
+            c = first_clear(y, taken);
+        }
+        longest_free_[y] = longest;
+    }
 
   private:
     int cols_;
     int words_;
     std::vector<uint64_t> bits_;
+    std::vector<int> longest_free_;
 };
 
 struct Page {
@@ -224,7 +244,11 @@ Raster rasterize(const Loops& shape, const Loops& coarse, double slack, double r
             if (sum > 0 && !was) row.push_back({u, u});
             if (sum > 0) row.back().b = u;
         }
-        for (const Run& run : row) r.cells += run.b - run.a + 1;
+        r.widest.push_back(0);
+        for (const Run& run : row) {
+            r.cells += run.b - run.a + 1;
+            r.widest.back() = std::max(r.widest.back(), run.b - run.a + 1);
+        }
     }
     return r;
 }
@@ -240,6 +264,17 @@ Spot search(const PageGrid& page, const Raster& r, int imax, int jmax, int min_j
             int max_i_at_min_j) {
     int hint = 0;  // raster row that collided last
     for (int j = jmax; j >= std::max(min_j, 0); --j) {
+        // No offset in this row can work if a raster row is wider than every free run of the
+        // page row under it.
+        bool possible = true;
+        for (int t = 0; t < r.height && possible; ++t) {
+            const int v = (hint + t) % r.height;
+            if (r.widest[v] > page.longest_free(j + v)) {
+                possible = false;
+                hint = v;
+            }
+        }
+        if (!possible) continue;
         const int ilimit = j == min_j ? std::min(imax, max_i_at_min_j - 1) : imax;
         int i = 0;
         while (i <= ilimit) {
@@ -376,11 +411,13 @@ std::vector<Placement> Packer::pack(const std::vector<int>& first) const {
         }
         Page& page = pages[page_index];
         const Raster& r = rasters[ri];
-        for (int v = 0; v < r.height; ++v)
+        for (int v = 0; v < r.height; ++v) {
             for (const Run& run : r.rows[v]) {
                 page.grid.set(spot.j + v, spot.i + run.a, spot.i + run.b);
                 page.free_cells -= run.b - run.a + 1;
             }
+            if (!r.rows[v].empty()) page.grid.update(spot.j + v);
+        }
         Placement& pl = out[k];
         pl.page = page_index;
         pl.rotation = r.rotation;
