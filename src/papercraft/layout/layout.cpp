@@ -13,8 +13,8 @@
 //    meet another part; the raster keeps `gap_mm` between shapes.
 // 5. Labels are placed per part in page orientation (the part number horizontal, seam labels
 //    readable), then everything is turned into page coordinates (y down). The tabs are tested
-//    again there, as check_layout tests them; one that overlaps by the page grid's rounding (a
-//    fold of the outline finer than 1 µm) is left out and counted.
+//    again there, as check_layout tests them; one that overlaps there (a detail finer than the
+//    grids, or the page grid's rounding) is left out and counted.
 // 6. Metrics, with overlaps re-measured by check_layout().
 #include "papercraft/layout/layout.hpp"
 
@@ -543,10 +543,11 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         }
 
         // The tabs again where they are printed, with check_layout's own test: in page
-        // coordinates the 1 µm grid rounds differently from the part's frame, and a fold of the
-        // outline finer than the grid (the outline doubling back on itself) can then make a tab
-        // overlap its part or a neighbouring tab. Such a trapezoid is left out and counted;
-        // leaving out only shrinks the packed shape.
+        // coordinates the 1 µm grid rounds differently from the part's frame, and a detail of
+        // the outline finer than the grids (the outline doubling back on itself within a few
+        // nm) or that rounding of edges that only touch can then show a tab overlapping its
+        // part or a neighbouring tab. Such a trapezoid is left out and counted; leaving out only
+        // shrinks the packed shape.
         {
             const Region part_region(out.loops);
             std::vector<WorkTab> kept;
@@ -721,8 +722,8 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         std::ostringstream why;
         why << sr.lost << " trapezoid(s) left out where printed (overlapping the part or its "
             << "other tabs by " << sr.lost_overlap
-            << " mm² at the page's 1 µm grid, which the part's own frame rounded away: a detail "
-            << "of the outline finer than the grid, such as a fold)";
+            << " mm² at the page's 1 µm grid, though not in the part's own frame: a detail of "
+            << "the outline finer than the grids, or the grid's rounding of edges that touch)";
         const int id = in.parts[sr.part].id;
         if (sr.lost == sr.made) {
             --strips_made;
