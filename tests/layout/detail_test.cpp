@@ -1,7 +1,10 @@
 // The layout's steps on their own: polygon helpers, tab strips, label placement, packing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <numbers>
 
 #include "papercraft/layout/detail/labels.hpp"
@@ -35,6 +38,89 @@ TEST(Polygon, AreasOnTheGrid) {
     EXPECT_EQ(intersection_area(frame, {rect(11, 11, 19, 19)}), 0.0);
     EXPECT_NEAR(region_area(offset(a, 1.0)), 144.0, 1e-6);
     EXPECT_NEAR(region_area(offset(a, -1.0)), 64.0, 1e-6);
+}
+
+TEST(Polygon, RegionTestsLookOnlyNearTheQueryAndAgreeWithTheWholeRegion) {
+    // A wavy outline of 1200 points with a hole, so that Region indexes its edges and tests
+    // only those near the query; the answers are Clipper's on the whole region, up to its own
+    // rounding of crossing points (well under 1e-2 mm² here), and never differ on zero.
+    Loop outer, hole;
+    for (int k = 0; k < 1200; ++k) {
+        const double a = 2 * std::numbers::pi * k / 1200;
+        const double r = 50 + 8 * std::sin(7 * a) + 3 * std::sin(23 * a);
+        outer.emplace_back(r * std::cos(a), r * std::sin(a));
+    }
+    for (int k = 0; k < 300; ++k) {
+        const double a = -2 * std::numbers::pi * k / 300;
+        const double r = 15 + 4 * std::sin(5 * a);
+        hole.emplace_back(5 + r * std::cos(a), r * std::sin(a));
+    }
+    const Loops shape = {outer, hole};
+    Region region(shape);
+    // A second piece (as the tab builder adds tabs): the union is what is tested.
+    const Loops extra = {rect(40, -5, 75, 5)};
+    Region both = region;
+    both.add(extra);
+    const Loops united = unite({shape, extra});
+    uint64_t seed = 12345;
+    auto uniform = [&](double lo, double hi) {
+        seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+        return lo + (hi - lo) * static_cast<double>(seed >> 11) / 9007199254740992.0;
+    };
+    int overlapping = 0, outside = 0;
+    for (int t = 0; t < 600; ++t) {
+        const Vec2 c(uniform(-75, 75), uniform(-75, 75));
+        const double size = uniform(0.2, 12), phase = uniform(0, 7);
+        Loop q;
+        const int n = 3 + t % 5;
+        for (int k = 0; k < n; ++k) {
+            const double b = phase + 2 * std::numbers::pi * k / n;
+            q.push_back(c + size * Vec2(std::cos(b) * (k % 2 ? 0.5 : 1.0), std::sin(b)));
+        }
+        const double in_whole = intersection_area(shape, {q});
+        const double in_region = region.intersection_area({q});
+        EXPECT_NEAR(in_region, in_whole, 1e-2) << t;
+        EXPECT_EQ(in_region > 0.0, in_whole > 0.0) << t;
+        const double out_whole = difference_area({q}, shape);
+        const double out_region = region.area_outside({q});
+        EXPECT_NEAR(out_region, out_whole, 1e-2) << t;
+        EXPECT_EQ(out_region > 0.0, out_whole > 0.0) << t;
+        EXPECT_NEAR(both.intersection_area({q}), intersection_area(united, {q}), 1e-2) << t;
+        EXPECT_NEAR(both.area_outside({q}), difference_area({q}, united), 1e-2) << t;
+        EXPECT_NEAR(region.intersection_area(Region({q})), in_whole, 1e-2) << t;
+        overlapping += in_whole > 0.0;
+        outside += out_whole > 0.0;
+    }
+    EXPECT_GT(overlapping, 150);
+    EXPECT_GT(outside, 150);
+    // Tab-like polygons sharing a run of the outline touch it only: exactly 0, as on the whole.
+    for (int start = 0; start < 1200; start += 97) {
+        Loop tab;
+        for (int k = 0; k <= 12; ++k) tab.push_back(outer[(start + 12 - k) % 1200]);
+        const Vec2 a = tab.front(), b = tab.back();
+        const Vec2 mid = (a + b) / 2.0;
+        tab.push_back(mid * 1.05);
+        EXPECT_EQ(intersection_area(shape, {tab}), 0.0) << start;
+        EXPECT_EQ(region.intersection_area({tab}), 0.0) << start;
+        // And a polygon holding a run of the outline inside it is not inside the region.
+        const Loop across = {a * 0.97, b * 0.97, b * 1.03, a * 1.03};
+        EXPECT_GT(region.area_outside({across}), 0.0) << start;
+        EXPECT_GT(region.intersection_area({across}), 0.0) << start;
+    }
+}
+
+TEST(Polygon, FineGridRegionSeesOverlapsUnderAMicrometre) {
+    // Two squares overlapping by a 0.3 µm sliver (0.003 mm²): the 1 µm grid rounds it away,
+    // the 10 nm grid does not; and touching stays touching on both.
+    const Loops a = {rect(0, 0, 10, 10)};
+    const Loops b = {rect(9.9997, 0, 20, 10)};
+    const Loops c = {rect(10, 0, 20, 10)};
+    EXPECT_EQ(Region(a).intersection_area(b), 0.0);
+    EXPECT_NEAR(Region(a, kFineGridPerMm).intersection_area(b), 0.003, 1e-9);
+    EXPECT_NEAR(Region(a, kFineGridPerMm).intersection_area(Region(b, kFineGridPerMm)), 0.003,
+                1e-9);
+    EXPECT_EQ(Region(a, kFineGridPerMm).intersection_area(c), 0.0);
+    EXPECT_NEAR(Region(c, kFineGridPerMm).area_outside(b), 0.003, 1e-9);
 }
 
 TEST(Polygon, PoleOfInaccessibility) {
@@ -183,7 +269,8 @@ TEST(Pack, ItemsListedFirstArePlacedFirst) {
                  .page_height_mm = 100,
                  .margin_mm = 10,
                  .gap_mm = 0,
-                 .resolution_mm = 0.5};
+                 .resolution_mm = 0.5,
+                 .first = {}};
     const std::vector<Placement> plain = pack(items, p);
     EXPECT_EQ(plain[0].page, 0);
     EXPECT_EQ(plain[1].page, 0);
@@ -205,7 +292,8 @@ TEST(Pack, RectanglesFillPagesInOrder) {
                        .page_height_mm = 200,
                        .margin_mm = 10,
                        .gap_mm = 0,
-                       .resolution_mm = 0.5};
+                       .resolution_mm = 0.5,
+                       .first = {}};
     const std::vector<Placement> pl = pack(items, p);
     int max_page = 0;
     for (const Placement& x : pl) max_page = std::max(max_page, x.page);
@@ -243,10 +331,111 @@ TEST(Pack, ShapesInterlockByTrueShape) {
                        .page_height_mm = 150,
                        .margin_mm = 5,
                        .gap_mm = 1,
-                       .resolution_mm = 0.5};
+                       .resolution_mm = 0.5,
+                       .first = {}};
     const std::vector<Placement> pl = pack(items, p);
     EXPECT_EQ(pl[0].page, 0);
     EXPECT_EQ(pl[1].page, 0);  // 140 × 140 area: two 100 × 100 boxes do not fit, the Ls do
+}
+
+// Smallest distance between the boundaries of two polygons (0 if they cross).
+double polygon_distance(const Loop& a, const Loop& b) {
+    auto seg_point = [](const Vec2& p, const Vec2& u, const Vec2& v) {
+        const Vec2 d = v - u;
+        const double t = std::clamp((p - u).dot(d) / d.squaredNorm(), 0.0, 1.0);
+        return (u + t * d - p).norm();
+    };
+    auto cross = [](const Vec2& u, const Vec2& v) { return u.x() * v.y() - u.y() * v.x(); };
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < a.size(); ++i)
+        for (size_t j = 0; j < b.size(); ++j) {
+            const Vec2 &p = a[i], &q = a[(i + 1) % a.size()];
+            const Vec2 &r = b[j], &s = b[(j + 1) % b.size()];
+            const double d1 = cross(q - p, r - p), d2 = cross(q - p, s - p);
+            const double d3 = cross(s - r, p - r), d4 = cross(s - r, q - r);
+            if (((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0))) return 0.0;
+            best = std::min({best, seg_point(p, r, s), seg_point(q, r, s), seg_point(r, p, q),
+                             seg_point(s, p, q)});
+        }
+    return best;
+}
+
+// A star with sharp spikes (where a mitred growth and the true distance differ most).
+Loop star(int spikes, double r_out, double r_in, double phase) {
+    Loop l;
+    for (int k = 0; k < 2 * spikes; ++k) {
+        const double a = phase + std::numbers::pi * k / spikes;
+        const double r = k % 2 == 0 ? r_out : r_in;
+        l.emplace_back(r * std::cos(a), r * std::sin(a));
+    }
+    return l;
+}
+
+TEST(Pack, ShapesKeepTheGapByTrueDistance) {
+    // Spiky stars and thin slivers at odd rotations: every pair on a page stays gap_mm apart,
+    // measured exactly between the placed polygons, and inside the printable area.
+    std::vector<PackItem> items;
+    std::vector<double> rots;
+    for (int k = 0; k < 8; ++k) rots.push_back(2.0 * std::numbers::pi * k / 8 + 0.1);
+    for (int k = 0; k < 10; ++k)
+        items.push_back({{star(5 + k % 3, 18.0 + 2 * (k % 4), 4.0 + k % 2, 0.3 * k)}, rots});
+    for (int k = 0; k < 6; ++k) items.push_back({{{{0, 0}, {60.0 - 5 * k, 1.0}, {0, 2.5}}}, rots});
+    const PackParams p{.page_width_mm = 140,
+                       .page_height_mm = 140,
+                       .margin_mm = 8,
+                       .gap_mm = 2,
+                       .resolution_mm = 0.5,
+                       .first = {}};
+    const std::vector<Placement> pl = pack(items, p);
+    std::vector<Loop> placed;
+    for (size_t a = 0; a < items.size(); ++a) {
+        Loop q;
+        for (const Vec2& v : items[a].shape[0])
+            q.push_back(rotate(v, pl[a].rotation) + pl[a].translation);
+        const Box b = bounds({q});
+        EXPECT_GE(b.x0, 8 - 1e-9);
+        EXPECT_GE(b.y0, 8 - 1e-9);
+        EXPECT_LE(b.x1, 132 + 1e-9);
+        EXPECT_LE(b.y1, 132 + 1e-9);
+        placed.push_back(std::move(q));
+    }
+    int pairs = 0;
+    for (size_t a = 0; a < items.size(); ++a)
+        for (size_t c = a + 1; c < items.size(); ++c) {
+            if (pl[a].page != pl[c].page) continue;
+            ++pairs;
+            EXPECT_GE(polygon_distance(placed[a], placed[c]), 2.0 - 1e-9) << a << " " << c;
+            EXPECT_FALSE(contains({placed[a]}, placed[c][0]));
+            EXPECT_FALSE(contains({placed[c]}, placed[a][0]));
+        }
+    EXPECT_GT(pairs, 10);
+}
+
+TEST(Pack, PackerRepacksLikePack) {
+    // One Packer (each shape rasterised once) gives what pack() gives, for any `first`.
+    std::vector<PackItem> items;
+    const std::vector<double> rots = {0.0, std::numbers::pi / 2, 0.7};
+    for (int k = 0; k < 9; ++k) items.push_back({{star(4 + k % 4, 25.0 - k, 8.0, 0.2 * k)}, rots});
+    PackParams p{.page_width_mm = 120,
+                 .page_height_mm = 120,
+                 .margin_mm = 5,
+                 .gap_mm = 1.5,
+                 .resolution_mm = 0.5,
+                 .first = {}};
+    const Packer packer(items, p);
+    for (const std::vector<int>& first :
+         std::vector<std::vector<int>>{{}, {8}, {3, 1}, {8, 7, 6, 5, 4, 3, 2, 1, 0}}) {
+        p.first = first;
+        const std::vector<Placement> a = pack(items, p), b = packer.pack(first);
+        ASSERT_EQ(a.size(), b.size());
+        for (size_t k = 0; k < a.size(); ++k) {
+            EXPECT_EQ(a[k].page, b[k].page);
+            EXPECT_EQ(a[k].rotation, b[k].rotation);
+            EXPECT_EQ(a[k].translation, b[k].translation);
+        }
+    }
+    for (size_t k = 0; k < items.size(); ++k)
+        EXPECT_EQ(packer.area(static_cast<int>(k)), region_area(items[k].shape));
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 /// could touch it), several rotations per shape. Deterministic. Coordinates: millimetres, y up,
 /// origin at the page's bottom-left corner.
 
+#include <memory>
 #include <vector>
 
 #include "papercraft/layout/detail/polygon.hpp"
@@ -27,6 +28,8 @@ struct PackItem {
     /// which only touch it); its exact points bound it on the page.
     Loops shape;
     std::vector<double> rotations;  ///< counter-clockwise, radians; tried in this order
+    /// The shape's area, mm², which orders the packing; < 0: region_area(shape) is used.
+    double area = -1.0;
 };
 
 /// Where an item went: its points p go to rotate(p, rotation) + translation on page `page`.
@@ -41,6 +44,28 @@ struct Placement {
 /// index); each goes on the first page where it fits, at the lowest position (in page terms:
 /// its bottom edge as high up as possible), then leftmost, over its rotations.
 std::vector<Placement> pack(const std::vector<PackItem>& items, const PackParams& params);
+
+/// The same packing as a reusable object: every item is rasterised once in each of its
+/// rotations that fit the page, then `pack()` may run as often as wanted (repacks in another
+/// order cost only the search). `pack(items, p)` equals `Packer(items, p).pack(p.first)`.
+class Packer {
+  public:
+    /// Asserts when an item fits the page in none of its rotations.
+    Packer(const std::vector<PackItem>& items, const PackParams& params);
+    ~Packer();
+    Packer(const Packer&) = delete;
+    Packer& operator=(const Packer&) = delete;
+
+    /// Places every item: those in `first` (indices, no repeats) first and in that order, then
+    /// the rest largest area first (ties by index).
+    std::vector<Placement> pack(const std::vector<int>& first = {}) const;
+    /// Area of item k's shape, mm² (the packing order's key: PackItem::area if given).
+    double area(int k) const;
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
 
 /// True if `shape` rotated by `rotation` fits in the printable area (its bounding box does).
 bool fits_page(const Loops& shape, double rotation, const PackParams& params);

@@ -15,6 +15,9 @@ using Loops = std::vector<Loop>;  ///< a region: loops filled even-odd (outer + 
 
 /// The Clipper grid: coordinates are rounded to this many units per millimetre (1 µm).
 inline constexpr double kGridPerMm = 1000.0;
+/// A finer grid (10 nm) for decisions that must see features under a micrometre, such as an
+/// outline that doubles back on itself 0.3 µm away (the tab candidates' tests).
+inline constexpr double kFineGridPerMm = 100000.0;
 
 /// Axis-aligned box; empty until a point is added.
 struct Box {
@@ -46,7 +49,9 @@ double difference_area(const Loops& a, const Loops& b);
 Loops unite(const std::vector<Loops>& regions);
 /// Region grown (delta > 0) or shrunk (delta < 0) by |delta| mm; mitred corners (limit 2).
 Loops offset(const Loops& region, double delta_mm);
-/// Douglas–Peucker simplification of each loop with tolerance `tolerance_mm`.
+/// Douglas–Peucker simplification of each loop with tolerance `tolerance_mm`: every input
+/// point stays within the tolerance of its loop's simplified chain. A loop that collapses to a
+/// segment is kept as its two end points (no area, but its points are still covered).
 Loops simplify(const Loops& region, double tolerance_mm);
 
 /// Even-odd point-in-region test.
@@ -72,11 +77,16 @@ std::vector<double> hull_edge_rotations(const Loop& hull);
 Vec2 rotate(const Vec2& p, double angle);
 
 /// A region kept on the Clipper grid for repeated tests against small polygons (the tabs and
-/// labels of one part).
+/// labels of one part). The results are those of Clipper on the whole region, but a test only
+/// costs the edges near the polygon: the region's large pieces keep their edges indexed by
+/// height, and a test uses the edges that come near the polygon's bounding box, joined outside
+/// it with the winding the rest of the region has there. Adding is cheap (no union is formed);
+/// copies share the pieces.
 class Region {
   public:
-    Region();
-    explicit Region(const Loops& region);
+    /// An empty region on a grid of `grid_per_mm` units per mm (> 0).
+    explicit Region(double grid_per_mm = kGridPerMm);
+    explicit Region(const Loops& region, double grid_per_mm = kGridPerMm);
     ~Region();
     Region(const Region&);
     Region& operator=(const Region&);
@@ -85,11 +95,15 @@ class Region {
     void add(const Loops& region);
     /// Area of this ∩ other, mm².
     double intersection_area(const Loops& other) const;
+    /// Area of this ∩ other, mm², looking only where both bounding boxes meet. Symmetric to
+    /// the last bit: a.intersection_area(b) == b.intersection_area(a). Both on one grid.
+    double intersection_area(const Region& other) const;
     /// Area of other \ this, mm².
     double area_outside(const Loops& other) const;
     const Box& box() const { return box_; }
 
   private:
+    struct Piece;
     struct Impl;
     std::unique_ptr<Impl> impl_;
     Box box_;
