@@ -306,8 +306,9 @@ struct Segmenter::State {
         u.conic = fr.conic;
         u.kind = fr.kind;
         u.errors = vertex_errors(mesh, fr.conic, union_faces());
-        // The fit saw a subsample, whose boundary says nothing of the union's.
-        u.develops = has_development(fr.conic, mesh, union_faces());
+        // The fit saw a subsample, whose boundary says nothing of the union's. A union outside
+        // the final bound is never merged, so it needs no check.
+        u.develops = u.errors.max > opt.max_error * L || has_development(fr.conic, mesh, union_faces());
         return u;
     }
 

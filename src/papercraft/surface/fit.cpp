@@ -365,10 +365,16 @@ bool DevelopmentCheck::operator()(const Conic& conic) const {
     if (conic.kind() == SurfaceKind::Plane || faces_.empty()) return true;
     const TriMesh& mesh = *mesh_;
     const Vec3 e1 = detail::perpendicular(conic.axis), e2 = conic.axis.cross(e1);
-    constexpr double kTurn = 2.0 * std::numbers::pi;
+    // Angles about the axis as a "diamond" pseudo-angle in [0, 4): monotone in the true angle,
+    // a turn is 4 and opposite directions differ by exactly 2, so sectors, the short way round
+    // and winding numbers come out as with atan2, at a fraction of its cost.
+    constexpr double kTurn = 4.0;
     auto angle = [&](const Vec3& x) {
         const Vec3 w = x - conic.center;
-        return std::atan2(w.dot(e2), w.dot(e1));
+        const double u = w.dot(e1), v = w.dot(e2);
+        const double m = std::abs(u) + std::abs(v);
+        if (!(m > 0.0)) return 0.0;
+        return v >= 0.0 ? (u >= 0.0 ? v / m : 1.0 - u / m) : (u < 0.0 ? 2.0 - v / m : 3.0 + u / m);
     };
     const std::optional<Vec3> apex = conic.apex();
     const double sin_theta = std::sin(conic.angle);
@@ -378,7 +384,7 @@ bool DevelopmentCheck::operator()(const Conic& conic) const {
     constexpr int kSectors = 64;
     std::array<bool, kSectors> covered{};
     auto sector = [&](double phi) {
-        return std::clamp(static_cast<int>((phi + std::numbers::pi) / kTurn * kSectors), 0, kSectors - 1);
+        return std::clamp(static_cast<int>(phi / kTurn * kSectors), 0, kSectors - 1);
     };
     for (int f : faces_) {
         const double phi[3] = {angle(mesh.V[mesh.F[f][0]]), angle(mesh.V[mesh.F[f][1]]),
