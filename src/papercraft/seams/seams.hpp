@@ -25,7 +25,7 @@ struct SeamOptions {
 
 /// A point where three or more parts (or two parts and the mesh border) meet.
 struct BranchPoint {
-    Vec3 position;
+    Vec3 position = Vec3::Zero();
     std::vector<int> parts;  ///< ascending
     int mesh_vertex = -1;    ///< the mesh vertex it was solved from
     double residual = 0.0;   ///< largest |s_i(position)| over its parts, absolute
