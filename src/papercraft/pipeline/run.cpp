@@ -375,6 +375,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
     report.metrics["boundary_gap_after"] = gap_json(refined.gap_after);
     report.metrics["refined_rms_error"] = refined.rms_after / L;
     report.metrics["refine_rounds"] = refined.rounds;
+    report.metrics["refine_lambda"] = refined.lambda;
 
     SeamResult seams = extract_seams(mesh, topology, refined.segmentation,
                                      {.spacing = spacing, .progress = options.progress});

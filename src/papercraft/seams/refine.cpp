@@ -225,9 +225,10 @@ BoundaryGap boundary_gap(const TriMesh& mesh, const MeshTopology& topology,
     return gap;
 }
 
-RefineResult refine_boundaries(const TriMesh& mesh, const MeshTopology& topology,
-                               const Segmentation& input, const RefineOptions& options) {
-    options.validate();
+namespace {
+
+RefineResult refine_with(const TriMesh& mesh, const MeshTopology& topology,
+                         const Segmentation& input, const RefineOptions& options) {
     const Stopwatch clock;
     RefineResult result;
     result.segmentation = input;
@@ -388,6 +389,26 @@ RefineResult refine_boundaries(const TriMesh& mesh, const MeshTopology& topology
     result.seconds = clock.seconds();
     report_progress(options.progress, "refine", 1.0);
     return result;
+}
+
+}  // namespace
+
+RefineResult refine_boundaries(const TriMesh& mesh, const MeshTopology& topology,
+                               const Segmentation& input, const RefineOptions& options) {
+    options.validate();
+    RefineResult result = refine_with(mesh, topology, input, options);
+    result.lambda = options.lambda;
+    if (result.rounds > 0 || options.lambda == 0.0) return result;
+    // Not one round could be kept: the λ-weighted fit term's optimum, even at β ≈ 0, lies too
+    // far from the segmentation's surfaces for the RMS bound (fandisk's close CAD fits). With
+    // plain vertex residuals (λ = 0) the optimum at β = 0 is the least-squares fit the bound
+    // measures, so the first rounds can be kept.
+    RefineOptions plain = options;
+    plain.lambda = 0.0;
+    RefineResult second = refine_with(mesh, topology, input, plain);
+    second.seconds += result.seconds;
+    second.lambda = 0.0;
+    return second.rounds > 0 ? second : result;
 }
 
 }  // namespace papercraft

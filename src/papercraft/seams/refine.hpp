@@ -54,6 +54,9 @@ struct RefineResult {
     double rms_before = 0.0;  ///< RMS vertex error over vertex–part incidences, absolute
     double rms_after = 0.0;
     int rounds = 0;  ///< rounds kept
+    /// The λ of the fit residuals used: options.lambda, or 0 when no round could be kept with
+    /// it and plain vertex residuals (λ = 0) kept some.
+    double lambda = 0.0;
     double final_beta = 0.0;
     double seconds = 0.0;
 };
