@@ -104,15 +104,12 @@ TEST(Seams, OpenHalfCylinderHasBorderSeams) {
 namespace papercraft {
 namespace {
 
-// Two planes 2° apart meeting along y = 1 (a "flat boundary", paper §4 Fig. 3), with one
-// surface lifted by 0.002·L: their exact intersection then runs 0.057 L away from the mesh
-// boundary. The seam must stay near the mesh boundary (within the reach the stage allows,
-// 1.5 × the larger of the part errors and the spacing), and stay smooth, not run out to the
-// intersection.
-TEST(Seams, NearlyFlatBoundaryStaysNearTheMeshBoundary) {
+// A roof: the plane z = 0 for y ≤ 1 and, beyond y = 1, a plane rising at `degrees` from it
+// (the dihedral angle is 180° − degrees), as a 20 × 20 grid over [0, 2]², split into its two
+// halves. The parts' surfaces are the exact planes, the second lifted by `lift` along z.
+Segmentation roof(TriMesh& mesh, double degrees, double lift) {
     const int nx = 20, ny = 20;
-    const double t = std::tan(2.0 * M_PI / 180.0);
-    TriMesh mesh;
+    const double t = std::tan(degrees * M_PI / 180.0);
     for (int j = 0; j <= ny; ++j)
         for (int i = 0; i <= nx; ++i) {
             const double x = 2.0 * i / nx, y = 2.0 * j / ny;
@@ -128,8 +125,6 @@ TEST(Seams, NearlyFlatBoundaryStaysNearTheMeshBoundary) {
             seg.face_part.push_back(part);
             seg.face_part.push_back(part);
         }
-    const double L = bounding_box(mesh).longest_side();
-    const double lift = 0.002 * L;
     seg.parts.resize(2);
     seg.parts[0].conic = Conic::plane(Vec3(0, 0, 1), Vec3(0, 0, lift));
     seg.parts[1].conic = Conic::plane(Vec3(0, -t, 1).normalized(), Vec3(0, 1, 0));
@@ -139,6 +134,40 @@ TEST(Seams, NearlyFlatBoundaryStaysNearTheMeshBoundary) {
         seg.parts[p].neighbors = {1 - p};
         measure_part(mesh, seg.parts[p]);
     }
+    return seg;
+}
+
+// Two planes at a dihedral angle of 120° meet in their straight intersection line, y = 1,
+// z = 0, which is the seam, from border to border.
+TEST(Seams, TwoPlanesMeetInTheirIntersectionLine) {
+    TriMesh mesh;
+    const Segmentation seg = roof(mesh, 60.0, 0.0);
+    const double L = bounding_box(mesh).longest_side();
+    const SeamResult r = extract_seams(mesh, MeshTopology(mesh), seg);
+    EXPECT_TRUE(check_seam_graph(r.graph, 2).empty()) << check_seam_graph(r.graph, 2);
+    int between = 0;
+    for (const Seam& s : r.graph.seams) {
+        if (s.part_b < 0) continue;
+        ++between;
+        for (const Vec3& p : s.points) {
+            EXPECT_LT(std::abs(p.y() - 1.0), 1e-9 * L);
+            EXPECT_LT(std::abs(p.z()), 1e-9 * L);
+        }
+        EXPECT_NEAR(s.length, 2.0, 1e-9 * L);
+    }
+    EXPECT_EQ(between, 1);
+}
+
+// Two planes 2° apart meeting along y = 1 (a "flat boundary", paper §4 Fig. 3), with one
+// surface lifted by 0.002·L: their exact intersection then runs 0.057 L away from the mesh
+// boundary. The seam must stay near the mesh boundary (within the reach the stage allows,
+// 1.5 × the larger of the part errors and the spacing), and stay smooth, not run out to the
+// intersection.
+TEST(Seams, NearlyFlatBoundaryStaysNearTheMeshBoundary) {
+    TriMesh mesh;
+    const double L = 2.0;  // the grid's longest side
+    const Segmentation seg = roof(mesh, 2.0, 0.002 * L);
+    ASSERT_NEAR(bounding_box(mesh).longest_side(), L, 1e-12);
     const MeshTopology topo(mesh);
     const SeamOptions options;
     const SeamResult r = extract_seams(mesh, topo, seg, options);
