@@ -164,11 +164,12 @@ struct Piece2 {
     std::vector<Vec2> points;
 };
 
-// Develops pieces with continuous (unwrapped) angles starting from ψ_start.
+// Develops pieces with continuous (unwrapped) angles starting from ψ_start. `psi_span`, if
+// given, receives the largest minus the smallest ψ used.
 std::vector<Piece2> develop_pieces(const Development& dev, const std::vector<Piece3>& pieces,
-                                   double psi_start) {
+                                   double psi_start, double* psi_span = nullptr) {
     std::vector<Piece2> out;
-    double psi = psi_start;
+    double psi = psi_start, lo = psi_start, hi = psi_start;
     double last_phi = 0.0;
     bool first = true;
     for (const Piece3& p : pieces) {
@@ -179,10 +180,13 @@ std::vector<Piece2> develop_pieces(const Development& dev, const std::vector<Pie
             if (!first && k > 0) psi += wrap_pi(phi - last_phi);
             first = false;
             last_phi = phi;
+            lo = std::min(lo, psi);
+            hi = std::max(hi, psi);
             q.points.push_back(dev.develop(p.points[k], psi));
         }
         out.push_back(std::move(q));
     }
+    if (psi_span) *psi_span = hi - lo;
     return out;
 }
 
@@ -436,7 +440,12 @@ UnfoldResult unfold(const TriMesh& mesh, const Segmentation& seg, const SeamGrap
             fp.pieces.clear();
             for (const auto& l : loops3) {
                 const double psi0 = std::fmod(dev.angle_of(l.front().points.front()) - phi0 + 2 * kTwoPi, kTwoPi);
-                append_loop(fp, develop_pieces(dev, l, psi0));
+                double span = 0.0;
+                append_loop(fp, develop_pieces(dev, l, psi0, &span));
+                // A loop that goes more than a turn round the axis (and back: it does not wind)
+                // covers part of the surface twice; on a cone its development is a simple
+                // spiral, but it cannot be rolled back (roll() reads angles within one turn).
+                if (part.kind != SurfaceKind::Plane && span > kTwoPi) fp.overlaps = true;
             }
         }
 
