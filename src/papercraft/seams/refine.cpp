@@ -97,6 +97,15 @@ struct FitResidual {
 // (s_i − c·s_k, √(1 − c²)·s_k) / √(1 − c² + ε²). For nearly tangent surfaces (a flat boundary)
 // this is |s_i − s_k| / √(sin²φ + ε²): the distance the seam runs from the mesh boundary (eq. 8);
 // for a sharp one about |s|. Independent of the surfaces' orientations.
+// (Templated for the solver's Jets; the report's boundary_gap() evaluates it in doubles.)
+template <typename T>
+void to_intersection(T si, T sk, T c, double flat_eps2, T* res) {
+    const T sin2 = T(1.0) - c * c;
+    const T scale = T(1.0) / sqrt(sin2 + T(flat_eps2));
+    res[0] = scale * (si - c * sk);
+    res[1] = scale * sqrt(sin2 + T(1e-30)) * sk;
+}
+
 struct GapResidual {
     Vec3 u;
     double weight, eps2, flat_eps2;
@@ -108,11 +117,9 @@ struct GapResidual {
         T Ni[3], Nk[3];
         const T si = conic_eval(ni, ci, di, ti, x, eps2, Ni);
         const T sk = conic_eval(nk, ck, dk, tk, x, eps2, Nk);
-        const T c = Ni[0] * Nk[0] + Ni[1] * Nk[1] + Ni[2] * Nk[2];
-        const T sin2 = T(1.0) - c * c;
-        const T scale = T(weight) / sqrt(sin2 + T(flat_eps2));
-        res[0] = scale * (si - c * sk);
-        res[1] = scale * sqrt(sin2 + T(1e-30)) * sk;
+        to_intersection(si, sk, Ni[0] * Nk[0] + Ni[1] * Nk[1] + Ni[2] * Nk[2], flat_eps2, res);
+        res[0] *= T(weight);
+        res[1] *= T(weight);
         return true;
     }
 };
@@ -212,10 +219,10 @@ BoundaryGap boundary_gap(const TriMesh& mesh, const MeshTopology& topology,
         const double e = proj_error(ci, ck, u);
         sum += e;
         gap.max = std::max(gap.max, e);
-        const double si = ci.signed_distance(u), sk = ck.signed_distance(u);
-        const double c = ci.normal_at(u).dot(ck.normal_at(u));
-        const double d = std::sqrt(std::max(0.0, si * si - 2.0 * c * si * sk + sk * sk) /
-                                   (1.0 - c * c + flat_epsilon * flat_epsilon));
+        double r[2];
+        to_intersection(ci.signed_distance(u), ck.signed_distance(u),
+                        ci.normal_at(u).dot(ck.normal_at(u)), flat_epsilon * flat_epsilon, r);
+        const double d = std::hypot(r[0], r[1]);
         sum_d += d;
         gap.to_intersection_max = std::max(gap.to_intersection_max, d);
         ++gap.vertices;

@@ -81,18 +81,17 @@ double polyline_length(const std::vector<Vec3>& p) {
     return s;
 }
 
-// Resamples a polyline at equal arc-length steps no longer than h, keeping both ends.
-std::vector<Vec3> resample(const std::vector<Vec3>& p, double h) {
+// Resamples a polyline at `segments` equal arc-length steps, keeping both ends.
+std::vector<Vec3> resample_n(const std::vector<Vec3>& p, int segments) {
     const double total = polyline_length(p);
-    if (p.size() < 2 || !(total > 0.0)) return p;
-    const int n = std::max(1, static_cast<int>(std::ceil(total / h)));
+    if (p.size() < 2 || !(total > 0.0)) return std::vector<Vec3>(segments + 1, p.front());
     std::vector<Vec3> out;
-    out.reserve(n + 1);
+    out.reserve(segments + 1);
     out.push_back(p.front());
     size_t seg = 1;
     double seg_start = 0.0;
-    for (int k = 1; k < n; ++k) {
-        const double target = total * k / n;
+    for (int k = 1; k < segments; ++k) {
+        const double target = total * k / segments;
         while (seg + 1 < p.size() && seg_start + (p[seg] - p[seg - 1]).norm() < target) {
             seg_start += (p[seg] - p[seg - 1]).norm();
             ++seg;
@@ -105,11 +104,11 @@ std::vector<Vec3> resample(const std::vector<Vec3>& p, double h) {
     return out;
 }
 
-// Resamples a polyline at `segments` equal arc-length steps, keeping both ends.
-std::vector<Vec3> resample_n(const std::vector<Vec3>& p, int segments) {
+// Resamples a polyline at equal arc-length steps no longer than h, keeping both ends.
+std::vector<Vec3> resample(const std::vector<Vec3>& p, double h) {
     const double total = polyline_length(p);
-    if (p.size() < 2 || !(total > 0.0)) return std::vector<Vec3>(segments + 1, p.front());
-    return resample(p, total / segments * (1.0 + 1e-12));
+    if (p.size() < 2 || !(total > 0.0)) return p;
+    return resample_n(p, std::max(1, static_cast<int>(std::ceil(total / h))));
 }
 
 // Damped Gauss–Newton on s_i(x) = 0 for the given surfaces, pulled weakly towards `anchor`:
@@ -169,19 +168,20 @@ std::vector<Vec3> nearest_on(const std::vector<Vec3>& chain, const std::vector<V
     return out;
 }
 
-// The seam curve between surfaces a and b along the spine x (a smooth curve near the mesh
-// boundary, resampled at the seam spacing; x[0] and x[n−1] are the fixed branch points unless
-// `ring`, where x[n−1] repeats x[0]). Every point moves only in the plane normal to the spine
-// at its spine point, so the points keep their order and spacing along the curve: the curve
-// cannot fold back on itself. In that plane two unknowns (u, v) meet two equations
-// s_a = s_b = 0, a well-posed solve where the surfaces cross at an angle. Gauss–Newton with
-// Levenberg damping on
-//   Σ_k s_a(x_k)² + s_b(x_k)²                    (on both surfaces)
-//   + Σ_k |x_{k−1} − 2x_k + x_{k+1}|²             (bending: where the surfaces barely cross or
-//                                                  miss each other, the curve stays smooth)
-//   + kAnchorWeight² Σ_k |x_k − a_k|²            (fixes what the rest leaves free)
-//   + Σ_k max(0, |x_k − a_k| − reach)²           (stays within reach of the mesh boundary)
-// with a_k the spine points. One sparse, banded least-squares problem per seam.
+// The seam curve between surfaces a and b along `spine` (a smooth curve near the mesh
+// boundary, resampled at the seam spacing; its first and last points are the fixed branch
+// points unless `ring`, where the last repeats the first). Every point x_k moves only in the
+// plane normal to the spine at its spine point p_k, so the points keep their order and spacing
+// along the curve: the curve cannot fold back on itself. In that plane two unknowns (u, v)
+// meet two equations s_a = s_b = 0, a well-posed solve where the surfaces cross at an angle.
+// Gauss–Newton with Levenberg damping on
+//   Σ_k s_a(x_k)² + s_b(x_k)²                     (on both surfaces)
+//   + bending² Σ_k |x_{k−1} − 2x_k + x_{k+1}|²     (where the surfaces barely cross or miss
+//                                                   each other, the curve stays smooth)
+//   + kAnchorWeight² Σ_k |x_k − p_k|²             (fixes what the rest leaves free)
+//   + Σ_k max(0, |x_k − a_k| − reach)²            (stays within reach of the mesh boundary)
+// with a_k = anchor[k], the nearest point of the mesh boundary. One sparse, banded
+// least-squares problem per seam.
 std::vector<Vec3> solve_seam_curve(const Conic& a, const Conic& b, const std::vector<Vec3>& spine,
                                    const std::vector<Vec3>& anchor, bool ring, double reach,
                                    double bending, double tolerance) {
@@ -329,23 +329,11 @@ std::vector<Vec3> solve_seam_curve(const Conic& a, const Conic& b, const std::ve
     return out;
 }
 
-// The points developed on `conic` with continuous angles (a curve round the axis develops to
-// a line longer than a turn, never with a jump at the cut).
+// The points developed on `conic`, the first at the middle of the turn (Development::
+// develop_curve: continuous angles, no jump at the cut).
 std::vector<Vec2> developed(const Conic& conic, const std::vector<Vec3>& pts) {
     const double start = Development(conic).angle_of(pts.front());
-    const Development dev(conic, {.angle_origin = start - std::numbers::pi});
-    std::vector<Vec2> out;
-    out.reserve(pts.size());
-    double psi = std::numbers::pi, last = start;
-    for (const Vec3& x : pts) {
-        const double phi = dev.angle_of(x);
-        double d = std::fmod(phi - last + 3.0 * std::numbers::pi, 2.0 * std::numbers::pi);
-        if (d < 0.0) d += 2.0 * std::numbers::pi;
-        psi += d - std::numbers::pi;
-        last = phi;
-        out.push_back(dev.develop(x, psi));
-    }
-    return out;
+    return Development(conic, {.angle_origin = start - std::numbers::pi}).develop_curve(pts, std::numbers::pi);
 }
 
 // Whether the curve, developed on either surface, crosses itself: it folds back somewhere.

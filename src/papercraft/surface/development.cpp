@@ -97,6 +97,25 @@ Vec2 Development::develop(const Vec3& x, double angle) const {
     return develop_impl(x, angle, false);
 }
 
+std::vector<Vec2> Development::develop_curve(const std::vector<Vec3>& points, double start,
+                                             std::vector<double>* angles) const {
+    std::vector<Vec2> out;
+    out.reserve(points.size());
+    if (angles) angles->clear();
+    double psi = start, last = 0.0;
+    for (size_t k = 0; k < points.size(); ++k) {
+        const double phi = angle_of(points[k]);
+        if (k > 0) {
+            const double d = phi - last;
+            psi += d - 2.0 * std::numbers::pi * std::round(d / (2.0 * std::numbers::pi));
+        }
+        last = phi;
+        out.push_back(develop_impl(points[k], psi, false));
+        if (angles) angles->push_back(psi);
+    }
+    return out;
+}
+
 Vec2 Development::develop_impl(const Vec3& x, double psi, bool wrap) const {
     const Vec3 q = x - conic_.center;
     const double sign = options_.mirror ? -1.0 : 1.0;

@@ -3,6 +3,7 @@
 /// the surface cut open along one generator to a planar domain, and its inverse.
 
 #include <optional>
+#include <vector>
 
 #include "papercraft/surface/conic.hpp"
 
@@ -56,6 +57,12 @@ class Development {
     /// second copy of a point on the cut of a ring. The angle of x itself is ignored (planes
     /// ignore `angle`).
     Vec2 develop(const Vec3& x, double angle) const;
+    /// A curve developed with continuous angles: the first point at ψ = `start`, each next one
+    /// at the previous ψ plus the step of its angle taken the short way round, so a curve that
+    /// goes round the axis develops to a line longer than a turn, never with a jump at the
+    /// cut. `angles`, if given, receives the ψ used for every point.
+    std::vector<Vec2> develop_curve(const std::vector<Vec3>& points, double start,
+                                    std::vector<double>* angles = nullptr) const;
     /// The inverse: the surface point that develops to p, for any p (a point outside the
     /// developed domain rolls on round the axis). roll(develop(x)) = Proj(x), and
     /// develop(roll(p)) = p for p in the domain (ψ ∈ [0, 2π); for a cone, whose developed

@@ -396,37 +396,27 @@ bool DevelopmentCheck::operator()(const Conic& conic) const {
             for (int k = 0; k <= steps; ++k) covered[(first + (d >= 0 ? k : -k) + 2 * kSectors) % kSectors] = true;
         }
     }
+    // A vertex halfway or more from the surface to the axis, along the normal (the focal
+    // distance there is r/sinθ for the foot of the normal, r from the axis), fails the patch
+    // unless it lies within `reach` of the apex, where every vertex is near the axis; reach
+    // depends on the largest error, so the farthest such vertex from the apex is kept.
     double max_error = 0.0, nearest_apex = std::numeric_limits<double>::infinity();
-    bool halfway = false;
+    double farthest_halfway = -1.0;  // from the apex (infinite without one); −1: none
     for (int f : faces_)
         for (int v : mesh.F[f]) {
             const Vec3& x = mesh.V[v];
             const double s = conic.signed_distance(x);
             max_error = std::max(max_error, std::abs(s));
-            if (apex) nearest_apex = std::min(nearest_apex, (x - *apex).norm());
-            // Halfway or more from the surface to the axis, along the normal: the focal
-            // distance there is r/sinθ for the foot of the normal, r from the axis.
+            const double to_apex = apex ? (x - *apex).norm() : std::numeric_limits<double>::infinity();
+            nearest_apex = std::min(nearest_apex, to_apex);
             if (s >= 0.0) continue;
             const Vec3 w = x - conic.center;
             const double r = (w - w.dot(conic.axis) * conic.axis).norm();
-            const double focal = (r - s * sin_theta) / sin_theta;
-            if (-s > kMaxFocalFraction * focal && !(apex && (x - *apex).norm() <= 0.02 * diagonal_))
-                halfway = true;
+            if (-s > kMaxFocalFraction * (r - s * sin_theta) / sin_theta)
+                farthest_halfway = std::max(farthest_halfway, to_apex);
         }
     const double reach = std::max(2.0 * max_error, 0.02 * diagonal_);
-    if (halfway) {
-        // Vertices near the apex are exempt: there every vertex is near the axis.
-        for (int f : faces_)
-            for (int v : mesh.F[f]) {
-                const Vec3& x = mesh.V[v];
-                if (apex && (x - *apex).norm() <= reach) continue;
-                const double s = conic.signed_distance(x);
-                if (s >= 0.0) continue;
-                const Vec3 w = x - conic.center;
-                const double r = (w - w.dot(conic.axis) * conic.axis).norm();
-                if (-s > kMaxFocalFraction * (r - s * sin_theta) / sin_theta) return false;
-            }
-    }
+    if (farthest_halfway > reach) return false;
     if (!std::all_of(covered.begin(), covered.end(), [](bool c) { return c; })) return true;
     double total = 0.0;
     for (const auto& [a, b] : boundary()) {

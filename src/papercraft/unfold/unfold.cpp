@@ -164,27 +164,20 @@ struct Piece2 {
     std::vector<Vec2> points;
 };
 
-// Develops pieces with continuous (unwrapped) angles starting from ψ_start. `psi_span`, if
-// given, receives the largest minus the smallest ψ used.
+// Develops pieces with continuous (unwrapped) angles starting from ψ_start (each piece's first
+// point repeats the last of the one before). `psi_span`, if given, receives the largest minus
+// the smallest ψ used.
 std::vector<Piece2> develop_pieces(const Development& dev, const std::vector<Piece3>& pieces,
                                    double psi_start, double* psi_span = nullptr) {
     std::vector<Piece2> out;
     double psi = psi_start, lo = psi_start, hi = psi_start;
-    double last_phi = 0.0;
-    bool first = true;
+    std::vector<double> angles;
     for (const Piece3& p : pieces) {
-        Piece2 q{p.seam, p.reversed, {}};
-        for (size_t k = 0; k < p.points.size(); ++k) {
-            const double phi = dev.angle_of(p.points[k]);
-            // The first point of a later piece repeats the last of the one before.
-            if (!first && k > 0) psi += wrap_pi(phi - last_phi);
-            first = false;
-            last_phi = phi;
-            lo = std::min(lo, psi);
-            hi = std::max(hi, psi);
-            q.points.push_back(dev.develop(p.points[k], psi));
-        }
-        out.push_back(std::move(q));
+        out.push_back({p.seam, p.reversed, dev.develop_curve(p.points, psi, &angles)});
+        if (angles.empty()) continue;
+        psi = angles.back();
+        lo = std::min(lo, *std::min_element(angles.begin(), angles.end()));
+        hi = std::max(hi, *std::max_element(angles.begin(), angles.end()));
     }
     if (psi_span) *psi_span = hi - lo;
     return out;
