@@ -85,7 +85,7 @@ Command parse_command_line(int argc, const char* const* argv, std::ostream& out,
         ->check(CLI::IsMember({"auto", "off"}));
     app.add_option("--symmetry-tolerance", o.symmetry_tolerance,
                    "With --symmetry auto, accept a mirror plane when the surface and its reflection "
-                   "are within this fraction of L (Hausdorff distance) (default 0.01)");
+                   "are within this fraction of L (Hausdorff distance) (default half of --max-error)");
     app.add_option("--components", components,
                    "Meaningful-component preprocessing: auto, off or a component count (default off)");
     app.add_option("--max-faces", o.max_faces,

@@ -62,7 +62,7 @@ TEST(Symmetry, AShapeMadeAsymmetricByABumpGetsNoPlane) {
     const Placed p = placed_prism(0.2);  // 0.2 absolute ≈ 0.06 L
     const SymmetryResult r = find_symmetry(p.mesh);
     EXPECT_FALSE(r.found) << r.message;
-    EXPECT_GT(r.hausdorff, 0.01);
+    EXPECT_GT(r.hausdorff, SymmetryOptions{}.max_hausdorff);
     EXPECT_NE(r.message.find("no symmetry plane"), std::string::npos) << r.message;
     // A tolerance above the bump accepts the plane again, near the true one.
     const SymmetryResult loose = find_symmetry(p.mesh, {.max_hausdorff = 0.2});
@@ -71,12 +71,42 @@ TEST(Symmetry, AShapeMadeAsymmetricByABumpGetsNoPlane) {
 }
 
 TEST(Symmetry, RefinementRecoversATiltedStart) {
-    // The Hausdorff distance of a plane 3° off is large; the refined plane's is not.
+    // A plane 3° off and shifted by 0.02 L is far from a mirror plane; the refinement brings it
+    // back to the true one, in fewer steps than its limit.
     const Placed p = placed_prism(0.0);
-    const Vec3 tilted = Eigen::AngleAxisd(3.0 * std::numbers::pi / 180, p.truth.normal.unitOrthogonal()) *
-                        p.truth.normal;
-    EXPECT_GT(reflection_hausdorff(p.mesh, {tilted, p.truth.offset}) / p.L, 0.01);
+    const Vec3 axis = p.truth.normal.unitOrthogonal();
+    const SymmetryPlane tilted{Eigen::AngleAxisd(3.0 * std::numbers::pi / 180, axis) * p.truth.normal,
+                               p.truth.offset + 0.02 * p.L};
+    EXPECT_GT(reflection_hausdorff(p.mesh, tilted) / p.L, 0.01);
     EXPECT_LT(reflection_hausdorff(p.mesh, p.truth) / p.L, 1e-9);
+    int steps = 0;
+    const SymmetryPlane refined = refine_symmetry_plane(p.mesh, tilted, {}, &steps);
+    RecordProperty("steps", std::to_string(steps));
+    EXPECT_LT(angle_between(refined.normal, p.truth.normal) * 180 / std::numbers::pi, 0.01);
+    EXPECT_LT(offset_error(refined, p.truth) / p.L, 1e-5);
+    EXPECT_LT(reflection_hausdorff(p.mesh, refined) / p.L, 1e-3);
+    EXPECT_LT(steps, SymmetryOptions{}.refine_iterations);
+}
+
+TEST(Symmetry, QuickScoresBoundTheHausdorffDistance) {
+    // The quick score is a maximum over a subset of the samples: never above the full measure,
+    // and the full measure is taken for every candidate within the tolerance and for the best.
+    for (double bump : {0.0, 0.2}) {
+        const SymmetryResult r = find_symmetry(placed_prism(bump).mesh);
+        ASSERT_EQ(r.candidates.size(), 3u);
+        int measured = 0;
+        for (const SymmetryCandidate& c : r.candidates) {
+            if (c.quick <= SymmetryOptions{}.max_hausdorff) {
+                EXPECT_GE(c.hausdorff, 0.0);
+            }
+            if (c.hausdorff >= 0.0) {
+                ++measured;
+                EXPECT_LE(c.quick, c.hausdorff + 1e-12);
+                EXPECT_GE(c.hausdorff, r.hausdorff);
+            }
+        }
+        EXPECT_GE(measured, 1);
+    }
 }
 
 TEST(Symmetry, MirroredMeshIsAClosedManifoldAndItsOwnReflection) {

@@ -41,8 +41,8 @@ struct PipelineOptions {
     Instructions instructions = Instructions::Front;  ///< where numbers are printed
     SymmetryMode symmetry = SymmetryMode::Off;        ///< reflection-symmetry preprocessing
     /// --symmetry auto accepts a plane when the Hausdorff distance between the surface and its
-    /// reflection is at most this fraction of L, (0, 1]
-    double symmetry_tolerance = 0.01;
+    /// reflection is at most this fraction of L, (0, 1]; unset: half of max_error
+    std::optional<double> symmetry_tolerance;
     int components = 0;          ///< meaningful components: 0 off, −1 auto, N > 0 exactly N
     long long max_faces = 5'000'000;  ///< refuse larger meshes (advice: decimate), > 0
     int threads = 0;             ///< worker threads, 0 = all cores
@@ -54,6 +54,8 @@ struct PipelineOptions {
 
     /// Throws InvalidOptionError naming the option and its valid range.
     void validate() const;
+    /// The symmetry tolerance after defaulting.
+    double effective_symmetry_tolerance() const { return symmetry_tolerance.value_or(0.5 * max_error); }
     /// The output folder after defaulting.
     std::filesystem::path effective_output_dir() const;
 };

@@ -62,8 +62,9 @@ nlohmann::json symmetry_search_json(const SymmetryResult& sym) {
         cands.push_back({{"axis", vec_json(c.axis)},
                          {"normal", vec_json(c.plane.normal)},
                          {"offset_abs", c.plane.offset},
-                         {"hausdorff_pca", c.hausdorff_pca},
-                         {"hausdorff", c.hausdorff},
+                         {"quick_pca", c.quick_pca},
+                         {"quick", c.quick},
+                         {"hausdorff", c.hausdorff >= 0.0 ? nlohmann::json(c.hausdorff) : nlohmann::json()},
                          {"turned_deg", c.turned * 180.0 / std::numbers::pi},
                          {"iterations", c.iterations}});
     return {{"found", sym.found}, {"chosen", sym.chosen}, {"hausdorff", sym.hausdorff},
@@ -220,7 +221,7 @@ nlohmann::json options_to_json(const PipelineOptions& o) {
         {"tab_width_mm", o.tab_width_mm},
         {"instructions", o.instructions == Instructions::Front ? "front" : "back"},
         {"symmetry", o.symmetry == SymmetryMode::Auto ? "auto" : "off"},
-        {"symmetry_tolerance", o.symmetry_tolerance},
+        {"symmetry_tolerance", o.effective_symmetry_tolerance()},
         {"components", components},
         {"max_faces", o.max_faces},
         {"threads", o.threads},
@@ -256,7 +257,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
     report.preprocess = {{"symmetry", nullptr}, {"components", 1}};
     if (options.symmetry == SymmetryMode::Auto) {
         const SymmetryResult sym =
-            find_symmetry(input_mesh, {.max_hausdorff = options.symmetry_tolerance});
+            find_symmetry(input_mesh, {.max_hausdorff = options.effective_symmetry_tolerance()});
         report.preprocess["symmetry_search"] = symmetry_search_json(sym);
         std::string why = sym.message;
         if (sym.found) {

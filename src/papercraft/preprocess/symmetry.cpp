@@ -6,15 +6,18 @@
 //
 // Refinement: point-to-plane ICP on the plane itself. For samples p of the surface, x = R(p) is
 // matched to its closest surface point q with that face's normal m; one Gauss–Newton step on
-// (normal, offset) minimises Σ (m·(R(p) − q))² over the pairs whose distance is within three
-// times the median (the rest are taken as the asymmetric part). A few tens of steps converge to
-// the plane of an exactly symmetric mesh to rounding; on a nearly symmetric one they settle where
-// the symmetric parts agree best.
+// (normal, offset) minimises Σ (m·(R(p) − q))² over the closest 80 % of the pairs and any others
+// within three times the median distance (the rest are taken as the asymmetric part). A few
+// steps converge to the plane of an exactly symmetric mesh; on a nearly symmetric one they settle
+// where the symmetric parts agree best, and then jitter as matches hop between faces, so the
+// steps stop when the trimmed mean distance stops falling.
 //
 // Score: the Hausdorff distance between the surface M and its reflection R(M). R is an isometry
 // and an involution, so sup_{x∈R(M)} d(x, M) = sup_{p∈M} d(R(p), M) = sup_{p∈M} d(p, R(M)): the
 // two directions are equal, and one, measured from every vertex and the area samples, is the
-// symmetric figure.
+// symmetric figure. The maximum over the refinement's subset of those samples is a lower bound
+// of it (the quick score): a candidate whose quick score is above the tolerance is refused on
+// that alone, and the full measure is taken only for the others and for the best candidate.
 //
 // Mirroring: vertices within snap·L of the plane are put on it; faces on the positive side are
 // kept, faces crossing it are clipped (Sutherland–Hodgman, cut points shared through an edge map
@@ -30,6 +33,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <limits>
 #include <sstream>
 
 #include "papercraft/core/error.hpp"
@@ -64,14 +68,21 @@ double max_reflected_distance(const detail::ClosestPointIndex& index, const std:
     return d.empty() ? 0.0 : *std::max_element(d.begin(), d.end());
 }
 
-// Point-to-plane ICP on the mirror plane (see the top of the file). Returns the steps taken.
-int refine_plane(const TriMesh& mesh, const detail::ClosestPointIndex& index,
-                 const std::vector<Vec3>& pts, double L, int iterations, SymmetryPlane& plane) {
+// Point-to-plane ICP on the mirror plane (see the top of the file), on points centred near the
+// origin (the offset step is then in length units). Returns the plane of lowest trimmed mean
+// distance seen; `steps` receives the steps taken. It stops when that mean has not dropped by
+// 0.1 % for three steps: past that the matches only jitter between neighbouring faces.
+SymmetryPlane refine_plane(const TriMesh& mesh, const detail::ClosestPointIndex& index,
+                           const std::vector<Vec3>& pts, double L, int iterations,
+                           SymmetryPlane plane, int& steps) {
     const size_t n = pts.size();
     std::vector<Vec3> x(n), q(n), m(n);
     std::vector<double> e(n);
-    int it = 0;
-    for (; it < iterations; ++it) {
+    SymmetryPlane best = plane;
+    double best_trimmed = std::numeric_limits<double>::infinity();
+    int stalled = 0;
+    steps = 0;
+    for (int it = 0; it <= iterations; ++it) {
         tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 128), [&](const auto& r) {
             for (size_t i = r.begin(); i < r.end(); ++i) {
                 x[i] = plane.reflect(pts[i]);
@@ -81,9 +92,29 @@ int refine_plane(const TriMesh& mesh, const detail::ClosestPointIndex& index,
                 e[i] = (x[i] - q[i]).norm();
             }
         });
+        // Trimmed ICP: the closest 80 % of the matches, and any others within 3 medians, drive the
+        // step; their mean distance measures progress. (A median alone can be 0 while the plane
+        // is off: reflected points that slide within faces orthogonal to the plane match
+        // exactly.)
         std::vector<double> sorted = e;
-        std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
-        const double keep = std::max(3.0 * sorted[n / 2], 1e-12 * L);
+        const size_t k80 = std::min(n - 1, n * 4 / 5);
+        std::nth_element(sorted.begin(), sorted.begin() + k80, sorted.end());
+        const double p80 = sorted[k80];
+        std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.begin() + k80);
+        const double keep = std::max({3.0 * sorted[n / 2], p80, 1e-12 * L});
+        double trimmed = 0.0;
+        for (size_t i = 0; i <= k80; ++i) trimmed += sorted[i];
+        trimmed /= static_cast<double>(k80 + 1);
+        if (trimmed < (1.0 - 1e-3) * best_trimmed) {
+            stalled = 0;
+        } else if (++stalled >= 3) {
+            break;
+        }
+        if (trimmed < best_trimmed) {
+            best_trimmed = trimmed;
+            best = plane;
+        }
+        if (it == iterations) break;
         // Tangent frame of the normal.
         const Vec3 nn = plane.normal;
         const Vec3 t1 = (std::abs(nn.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(nn).normalized();
@@ -106,18 +137,23 @@ int refine_plane(const TriMesh& mesh, const detail::ClosestPointIndex& index,
         JtJ.diagonal() += Eigen::Vector3d::Constant(1e-12 * (JtJ.trace() + 1e-300));
         const Eigen::Vector3d step = -JtJ.ldlt().solve(Jtr);
         if (!step.allFinite()) break;
-        // Points are centred at the centroid, so the offset step is in length units.
         const double turn = std::hypot(step[0], step[1]);
         const double max_turn = 0.05;  // radians per step: stay in the basin
         const double scale = turn > max_turn ? max_turn / turn : 1.0;
         plane.normal = (nn + scale * (step[0] * t1 + step[1] * t2)).normalized();
         plane.offset += scale * step[2];
-        if (turn * scale < 1e-10 && std::abs(scale * step[2]) < 1e-10 * L) {
-            ++it;
-            break;
-        }
+        ++steps;
+        if (turn * scale < 1e-10 && std::abs(scale * step[2]) < 1e-10 * L) break;
     }
-    return it;
+    return best;
+}
+
+// Every `stride`-th point, at most about `count` of them.
+std::vector<Vec3> every_nth(const std::vector<Vec3>& pts, int count) {
+    std::vector<Vec3> out;
+    const size_t stride = std::max<size_t>(1, pts.size() / static_cast<size_t>(count));
+    for (size_t i = 0; i < pts.size(); i += stride) out.push_back(pts[i]);
+    return out;
 }
 
 }  // namespace
@@ -157,33 +193,40 @@ SymmetryResult find_symmetry(const TriMesh& mesh, const SymmetryOptions& options
     for (Vec3& v : centred.V) v -= c;
     const detail::ClosestPointIndex index(centred);
     const std::vector<Vec3> pts = sample_surface(centred, options.samples);
-    std::vector<Vec3> refine_pts;
-    const size_t stride = std::max<size_t>(1, pts.size() / static_cast<size_t>(options.refine_samples));
-    for (size_t i = 0; i < pts.size(); i += stride) refine_pts.push_back(pts[i]);
+    const std::vector<Vec3> quick_pts = every_nth(pts, options.refine_samples);
 
+    // Quick scores (lower bounds) for every candidate; the full measure only where it decides.
     for (int k = 2; k >= 0; --k) {
         SymmetryCandidate cand;
         cand.axis = eig.eigenvectors().col(k).normalized();
         cand.variance = eig.eigenvalues()[k];
-        SymmetryPlane plane{cand.axis, 0.0};
-        cand.hausdorff_pca = max_reflected_distance(index, pts, plane) / L;
-        cand.iterations =
-            refine_plane(centred, index, refine_pts, L, options.refine_iterations, plane);
-        cand.hausdorff = max_reflected_distance(index, pts, plane) / L;
+        const SymmetryPlane pca{cand.axis, 0.0};
+        SymmetryPlane plane = refine_plane(centred, index, quick_pts, L, options.refine_iterations,
+                                           pca, cand.iterations);
+        cand.quick_pca = max_reflected_distance(index, quick_pts, pca) / L;
+        cand.quick = max_reflected_distance(index, quick_pts, plane) / L;
         // Keep the better of the PCA and the refined plane (ICP minimises a trimmed mean, not
         // the maximum the score is).
-        if (cand.hausdorff_pca < cand.hausdorff) {
-            plane = {cand.axis, 0.0};
-            cand.hausdorff = cand.hausdorff_pca;
+        if (cand.quick_pca < cand.quick) {
+            plane = pca;
+            cand.quick = cand.quick_pca;
         }
         cand.turned = std::acos(std::clamp(std::abs(plane.normal.dot(cand.axis)), 0.0, 1.0));
-        cand.plane = {plane.normal, plane.offset + plane.normal.dot(c)};
+        cand.plane = plane;
         result.candidates.push_back(cand);
     }
-
-    int best = 0;
-    for (int k = 1; k < 3; ++k)
-        if (result.candidates[k].hausdorff < result.candidates[best].hausdorff) best = k;
+    int best = -1;
+    for (int k = 0; k < 3; ++k) {
+        SymmetryCandidate& cand = result.candidates[k];
+        const bool best_quick = std::all_of(result.candidates.begin(), result.candidates.end(),
+                                            [&](const SymmetryCandidate& o) { return cand.quick <= o.quick; });
+        if (cand.quick <= options.max_hausdorff || best_quick)
+            cand.hausdorff = max_reflected_distance(index, pts, cand.plane) / L;
+        if (cand.hausdorff >= 0.0 && (best < 0 || cand.hausdorff < result.candidates[best].hausdorff))
+            best = k;
+    }
+    for (SymmetryCandidate& cand : result.candidates)
+        cand.plane.offset += cand.plane.normal.dot(c);
     const SymmetryCandidate& b = result.candidates[best];
     result.hausdorff = b.hausdorff;
     std::ostringstream msg;
@@ -204,6 +247,24 @@ SymmetryResult find_symmetry(const TriMesh& mesh, const SymmetryOptions& options
     result.message = msg.str();
     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return result;
+}
+
+SymmetryPlane refine_symmetry_plane(const TriMesh& mesh, const SymmetryPlane& start,
+                                    const SymmetryOptions& options, int* steps) {
+    options.validate();
+    const BoundingBox box = bounding_box(mesh);
+    const Vec3 c = 0.5 * (box.min + box.max);
+    TriMesh centred = mesh;
+    for (Vec3& v : centred.V) v -= c;
+    const detail::ClosestPointIndex index(centred);
+    const std::vector<Vec3> pts = every_nth(sample_surface(centred, options.samples), options.refine_samples);
+    int taken = 0;
+    SymmetryPlane plane = refine_plane(centred, index, pts, box.longest_side(), options.refine_iterations,
+                                       {start.normal.normalized(), start.offset - start.normal.normalized().dot(c)},
+                                       taken);
+    if (steps) *steps = taken;
+    plane.offset += plane.normal.dot(c);
+    return plane;
 }
 
 MirroredMesh mirror_half(const TriMesh& mesh, const SymmetryPlane& plane, double snap) {

@@ -25,16 +25,19 @@ struct SymmetryPlane {
 
 struct SymmetryOptions {
     /// A plane is accepted when the Hausdorff distance between the surface and its reflection
-    /// is at most this fraction of L. Range (0, 1]. The default, 1 % of L, is a fifth of the
-    /// default --max-error: mirroring one half onto the other moves the surface by about this
-    /// much, which should stay small against the error the kit is allowed.
-    double max_hausdorff = 0.01;
-    /// Points sampled on the surface (besides its vertices) for the distance and the
-    /// refinement. Range [1000, 1e7].
+    /// is at most this fraction of L. Range (0, 1]. Mirroring one half onto the other moves the
+    /// surface by up to this much, on top of the error the segmentation is allowed; the default,
+    /// 0.025 L, is half the default --max-error (the pipeline uses half of its --max-error).
+    double max_hausdorff = 0.025;
+    /// Points sampled on the surface (besides its vertices) for the distance. Range [1000, 1e7].
     int samples = 20000;
-    /// Of those, at most this many drive each refinement step (a fixed stride). Range [100, samples].
+    /// Of those, at most this many (a fixed stride) drive each refinement step and give the
+    /// quick score: the largest distance over them is a lower bound of the Hausdorff distance,
+    /// so a candidate above the tolerance there is refused without the full measure.
+    /// Range [100, samples].
     int refine_samples = 4000;
-    /// Refinement steps per candidate plane. Range [0, 200].
+    /// Most refinement steps per candidate plane. Range [0, 200]. The refinement stops earlier
+    /// when its trimmed mean distance has not improved by 0.1 % for three steps.
     int refine_iterations = 40;
 
     /// Throws InvalidOptionError when a field is out of range.
@@ -45,10 +48,13 @@ struct SymmetryOptions {
 struct SymmetryCandidate {
     Vec3 axis = Vec3::Zero();    ///< principal axis (unit), as PCA gave it
     double variance = 0.0;       ///< area-weighted variance of the surface along it, absolute²
-    SymmetryPlane plane;         ///< the plane after refinement
-    double hausdorff_pca = 0.0;  ///< surface vs reflection in the PCA plane, fraction of L
-    double hausdorff = 0.0;      ///< surface vs reflection in the refined plane, fraction of L
-    double turned = 0.0;         ///< angle between the PCA and the refined normal, radians
+    SymmetryPlane plane;         ///< the kept plane: the refined one, or the PCA one if it scores better
+    double quick_pca = 0.0;      ///< quick score (refinement samples) of the PCA plane, fraction of L
+    double quick = 0.0;          ///< quick score of the kept plane, fraction of L
+    /// Hausdorff distance of the kept plane over all samples, fraction of L; measured only when
+    /// the quick score is within the tolerance or the candidate is the best (else −1).
+    double hausdorff = -1.0;
+    double turned = 0.0;         ///< angle between the PCA and the kept normal, radians
     int iterations = 0;          ///< refinement steps taken
 };
 
@@ -70,6 +76,12 @@ struct SymmetryResult {
 /// isometry). The lowest score is accepted if within options.max_hausdorff. Deterministic.
 /// Throws InvalidOptionError; InvalidInputError if the mesh has no area.
 SymmetryResult find_symmetry(const TriMesh& mesh, const SymmetryOptions& options = {});
+
+/// The refinement find_symmetry applies to each candidate, from any start plane: point-to-plane
+/// ICP steps on (normal, offset) over options.refine_samples surface samples, returning the
+/// plane of lowest trimmed mean distance seen. `steps` (optional) receives the steps taken.
+SymmetryPlane refine_symmetry_plane(const TriMesh& mesh, const SymmetryPlane& start,
+                                    const SymmetryOptions& options = {}, int* steps = nullptr);
 
 /// Hausdorff distance (absolute) between the surface and its reflection in `plane`, measured at
 /// every vertex and about `samples` area-uniform points.
