@@ -100,6 +100,19 @@ TEST(SegmentWithin, ComponentBoundariesAreFixedCuts) {
     EXPECT_EQ(plain.segmentation.parts.size(), 6u);
 }
 
+TEST(SegmentWithin, OneLabelIsNoConstraint) {
+    // One label over a mesh whose bounding box is not the sub-mesh's own scale still runs the
+    // same segmentation as segment(): the bounds, absolute, are carried over unchanged (the
+    // initial error included; it once fell back to a default 5x smaller than segment's).
+    const test::Shape s = test::capped_cylinder(1.0, 3.0);
+    const MeshTopology topo(s.mesh);
+    const std::vector<int> one(s.mesh.num_faces(), 0);
+    const SegmentResult within = segment_within(s.mesh, topo, one, 1, {.max_error = 0.02});
+    const SegmentResult plain = segment(s.mesh, topo, {.max_error = 0.02});
+    EXPECT_EQ(within.segmentation.face_part, plain.segmentation.face_part);
+    EXPECT_EQ(within.levels, plain.levels);
+}
+
 TEST(Components, SharedMeshesWithLimbs) {
     PAPERCRAFT_REQUIRE_SHARED_MESHES();
     for (const char* name : {"hand_closed.obj", "spot_low_resolution.obj"}) {

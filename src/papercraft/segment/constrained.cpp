@@ -29,10 +29,8 @@ SegmentOptions rescale_options(const SegmentOptions& options, double L_from, dou
     SegmentOptions o = options;
     if (!(L_to > 0.0) || !(L_from > 0.0)) return o;
     const double k = L_from / L_to;
-    const double initial =
-        options.initial_error > 0.0 ? options.initial_error : std::min(0.002, options.max_error / 8.0);
     o.max_error = std::min(1.0, options.max_error * k);
-    o.initial_error = std::min(o.max_error, initial * k);
+    o.initial_error = std::min(o.max_error, options.effective_initial_error() * k);
     return o;
 }
 

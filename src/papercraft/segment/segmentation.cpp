@@ -183,9 +183,7 @@ struct Segmenter::State {
     }
 
     // Stage 1's bound, a fraction of L.
-    double initial_error() const {
-        return opt.initial_error > 0.0 ? opt.initial_error : opt.max_error / 5.0;
-    }
+    double initial_error() const { return opt.effective_initial_error(); }
 
     bool covers_closed_component(size_t faces, int any_face) const {
         return closed_component_faces[topo.face_component()[any_face]] == static_cast<int>(faces);

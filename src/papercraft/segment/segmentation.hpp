@@ -26,6 +26,8 @@ struct SegmentOptions {
     /// Stage 1 merges planar segments while their plane fit's RMS distance stays under this
     /// fraction of L; 0 = max_error / 5. Range [0, max_error].
     double initial_error = 0.0;
+    /// initial_error after defaulting.
+    double effective_initial_error() const { return initial_error > 0.0 ? initial_error : max_error / 5.0; }
     /// Stage 1 also keeps every face within this angle (radians) of its segment's plane, so that
     /// sharp creases are not merged over. Range (0, π/2].
     double initial_max_angle = 0.45;
