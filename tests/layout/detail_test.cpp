@@ -140,6 +140,13 @@ TEST(Polygon, PoleOfInaccessibility) {
     EXPECT_TRUE(contains(frame, pf.center));
     // On the diagonal of a corner: d = (10 − d)·√2 from the outer edges and the hole's corner.
     EXPECT_NEAR(pf.radius, 10.0 * std::sqrt(2.0) / (1.0 + std::sqrt(2.0)), 0.05);
+    // A sliver 300 mm long and 1e-9 mm wide (a part that developed to almost nothing): a pole
+    // on it, with no grid of 3e11 cells.
+    const Loops sliver = {rect(0, 0, 300, 1e-9)};
+    const Pole ps = pole_of_inaccessibility(sliver, 0.1);
+    EXPECT_GE(ps.center.x(), 0.0);
+    EXPECT_LE(ps.center.x(), 300.0);
+    EXPECT_LE(ps.radius, 1e-9);
 }
 
 TEST(Polygon, HullAndRotations) {

@@ -571,8 +571,24 @@ TEST(HasDevelopment, BandsAndConeCapsDevelopClosedTubesDoNot) {
     const test::Shape frustum = test::cylinder_with_frustum(1.0, 1.0, 0.8, 0.5);
     EXPECT_TRUE(has_development(frustum.parts[2], frustum.mesh, frustum.faces_of(2)));
     EXPECT_FALSE(has_development(frustum.parts[2], frustum.mesh, faces_of(frustum, {2, 3})));
-    // Planes always do.
-    EXPECT_TRUE(has_development(Conic::plane(Vec3::UnitZ(), Vec3::Zero()), can.mesh, can.all_faces()));
+}
+
+TEST(HasDevelopment, PatchesFoldedOverTheirSurfaceDoNot) {
+    // A thin plate (a box 1 × 1 × 0.02): its top with a few side faces develops on the plane
+    // z = const; top and bottom together are within 0.01 of that plane but fold over it.
+    const test::Shape plate = test::closed_box(Vec3(1, 1, 0.02), 4);
+    const Conic z = Conic::plane(Vec3::UnitZ(), Vec3(0, 0, 0.01));
+    std::vector<int> top, both;
+    for (int f = 0; f < plate.mesh.num_faces(); ++f) {
+        const Vec3 n = face_normal(plate.mesh, f);
+        if (n.z() > 0.5 || std::abs(n.z()) < 0.5) top.push_back(f);
+        if (std::abs(n.z()) > 0.5) both.push_back(f);
+    }
+    EXPECT_TRUE(has_development(z, plate.mesh, top));
+    EXPECT_FALSE(has_development(z, plate.mesh, both));
+    // A closed can against the plane of a cap: the caps fold over it.
+    const test::Shape can = test::capped_cylinder(0.5, 2.0);
+    EXPECT_FALSE(has_development(Conic::plane(Vec3::UnitZ(), Vec3::Zero()), can.mesh, can.all_faces()));
 }
 
 TEST(HasDevelopment, VerticesHalfwayToTheAxisDoNot) {
@@ -592,11 +608,15 @@ TEST(HasDevelopment, VerticesHalfwayToTheAxisDoNot) {
 
 TEST(FitSurface, NeverReturnsASurfaceThePartDoesNotDevelopOn) {
     // A can closed at one end is fitted by a cylinder within a few per cent, but that cylinder
-    // cannot be unrolled; a cone or a plane is returned instead.
+    // cannot be unrolled; a cone that develops, or else a plane, is returned instead (the
+    // caller, the segmentation, refuses a plane the part folds over).
     test::Shape can = test::capped_cylinder(0.5, 3.0, {.n_around = 32, .n_along = 12, .n_radial = 3});
     const std::vector<int> faces = faces_of(can, {1, 2});
     const FitResult r = fit_surface(can.mesh, faces);
-    EXPECT_TRUE(has_development(r.conic, can.mesh, faces)) << r.message;
+    EXPECT_NE(r.kind, SurfaceKind::Cylinder) << r.message;
+    if (r.kind != SurfaceKind::Plane) {
+        EXPECT_TRUE(has_development(r.conic, can.mesh, faces)) << r.message;
+    }
 }
 
 }  // namespace

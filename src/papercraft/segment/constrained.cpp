@@ -246,7 +246,7 @@ MirrorSegmentation segment_mirrored(const MirroredMesh& mm, const MeshTopology& 
                 for (const Conic& cand : {symmetric_conic(hp.conic, mm.plane),
                                           symmetric_conic(fit.conic, mm.plane)}) {
                     const double e = vertex_error(cand, mesh, u.faces).max;
-                    if (e < best) best = e, u.conic = cand;
+                    if (e < best && has_development(cand, mesh, u.faces)) best = e, u.conic = cand;
                 }
                 ok = best <= bound;
             }

@@ -100,7 +100,7 @@ ErrorStats vertex_errors(const TriMesh& mesh, const Conic& conic, std::span<cons
 // computes, independent of the error bound.
 struct UnionFit {
     bool closed = false;        // the union covers a whole closed component: never merged
-    bool plane_ok = false;      // the moments' least-squares plane is not degenerate
+    bool plane_ok = false;      // the moments' least-squares plane: not degenerate, not folded
     Conic plane;                // that plane
     ErrorStats plane_errors;
     bool fitted = false;        // fit_surface ran on it (the plane was not good enough)
@@ -289,9 +289,10 @@ struct Segmenter::State {
             m += sb.moments;
             const PlaneFit plane = m.fit();
             if (!plane.degenerate) {
-                u.plane_ok = true;
                 u.plane = Conic::plane(plane.normal, plane.point);
                 u.plane.fix_gauge(plane.point);
+                // A plane the union folds over (both sides of a thin plate) is no shortcut.
+                u.plane_ok = has_development(u.plane, mesh, union_faces());
                 u.plane_errors = vertex_errors(mesh, u.plane, union_faces());
             }
         }

@@ -333,6 +333,10 @@ namespace {
 // the axis along the normal (the focal distance): nearest-point projection onto the surface
 // stretches the region around it by 1 / (1 − fraction), 2 at one half.
 constexpr double kMaxFocalFraction = 0.5;
+// A patch folds over its surface when more than this fraction of its projected area faces the
+// other way from the rest (a noisy scan's creases stay far below it; a thin plate's two sides
+// are at one half).
+constexpr double kMaxFoldedFraction = 0.05;
 }  // namespace
 
 DevelopmentCheck::DevelopmentCheck(const TriMesh& mesh, std::span<const int> faces)
@@ -362,8 +366,21 @@ const std::vector<std::pair<int, int>>& DevelopmentCheck::boundary() const {
 }
 
 bool DevelopmentCheck::operator()(const Conic& conic) const {
-    if (conic.kind() == SurfaceKind::Plane || faces_.empty()) return true;
+    if (faces_.empty()) return true;
     const TriMesh& mesh = *mesh_;
+    if (conic.kind() == SurfaceKind::Plane) {
+        // Folds: the faces' area projected onto the plane, by the side of it they face. The part
+        // unrolls to its boundary's projection; where faces turn their back on the plane (the
+        // two sides of a thin plate) that outline no longer covers them. (Curved surfaces are
+        // not tested so: on truck.obj that refused parts whose outlines did cover their faces,
+        // and left more of the input uncovered, RMS 0.0179 -> 0.0214 L.)
+        double facing = 0.0, away = 0.0;
+        for (int f : faces_) {
+            const double a = conic.axis.dot(face_cross(mesh, f));
+            (a >= 0.0 ? facing : away) += std::abs(a);
+        }
+        return std::min(facing, away) <= kMaxFoldedFraction * (facing + away);
+    }
     const Vec3 e1 = detail::perpendicular(conic.axis), e2 = conic.axis.cross(e1);
     // Angles about the axis as a "diamond" pseudo-angle in [0, 4): monotone in the true angle,
     // a turn is 4 and opposite directions differ by exactly 2, so sectors, the short way round

@@ -45,7 +45,9 @@ double surface_cost(const Conic& conic, const TriMesh& mesh, std::span<const int
 /// thin closed shape, e.g. an ear, with the axis inside it. Also false when a vertex (not near
 /// the apex) lies halfway or more from the surface towards the axis along the normal: the part
 /// would be the surface's projection of a shape much narrower than its radius, magnified.
-/// Planes: always true.
+/// Planes: false when the patch folds over the plane, more than 5 % of its area projected onto
+/// it facing the other way from the rest (both sides of a thin plate), since the projection of
+/// its boundary would not cover it; otherwise true.
 bool has_development(const Conic& conic, const TriMesh& mesh, std::span<const int> faces);
 
 /// has_development() for one patch and many surfaces: the patch's boundary is gathered once,

@@ -242,8 +242,11 @@ Pole pole_of_inaccessibility(const Loops& region, double precision) {
         return a.c.y() > b.c.y();
     };
     std::priority_queue<Cell, std::vector<Cell>, decltype(less)> queue(less);
-    const double size = std::min(box.width(), box.height());
-    if (size <= 0.0) return {Vec2(box.x0, box.y0), 0.0};
+    // Square cells of the shorter side, or longer for a sliver (at most 4096 along the longer
+    // side: a 300 mm outline 1e-9 mm wide would otherwise ask for 3e11 cells).
+    const double size = std::max(std::min(box.width(), box.height()),
+                                 std::max(box.width(), box.height()) / 4096.0);
+    if (!(size > 0.0)) return {Vec2(box.x0, box.y0), 0.0};
     const double h = size / 2.0;
     for (double x = box.x0; x < box.x1; x += size)
         for (double y = box.y0; y < box.y1; y += size) queue.push(make(Vec2(x + h, y + h), h));
