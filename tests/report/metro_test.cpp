@@ -77,7 +77,8 @@ TEST(Metro, OffsetSphereIsAtTheOffset) {
     EXPECT_NEAR(d.rms, 0.01, 1e-3);
     EXPECT_NEAR(d.mean, 0.01, 1e-3);
     EXPECT_NEAR(d.hausdorff, 0.01, 1.5e-3);
-    EXPECT_GT(d.a_to_b.samples, 20000);
+    EXPECT_NEAR(static_cast<double>(d.a_to_b.samples), 20000.0, 1.0);
+    EXPECT_EQ(d.a_to_b.vertices, inner.num_vertices());
 }
 
 TEST(Metro, MatchesBruteForceOnSmallMeshes) {
@@ -88,19 +89,57 @@ TEST(Metro, MatchesBruteForceOnSmallMeshes) {
     const OneSidedDistance d = one_sided_distance(a, b, options);
     double brute_max = 0.0, brute_sum = 0.0, brute_sq = 0.0;
     const std::vector<Vec3> samples = sample_surface(a, options.samples);
-    for (const Vec3& p : samples) {
+    // The first a.num_vertices() samples are the vertices: in the maximum only.
+    for (size_t i = 0; i < samples.size(); ++i) {
         double best = 1e300;
         for (const Face& t : b.F)
-            best = std::min(best, point_triangle_distance(p, b.V[t[0]], b.V[t[1]], b.V[t[2]]));
+            best = std::min(best,
+                            point_triangle_distance(samples[i], b.V[t[0]], b.V[t[1]], b.V[t[2]]));
         brute_max = std::max(brute_max, best);
+        if (i < static_cast<size_t>(a.num_vertices())) continue;
         brute_sum += best;
         brute_sq += best * best;
     }
-    const double n = static_cast<double>(samples.size());
-    EXPECT_EQ(d.samples, static_cast<long long>(samples.size()));
+    const double n = static_cast<double>(samples.size() - a.num_vertices());
+    EXPECT_EQ(d.samples + a.num_vertices(), static_cast<long long>(samples.size()));
     EXPECT_NEAR(d.max, brute_max, 1e-12);
     EXPECT_NEAR(d.mean, brute_sum / n, 1e-12);
     EXPECT_NEAR(d.rms, std::sqrt(brute_sq / n), 1e-12);
+}
+
+TEST(Metro, RmsIsAnAreaAverageWhereverTheVerticesAre) {
+    // The unit square at z = 0, its left tenth finely tessellated (most vertices there), against
+    // a large square tilted to z = x: the distance is x / sqrt(2), whose area RMS over the unit
+    // square is sqrt(1/6), mean 1 / (2 sqrt(2)), maximum 1 / sqrt(2). Counting the vertices in
+    // the RMS would pull it towards the left edge's small distances.
+    TriMesh a;
+    const int n = 40;
+    auto column = [&](double x) {
+        const int first = a.num_vertices();
+        a.V.push_back(Vec3(x, 0, 0));
+        a.V.push_back(Vec3(x, 1, 0));
+        return first;
+    };
+    int prev = column(0.0);
+    for (int i = 1; i <= n; ++i) {
+        const int next = column(i < n ? 0.1 * i / (n - 1) : 1.0);
+        a.F.push_back({prev, next, next + 1});
+        a.F.push_back({prev, next + 1, prev + 1});
+        prev = next;
+    }
+    for (int i = 0; i < 2000; ++i) {  // more vertices on the left edge
+        const double t = (i + 0.5) / 2000.0;
+        a.V.push_back(Vec3(0.0, t, 0.0));
+        a.F.push_back({0, 1, a.num_vertices() - 1});  // zero-area, only adds a vertex
+    }
+    TriMesh b;
+    b.V = {Vec3(-5, -5, -5), Vec3(5, -5, 5), Vec3(5, 5, 5), Vec3(-5, 5, -5)};
+    b.F = {{0, 1, 2}, {0, 2, 3}};
+    const OneSidedDistance d = one_sided_distance(a, b, {.samples = 20000});
+    EXPECT_NEAR(d.rms, std::sqrt(1.0 / 6.0), 2e-3);
+    EXPECT_NEAR(d.mean, 0.5 / std::sqrt(2.0), 2e-3);
+    EXPECT_NEAR(d.max, 1.0 / std::sqrt(2.0), 1e-12);
+    EXPECT_GT(d.vertices, 2000);
 }
 
 TEST(Metro, SamplesAreSpreadByArea) {

@@ -1,6 +1,13 @@
 // Metro-style sampling distance. Samples from sample_surface (core/geometry): every vertex,
-// plus points uniform by area on a low-discrepancy sequence, deterministic. Closest points come from CGAL's AABB tree; this is one of
-// the few translation units that include CGAL (compile time).
+// plus points uniform by area on a low-discrepancy sequence, deterministic. Closest points come
+// from CGAL's AABB tree; this is one of the few translation units that include CGAL (compile
+// time).
+//
+// The vertices count in the maximum only. RMS and mean estimate area integrals, and vertices
+// are not spread by area: the paper model is dense where it is far from the input (rings of
+// vertices round a cone's apex), so counting them made the model-to-input RMS of bunny.obj
+// depend on the sample count (0.0165 with 200 000 samples, 0.0132 with 10⁶, heading for the
+// area value 0.0120), where the area samples alone agree to 0.1 % from 20 000 samples on.
 #include "papercraft/report/metro.hpp"
 
 #include <CGAL/AABB_traits.h>
@@ -9,6 +16,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -48,6 +56,12 @@ OneSidedDistance one_sided_distance(const TriMesh& from, const TriMesh& to,
     tree.accelerate_distance_queries();
 
     const std::vector<Vec3> samples = sample_surface(from, options.samples);
+    // sample_surface puts the vertices a face uses first, in order.
+    std::vector<bool> used(from.V.size(), false);
+    for (const Face& t : from.F)
+        for (int v : t) used[v] = true;
+    const size_t vertices = static_cast<size_t>(std::count(used.begin(), used.end(), true));
+    PAPERCRAFT_ASSERT(samples.size() > vertices, "sample_surface gave no area sample");
     std::vector<double> d2(samples.size());
     tbb::parallel_for(size_t{0}, samples.size(), [&](size_t i) {
         const Vec3& p = samples[i];
@@ -55,15 +69,17 @@ OneSidedDistance one_sided_distance(const TriMesh& from, const TriMesh& to,
     });
     OneSidedDistance out;
     double sum = 0.0, sum2 = 0.0;
-    for (double x : d2) {
-        const double d = std::sqrt(x);
-        sum += d;
-        sum2 += x;
+    for (size_t i = 0; i < d2.size(); ++i) {
+        const double d = std::sqrt(d2[i]);
         out.max = std::max(out.max, d);
+        if (i < vertices) continue;
+        sum += d;
+        sum2 += d2[i];
     }
-    out.samples = static_cast<long long>(samples.size());
-    out.mean = sum / static_cast<double>(samples.size());
-    out.rms = std::sqrt(sum2 / static_cast<double>(samples.size()));
+    out.vertices = static_cast<long long>(vertices);
+    out.samples = static_cast<long long>(samples.size() - vertices);
+    out.mean = sum / static_cast<double>(out.samples);
+    out.rms = std::sqrt(sum2 / static_cast<double>(out.samples));
     return out;
 }
 

@@ -1,7 +1,9 @@
 #pragma once
 /// Distance between two surfaces the way Metro measures it (Cignoni et al. 1998): points
 /// sampled uniformly by area on one surface, their distance to the closest point of the other,
-/// in both directions (DESIGN §10).
+/// in both directions (DESIGN §10). RMS and mean are area averages (Metro's integral over the
+/// surface divided by its area), so they come from the area samples only; the maximum also
+/// takes every vertex.
 
 #include <vector>
 
@@ -11,9 +13,10 @@
 namespace papercraft {
 
 struct MetroOptions {
-    /// Samples on each surface: about this many per unit of (area / total area), at least one per
-    /// face and every vertex. Range [1000, 1e8].
-    long long samples = 200'000;
+    /// Area samples on each surface: about this many, spread uniformly by area. The vertices are
+    /// measured as well, for the maximum. Range [1000, 1e8]. 50 000 puts the RMS of the shared
+    /// bunny, stanford-bunny and fandisk kits within 0.4 % of its value with 10⁶ samples.
+    long long samples = 50'000;
 
     /// Throws InvalidOptionError when out of range.
     void validate() const;
@@ -21,10 +24,11 @@ struct MetroOptions {
 
 /// Distances from the samples of one surface to the other (absolute units).
 struct OneSidedDistance {
-    double rms = 0.0;
-    double mean = 0.0;
-    double max = 0.0;
-    long long samples = 0;
+    double rms = 0.0;           ///< over the area samples
+    double mean = 0.0;          ///< over the area samples
+    double max = 0.0;           ///< over the area samples and the vertices
+    long long samples = 0;      ///< area samples
+    long long vertices = 0;     ///< vertices measured (for the maximum)
 };
 
 struct SurfaceDistance {
