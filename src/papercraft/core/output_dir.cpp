@@ -71,7 +71,15 @@ fs::path OutputDir::staged(const std::string& name) {
 }
 
 void OutputDir::write(const std::string& name, const std::function<void(std::ostream&)>& writer) {
-    const fs::path path = staged(name);
+    staged(name);
+    write_staged(name, writer);
+}
+
+void OutputDir::write_staged(const std::string& name,
+                             const std::function<void(std::ostream&)>& writer) const {
+    PAPERCRAFT_ASSERT(std::find(names_.begin(), names_.end(), name) != names_.end(),
+                      "output '" + name + "' written before it was staged");
+    const fs::path path = staging_ / name;
     std::ofstream out(path, std::ios::binary);
     if (!out) throw IoError("cannot write '" + path.string() + "'");
     writer(out);

@@ -24,6 +24,10 @@ public:
     std::filesystem::path staged(const std::string& name);
     /// Writes `name` through a stream callback into the staging folder. Throws IoError.
     void write(const std::string& name, const std::function<void(std::ostream&)>& writer);
+    /// The same for a name already staged; changes nothing else, so several threads may call
+    /// it at once. Throws IoError.
+    void write_staged(const std::string& name,
+                      const std::function<void(std::ostream&)>& writer) const;
     /// Moves every staged file into the output folder (each by an atomic rename).
     void commit();
 

@@ -23,12 +23,14 @@
 #include "papercraft/render/pages.hpp"
 #include "papercraft/assembly/assembly.hpp"
 
+#include <functional>
 #include <map>
 
 #include <cstdio>
 
 #include <tbb/global_control.h>
 #include <tbb/info.h>
+#include <tbb/task_group.h>
 
 #include <numbers>
 #include <optional>
@@ -497,25 +499,6 @@ RunResult run_pipeline(const PipelineOptions& options) {
     result.output_dir = options.effective_output_dir();
     OutputDir out(result.output_dir);
     const std::string stem = options.input.stem().string();
-    if (options.formats.count("ply"))
-        out.write(stem + "-segments.ply", [&](std::ostream& os) {
-            write_segments_ply(os, mesh, seg.segmentation.face_part);
-        });
-    if (options.formats.count("obj")) {
-        out.write(stem + "-model.obj", [&](std::ostream& os) {
-            write_parts_obj(os, unfolded.model.mesh, unfolded.model.face_part);
-        });
-        std::vector<std::vector<Vec3>> lines;
-        std::vector<std::string> names;
-        for (size_t i = 0; i < seams.graph.seams.size(); ++i) {
-            const Seam& sm = seams.graph.seams[i];
-            lines.push_back(sm.points);
-            names.push_back("seam-" + std::to_string(i) + "-parts-" + std::to_string(sm.part_a) +
-                            "-" + (sm.part_b >= 0 ? std::to_string(sm.part_b) : "border"));
-        }
-        out.write(stem + "-seams.obj",
-                  [&](std::ostream& os) { write_polylines_obj(os, lines, names); });
-    }
     clock = Stopwatch();
     Guide guide;
     guide.title = stem;
@@ -545,15 +528,60 @@ RunResult run_pipeline(const PipelineOptions& options) {
     guide.rms_error = report.metrics["rms_error"].get<double>();
     guide.max_error = report.metrics["hausdorff"].get<double>();
     guide.instructions_on_back = options.instructions == Instructions::Back;
-    if (options.formats.count("pdf")) write_pdf(out.staged(stem + ".pdf"), kit, {}, &guide);
-    write_guide_png(out.staged(stem + "-guide.png"), guide);
+
+    // The output files do not depend on one another: their names are staged here, in a fixed
+    // order, and they are written concurrently, the PDF (the longest) started first. Each
+    // writer is deterministic on its own, so the bytes are the same for any thread count.
+    std::vector<std::function<void()>> writers;
+    size_t longest = 0;
+    auto add = [&](const std::string& name, std::function<void(const std::filesystem::path&)> w) {
+        if (name == stem + ".pdf") longest = writers.size();
+        writers.push_back([path = out.staged(name), w = std::move(w)] { w(path); });
+    };
+    if (options.formats.count("ply"))
+        add(stem + "-segments.ply", [&](const std::filesystem::path&) {
+            out.write_staged(stem + "-segments.ply", [&](std::ostream& os) {
+                write_segments_ply(os, mesh, seg.segmentation.face_part);
+            });
+        });
+    std::vector<std::vector<Vec3>> seam_lines;
+    std::vector<std::string> seam_names;
+    if (options.formats.count("obj")) {
+        add(stem + "-model.obj", [&](const std::filesystem::path&) {
+            out.write_staged(stem + "-model.obj", [&](std::ostream& os) {
+                write_parts_obj(os, unfolded.model.mesh, unfolded.model.face_part);
+            });
+        });
+        for (size_t i = 0; i < seams.graph.seams.size(); ++i) {
+            const Seam& sm = seams.graph.seams[i];
+            seam_lines.push_back(sm.points);
+            seam_names.push_back("seam-" + std::to_string(i) + "-parts-" +
+                                 std::to_string(sm.part_a) + "-" +
+                                 (sm.part_b >= 0 ? std::to_string(sm.part_b) : "border"));
+        }
+        add(stem + "-seams.obj", [&](const std::filesystem::path&) {
+            out.write_staged(stem + "-seams.obj", [&](std::ostream& os) {
+                write_polylines_obj(os, seam_lines, seam_names);
+            });
+        });
+    }
+    if (options.formats.count("pdf"))
+        add(stem + ".pdf", [&](const std::filesystem::path& p) { write_pdf(p, kit, {}, &guide); });
+    add(stem + "-guide.png", [&](const std::filesystem::path& p) { write_guide_png(p, guide); });
     for (int k = 0; k < pdf_page_count(kit); ++k) {
         if (options.formats.count("svg"))
-            write_page_svg(out.staged(page_file_name(stem, k, "svg")), kit, k);
+            add(page_file_name(stem, k, "svg"),
+                [&kit, k](const std::filesystem::path& p) { write_page_svg(p, kit, k); });
         if (options.formats.count("png"))
-            write_page_png(out.staged(page_file_name(stem, k, "png")), kit, k);
+            add(page_file_name(stem, k, "png"),
+                [&kit, k](const std::filesystem::path& p) { write_page_png(p, kit, k); });
     }
-    write_layout_json(out.staged("layout.json"), kit);
+    add("layout.json", [&](const std::filesystem::path& p) { write_layout_json(p, kit); });
+    tbb::task_group writing;
+    writing.run(writers[longest]);
+    for (size_t i = 0; i < writers.size(); ++i)
+        if (i != longest) writing.run(writers[i]);
+    writing.wait();
     report.timings_s.emplace_back("render", clock.seconds());
     report.timings_s.emplace_back("total", total.seconds());
     report.peak_memory_mb = peak_memory_mb();
