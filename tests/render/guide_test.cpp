@@ -7,6 +7,7 @@
 #include <set>
 
 #include "papercraft/core/error.hpp"
+#include "papercraft/core/geometry.hpp"
 #include "support/shapes.hpp"
 
 namespace papercraft {
@@ -139,7 +140,7 @@ TEST(Guide, SeamsBehindTheSurfaceAreHidden) {
         Guide h = g;
         h.seams = {{Vec3(x, 0.2, z), Vec3(x, 0.5, z), Vec3(x, 0.8, z)}};
         RecordingCanvas c;
-        const int polylines_before = 2;  // one stroke per triangle
+        const int polylines_before = 0;  // triangles are filled only
         const GuideSummary sum = draw_guide(h, c);
         EXPECT_EQ(static_cast<int>(c.pages[0].polylines.size()),
                   polylines_before + sum.seam_lines_drawn);
@@ -203,6 +204,7 @@ TEST(Guide, FineMeshesAreClusteredForThePreview) {
     const test::Shape s = test::plane_patch(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), 300, 300);
     Guide g;
     g.views = {{"front", 0.0, 0.0}};
+    g.outset_mm = 0.0;  // the exact triangles, to sum their area
     g.model = s.mesh;
     g.face_part.resize(g.model.F.size());
     for (size_t f = 0; f < g.model.F.size(); ++f) {
@@ -231,6 +233,41 @@ TEST(Guide, FineMeshesAreClusteredForThePreview) {
     }
     const double side = xmax - xmin;
     EXPECT_NEAR(area, side * side, 0.03 * side * side);
+}
+
+// Each preview triangle is filled grown by outset_mm: the polygon holds the triangle and a band
+// of that width along every edge, and no point of it is farther than twice that from a corner.
+TEST(Guide, PreviewTrianglesAreGrownByTheOutset) {
+    Guide g;
+    g.views = {{"front", 0.0, 0.0}};
+    g.model.V = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.05, 1, 0)};  // one corner under 60°
+    g.model.F = {{0, 1, 2}};
+    g.face_part = {0};
+    Guide exact = g;
+    exact.outset_mm = 0.0;
+    RecordingCanvas grown_canvas, exact_canvas;
+    draw_guide(g, grown_canvas);
+    draw_guide(exact, exact_canvas);
+    const std::vector<Vec2>& t = exact_canvas.pages.at(0).fills.at(0).loops.at(0);
+    const std::vector<Vec2>& p = grown_canvas.pages.at(0).fills.at(0).loops.at(0);
+    ASSERT_EQ(t.size(), 3u);
+    EXPECT_GE(p.size(), 4u);  // a bevel at the sharp corner
+    EXPECT_LE(p.size(), 6u);
+    auto area = [](const std::vector<Vec2>& q) {
+        double a = 0.0;
+        for (size_t k = 0; k < q.size(); ++k) a += cross2(q[k], q[(k + 1) % q.size()]);
+        return std::abs(a) / 2.0;
+    };
+    const double r = g.outset_mm;
+    double perimeter = 0.0;
+    for (int k = 0; k < 3; ++k) perimeter += (t[(k + 1) % 3] - t[k]).norm();
+    EXPECT_GE(area(p), area(t) + r * perimeter - 1e-9);
+    EXPECT_LE(area(p), area(t) + r * perimeter + 12.0 * r * r);
+    for (const Vec2& q : p) {
+        double nearest = 1e300;
+        for (const Vec2& c : t) nearest = std::min(nearest, (q - c).norm());
+        EXPECT_LE(nearest, 2.0 * r + 1e-9);
+    }
 }
 
 TEST(Guide, MismatchedPartsAreRejected) {

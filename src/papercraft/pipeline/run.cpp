@@ -406,20 +406,17 @@ RunResult run_pipeline(const PipelineOptions& options) {
         mirror_unfold(unfolded, seams.graph, pre.mirrored->plane, pre.mirror.part_mirror,
                       seam_mirror, primary);
     }
-    {
+    // The distance measure needs only the input and the paper model: it runs beside the
+    // assembly order and the layout (on the other core when there is one). It writes only
+    // `distance` and `metric_s`; the report gets them after the layout.
+    SurfaceDistance distance;
+    double metric_s = 0.0;
+    tbb::task_group measuring;  // waited for below; on an exception its destructor waits
+    measuring.run([&] {
         const Stopwatch metro_clock;
-        const SurfaceDistance d = metro_distance(input_mesh, unfolded.model.mesh);
-        report.metrics["rms_error"] = d.rms / L;
-        report.metrics["mean_error"] = d.mean / L;
-        report.metrics["max_error"] = d.hausdorff / L;
-        report.metrics["hausdorff"] = d.hausdorff / L;
-        report.metrics["distance_input_to_model"] = {{"rms", d.a_to_b.rms / L}, {"max", d.a_to_b.max / L}};
-        report.metrics["distance_model_to_input"] = {{"rms", d.b_to_a.rms / L}, {"max", d.b_to_a.max / L}};
-        report.metrics["rms_error_abs"] = d.rms;
-        report.metrics["hausdorff_abs"] = d.hausdorff;
-        report.timings_s.emplace_back("unfold", unfolded.seconds);
-        report.timings_s.emplace_back("metric", metro_clock.seconds());
-    }
+        distance = metro_distance(input_mesh, unfolded.model.mesh);
+        metric_s = metro_clock.seconds();
+    });
     report.metrics["seam_mismatch_max"] = unfolded.seam_mismatch_max;
     for (size_t i = 0; i < unfolded.parts.size() && i < report.parts.size(); ++i) {
         report.parts[i]["unrolls_onto_itself"] = unfolded.parts[i].overlaps;
@@ -456,7 +453,22 @@ RunResult run_pipeline(const PipelineOptions& options) {
          .instructions = options.instructions == Instructions::Back ? InstructionSide::Back
                                                                     : InstructionSide::Front,
          .progress = options.progress});
-    report.timings_s.emplace_back("layout", clock.seconds());
+    const double layout_s = clock.seconds();
+    measuring.wait();
+    {
+        const SurfaceDistance& d = distance;
+        report.metrics["rms_error"] = d.rms / L;
+        report.metrics["mean_error"] = d.mean / L;
+        report.metrics["max_error"] = d.hausdorff / L;
+        report.metrics["hausdorff"] = d.hausdorff / L;
+        report.metrics["distance_input_to_model"] = {{"rms", d.a_to_b.rms / L}, {"max", d.a_to_b.max / L}};
+        report.metrics["distance_model_to_input"] = {{"rms", d.b_to_a.rms / L}, {"max", d.b_to_a.max / L}};
+        report.metrics["rms_error_abs"] = d.rms;
+        report.metrics["hausdorff_abs"] = d.hausdorff;
+        report.timings_s.emplace_back("unfold", unfolded.seconds);
+        report.timings_s.emplace_back("metric", metric_s);
+    }
+    report.timings_s.emplace_back("layout", layout_s);
     if (kit.status != LayoutStatus::Ok) {
         result.status = RunStatus::Failed;
         result.message = kit.message;

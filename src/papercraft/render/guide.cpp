@@ -10,8 +10,10 @@
 // GL dependency and a context that is not guaranteed on a headless build machine, for a picture
 // that is the size of a thumbnail. Shading is Lambert's cosine law with one light from above
 // the camera's left shoulder plus an ambient term, per triangle (flat shading shows the facets
-// of the paper, which is what the builder will hold). Each triangle is also stroked with its own
-// colour, 0.12 mm wide, so that anti-aliasing leaves no light hairlines between triangles.
+// of the paper, which is what the builder will hold). Each triangle is filled grown by 0.06 mm
+// (grow()), so that anti-aliasing leaves no light hairlines between triangles; until issue 9
+// it was filled and stroked in its own colour 0.12 mm wide, which looks the same and cost
+// Cairo twice the work (a stroke per triangle, and 70 % more PDF content).
 // Before any of this the model is clustered to about a millimetre on the page (cluster()): the
 // paper model has up to a million triangles, and each becomes a path in the PDF.
 //
@@ -32,6 +34,7 @@
 #include <unordered_set>
 
 #include "papercraft/core/error.hpp"
+#include "papercraft/core/geometry.hpp"
 #include "papercraft/layout/text_metrics.hpp"
 #include "papercraft/render/write_mesh.hpp"
 
@@ -144,11 +147,43 @@ PreviewMesh cluster(const TriMesh& M, const std::vector<int>& face_part, const V
     return out;
 }
 
+// The triangle grown by r on every side: each edge moved out by r, the corners joined by the
+// meeting point of the moved edges where the corner is 60° or more (at most 2r from it), else
+// by a bevel (2 points). It stays within r of the triangle's round-joined stroke of width 2r.
+// A degenerate triangle comes back as it is.
+std::vector<Vec2> grow(const std::vector<Vec2>& t, double r) {
+    const double area2 = cross2(t[1] - t[0], t[2] - t[0]);
+    if (!(std::abs(area2) > 0.0)) return t;
+    const double side = area2 > 0.0 ? 1.0 : -1.0;  // outward normal of edge a→b: side·(dy, −dx)
+    std::array<Vec2, 3> normal;
+    for (int k = 0; k < 3; ++k) {
+        const Vec2 e = t[(k + 1) % 3] - t[k];
+        const double len = e.norm();
+        if (!(len > 0.0)) return t;
+        normal[k] = side * Vec2(e.y(), -e.x()) / len;
+    }
+    std::vector<Vec2> out;
+    out.reserve(6);
+    for (int k = 0; k < 3; ++k) {
+        const Vec2& n1 = normal[(k + 2) % 3];  // edge into corner k
+        const Vec2& n2 = normal[k];            // edge out of corner k
+        const double c = 1.0 + n1.dot(n2);     // miter length r·sqrt(2 / c)
+        if (c >= 0.5) {
+            out.push_back(t[k] + r * (n1 + n2) / c);
+        } else {
+            out.push_back(t[k] + r * n1);
+            out.push_back(t[k] + r * n2);
+        }
+    }
+    return out;
+}
+
 // One view of the model into the box [x, x + w] × [y, y + h] (page mm). `radius` and `center`
 // fix the scale, the same in every view.
 void draw_view(Canvas& canvas, const TriMesh& M, const std::vector<int>& face_part,
                const std::vector<std::vector<Vec3>>& seams, const PreviewView& view, double x,
-               double y, double w, double h, const Vec3& center, double radius, GuideSummary& sum) {
+               double y, double w, double h, const Vec3& center, double radius, double outset,
+               GuideSummary& sum) {
     const double az = view.azimuth_deg * std::numbers::pi / 180.0;
     const double el = view.elevation_deg * std::numbers::pi / 180.0;
     const Vec3 E(std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az));
@@ -189,8 +224,7 @@ void draw_view(Canvas& canvas, const TriMesh& M, const std::vector<int>& face_pa
         const Rgb base = preview_color(face_part[f]);
         const Rgb c{base.r * shade[f], base.g * shade[f], base.b * shade[f]};
         const std::vector<Vec2> tri = {P[F[0]], P[F[1]], P[F[2]]};
-        canvas.fill(Layer::Print, {tri}, c);
-        canvas.polyline(Layer::Print, tri, true, {.width_mm = 0.12, .dash_mm = {}, .color = c});
+        canvas.fill(Layer::Print, {outset > 0.0 ? grow(tri, outset) : tri}, c);
         ++sum.triangles_drawn;
         // Item buffer: cells whose centre the triangle covers.
         const double bx0 = std::min({tri[0].x(), tri[1].x(), tri[2].x()}) - x,
@@ -348,6 +382,8 @@ GuideSummary draw_guide(const Guide& g, Canvas& canvas) {
                                 " entries for " + std::to_string(g.model.F.size()) + " faces");
     for (int p : g.face_part)
         if (p < 0) throw InvalidInputError("guide: negative part id");
+    if (!(g.outset_mm >= 0.0 && g.outset_mm <= 1.0))
+        throw InvalidOptionError("guide: outset_mm must be in [0, 1]");
     GuideSummary sum;
     const double W = g.page_width_mm, H = g.page_height_mm, m = g.margin_mm;
     const double room = W - 2.0 * m;
@@ -411,7 +447,7 @@ GuideSummary draw_guide(const Guide& g, Canvas& canvas) {
         for (size_t k = 0; k < g.views.size(); ++k) {
             const int r = static_cast<int>(k) / cols, c = static_cast<int>(k) % cols;
             draw_view(canvas, pm.mesh, pm.face_part, g.seams, g.views[k], m + c * (cw + gap),
-                      y + r * (ch + gap), cw, ch, center, radius, sum);
+                      y + r * (ch + gap), cw, ch, center, radius, g.outset_mm, sum);
         }
         y += total_h + 2.0;
     }

@@ -49,6 +49,9 @@ struct Guide {
     double rms_error = -1.0;  ///< Metro RMS distance, fraction of L; < 0: unknown
     double max_error = -1.0;  ///< Hausdorff distance, fraction of L; < 0: unknown
     bool instructions_on_back = false;
+    /// Every preview triangle is filled grown by this (page mm), so that anti-aliasing shows no
+    /// seams between triangles; 0 fills the exact triangles. Range [0, 1].
+    double outset_mm = 0.06;
 };
 
 /// What draw_guide() put on the page, for tests and the report.
