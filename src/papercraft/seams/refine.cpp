@@ -53,15 +53,22 @@ constexpr int kMaxHalvings = 2;
 
 // s(x) and N(x) of the conic (n, c, d, θ) (DESIGN §2), with r = sqrt(|w|² + eps²) so that the
 // derivatives stay finite on the axis.
+// `st`, `ct`: sin θ and cos θ, which a caller evaluating several points computes once.
 template <typename T>
-T conic_eval(const T* n, const T* c, const T* d, const T* theta, const T* x, double eps2, T* N) {
+T conic_eval(const T* n, const T* c, const T* d, const T& st, const T& ct, const T* x, double eps2,
+             T* N) {
     T w[3] = {x[0] - c[0], x[1] - c[1], x[2] - c[2]};
     const T h = w[0] * n[0] + w[1] * n[1] + w[2] * n[2];
     for (int i = 0; i < 3; ++i) w[i] -= h * n[i];
     const T r = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2] + T(eps2));
-    const T st = sin(theta[0]), ct = cos(theta[0]);
     for (int i = 0; i < 3; ++i) N[i] = w[i] / r * st + n[i] * ct;
     return r * st + h * ct - d[0];
+}
+
+template <typename T>
+T conic_eval(const T* n, const T* c, const T* d, const T* theta, const T* x, double eps2, T* N) {
+    const T st = sin(theta[0]), ct = cos(theta[0]);
+    return conic_eval(n, c, d, st, ct, x, eps2, N);
 }
 
 template <typename T>
@@ -80,10 +87,11 @@ struct FitResidual {
     bool operator()(const T* n, const T* c, const T* d, const T* theta, T* res) const {
         T s[3];
         T norm_diff = T(1.0);
+        const T st = sin(theta[0]), ct = cos(theta[0]);
         for (int k = 0; k < 3; ++k) {
             const T x[3] = {T(v[k].x()), T(v[k].y()), T(v[k].z())};
             T N[3];
-            s[k] = conic_eval(n, c, d, theta, x, eps2, N);
+            s[k] = conic_eval(n, c, d, st, ct, x, eps2, N);
             const T dot = N[0] * face_normal.x() + N[1] * face_normal.y() + N[2] * face_normal.z();
             norm_diff += T(lambda) * (T(1.0) - abs(dot));
         }
