@@ -28,6 +28,7 @@ function(papercraft_add_test name)
 endfunction()
 
 papercraft_add_test(core_test SOURCES core/topology_test.cpp core/output_dir_test.cpp core/geometry_test.cpp
+  core/closest_point_test.cpp
   DEPS papercraft::core)
 
 papercraft_add_test(cli_test SOURCES apps/cli_test.cpp DEPS nlohmann_json::nlohmann_json)

@@ -26,7 +26,6 @@
 #include "papercraft/preprocess/symmetry.hpp"
 
 #include <Eigen/Eigenvalues>
-#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -38,7 +37,7 @@
 
 #include "papercraft/core/error.hpp"
 #include "papercraft/core/geometry.hpp"
-#include "papercraft/preprocess/detail/cgal_backend.hpp"
+#include "papercraft/core/closest_point.hpp"
 
 namespace papercraft {
 
@@ -55,24 +54,34 @@ void SymmetryOptions::validate() const {
 
 namespace {
 
-// Largest distance from the reflected points to the surface (order-independent maximum).
-double max_reflected_distance(const detail::ClosestPointIndex& index, const std::vector<Vec3>& pts,
-                              const SymmetryPlane& plane) {
-    std::vector<double> d(pts.size());
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, pts.size(), 256), [&](const auto& r) {
-        for (size_t i = r.begin(); i < r.end(); ++i) {
-            const Vec3 x = plane.reflect(pts[i]);
-            d[i] = (index.closest(x).point - x).norm();
-        }
+// f(i, hit) for the closest point of the reflection of every pts[i], in parallel over fixed
+// blocks of consecutive points (near each other: the samples go face by face), each query
+// starting from the previous one's closest triangle. The blocks do not depend on the threads,
+// so neither do the hits, ties included.
+template <class F>
+void for_reflections(const TriangleTree& index, const std::vector<Vec3>& pts,
+                     const SymmetryPlane& plane, F&& f) {
+    constexpr size_t kBlock = 128;
+    tbb::parallel_for(size_t{0}, (pts.size() + kBlock - 1) / kBlock, [&](size_t b) {
+        int hint = 0;
+        for (size_t i = b * kBlock; i < std::min(pts.size(), (b + 1) * kBlock); ++i)
+            f(i, index.closest(plane.reflect(pts[i]), hint));
     });
-    return d.empty() ? 0.0 : *std::max_element(d.begin(), d.end());
+}
+
+// Largest distance from the reflected points to the surface (order-independent maximum).
+double max_reflected_distance(const TriangleTree& index, const std::vector<Vec3>& pts,
+                              const SymmetryPlane& plane) {
+    std::vector<double> d2(pts.size());
+    for_reflections(index, pts, plane, [&](size_t i, const TriangleTree::Hit& h) { d2[i] = h.distance2; });
+    return d2.empty() ? 0.0 : std::sqrt(*std::max_element(d2.begin(), d2.end()));
 }
 
 // Point-to-plane ICP on the mirror plane (see the top of the file), on points centred near the
 // origin (the offset step is then in length units). Returns the plane of lowest trimmed mean
 // distance seen; `steps` receives the steps taken. It stops when that mean has not dropped by
 // 0.1 % for three steps: past that the matches only jitter between neighbouring faces.
-SymmetryPlane refine_plane(const TriMesh& mesh, const detail::ClosestPointIndex& index,
+SymmetryPlane refine_plane(const TriMesh& mesh, const TriangleTree& index,
                            const std::vector<Vec3>& pts, double L, int iterations,
                            SymmetryPlane plane, int& steps) {
     const size_t n = pts.size();
@@ -83,14 +92,11 @@ SymmetryPlane refine_plane(const TriMesh& mesh, const detail::ClosestPointIndex&
     int stalled = 0;
     steps = 0;
     for (int it = 0; it <= iterations; ++it) {
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 128), [&](const auto& r) {
-            for (size_t i = r.begin(); i < r.end(); ++i) {
-                x[i] = plane.reflect(pts[i]);
-                const detail::ClosestPointIndex::Hit h = index.closest(x[i]);
-                q[i] = h.point;
-                m[i] = face_normal(mesh, h.face);
-                e[i] = (x[i] - q[i]).norm();
-            }
+        for_reflections(index, pts, plane, [&](size_t i, const TriangleTree::Hit& h) {
+            x[i] = plane.reflect(pts[i]);
+            q[i] = h.point;
+            m[i] = face_normal(mesh, h.face);
+            e[i] = std::sqrt(h.distance2);
         });
         // Trimmed ICP: the closest 80 % of the matches, and any others within 3 medians, drive the
         // step; their mean distance measures progress. (A median alone can be 0 while the plane
@@ -159,7 +165,7 @@ std::vector<Vec3> every_nth(const std::vector<Vec3>& pts, int count) {
 }  // namespace
 
 double reflection_hausdorff(const TriMesh& mesh, const SymmetryPlane& plane, int samples) {
-    const detail::ClosestPointIndex index(mesh);
+    const TriangleTree index(mesh);
     return max_reflected_distance(index, sample_surface(mesh, samples), plane);
 }
 
@@ -191,7 +197,7 @@ SymmetryResult find_symmetry(const TriMesh& mesh, const SymmetryOptions& options
     // Samples centred at the centroid (better conditioned ICP); planes are moved back at the end.
     TriMesh centred = mesh;
     for (Vec3& v : centred.V) v -= c;
-    const detail::ClosestPointIndex index(centred);
+    const TriangleTree index(centred);
     const std::vector<Vec3> pts = sample_surface(centred, options.samples);
     const std::vector<Vec3> quick_pts = every_nth(pts, options.refine_samples);
 
@@ -256,7 +262,7 @@ SymmetryPlane refine_symmetry_plane(const TriMesh& mesh, const SymmetryPlane& st
     const Vec3 c = 0.5 * (box.min + box.max);
     TriMesh centred = mesh;
     for (Vec3& v : centred.V) v -= c;
-    const detail::ClosestPointIndex index(centred);
+    const TriangleTree index(centred);
     const std::vector<Vec3> pts = every_nth(sample_surface(centred, options.samples), options.refine_samples);
     int taken = 0;
     SymmetryPlane plane = refine_plane(centred, index, pts, box.longest_side(), options.refine_iterations,

@@ -1,10 +1,7 @@
-// CGAL for the preprocessing: the AABB tree behind ClosestPointIndex and the SDF segmentation.
+// CGAL for the preprocessing: the SDF segmentation.
 // This is the only translation unit of preprocess/ that includes CGAL (about 20 s to compile).
 #include "papercraft/preprocess/detail/cgal_backend.hpp"
 
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
-#include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/mesh_segmentation.h>
@@ -20,44 +17,11 @@ namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = K::Point_3;
-using Triangle = K::Triangle_3;
-using Primitive = CGAL::AABB_triangle_primitive<K, std::vector<Triangle>::const_iterator>;
-using AabbTree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
 using SurfaceMesh = CGAL::Surface_mesh<Point>;
 
 Point to_point(const Vec3& v) { return Point(v.x(), v.y(), v.z()); }
 
 }  // namespace
-
-struct ClosestPointIndex::Tree {
-    std::vector<Triangle> triangles;
-    std::vector<int> face_of;  // triangle index → mesh face
-    AabbTree tree;
-};
-
-ClosestPointIndex::ClosestPointIndex(const TriMesh& mesh) : tree_(std::make_unique<Tree>()) {
-    for (int f = 0; f < mesh.num_faces(); ++f) {
-        const Face& t = mesh.F[f];
-        Triangle tri(to_point(mesh.V[t[0]]), to_point(mesh.V[t[1]]), to_point(mesh.V[t[2]]));
-        if (tri.is_degenerate()) continue;
-        tree_->triangles.push_back(tri);
-        tree_->face_of.push_back(f);
-    }
-    if (tree_->triangles.empty())
-        throw InvalidInputError("closest points: the mesh has no face of positive area");
-    tree_->tree.insert(tree_->triangles.begin(), tree_->triangles.end());
-    tree_->tree.accelerate_distance_queries();
-}
-
-ClosestPointIndex::~ClosestPointIndex() = default;
-
-ClosestPointIndex::Hit ClosestPointIndex::closest(const Vec3& x) const {
-    const auto [p, it] = tree_->tree.closest_point_and_primitive(to_point(x));
-    Hit hit;
-    hit.point = Vec3(p.x(), p.y(), p.z());
-    hit.face = tree_->face_of[static_cast<size_t>(it - tree_->triangles.begin())];
-    return hit;
-}
 
 SdfSegmentation sdf_segmentation(const TriMesh& mesh, int clusters, double smoothing) {
     SurfaceMesh sm;

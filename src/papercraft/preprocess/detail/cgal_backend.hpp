@@ -1,36 +1,13 @@
 #pragma once
-/// The preprocessing's two uses of CGAL, behind a CGAL-free interface so that CGAL's headers
-/// are compiled in one translation unit only (detail/cgal_backend.cpp): closest points on a
-/// triangle mesh (AABB tree) and the shape-diameter-function segmentation
-/// (Surface_mesh_segmentation).
+/// The preprocessing's use of CGAL, behind a CGAL-free interface so that CGAL's headers are
+/// compiled in one translation unit only (detail/cgal_backend.cpp): the shape-diameter-function
+/// segmentation (Surface_mesh_segmentation).
 
-#include <memory>
 #include <vector>
 
 #include "papercraft/core/mesh.hpp"
 
 namespace papercraft::detail {
-
-/// Closest-point queries on a fixed triangle mesh. The mesh must outlive the index.
-class ClosestPointIndex {
-public:
-    /// Builds the tree over the faces of `mesh` (degenerate faces are skipped).
-    explicit ClosestPointIndex(const TriMesh& mesh);
-    ~ClosestPointIndex();
-    ClosestPointIndex(const ClosestPointIndex&) = delete;
-    ClosestPointIndex& operator=(const ClosestPointIndex&) = delete;
-
-    struct Hit {
-        Vec3 point = Vec3::Zero();  ///< closest point of the surface
-        int face = -1;              ///< face it lies on
-    };
-    /// The closest point of the surface to x. Thread-safe (const).
-    Hit closest(const Vec3& x) const;
-
-private:
-    struct Tree;
-    std::unique_ptr<Tree> tree_;
-};
 
 /// What the SDF segmentation returns.
 struct SdfSegmentation {
