@@ -291,8 +291,12 @@ struct Segmenter::State {
             if (!plane.degenerate) {
                 u.plane = Conic::plane(plane.normal, plane.point);
                 u.plane.fix_gauge(plane.point);
-                // A plane the union folds over (both sides of a thin plate) is no shortcut.
-                u.plane_ok = has_development(u.plane, mesh, union_faces());
+                // A plane the union folds over (both sides of a thin plate) is no shortcut. A
+                // union whose net area along the normal is ≥ 90 % of its area cannot fold by the
+                // 5 % has_development allows (the part facing away is at most (A − net)/2), so
+                // only the others pay for the pass over their faces.
+                u.plane_ok = std::abs(m.vector_area().dot(plane.normal)) >= 0.9 * m.area() ||
+                             has_development(u.plane, mesh, union_faces());
                 u.plane_errors = vertex_errors(mesh, u.plane, union_faces());
             }
         }
