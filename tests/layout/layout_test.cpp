@@ -484,17 +484,24 @@ LayoutInput folded_part(double turn, double squeeze) {
     return in;
 }
 
+// The folded part in one of 40 frames (turn and margin vary with `variant`), laid out and
+// checked; it must get tabs.
+LayoutResult lay_out_folded(int variant, double squeeze) {
+    const LayoutInput in = folded_part(0.37 * variant, squeeze);
+    LayoutOptions o = options(1.0);
+    o.margin_mm = 10.0 + 0.000173 * variant;
+    LayoutResult L = lay_out(in, o);
+    expect_valid(in, L);
+    EXPECT_GT(L.metrics.tab_pieces, 0) << variant;
+    return L;
+}
+
 TEST(Layout, TabOverAFoldFinerThanTheGridIsRefused) {
     // The tab candidates are tested on the 10 nm grid, which sees the fold: no trapezoid over
     // it, in any frame, and no overlap on the page (where the 1 µm grid rounds differently).
     for (int variant = 0; variant < 40; ++variant) {
-        const LayoutInput in = folded_part(0.37 * variant, 1.0);
-        LayoutOptions o = options(1.0);
-        o.margin_mm = 10.0 + 0.000173 * variant;
-        const LayoutResult L = lay_out(in, o);
-        expect_valid(in, L);
+        const LayoutResult L = lay_out_folded(variant, 1.0);
         ASSERT_EQ(L.parts.size(), 1u);
-        EXPECT_GT(L.metrics.tab_pieces, 0) << variant;
         const Vec2 tip = L.parts[0].loops[0][35];
         for (const Tab& t : L.parts[0].tabs) {
             EXPECT_EQ(t.piece, 1) << variant;
@@ -509,13 +516,8 @@ TEST(Layout, TabOverAFoldFinerThanEvenTheFineGridIsTestedAgainWherePrinted) {
     // tab test made again there (check_layout's own) leaves that trapezoid out, counted and said.
     int left_out = 0;
     for (int variant = 0; variant < 40; ++variant) {
-        const LayoutInput in = folded_part(0.37 * variant, 0.01);
-        LayoutOptions o = options(1.0);
-        o.margin_mm = 10.0 + 0.000173 * variant;
-        const LayoutResult L = lay_out(in, o);
-        expect_valid(in, L);
+        const LayoutResult L = lay_out_folded(variant, 0.01);
         ASSERT_EQ(L.parts.size(), 1u);
-        EXPECT_GT(L.metrics.tab_pieces, 0) << variant;
         for (const Tab& t : L.parts[0].tabs) EXPECT_EQ(t.piece, 1) << variant;
         for (const TabIssue& t : L.tab_issues)
             if (t.reason.find("where printed") != std::string::npos) {

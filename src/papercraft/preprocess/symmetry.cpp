@@ -54,7 +54,7 @@ void SymmetryOptions::validate() const {
 
 namespace {
 
-// f(i, hit) for the closest point of the reflection of every pts[i], in parallel over fixed
+// f(i, x, hit) for the reflection x of every pts[i] and its closest point, in parallel over fixed
 // blocks of consecutive points (near each other: the samples go face by face), each query
 // starting from the previous one's closest triangle. The blocks do not depend on the threads,
 // so neither do the hits, ties included.
@@ -64,8 +64,10 @@ void for_reflections(const TriangleTree& index, const std::vector<Vec3>& pts,
     constexpr size_t kBlock = 128;
     tbb::parallel_for(size_t{0}, (pts.size() + kBlock - 1) / kBlock, [&](size_t b) {
         int hint = 0;
-        for (size_t i = b * kBlock; i < std::min(pts.size(), (b + 1) * kBlock); ++i)
-            f(i, index.closest(plane.reflect(pts[i]), hint));
+        for (size_t i = b * kBlock; i < std::min(pts.size(), (b + 1) * kBlock); ++i) {
+            const Vec3 x = plane.reflect(pts[i]);
+            f(i, x, index.closest(x, hint));
+        }
     });
 }
 
@@ -73,7 +75,8 @@ void for_reflections(const TriangleTree& index, const std::vector<Vec3>& pts,
 double max_reflected_distance(const TriangleTree& index, const std::vector<Vec3>& pts,
                               const SymmetryPlane& plane) {
     std::vector<double> d2(pts.size());
-    for_reflections(index, pts, plane, [&](size_t i, const TriangleTree::Hit& h) { d2[i] = h.distance2; });
+    for_reflections(index, pts, plane,
+                    [&](size_t i, const Vec3&, const TriangleTree::Hit& h) { d2[i] = h.distance2; });
     return d2.empty() ? 0.0 : std::sqrt(*std::max_element(d2.begin(), d2.end()));
 }
 
@@ -92,8 +95,8 @@ SymmetryPlane refine_plane(const TriMesh& mesh, const TriangleTree& index,
     int stalled = 0;
     steps = 0;
     for (int it = 0; it <= iterations; ++it) {
-        for_reflections(index, pts, plane, [&](size_t i, const TriangleTree::Hit& h) {
-            x[i] = plane.reflect(pts[i]);
+        for_reflections(index, pts, plane, [&](size_t i, const Vec3& xi, const TriangleTree::Hit& h) {
+            x[i] = xi;
             q[i] = h.point;
             m[i] = face_normal(mesh, h.face);
             e[i] = std::sqrt(h.distance2);
@@ -162,6 +165,30 @@ std::vector<Vec3> every_nth(const std::vector<Vec3>& pts, int count) {
     return out;
 }
 
+// The surface moved so that `c` is at the origin (better conditioned ICP: the offset step is in
+// length units), with its closest-point tree, its samples and the refinement's subset of them.
+// Planes go in with local() and come back with world().
+struct CentredSurface {
+    Vec3 c;
+    TriMesh mesh;
+    TriangleTree index;
+    std::vector<Vec3> pts, quick_pts;
+
+    CentredSurface(const TriMesh& input, const Vec3& centre, const SymmetryOptions& options)
+        : c(centre), mesh(moved(input, centre)), index(mesh),
+          pts(sample_surface(mesh, options.samples)), quick_pts(every_nth(pts, options.refine_samples)) {}
+
+    SymmetryPlane local(const SymmetryPlane& p) const { return {p.normal, p.offset - p.normal.dot(c)}; }
+    SymmetryPlane world(const SymmetryPlane& p) const { return {p.normal, p.offset + p.normal.dot(c)}; }
+
+  private:
+    static TriMesh moved(const TriMesh& input, const Vec3& centre) {
+        TriMesh m = input;
+        for (Vec3& v : m.V) v -= centre;
+        return m;
+    }
+};
+
 }  // namespace
 
 double reflection_hausdorff(const TriMesh& mesh, const SymmetryPlane& plane, int samples) {
@@ -194,12 +221,11 @@ SymmetryResult find_symmetry(const TriMesh& mesh, const SymmetryOptions& options
     const Eigen::SelfAdjointEigenSolver<Mat3> eig(cov);
     result.centroid = c;
 
-    // Samples centred at the centroid (better conditioned ICP); planes are moved back at the end.
-    TriMesh centred = mesh;
-    for (Vec3& v : centred.V) v -= c;
-    const TriangleTree index(centred);
-    const std::vector<Vec3> pts = sample_surface(centred, options.samples);
-    const std::vector<Vec3> quick_pts = every_nth(pts, options.refine_samples);
+    // Samples centred at the centroid; planes are moved back at the end.
+    const CentredSurface cs(mesh, c, options);
+    const TriangleTree& index = cs.index;
+    const std::vector<Vec3>& pts = cs.pts;
+    const std::vector<Vec3>& quick_pts = cs.quick_pts;
 
     // Quick scores (lower bounds) for every candidate; the full measure only where it decides.
     for (int k = 2; k >= 0; --k) {
@@ -207,7 +233,7 @@ SymmetryResult find_symmetry(const TriMesh& mesh, const SymmetryOptions& options
         cand.axis = eig.eigenvectors().col(k).normalized();
         cand.variance = eig.eigenvalues()[k];
         const SymmetryPlane pca{cand.axis, 0.0};
-        SymmetryPlane plane = refine_plane(centred, index, quick_pts, L, options.refine_iterations,
+        SymmetryPlane plane = refine_plane(cs.mesh, index, quick_pts, L, options.refine_iterations,
                                            pca, cand.iterations);
         cand.quick_pca = max_reflected_distance(index, quick_pts, pca) / L;
         cand.quick = max_reflected_distance(index, quick_pts, plane) / L;
@@ -231,8 +257,7 @@ SymmetryResult find_symmetry(const TriMesh& mesh, const SymmetryOptions& options
         if (cand.hausdorff >= 0.0 && (best < 0 || cand.hausdorff < result.candidates[best].hausdorff))
             best = k;
     }
-    for (SymmetryCandidate& cand : result.candidates)
-        cand.plane.offset += cand.plane.normal.dot(c);
+    for (SymmetryCandidate& cand : result.candidates) cand.plane = cs.world(cand.plane);
     const SymmetryCandidate& b = result.candidates[best];
     result.hausdorff = b.hausdorff;
     std::ostringstream msg;
@@ -259,18 +284,13 @@ SymmetryPlane refine_symmetry_plane(const TriMesh& mesh, const SymmetryPlane& st
                                     const SymmetryOptions& options, int* steps) {
     options.validate();
     const BoundingBox box = bounding_box(mesh);
-    const Vec3 c = 0.5 * (box.min + box.max);
-    TriMesh centred = mesh;
-    for (Vec3& v : centred.V) v -= c;
-    const TriangleTree index(centred);
-    const std::vector<Vec3> pts = every_nth(sample_surface(centred, options.samples), options.refine_samples);
+    const CentredSurface cs(mesh, 0.5 * (box.min + box.max), options);
     int taken = 0;
-    SymmetryPlane plane = refine_plane(centred, index, pts, box.longest_side(), options.refine_iterations,
-                                       {start.normal.normalized(), start.offset - start.normal.normalized().dot(c)},
-                                       taken);
+    const SymmetryPlane plane =
+        refine_plane(cs.mesh, cs.index, cs.quick_pts, box.longest_side(), options.refine_iterations,
+                     cs.local({start.normal.normalized(), start.offset}), taken);
     if (steps) *steps = taken;
-    plane.offset += plane.normal.dot(c);
-    return plane;
+    return cs.world(plane);
 }
 
 MirroredMesh mirror_half(const TriMesh& mesh, const SymmetryPlane& plane, double snap) {
