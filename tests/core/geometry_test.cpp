@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 // The crossing sweep (core/geometry) used by unfolding (closed outlines) and seams (open
 // developed curves).
 namespace papercraft {
@@ -31,6 +34,43 @@ TEST(FindCrossing, OpenAndClosedPolylines) {
     ASSERT_TRUE(x);
     EXPECT_EQ(x->line_i, 0);
     EXPECT_EQ(x->line_j, 1);
+}
+
+TEST(SimplifyPolyline, KeepsEveryPointWithinTheTolerance) {
+    // A straight run sampled densely keeps only its ends; a circle of radius 10 sampled every
+    // 0.1 keeps a point wherever the chord's sagitta would pass the tolerance, and every
+    // dropped point stays within it.
+    std::vector<Vec2> straight;
+    for (int k = 0; k <= 40; ++k) straight.emplace_back(0.25 * k, 0.5 * 0.25 * k);
+    const auto s = simplify_polyline(straight, 1e-3, false);
+    ASSERT_EQ(s.size(), 2u);
+    EXPECT_EQ(s.front(), straight.front());
+    EXPECT_EQ(s.back(), straight.back());
+
+    const double r = 10.0, tol = 1e-3;
+    std::vector<Vec2> circle;
+    const int n = 629;  // spacing ≈ 0.1
+    for (int k = 0; k < n; ++k) {
+        const double a = 2.0 * 3.141592653589793 * k / n;
+        circle.emplace_back(r * std::cos(a), r * std::sin(a));
+    }
+    const auto c = simplify_polyline(circle, tol, true);
+    // Chords of sagitta ≤ tol span at most 2·sqrt(2·r·tol) ≈ 0.28: two samples each.
+    EXPECT_LT(c.size(), circle.size() * 6 / 10);
+    EXPECT_GT(c.size(), circle.size() / 3);
+    EXPECT_EQ(c.front(), circle.front());
+    for (const Vec2& p : circle) {
+        double d = 1e9;
+        for (size_t k = 0; k < c.size(); ++k) {
+            const Vec2 a = c[k], b = c[(k + 1) % c.size()];
+            const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+            d = std::min(d, (a + t * (b - a) - p).norm());
+        }
+        EXPECT_LE(d, tol);
+    }
+    // Short lines come back unchanged.
+    EXPECT_EQ(simplify_polyline({{0, 0}, {1, 0}, {1, 1}}, 10.0, true).size(), 3u);
+    EXPECT_EQ(simplify_polyline({{0, 0}, {1, 0}}, 10.0, false).size(), 2u);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -288,6 +289,25 @@ TEST(Pages, LayoutJsonFollowsTheContract) {
         EXPECT_NEAR(len(s["on_b"]), 40.0, 0.002);
     }
     EXPECT_EQ(j["metrics"]["overlaps"], 0);
+}
+
+TEST(Pages, LayoutJsonFileHasOneLinePerPoint) {
+    // The file is the document layout_to_json builds, with every point, box and polyline
+    // on one line: no line holds a lone coordinate, as an indented dump would.
+    const fs::path dir = test::temp_dir("pages-json");
+    const LayoutResult L = lay(test::l_prism_net(0.6), 35.0);
+    write_layout_json(dir / "layout.json", L);
+    const std::string text = read_all(dir / "layout.json");
+    EXPECT_EQ(nlohmann::json::parse(text), layout_to_json(L));
+    std::istringstream lines(text);
+    int n = 0;
+    for (std::string line; std::getline(lines, line); ++n) {
+        const auto first = line.find_first_not_of(' ');
+        ASSERT_NE(first, std::string::npos);
+        EXPECT_FALSE(std::isdigit(static_cast<unsigned char>(line[first])) || line[first] == '-')
+            << "line " << n << ": " << line;
+    }
+    EXPECT_GT(n, 10);
 }
 
 TEST(Pages, FileNames) {

@@ -2,9 +2,9 @@
 
 #include <Eigen/Geometry>  // Vec3::cross is defined there, not in Eigen/Core
 #include <algorithm>
-#include <tuple>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 namespace papercraft {
 
@@ -86,7 +86,8 @@ bool segments_cross(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& 
     return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
 }
 
-std::optional<PolylineCrossing> find_crossing(const std::vector<std::vector<Vec2>>& lines, bool closed) {
+std::optional<PolylineCrossing> find_crossing(const std::vector<std::vector<Vec2>>& lines,
+                                              bool closed) {
     struct Seg {
         Vec2 a, b;
         int line, index, n;
@@ -107,9 +108,10 @@ std::optional<PolylineCrossing> find_crossing(const std::vector<std::vector<Vec2
     for (int i : order) {
         const Seg& s = segs[i];
         const double xmin = std::min(s.a.x(), s.b.x());
-        active.erase(std::remove_if(active.begin(), active.end(),
-                                    [&](int j) { return std::max(segs[j].a.x(), segs[j].b.x()) < xmin; }),
-                     active.end());
+        active.erase(
+            std::remove_if(active.begin(), active.end(),
+                           [&](int j) { return std::max(segs[j].a.x(), segs[j].b.x()) < xmin; }),
+            active.end());
         for (int j : active) {
             const Seg& t = segs[j];
             if (s.line == t.line) {
@@ -126,6 +128,60 @@ std::optional<PolylineCrossing> find_crossing(const std::vector<std::vector<Vec2
         active.push_back(i);
     }
     return std::nullopt;
+}
+
+namespace {
+
+double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
+    const Vec2 ab = b - a;
+    const double len2 = ab.squaredNorm();
+    const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    return (a + t * ab - p).norm();
+}
+
+// Marks in `keep` the points of pts(i..j) Douglas–Peucker keeps, i and j being kept.
+void douglas_peucker(const std::vector<Vec2>& pts, size_t i, size_t j, double tol,
+                     std::vector<char>& keep) {
+    if (j <= i + 1) return;
+    double worst = -1.0;
+    size_t k = i;
+    for (size_t m = i + 1; m < j; ++m) {
+        const double d = segment_distance(pts[m], pts[i], pts[j]);
+        if (d > worst) {
+            worst = d;
+            k = m;
+        }
+    }
+    if (worst > tol) {
+        keep[k] = 1;
+        douglas_peucker(pts, i, k, tol, keep);
+        douglas_peucker(pts, k, j, tol, keep);
+    }
+}
+
+}  // namespace
+
+std::vector<Vec2> simplify_polyline(const std::vector<Vec2>& line, double tolerance, bool closed) {
+    if (line.size() <= (closed ? 3u : 2u)) return line;
+    std::vector<Vec2> chain = line;
+    size_t far = chain.size() - 1;
+    if (closed) {
+        double best = -1.0;
+        for (size_t k = 1; k < line.size(); ++k)
+            if ((line[k] - line[0]).squaredNorm() > best) {
+                best = (line[k] - line[0]).squaredNorm();
+                far = k;
+            }
+        chain.push_back(line[0]);
+    }
+    std::vector<char> keep(chain.size(), 0);
+    keep[0] = keep[far] = keep.back() = 1;
+    douglas_peucker(chain, 0, far, tolerance, keep);
+    douglas_peucker(chain, far, chain.size() - 1, tolerance, keep);
+    std::vector<Vec2> out;
+    for (size_t k = 0; k < line.size(); ++k)
+        if (keep[k]) out.push_back(line[k]);
+    return out;
 }
 
 }  // namespace papercraft

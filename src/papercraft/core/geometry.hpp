@@ -39,6 +39,13 @@ struct PolylineCrossing {
 /// The first crossing a sweep over x finds between edges of the polylines that do not share a
 /// point, if any. `closed`: each line also has the edge from its last point to its first.
 /// O(n log n + pairs of edges overlapping in x).
-std::optional<PolylineCrossing> find_crossing(const std::vector<std::vector<Vec2>>& lines, bool closed);
+std::optional<PolylineCrossing> find_crossing(const std::vector<std::vector<Vec2>>& lines,
+                                              bool closed);
+
+/// Douglas–Peucker: the points of `line` to keep so that every dropped point is within
+/// `tolerance` of the kept chain. An open line keeps both end points. A closed line (last
+/// point joined to the first) of more than 3 points is split at its first point and the point
+/// farthest from it, both kept; one of 3 points or fewer is returned as it is.
+std::vector<Vec2> simplify_polyline(const std::vector<Vec2>& line, double tolerance, bool closed);
 
 }  // namespace papercraft

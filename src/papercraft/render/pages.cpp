@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "papercraft/core/error.hpp"
+#include "papercraft/core/geometry.hpp"
 #include "papercraft/layout/text_metrics.hpp"
 
 namespace papercraft {
@@ -263,16 +264,47 @@ double r3(double v) { return std::round(v * 1000.0) / 1000.0; }
 
 nlohmann::json point(const Vec2& p) { return nlohmann::json::array({r3(p.x()), r3(p.y())}); }
 
-nlohmann::json polyline(const std::vector<Vec2>& pts) {
+// The lines are written with the points Douglas–Peucker keeps within this tolerance, the
+// coordinates' rounding: on the bunny that halves the points (the outlines are sampled every
+// 0.25 mm, straight in places), and nothing moves by more than the rounding already moves it.
+constexpr double kJsonToleranceMm = 0.001;
+
+nlohmann::json polyline(const std::vector<Vec2>& pts, bool closed) {
     nlohmann::json a = nlohmann::json::array();
-    for (const Vec2& p : pts) a.push_back(point(p));
+    for (const Vec2& p : simplify_polyline(pts, kJsonToleranceMm, closed)) a.push_back(point(p));
     return a;
 }
 
-nlohmann::json polylines(const std::vector<std::vector<Vec2>>& loops) {
+nlohmann::json polylines(const std::vector<std::vector<Vec2>>& lines, bool closed) {
     nlohmann::json a = nlohmann::json::array();
-    for (const auto& l : loops) a.push_back(polyline(l));
+    for (const auto& l : lines) a.push_back(polyline(l, closed));
     return a;
+}
+
+bool is_scalar_array(const nlohmann::json& j) {
+    return j.is_array() &&
+           std::all_of(j.begin(), j.end(), [](const auto& e) { return e.is_primitive(); });
+}
+
+// JSON with objects and lists of lines indented one space per level, and every point, box
+// or polyline on one line: as readable as an indented dump, a third of its size.
+void write_json(std::ostream& os, const nlohmann::json& j, int depth) {
+    const bool inline_array =
+        j.is_array() && (is_scalar_array(j) || std::all_of(j.begin(), j.end(), is_scalar_array));
+    if (!j.is_structured() || inline_array || j.empty()) {
+        os << j.dump();
+        return;
+    }
+    const std::string pad(depth + 1, ' ');
+    os << (j.is_object() ? '{' : '[');
+    bool first = true;
+    for (auto it = j.begin(); it != j.end(); ++it) {
+        os << (first ? "\n" : ",\n") << pad;
+        first = false;
+        if (j.is_object()) os << nlohmann::json(it.key()).dump() << ": ";
+        write_json(os, *it, depth + 1);
+    }
+    os << '\n' << std::string(depth, ' ') << (j.is_object() ? '}' : ']');
 }
 
 }  // namespace
@@ -286,7 +318,7 @@ nlohmann::json layout_to_json(const LayoutResult& L) {
         for (const PlacedPart& p : L.parts) {
             if (p.page != s) continue;
             json tabs = json::array(), labels = json::array();
-            for (const Tab& t : p.tabs) tabs.push_back(polyline(t.polygon));
+            for (const Tab& t : p.tabs) tabs.push_back(polyline(t.polygon, true));
             for (const Label& l : p.labels)
                 labels.push_back({{"text", l.text},
                                   {"kind", l.kind == LabelKind::Part   ? "part"
@@ -299,11 +331,11 @@ nlohmann::json layout_to_json(const LayoutResult& L) {
                                   {"size_mm", r3(l.size_mm)}});
             parts.push_back({{"id", p.id},
                              {"rotation_deg", r3(p.rotation * 180.0 / std::numbers::pi)},
-                             {"outline", polylines(p.loops)},
+                             {"outline", polylines(p.loops, true)},
                              {"tabs", tabs},
                              {"labels", labels},
-                             {"cut", polylines(p.cut_contours)},
-                             {"fold", polylines(p.fold_lines)}});
+                             {"cut", polylines(p.cut_contours, true)},
+                             {"fold", polylines(p.fold_lines, false)}});
         }
         json pdf = duplex ? json::array({2 * s + 1, 2 * s + 2}) : json::array({s + 1});
         pages.push_back({{"index", s + 1}, {"pdf_pages", pdf}, {"parts", parts}});
@@ -313,8 +345,8 @@ nlohmann::json layout_to_json(const LayoutResult& L) {
         json parts = e.part_b >= 0 ? json::array({e.part_a, e.part_b}) : json::array({e.part_a});
         seams.push_back({{"id", e.id},
                          {"parts", parts},
-                         {"on_a", polyline(e.on_a)},
-                         {"on_b", polyline(e.on_b)},
+                         {"on_a", polyline(e.on_a, false)},
+                         {"on_b", polyline(e.on_b, false)},
                          {"length_mm", {r3(e.length_mm[0]), r3(e.length_mm[1])}},
                          {"tab_part", e.tab_part}});
     }
@@ -351,7 +383,10 @@ nlohmann::json layout_to_json(const LayoutResult& L) {
 }
 
 void write_layout_json(const std::filesystem::path& path, const LayoutResult& L) {
-    write_file(path, "layout", [&](std::ostream& os) { os << layout_to_json(L).dump(1) << '\n'; });
+    write_file(path, "layout", [&](std::ostream& os) {
+        write_json(os, layout_to_json(L), 0);
+        os << '\n';
+    });
 }
 
 }  // namespace papercraft

@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "papercraft/core/error.hpp"
+#include "papercraft/core/geometry.hpp"
 
 namespace papercraft::layout_detail {
 
@@ -87,24 +88,6 @@ double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
 
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-void douglas_peucker(const Loop& pts, size_t i, size_t j, double tol, std::vector<char>& keep) {
-    if (j <= i + 1) return;
-    double worst = -1.0;
-    size_t k = i;
-    for (size_t m = i + 1; m < j; ++m) {
-        const double d = segment_distance(pts[m], pts[i], pts[j]);
-        if (d > worst) {
-            worst = d;
-            k = m;
-        }
-    }
-    if (worst > tol) {
-        keep[k] = 1;
-        douglas_peucker(pts, i, k, tol, keep);
-        douglas_peucker(pts, k, j, tol, keep);
-    }
-}
-
 }  // namespace
 
 void Box::add(const Vec2& p) {
@@ -171,30 +154,7 @@ Loops offset(const Loops& region, double delta_mm) {
 
 Loops simplify(const Loops& region, double tol) {
     Loops out;
-    for (const Loop& l : region) {
-        if (l.size() <= 3) {
-            out.push_back(l);
-            continue;
-        }
-        // Split the closed loop at its first point and the point farthest from it.
-        size_t far = 0;
-        double best = -1.0;
-        for (size_t k = 1; k < l.size(); ++k)
-            if ((l[k] - l[0]).squaredNorm() > best) {
-                best = (l[k] - l[0]).squaredNorm();
-                far = k;
-            }
-        Loop closed = l;
-        closed.push_back(l[0]);
-        std::vector<char> keep(closed.size(), 0);
-        keep[0] = keep[far] = keep.back() = 1;
-        douglas_peucker(closed, 0, far, tol, keep);
-        douglas_peucker(closed, far, closed.size() - 1, tol, keep);
-        Loop s;
-        for (size_t k = 0; k + 1 < closed.size(); ++k)
-            if (keep[k]) s.push_back(closed[k]);
-        out.push_back(std::move(s));
-    }
+    for (const Loop& l : region) out.push_back(simplify_polyline(l, tol, true));
     return out;
 }
 
@@ -244,8 +204,8 @@ Pole pole_of_inaccessibility(const Loops& region, double precision) {
     std::priority_queue<Cell, std::vector<Cell>, decltype(less)> queue(less);
     // Square cells of the shorter side, or longer for a sliver (at most 4096 along the longer
     // side: a 300 mm outline 1e-9 mm wide would otherwise ask for 3e11 cells).
-    const double size = std::max(std::min(box.width(), box.height()),
-                                 std::max(box.width(), box.height()) / 4096.0);
+    const double size =
+        std::max(std::min(box.width(), box.height()), std::max(box.width(), box.height()) / 4096.0);
     if (!(size > 0.0)) return {Vec2(box.x0, box.y0), 0.0};
     const double h = size / 2.0;
     for (double x = box.x0; x < box.x1; x += size)
