@@ -397,6 +397,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
     report.metrics["seam_max_residual"] = seams.max_residual / L;
     report.metrics["seam_points_off_intersection"] = seams.pulled_back;
     report.metrics["seams_replaced"] = seams.replaced;
+    report.metrics["branch_lenses_removed"] = seams.lenses;
 
     UnfoldResult unfolded =
         unfold(mesh, refined.segmentation, seams.graph, {.progress = options.progress});

@@ -25,8 +25,10 @@
 #include <Eigen/Sparse>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
+#include <optional>
 
 #include "papercraft/core/error.hpp"
 #include "papercraft/core/geometry.hpp"
@@ -221,7 +223,8 @@ std::vector<Vec3> solve_seam_curve(const Conic& a, const Conic& b, const std::ve
                  std::pow(std::max(0.0, (x - anchor[k]).norm() - reach), 2);
         }
         for (int k = bend_begin; k < bend_end; ++k)
-            c += w2 * (position(q, k - 1) - 2.0 * position(q, k) + position(q, k + 1)).squaredNorm();
+            c +=
+                w2 * (position(q, k - 1) - 2.0 * position(q, k) + position(q, k + 1)).squaredNorm();
         return c;
     };
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
@@ -235,7 +238,8 @@ std::vector<Vec3> solve_seam_curve(const Conic& a, const Conic& b, const std::ve
         for (int k = first; k < first + count; ++k) {
             const int u = unknown(k);
             const Vec3 x = position(uv, k);
-            Eigen::Matrix2d H = (kAnchorWeight * kAnchorWeight + damping) * Eigen::Matrix2d::Identity();
+            Eigen::Matrix2d H =
+                (kAnchorWeight * kAnchorWeight + damping) * Eigen::Matrix2d::Identity();
             Eigen::Vector2d grad = kAnchorWeight * kAnchorWeight * uv[k];
             for (const Conic* c : {&a, &b}) {
                 const Eigen::Vector2d j = frame[k].transpose() * c->normal_at(x);
@@ -247,7 +251,9 @@ std::vector<Vec3> solve_seam_curve(const Conic& a, const Conic& b, const std::ve
             if (dist > reach) {
                 const Vec3 dir = away / dist;
                 const Eigen::Matrix<double, 3, 2> J =
-                    (Mat3::Identity() - (reach / dist) * (Mat3::Identity() - dir * dir.transpose())) * frame[k];
+                    (Mat3::Identity() -
+                     (reach / dist) * (Mat3::Identity() - dir * dir.transpose())) *
+                    frame[k];
                 H += J.transpose() * J;
                 grad += J.transpose() * (away - reach * dir);
             }
@@ -268,7 +274,8 @@ std::vector<Vec3> solve_seam_curve(const Conic& a, const Conic& b, const std::ve
                     if (idx[j] < 0) continue;
                     const Eigen::Matrix2d B = w2 * Ji.transpose() * (coef[j] * frame[pt[j]]);
                     for (int r1 = 0; r1 < 2; ++r1)
-                        for (int c1 = 0; c1 < 2; ++c1) t.emplace_back(2 * idx[i] + r1, 2 * idx[j] + c1, B(r1, c1));
+                        for (int c1 = 0; c1 < 2; ++c1)
+                            t.emplace_back(2 * idx[i] + r1, 2 * idx[j] + c1, B(r1, c1));
                 }
             }
         }
@@ -321,7 +328,8 @@ std::vector<Vec3> solve_seam_curve(const Conic& a, const Conic& b, const std::ve
             if (step.norm() < tolerance) break;
         }
         const Vec3 x = spine[k] + frame[k] * q;
-        if (ok && (x - anchor[k]).norm() <= reach && std::abs(a.signed_distance(x)) <= 1e3 * tolerance &&
+        if (ok && (x - anchor[k]).norm() <= reach &&
+            std::abs(a.signed_distance(x)) <= 1e3 * tolerance &&
             std::abs(b.signed_distance(x)) <= 1e3 * tolerance && (q - uv[k]).norm() <= snap)
             out[k] = x;
     }
@@ -333,13 +341,56 @@ std::vector<Vec3> solve_seam_curve(const Conic& a, const Conic& b, const std::ve
 // develop_curve: continuous angles, no jump at the cut).
 std::vector<Vec2> developed(const Conic& conic, const std::vector<Vec3>& pts) {
     const double start = Development(conic).angle_of(pts.front());
-    return Development(conic, {.angle_origin = start - std::numbers::pi}).develop_curve(pts, std::numbers::pi);
+    return Development(conic, {.angle_origin = start - std::numbers::pi})
+        .develop_curve(pts, std::numbers::pi);
 }
 
 // Whether the curve, developed on either surface, crosses itself: it folds back somewhere.
 bool folds(const Conic& a, const Conic& b, const std::vector<Vec3>& pts) {
     return pts.size() >= 4 && (find_crossing({developed(a, pts)}, false).has_value() ||
                                find_crossing({developed(b, pts)}, false).has_value());
+}
+
+// Where the two curves leaving branch point b along one part cross, developed on its surface
+// (both start at b). `in` and `out` are the curves' points from b outwards. The crossing
+// nearest b, as (segment of in, segment of out, the 3D point), if any among their first `reach`.
+struct Crossing {
+    size_t i = 0, j = 0;
+    Vec3 point = Vec3::Zero();
+};
+std::optional<Crossing> crossing_near(const Conic& surface, const std::vector<Vec3>& in,
+                                      const std::vector<Vec3>& out, double reach) {
+    // Half of each curve at most, and only as far from b as `reach`.
+    auto window = [&](const std::vector<Vec3>& c) {
+        size_t n = 1;
+        while (n < (c.size() + 1) / 2 && (c[n] - c[0]).norm() <= reach) ++n;
+        return n + 1 <= c.size() ? n + 1 : c.size();
+    };
+    const size_t ni = window(in), no = window(out);
+    if (ni < 3 || no < 3) return std::nullopt;
+    const Development dev(
+        surface, {.angle_origin = Development(surface).angle_of(in[0]) - std::numbers::pi});
+    const std::vector<Vec2> a =
+        dev.develop_curve({in.begin(), in.begin() + static_cast<long>(ni)}, std::numbers::pi);
+    const std::vector<Vec2> b =
+        dev.develop_curve({out.begin(), out.begin() + static_cast<long>(no)}, std::numbers::pi);
+    std::optional<Crossing> best;
+    double best_rank = std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i + 1 < a.size(); ++i)
+        for (size_t j = (i == 0 ? 1 : 0); j + 1 < b.size(); ++j) {
+            if (static_cast<double>(i + j) >= best_rank) break;
+            if (!segments_cross(a[i], a[i + 1], b[j], b[j + 1])) continue;
+            // The crossing's parameter on each segment.
+            const Vec2 da = a[i + 1] - a[i], db = b[j + 1] - b[j];
+            const double den = cross2(da, db);
+            const double t = cross2(b[j] - a[i], db) / den;
+            const double u = cross2(b[j] - a[i], da) / den;
+            const Vec3 on_in = in[i] + t * (in[i + 1] - in[i]);
+            const Vec3 on_out = out[j] + u * (out[j + 1] - out[j]);
+            best = Crossing{i, j, 0.5 * (on_in + on_out)};
+            best_rank = static_cast<double>(i + j);
+        }
+    return best;
 }
 
 }  // namespace
@@ -386,7 +437,8 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
                 if (visited[f0][i0] || label_of(f0, i0) == p) continue;
                 std::vector<HalfEdge> loop;
                 int f = f0, i = i0;
-                for (size_t guard = 0; guard < 3 * static_cast<size_t>(mesh.num_faces()) + 3; ++guard) {
+                for (size_t guard = 0; guard < 3 * static_cast<size_t>(mesh.num_faces()) + 3;
+                     ++guard) {
                     visited[f][i] = 1;
                     loop.push_back({f, i, mesh.F[f][i], mesh.F[f][(i + 1) % 3], label_of(f, i)});
                     // Rotate around the end vertex inside the part to the next boundary edge.
@@ -467,7 +519,8 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
                     s.end = branch_at(chain.vertices.back());
                 }
                 const int id = static_cast<int>(graph.seams.size());
-                for (int k = begin; k < end; ++k) seam_of_edge[{loop[k % n].from, loop[k % n].to}] = id;
+                for (int k = begin; k < end; ++k)
+                    seam_of_edge[{loop[k % n].from, loop[k % n].to}] = id;
                 graph.seams.push_back(s);
                 chains.push_back(std::move(chain));
                 uses.push_back({id, false});
@@ -492,7 +545,8 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
             if ((x - v).norm() <= reach) break;
         }
         b.position = x;
-        for (const Conic* c : surfaces) b.residual = std::max(b.residual, std::abs(c->signed_distance(x)));
+        for (const Conic* c : surfaces)
+            b.residual = std::max(b.residual, std::abs(c->signed_distance(x)));
     }
 
     // 4. Seam curves.
@@ -525,11 +579,12 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
             // sharply, which would fold the curve). Reach is measured from the mesh boundary.
             const std::vector<Vec3> spine = resample(smoothed(pts, s.closed, 10), h);
             const double bending = std::pow(kBendingLength * L / h, 2);
-            const std::vector<Vec3> first_pass =
-                solve_seam_curve(A, *B, spine, nearest_on(pts, spine), s.closed, reach, bending, tol);
-            const std::vector<Vec3> spine2 = resample_n(smoothed(first_pass, s.closed, 20),
-                                                        static_cast<int>(spine.size()) - 1);
-            pts = solve_seam_curve(A, *B, spine2, nearest_on(pts, spine2), s.closed, reach, bending, tol);
+            const std::vector<Vec3> first_pass = solve_seam_curve(
+                A, *B, spine, nearest_on(pts, spine), s.closed, reach, bending, tol);
+            const std::vector<Vec3> spine2 =
+                resample_n(smoothed(first_pass, s.closed, 20), static_cast<int>(spine.size()) - 1);
+            pts = solve_seam_curve(A, *B, spine2, nearest_on(pts, spine2), s.closed, reach, bending,
+                                   tol);
             // Where the intersection of the two surfaces does not follow the mesh boundary
             // (it turns back, or loops where the boundary does not), the solved curve can
             // fold back on itself; the spine, which follows the boundary, replaces it.
@@ -538,24 +593,121 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
                 s.replaced = true;
                 ++result.replaced;
             }
-            for (size_t k = first; k + 1 < pts.size(); ++k)
-                if (std::max(std::abs(A.signed_distance(pts[k])), std::abs(B->signed_distance(pts[k]))) >
-                    1e3 * tol)
-                    ++s.pulled_back;
         }
         const size_t m = pts.size();
         if (s.closed) pts[m - 1] = pts[0];
         s.points = std::move(pts);
-        s.length = polyline_length(s.points);
-        for (const Vec3& x : s.points) {
-            s.residual_a = std::max(s.residual_a, std::abs(A.signed_distance(x)));
-            if (B) s.residual_b = std::max(s.residual_b, std::abs(B->signed_distance(x)));
-        }
-        result.max_residual = std::max({result.max_residual, s.residual_a, s.residual_b});
-        result.pulled_back += s.pulled_back;
         if ((si & 63) == 0)
             report_progress(options.progress, "seams",
                             0.2 + 0.8 * static_cast<double>(si) / graph.seams.size());
+    }
+
+    // 5. Lenses at branch points. Where two seams leaving a branch point along one part cross
+    // just beside it (their surfaces meet at a second triple point there), that part's outline
+    // loops back over itself and the two neighbours' edges are longer than the part's by the
+    // loop. The branch point moves to the crossing: both seams end there, and the third seam
+    // of the junction, between the two neighbours, is extended to it along their intersection.
+    std::vector<char> moved(graph.branches.size(), 0);
+    auto outward = [](const std::vector<Vec3>& pts, bool forward) {
+        return forward ? pts : std::vector<Vec3>(pts.rbegin(), pts.rend());
+    };
+    for (int p = 0; p < np; ++p) {
+        for (const std::vector<SeamUse>& loop : graph.outlines[p].loops) {
+            for (size_t k = 0; k < loop.size() && loop.size() >= 2; ++k) {
+                const SeamUse u_in = loop[k], u_out = loop[(k + 1) % loop.size()];
+                Seam& s_in = graph.seams[u_in.seam];
+                Seam& s_out = graph.seams[u_out.seam];
+                const int b = u_in.reversed ? s_in.start : s_in.end;
+                if (u_in.seam == u_out.seam || b < 0 || moved[b] || s_in.start == s_in.end ||
+                    s_out.start == s_out.end)
+                    continue;
+                BranchPoint& branch = graph.branches[b];
+                const int q = s_in.part_a == p ? s_in.part_b : s_in.part_a;
+                const int r = s_out.part_a == p ? s_out.part_b : s_out.part_a;
+                // Three parts and no border.
+                if (q < 0 || r < 0 || q == r || vertex_parts[branch.mesh_vertex].size() != 3)
+                    continue;
+                int third = -1, thirds = 0;
+                for (size_t t = 0; t < graph.seams.size(); ++t) {
+                    const Seam& c = graph.seams[t];
+                    if (std::minmax(c.part_a, c.part_b) == std::minmax(q, r) &&
+                        (c.start == b || c.end == b)) {
+                        third = static_cast<int>(t);
+                        thirds += c.start == c.end ? 2 : 1;
+                    }
+                }
+                if (thirds != 1) continue;
+                // From b outwards: the loop ends u_in at b and starts u_out there.
+                const bool in_forward = u_in.reversed, out_forward = !u_out.reversed;
+                const std::vector<Vec3> in = outward(s_in.points, in_forward);
+                const std::vector<Vec3> out = outward(s_out.points, out_forward);
+                const double reach =
+                    kSeamReach * std::max({seg.parts[p].max_error, seg.parts[q].max_error,
+                                           seg.parts[r].max_error, h});
+                const std::optional<Crossing> x = crossing_near(seg.parts[p].conic, in, out, reach);
+                // Only a second triple point: the crossing on all three surfaces, within a
+                // quarter of the point spacing (two curves that cross off their surfaces, where
+                // these miss each other, say nothing of where the junction is).
+                auto off = [&](int part) {
+                    return std::abs(seg.parts[part].conic.signed_distance(x->point));
+                };
+                if (!x || std::max({off(p), off(q), off(r)}) > 0.25 * h) continue;
+                // The two seams from the crossing on; the pieces cut off, from b to it.
+                std::vector<Vec3> cut_in(in.begin(), in.begin() + static_cast<long>(x->i) + 1);
+                std::vector<Vec3> cut_out(out.begin(), out.begin() + static_cast<long>(x->j) + 1);
+                cut_in.push_back(x->point);
+                cut_out.push_back(x->point);
+                std::vector<Vec3> kept_in{x->point}, kept_out{x->point};
+                kept_in.insert(kept_in.end(), in.begin() + static_cast<long>(x->i) + 1, in.end());
+                kept_out.insert(kept_out.end(), out.begin() + static_cast<long>(x->j) + 1,
+                                out.end());
+                s_in.points = outward(kept_in, in_forward);
+                s_out.points = outward(kept_out, out_forward);
+                // The third seam runs on from the crossing to b along the neighbours'
+                // intersection, started between the two cut-off pieces.
+                const int segments = std::max(
+                    2, static_cast<int>(std::ceil(
+                           std::max(polyline_length(cut_in), polyline_length(cut_out)) / h)));
+                const std::vector<Vec3> a = resample_n(cut_in, segments),
+                                        c = resample_n(cut_out, segments);
+                std::vector<Vec3> spine(a.size());
+                for (size_t t = 0; t < a.size(); ++t) spine[t] = 0.5 * (a[t] + c[t]);
+                const std::vector<Vec3> ext = solve_seam_curve(
+                    seg.parts[q].conic, seg.parts[r].conic, spine, spine, false, reach,
+                    std::pow(kBendingLength * L / h, 2), tol);  // from b to the crossing
+                Seam& s3 = graph.seams[third];
+                std::vector<Vec3> joined(ext.rbegin(), ext.rend());  // from the crossing to b
+                const std::vector<Vec3> rest = outward(s3.points, s3.start == b);
+                joined.insert(joined.end(), rest.begin() + 1, rest.end());
+                s3.points = outward(joined, s3.start == b);
+                branch.position = x->point;
+                branch.residual = 0.0;
+                for (int part : branch.parts)
+                    branch.residual = std::max(
+                        branch.residual, std::abs(seg.parts[part].conic.signed_distance(x->point)));
+                moved[b] = 1;
+                ++result.lenses;
+            }
+        }
+    }
+
+    // 6. What each seam's points are: length, distance from its surfaces.
+    for (Seam& s : graph.seams) {
+        const Conic& A = seg.parts[s.part_a].conic;
+        const Conic* B = s.part_b >= 0 ? &seg.parts[s.part_b].conic : nullptr;
+        s.length = polyline_length(s.points);
+        for (size_t k = 0; k < s.points.size(); ++k) {
+            const double ra = std::abs(A.signed_distance(s.points[k]));
+            const double rb = B ? std::abs(B->signed_distance(s.points[k])) : 0.0;
+            s.residual_a = std::max(s.residual_a, ra);
+            s.residual_b = std::max(s.residual_b, rb);
+            // Interior points off the exact intersection (the ends are branch points).
+            const bool interior =
+                s.closed ? k + 1 < s.points.size() : k > 0 && k + 1 < s.points.size();
+            if (B && interior && std::max(ra, rb) > 1e3 * tol) ++s.pulled_back;
+        }
+        result.max_residual = std::max({result.max_residual, s.residual_a, s.residual_b});
+        result.pulled_back += s.pulled_back;
     }
 
     // Outer loop first: the longest.
@@ -575,7 +727,8 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
 }
 
 std::string check_seam_graph(const SeamGraph& graph, int num_parts) {
-    if (static_cast<int>(graph.outlines.size()) != num_parts) return "one outline per part expected";
+    if (static_cast<int>(graph.outlines.size()) != num_parts)
+        return "one outline per part expected";
     std::vector<int> uses_a(graph.seams.size(), 0), uses_b(graph.seams.size(), 0);
     for (int p = 0; p < num_parts; ++p) {
         const PartOutline& o = graph.outlines[p];
@@ -584,9 +737,12 @@ std::string check_seam_graph(const SeamGraph& graph, int num_parts) {
             const auto& loop = o.loops[l];
             for (size_t k = 0; k < loop.size(); ++k) {
                 const Seam& s = graph.seams[loop[k].seam];
-                if (s.part_a == p && !loop[k].reversed) ++uses_a[loop[k].seam];
-                else if (s.part_b == p && loop[k].reversed) ++uses_b[loop[k].seam];
-                else return "part " + std::to_string(p) + " uses a seam that is not its own";
+                if (s.part_a == p && !loop[k].reversed)
+                    ++uses_a[loop[k].seam];
+                else if (s.part_b == p && loop[k].reversed)
+                    ++uses_b[loop[k].seam];
+                else
+                    return "part " + std::to_string(p) + " uses a seam that is not its own";
                 const Seam& next = graph.seams[loop[(k + 1) % loop.size()].seam];
                 const Vec3 end = loop[k].reversed ? s.points.front() : s.points.back();
                 const bool next_rev = loop[(k + 1) % loop.size()].reversed;

@@ -41,10 +41,11 @@ struct Seam {
     int start = -1;
     int end = -1;
     bool closed = false;
-    double length = 0.0;        ///< absolute
-    double residual_a = 0.0;    ///< largest |s_a| over its points, absolute
-    double residual_b = 0.0;    ///< largest |s_b| over its points (0 for a border seam)
-    int pulled_back = 0;        ///< points off the exact intersection (the surfaces miss each other there)
+    double length = 0.0;      ///< absolute
+    double residual_a = 0.0;  ///< largest |s_a| over its points, absolute
+    double residual_b = 0.0;  ///< largest |s_b| over its points (0 for a border seam)
+    int pulled_back =
+        0;  ///< points off the exact intersection (the surfaces miss each other there)
     /// The curve solved onto both surfaces folded back on itself (their intersection does not
     /// follow the mesh boundary here); the smoothed mesh boundary was taken instead.
     bool replaced = false;
@@ -74,9 +75,13 @@ struct SeamGraph {
 
 struct SeamResult {
     SeamGraph graph;
-    double max_residual = 0.0;  ///< largest distance of a seam point from either of its surfaces, absolute
-    int pulled_back = 0;        ///< seam points off the exact intersection
-    int replaced = 0;           ///< seams whose solved curve folded (Seam::replaced)
+    double max_residual =
+        0.0;  ///< largest distance of a seam point from either of its surfaces, absolute
+    int pulled_back = 0;  ///< seam points off the exact intersection
+    int replaced = 0;     ///< seams whose solved curve folded (Seam::replaced)
+    /// Branch points moved to where two of their seams cross just beside them (the seams'
+    /// surfaces meet at a second triple point there); the junction's third seam is extended.
+    int lenses = 0;
     double seconds = 0.0;
 };
 
