@@ -340,7 +340,6 @@ RefineResult refine_with(const TriMesh& mesh, const MeshTopology& topology,
         }
         for (auto [b, e] : pair_ranges) {
             const int i = boundary[b].i, k = boundary[b].k;
-            const Conic ci = params[i].conic(), ck = params[k].conic();
             const size_t count = e - b;
             const size_t want = static_cast<size_t>(options.max_vertices_per_boundary);
             const double stride = count > want ? static_cast<double>(count) / want : 1.0;

@@ -21,12 +21,15 @@
 //    and, where the intersection runs far from the chain, fold the curve back on itself.)
 #include "papercraft/seams/seams.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <numbers>
 #include <optional>
 
@@ -549,8 +552,11 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
             b.residual = std::max(b.residual, std::abs(c->signed_distance(x)));
     }
 
-    // 4. Seam curves.
-    for (size_t si = 0; si < graph.seams.size(); ++si) {
+    // 4. Seam curves, each on its own (in parallel; each seam's curve is the same for any
+    // number of threads).
+    std::mutex progress_lock;
+    size_t solved = 0;
+    tbb::parallel_for(size_t{0}, graph.seams.size(), [&](size_t si) {
         Seam& s = graph.seams[si];
         const Conic& A = seg.parts[s.part_a].conic;
         const Conic* B = s.part_b >= 0 ? &seg.parts[s.part_b].conic : nullptr;
@@ -591,16 +597,17 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
             if (folds(A, *B, pts) && !folds(A, *B, spine)) {
                 pts = spine;
                 s.replaced = true;
-                ++result.replaced;
             }
         }
         const size_t m = pts.size();
         if (s.closed) pts[m - 1] = pts[0];
         s.points = std::move(pts);
-        if ((si & 63) == 0)
+        const std::lock_guard<std::mutex> hold(progress_lock);
+        if ((++solved & 63) == 0)
             report_progress(options.progress, "seams",
-                            0.2 + 0.8 * static_cast<double>(si) / graph.seams.size());
-    }
+                            0.2 + 0.7 * static_cast<double>(solved) / graph.seams.size());
+    });
+    for (const Seam& s : graph.seams) result.replaced += s.replaced ? 1 : 0;
 
     // 5. Lenses at branch points. Where two seams leaving a branch point along one part cross
     // just beside it (their surfaces meet at a second triple point there), that part's outline

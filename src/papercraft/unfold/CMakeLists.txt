@@ -1,4 +1,4 @@
 papercraft_add_library(unfold
   SOURCES unfold.cpp triangulate.cpp mirror.cpp
   DEPS papercraft::core papercraft::surface papercraft::segment papercraft::seams
-  PRIVATE_DEPS CGAL::CGAL)
+  PRIVATE_DEPS CGAL::CGAL TBB::tbb)

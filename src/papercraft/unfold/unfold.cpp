@@ -15,12 +15,15 @@
 // the 3D paper model, so model and print come from one polygon.
 #include "papercraft/unfold/unfold.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
-#include <optional>
+#include <mutex>
 #include <numbers>
+#include <optional>
 
 #include "papercraft/core/error.hpp"
 #include "papercraft/core/geometry.hpp"
@@ -33,7 +36,8 @@ namespace papercraft {
 void UnfoldOptions::validate() const {
     if (!(max_edge_change > 0.0 && max_edge_change <= 0.1))
         throw InvalidOptionError("max_edge_change must be in (0, 0.1]");
-    if (!(max_edge > 0.0 && max_edge <= 1.0)) throw InvalidOptionError("max_edge must be in (0, 1]");
+    if (!(max_edge > 0.0 && max_edge <= 1.0))
+        throw InvalidOptionError("max_edge must be in (0, 1]");
     if (!(min_edge > 0.0 && min_edge <= max_edge))
         throw InvalidOptionError("min_edge must be in (0, max_edge]");
 }
@@ -63,7 +67,8 @@ struct Piece3 {
 double largest_gap_middle(std::vector<double> angles) {
     if (angles.empty()) return 0.0;
     std::sort(angles.begin(), angles.end());
-    double best_gap = angles.front() + kTwoPi - angles.back(), best_mid = angles.back() + 0.5 * best_gap;
+    double best_gap = angles.front() + kTwoPi - angles.back(),
+           best_mid = angles.back() + 0.5 * best_gap;
     for (size_t i = 1; i < angles.size(); ++i) {
         const double gap = angles[i] - angles[i - 1];
         if (gap > best_gap) best_gap = gap, best_mid = angles[i - 1] + 0.5 * gap;
@@ -235,7 +240,8 @@ int remove_local_crossings(FlatPart& fp) {
         for (size_t pc = 0; pc < fp.pieces.size(); ++pc) {
             const FlatSeamPiece& piece = fp.pieces[pc];
             if (piece.loop != c->line_i) continue;
-            for (int k = 0; k + 1 < piece.count; ++k) owner[(piece.begin + k) % n] = static_cast<int>(pc);
+            for (int k = 0; k + 1 < piece.count; ++k)
+                owner[(piece.begin + k) % n] = static_cast<int>(pc);
         }
         std::vector<char> drop(n, 0);
         for (int k = 0; k < count; ++k) drop[(first + k) % n] = 1;
@@ -281,8 +287,8 @@ int remove_local_crossings(FlatPart& fp) {
         for (const FlatSeamPiece& piece : pieces)
             if (piece.loop == c->line_i)
                 tiles &= own[piece.begin] == own[(piece.begin + piece.count - 2) % m] &&
-                         (piece.count - 1 == m || own[(piece.begin + piece.count - 1) % m] !=
-                                                      own[piece.begin]);
+                         (piece.count - 1 == m ||
+                          own[(piece.begin + piece.count - 1) % m] != own[piece.begin]);
         if (!tiles) break;
         fp.pieces = std::move(pieces);
         loop = std::move(pts);
@@ -295,6 +301,276 @@ bool polygons_self_intersect(const std::vector<std::vector<Vec2>>& loops) {
     return find_crossing(loops, true).has_value();
 }
 
+namespace {
+
+// One part developed, with its piece of the paper model (vertex indices from 0) and what it
+// adds to the result's counts and seam lengths.
+struct PartUnfolding {
+    struct SeamLength {
+        int seam, side;
+        double length;
+    };
+    FlatPart flat;
+    PaperModel model;
+    std::vector<SeamLength> seam_lengths;  // in the order they are added up
+    int ring_cuts = 0, empty_parts = 0, overlapping_parts = 0, local_crossings_removed = 0;
+};
+
+PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const SeamGraph& graph,
+                          const UnfoldOptions& options, double L, int p) {
+    PartUnfolding out;
+    const Part& part = seg.parts[p];
+    FlatPart fp;
+    fp.part = p;
+    fp.kind = part.kind;
+    // Printed side out: mirror when N points into the model.
+    double agree = 0.0;
+    for (int f : part.faces)
+        agree += face_area(mesh, f) *
+                 part.conic.normal_at(face_centroid(mesh, f)).dot(face_normal(mesh, f));
+    const bool mirror = agree < 0.0;
+
+    std::vector<std::vector<Piece3>> loops3;
+    for (const auto& loop : graph.outlines[p].loops) loops3.push_back(loop_pieces(graph, loop));
+
+    Development probe(part.conic);
+    std::vector<int> windings;
+    for (const auto& l : loops3)
+        windings.push_back(part.kind == SurfaceKind::Plane ? 0 : winding(probe, pieces_points(l)));
+    std::vector<int> winding_loops, other_loops;
+    for (size_t l = 0; l < loops3.size(); ++l)
+        (windings[l] != 0 ? winding_loops : other_loops).push_back(static_cast<int>(l));
+
+    double phi0 = 0.0;
+    if (part.kind != SurfaceKind::Plane && winding_loops.empty()) {
+        std::vector<double> angles;
+        for (const auto& l : loops3)
+            for (const Vec3& x : pieces_points(l)) angles.push_back(probe.angle_of(x));
+        phi0 = largest_gap_middle(angles);
+    } else if (part.kind != SurfaceKind::Plane) {
+        // A ring is cut along the generator that each winding loop crosses once and no other
+        // loop crosses: a wavy loop may cross some generators several times, and a cut
+        // through a hole would split it.
+        std::vector<std::vector<double>> loop_angles;
+        for (const auto& l : loops3) {
+            loop_angles.emplace_back();
+            for (const Vec3& x : pieces_points(l)) loop_angles.back().push_back(probe.angle_of(x));
+        }
+        double best = std::numeric_limits<double>::infinity();
+        constexpr int kCandidates = 180;
+        for (int c = 0; c < kCandidates; ++c) {
+            const double cand = -std::numbers::pi + kTwoPi * (c + 0.5) / kCandidates;
+            double cost = 0.0;
+            for (size_t l = 0; l < loop_angles.size(); ++l) {
+                const int n = crossings(loop_angles[l], cand);
+                cost += windings[l] != 0 ? std::abs(n - 1) : 10.0 * n;
+            }
+            if (cost < best) best = cost, phi0 = cand;
+        }
+    }
+    const Development dev(part.conic, {.angle_origin = phi0, .mirror = mirror});
+
+    // A single loop winding round a cone closes it only if the part reaches the apex (a
+    // cone's cap); a band whose other boundary was lost must not be joined to a far apex.
+    bool reaches_apex = false;
+    if (const std::optional<Vec3> apex = part.conic.apex(); apex && winding_loops.size() == 1) {
+        double nearest = std::numeric_limits<double>::infinity();
+        for (int f : part.faces)
+            for (int v : mesh.F[f]) nearest = std::min(nearest, (mesh.V[v] - *apex).norm());
+        reaches_apex = nearest <= std::max(2.0 * part.max_error, 0.02 * L);
+    }
+    const bool ring =
+        !winding_loops.empty() &&
+        ((winding_loops.size() == 2 && windings[winding_loops[0]] == -windings[winding_loops[1]]) ||
+         (winding_loops.size() == 1 && dev.apex_2d().has_value() && reaches_apex));
+    // A curved part wound round its axis that is not a ring (a tube closed at one end, far
+    // from any apex) has no development without a cut inside it: flagged, so that its own
+    // faces stand in for it in the 3D model.
+    if (!ring && !winding_loops.empty()) fp.overlaps = true;
+    if (ring) {
+        fp.ring_cut = true;
+        ++out.ring_cuts;
+        // The loop whose angle increases runs ψ from 0 to 2π; the other from 2π back to 0.
+        int first_cut = -1;
+        std::vector<int> order = winding_loops;
+        std::sort(order.begin(), order.end(),
+                  [&](int a, int b) { return windings[a] > windings[b]; });
+        bool ok = true;
+        std::vector<std::vector<Piece2>> flat;
+        for (int l : order) {
+            std::vector<Piece3> pieces = loops3[l];
+            ok &= start_at_cut(dev, pieces);
+            flat.push_back(develop_pieces(dev, pieces, windings[l] > 0 ? 0.0 : kTwoPi));
+        }
+        if (ok) {
+            auto cut_piece = [&](const Vec2& a, const Vec2& b) {
+                Piece2 c;
+                c.points = {a, b};
+                return c;
+            };
+            std::vector<Piece2> all;
+            const Vec2 a_start = flat[0].front().points.front();
+            const Vec2 a_end = flat[0].back().points.back();
+            all.insert(all.end(), flat[0].begin(), flat[0].end());
+            if (flat.size() == 2) {
+                const Vec2 b_start = flat[1].front().points.front();
+                const Vec2 b_end = flat[1].back().points.back();
+                all.push_back(cut_piece(a_end, b_start));
+                first_cut = static_cast<int>(all.size()) - 1;
+                all.insert(all.end(), flat[1].begin(), flat[1].end());
+                all.push_back(cut_piece(b_end, a_start));
+            } else {
+                const Vec2 apex = *dev.apex_2d();
+                all.push_back(cut_piece(a_end, apex));
+                first_cut = static_cast<int>(all.size()) - 1;
+                all.push_back(cut_piece(apex, a_start));
+            }
+            const size_t before = fp.pieces.size();
+            append_loop(fp, all);
+            // Pair the two cut copies.
+            const int c1 = static_cast<int>(before) + first_cut;
+            const int c2 = static_cast<int>(fp.pieces.size()) - 1;
+            fp.pieces[c1].cut_twin = c2;
+            fp.pieces[c2].cut_twin = c1;
+            for (int l : other_loops) {
+                std::vector<Piece2> pieces = develop_pieces(
+                    dev, loops3[l],
+                    std::fmod(dev.angle_of(loops3[l].front().points.front()) - phi0 + 2 * kTwoPi,
+                              kTwoPi));
+                append_loop(fp, pieces);
+            }
+        } else {
+            fp.ring_cut = false;
+            fp.overlaps = true;  // could not cut: flagged, developed as is below
+        }
+    }
+    if (!fp.ring_cut) {
+        fp.loops.clear();
+        fp.pieces.clear();
+        for (const auto& l : loops3) {
+            const double psi0 =
+                std::fmod(dev.angle_of(l.front().points.front()) - phi0 + 2 * kTwoPi, kTwoPi);
+            double span = 0.0;
+            append_loop(fp, develop_pieces(dev, l, psi0, &span));
+            // A loop that goes more than a turn round the axis (and back: it does not wind)
+            // covers part of the surface twice; on a cone its development is a simple
+            // spiral, but it cannot be rolled back (roll() reads angles within one turn).
+            if (part.kind != SurfaceKind::Plane && span > kTwoPi) fp.overlaps = true;
+        }
+    }
+
+    if (fp.loops.empty()) {
+        ++out.empty_parts;
+        out.flat = std::move(fp);
+        return out;
+    }
+    // Outer loop first and counter-clockwise; holes clockwise.
+    if (!fp.loops.empty()) {
+        size_t outer = 0;
+        for (size_t l = 1; l < fp.loops.size(); ++l)
+            if (std::abs(signed_area(fp.loops[l])) > std::abs(signed_area(fp.loops[outer])))
+                outer = l;
+        if (outer != 0) {
+            std::swap(fp.loops[0], fp.loops[outer]);
+            for (FlatSeamPiece& piece : fp.pieces)
+                if (piece.loop == 0)
+                    piece.loop = static_cast<int>(outer);
+                else if (piece.loop == static_cast<int>(outer))
+                    piece.loop = 0;
+        }
+        fp.area = signed_area(fp.loops[0]);
+        for (size_t l = 1; l < fp.loops.size(); ++l) fp.area += signed_area(fp.loops[l]);
+    }
+    if (!fp.overlaps) {
+        out.local_crossings_removed += remove_local_crossings(fp);
+        fp.overlaps = polygons_self_intersect(fp.loops);
+    }
+    const bool counted_overlap = fp.overlaps;
+    if (counted_overlap) ++out.overlapping_parts;
+
+    // Seam lengths on this part.
+    for (const FlatSeamPiece& piece : fp.pieces) {
+        if (piece.seam < 0) continue;
+        const std::vector<Vec2>& loop = fp.loops[piece.loop];
+        double len = 0.0;
+        for (int k = 0; k + 1 < piece.count; ++k)
+            len +=
+                (loop[(piece.begin + k + 1) % loop.size()] - loop[(piece.begin + k) % loop.size()])
+                    .norm();
+        const Seam& s = graph.seams[piece.seam];
+        out.seam_lengths.push_back({piece.seam, s.part_a == p && !piece.reversed ? 0 : 1, len});
+    }
+
+    // Paper model: triangulate and roll back.
+    auto change = [&](const Vec2& a, const Vec2& b) {
+        const double flat = (a - b).norm();
+        return flat > 0.0 ? std::abs((dev.roll(a) - dev.roll(b)).norm() / flat - 1.0) : 0.0;
+    };
+    // Size bound from the curvature: a flat edge of length l rolled onto a circle of radius
+    // R keeps its length within l²/(24 R²), so l ≤ R·k, k = sqrt(24·max_edge_change). A
+    // cylinder's R is its radius. A cone's R = ρ·tan α grows with the flat distance ρ from
+    // the apex: the triangulation grades the spacing k·ρ·tan α around the apex.
+    const double k = std::sqrt(24.0 * options.max_edge_change);
+    double edge = options.max_edge * L;
+    std::optional<ApexGrading> grading;
+    if (part.kind == SurfaceKind::Cylinder)
+        edge = std::clamp(part.conic.radius() * k, options.min_edge * L, edge);
+    if (part.kind == SurfaceKind::Cone && dev.apex_2d())
+        grading = ApexGrading{.apex = *dev.apex_2d(),
+                              .per_radius = k * std::tan(part.conic.half_angle()),
+                              .min_radius = options.min_edge * L};
+    // An outline known to cross itself is not handed to the triangulation (CGAL's mesher is
+    // not safe on crossing or touching constraints).
+    const FlatTriangulation tri =
+        fp.overlaps ? FlatTriangulation{.vertices = {}, .triangles = {}, .crossing = true}
+                    : triangulate_outline(fp.loops, edge, grading);
+    const int base = out.model.mesh.num_vertices();
+    if (tri.crossing || tri.triangles.empty()) {
+        // No flat triangulation: the part's own faces, projected onto its surface, stand in
+        // for it in the 3D model so the distance measure still sees the part.
+        if (!counted_overlap) ++out.overlapping_parts;
+        fp.overlaps = true;
+        std::map<int, int> local;
+        for (int f : part.faces)
+            for (int v : mesh.F[f])
+                if (local.emplace(v, base + static_cast<int>(local.size())).second) {
+                    out.model.mesh.V.push_back(part.conic.project(mesh.V[v]));
+                    out.model.flat_vertices.push_back(dev.develop(mesh.V[v]));
+                }
+        for (int f : part.faces) {
+            const Face& t = mesh.F[f];
+            out.model.mesh.F.push_back({local[t[0]], local[t[1]], local[t[2]]});
+            out.model.face_part.push_back(p);
+        }
+        out.flat = std::move(fp);
+        return out;
+    }
+    for (const Vec2& v : tri.vertices) {
+        out.model.mesh.V.push_back(dev.roll(v));
+        out.model.flat_vertices.push_back(v);
+    }
+    for (const auto& t : tri.triangles) {
+        out.model.mesh.F.push_back({base + t[0], base + t[1], base + t[2]});
+        out.model.face_part.push_back(p);
+        for (int i = 0; i < 3; ++i) {
+            const Vec2& a = tri.vertices[t[i]];
+            const Vec2& b = tri.vertices[t[(i + 1) % 3]];
+            const double ch = change(a, b);
+            out.model.max_edge_change = std::max(out.model.max_edge_change, ch);
+            const bool at_apex =
+                grading && std::min((a - grading->apex).norm(), (b - grading->apex).norm()) <
+                               2.0 * grading->min_radius;
+            if (!at_apex)
+                out.model.max_edge_change_off_apex =
+                    std::max(out.model.max_edge_change_off_apex, ch);
+        }
+    }
+    out.flat = std::move(fp);
+    return out;
+}
+
+}  // namespace
+
 UnfoldResult unfold(const TriMesh& mesh, const Segmentation& seg, const SeamGraph& graph,
                     const UnfoldOptions& options) {
     options.validate();
@@ -304,252 +580,43 @@ UnfoldResult unfold(const TriMesh& mesh, const Segmentation& seg, const SeamGrap
     const double L = std::max(bounding_box(mesh).longest_side(), 1e-300);
     result.seam_lengths.assign(graph.seams.size(), {0.0, 0.0});
 
-    for (int p = 0; p < np; ++p) {
-        const Part& part = seg.parts[p];
-        FlatPart fp;
-        fp.part = p;
-        fp.kind = part.kind;
-        // Printed side out: mirror when N points into the model.
-        double agree = 0.0;
-        for (int f : part.faces)
-            agree += face_area(mesh, f) *
-                     part.conic.normal_at(face_centroid(mesh, f)).dot(face_normal(mesh, f));
-        const bool mirror = agree < 0.0;
-
-        std::vector<std::vector<Piece3>> loops3;
-        for (const auto& loop : graph.outlines[p].loops) loops3.push_back(loop_pieces(graph, loop));
-
-        Development probe(part.conic);
-        std::vector<int> windings;
-        for (const auto& l : loops3)
-            windings.push_back(part.kind == SurfaceKind::Plane ? 0 : winding(probe, pieces_points(l)));
-        std::vector<int> winding_loops, other_loops;
-        for (size_t l = 0; l < loops3.size(); ++l)
-            (windings[l] != 0 ? winding_loops : other_loops).push_back(static_cast<int>(l));
-
-        double phi0 = 0.0;
-        if (part.kind != SurfaceKind::Plane && winding_loops.empty()) {
-            std::vector<double> angles;
-            for (const auto& l : loops3)
-                for (const Vec3& x : pieces_points(l)) angles.push_back(probe.angle_of(x));
-            phi0 = largest_gap_middle(angles);
-        } else if (part.kind != SurfaceKind::Plane) {
-            // A ring is cut along the generator that each winding loop crosses once and no other
-            // loop crosses: a wavy loop may cross some generators several times, and a cut
-            // through a hole would split it.
-            std::vector<std::vector<double>> loop_angles;
-            for (const auto& l : loops3) {
-                loop_angles.emplace_back();
-                for (const Vec3& x : pieces_points(l)) loop_angles.back().push_back(probe.angle_of(x));
-            }
-            double best = std::numeric_limits<double>::infinity();
-            constexpr int kCandidates = 180;
-            for (int c = 0; c < kCandidates; ++c) {
-                const double cand = -std::numbers::pi + kTwoPi * (c + 0.5) / kCandidates;
-                double cost = 0.0;
-                for (size_t l = 0; l < loop_angles.size(); ++l) {
-                    const int n = crossings(loop_angles[l], cand);
-                    cost += windings[l] != 0 ? std::abs(n - 1) : 10.0 * n;
-                }
-                if (cost < best) best = cost, phi0 = cand;
-            }
-        }
-        const Development dev(part.conic, {.angle_origin = phi0, .mirror = mirror});
-
-        // A single loop winding round a cone closes it only if the part reaches the apex (a
-        // cone's cap); a band whose other boundary was lost must not be joined to a far apex.
-        bool reaches_apex = false;
-        if (const std::optional<Vec3> apex = part.conic.apex(); apex && winding_loops.size() == 1) {
-            double nearest = std::numeric_limits<double>::infinity();
-            for (int f : part.faces)
-                for (int v : mesh.F[f]) nearest = std::min(nearest, (mesh.V[v] - *apex).norm());
-            reaches_apex = nearest <= std::max(2.0 * part.max_error, 0.02 * L);
-        }
-        const bool ring = !winding_loops.empty() &&
-                          ((winding_loops.size() == 2 && windings[winding_loops[0]] == -windings[winding_loops[1]]) ||
-                           (winding_loops.size() == 1 && dev.apex_2d().has_value() && reaches_apex));
-        // A curved part wound round its axis that is not a ring (a tube closed at one end, far
-        // from any apex) has no development without a cut inside it: flagged, so that its own
-        // faces stand in for it in the 3D model.
-        if (!ring && !winding_loops.empty()) fp.overlaps = true;
-        if (ring) {
-            fp.ring_cut = true;
-            ++result.ring_cuts;
-            // The loop whose angle increases runs ψ from 0 to 2π; the other from 2π back to 0.
-            int first_cut = -1;
-            std::vector<int> order = winding_loops;
-            std::sort(order.begin(), order.end(),
-                      [&](int a, int b) { return windings[a] > windings[b]; });
-            bool ok = true;
-            std::vector<std::vector<Piece2>> flat;
-            for (int l : order) {
-                std::vector<Piece3> pieces = loops3[l];
-                ok &= start_at_cut(dev, pieces);
-                flat.push_back(develop_pieces(dev, pieces, windings[l] > 0 ? 0.0 : kTwoPi));
-            }
-            if (ok) {
-                auto cut_piece = [&](const Vec2& a, const Vec2& b) {
-                    Piece2 c;
-                    c.points = {a, b};
-                    return c;
-                };
-                std::vector<Piece2> all;
-                const Vec2 a_start = flat[0].front().points.front();
-                const Vec2 a_end = flat[0].back().points.back();
-                all.insert(all.end(), flat[0].begin(), flat[0].end());
-                if (flat.size() == 2) {
-                    const Vec2 b_start = flat[1].front().points.front();
-                    const Vec2 b_end = flat[1].back().points.back();
-                    all.push_back(cut_piece(a_end, b_start));
-                    first_cut = static_cast<int>(all.size()) - 1;
-                    all.insert(all.end(), flat[1].begin(), flat[1].end());
-                    all.push_back(cut_piece(b_end, a_start));
-                } else {
-                    const Vec2 apex = *dev.apex_2d();
-                    all.push_back(cut_piece(a_end, apex));
-                    first_cut = static_cast<int>(all.size()) - 1;
-                    all.push_back(cut_piece(apex, a_start));
-                }
-                const size_t before = fp.pieces.size();
-                append_loop(fp, all);
-                // Pair the two cut copies.
-                const int c1 = static_cast<int>(before) + first_cut;
-                const int c2 = static_cast<int>(fp.pieces.size()) - 1;
-                fp.pieces[c1].cut_twin = c2;
-                fp.pieces[c2].cut_twin = c1;
-                for (int l : other_loops) {
-                    std::vector<Piece2> pieces = develop_pieces(
-                        dev, loops3[l],
-                        std::fmod(dev.angle_of(loops3[l].front().points.front()) - phi0 + 2 * kTwoPi, kTwoPi));
-                    append_loop(fp, pieces);
-                }
-            } else {
-                fp.ring_cut = false;
-                fp.overlaps = true;  // could not cut: flagged, developed as is below
-            }
-        }
-        if (!fp.ring_cut) {
-            fp.loops.clear();
-            fp.pieces.clear();
-            for (const auto& l : loops3) {
-                const double psi0 = std::fmod(dev.angle_of(l.front().points.front()) - phi0 + 2 * kTwoPi, kTwoPi);
-                double span = 0.0;
-                append_loop(fp, develop_pieces(dev, l, psi0, &span));
-                // A loop that goes more than a turn round the axis (and back: it does not wind)
-                // covers part of the surface twice; on a cone its development is a simple
-                // spiral, but it cannot be rolled back (roll() reads angles within one turn).
-                if (part.kind != SurfaceKind::Plane && span > kTwoPi) fp.overlaps = true;
-            }
-        }
-
-        if (fp.loops.empty()) {
-            ++result.empty_parts;
-            result.parts.push_back(std::move(fp));
-            continue;
-        }
-        // Outer loop first and counter-clockwise; holes clockwise.
-        if (!fp.loops.empty()) {
-            size_t outer = 0;
-            for (size_t l = 1; l < fp.loops.size(); ++l)
-                if (std::abs(signed_area(fp.loops[l])) > std::abs(signed_area(fp.loops[outer]))) outer = l;
-            if (outer != 0) {
-                std::swap(fp.loops[0], fp.loops[outer]);
-                for (FlatSeamPiece& piece : fp.pieces)
-                    if (piece.loop == 0) piece.loop = static_cast<int>(outer);
-                    else if (piece.loop == static_cast<int>(outer)) piece.loop = 0;
-            }
-            fp.area = signed_area(fp.loops[0]);
-            for (size_t l = 1; l < fp.loops.size(); ++l) fp.area += signed_area(fp.loops[l]);
-        }
-        if (!fp.overlaps) {
-            result.local_crossings_removed += remove_local_crossings(fp);
-            fp.overlaps = polygons_self_intersect(fp.loops);
-        }
-        const bool counted_overlap = fp.overlaps;
-        if (counted_overlap) ++result.overlapping_parts;
-
-        // Seam lengths on this part.
-        for (const FlatSeamPiece& piece : fp.pieces) {
-            if (piece.seam < 0) continue;
-            const std::vector<Vec2>& loop = fp.loops[piece.loop];
-            double len = 0.0;
-            for (int k = 0; k + 1 < piece.count; ++k)
-                len += (loop[(piece.begin + k + 1) % loop.size()] - loop[(piece.begin + k) % loop.size()]).norm();
-            const Seam& s = graph.seams[piece.seam];
-            result.seam_lengths[piece.seam][s.part_a == p && !piece.reversed ? 0 : 1] += len;
-        }
-
-        // Paper model: triangulate and roll back.
-        auto change = [&](const Vec2& a, const Vec2& b) {
-            const double flat = (a - b).norm();
-            return flat > 0.0 ? std::abs((dev.roll(a) - dev.roll(b)).norm() / flat - 1.0) : 0.0;
-        };
-        // Size bound from the curvature: a flat edge of length l rolled onto a circle of radius
-        // R keeps its length within l²/(24 R²), so l ≤ R·k, k = sqrt(24·max_edge_change). A
-        // cylinder's R is its radius. A cone's R = ρ·tan α grows with the flat distance ρ from
-        // the apex: the triangulation grades the spacing k·ρ·tan α around the apex.
-        const double k = std::sqrt(24.0 * options.max_edge_change);
-        double edge = options.max_edge * L;
-        std::optional<ApexGrading> grading;
-        if (part.kind == SurfaceKind::Cylinder)
-            edge = std::clamp(part.conic.radius() * k, options.min_edge * L, edge);
-        if (part.kind == SurfaceKind::Cone && dev.apex_2d())
-            grading = ApexGrading{.apex = *dev.apex_2d(),
-                                  .per_radius = k * std::tan(part.conic.half_angle()),
-                                  .min_radius = options.min_edge * L};
-        // An outline known to cross itself is not handed to the triangulation (CGAL's mesher is
-        // not safe on crossing or touching constraints).
-        const FlatTriangulation tri = fp.overlaps ? FlatTriangulation{.crossing = true}
-                                                  : triangulate_outline(fp.loops, edge, grading);
-        const int base = result.model.mesh.num_vertices();
-        if (tri.crossing || tri.triangles.empty()) {
-            // No flat triangulation: the part's own faces, projected onto its surface, stand in
-            // for it in the 3D model so the distance measure still sees the part.
-            if (!counted_overlap) ++result.overlapping_parts;
-            fp.overlaps = true;
-            std::map<int, int> local;
-            for (int f : part.faces)
-                for (int v : mesh.F[f])
-                    if (local.emplace(v, base + static_cast<int>(local.size())).second) {
-                        result.model.mesh.V.push_back(part.conic.project(mesh.V[v]));
-                        result.model.flat_vertices.push_back(dev.develop(mesh.V[v]));
-                    }
-            for (int f : part.faces) {
-                const Face& t = mesh.F[f];
-                result.model.mesh.F.push_back({local[t[0]], local[t[1]], local[t[2]]});
-                result.model.face_part.push_back(p);
-            }
-            result.parts.push_back(std::move(fp));
-            continue;
-        }
-        for (const Vec2& v : tri.vertices) {
-            result.model.mesh.V.push_back(dev.roll(v));
-            result.model.flat_vertices.push_back(v);
-        }
-        for (const auto& t : tri.triangles) {
-            result.model.mesh.F.push_back({base + t[0], base + t[1], base + t[2]});
-            result.model.face_part.push_back(p);
-            for (int i = 0; i < 3; ++i) {
-                const Vec2& a = tri.vertices[t[i]];
-                const Vec2& b = tri.vertices[t[(i + 1) % 3]];
-                const double ch = change(a, b);
-                result.model.max_edge_change = std::max(result.model.max_edge_change, ch);
-                const bool at_apex =
-                    grading && std::min((a - grading->apex).norm(), (b - grading->apex).norm()) <
-                                   2.0 * grading->min_radius;
-                if (!at_apex)
-                    result.model.max_edge_change_off_apex = std::max(result.model.max_edge_change_off_apex, ch);
-            }
-        }
-        result.parts.push_back(std::move(fp));
-        report_progress(options.progress, "unfold", static_cast<double>(p + 1) / np);
+    // Parts are developed in parallel and gathered in order: the result is the same for any
+    // number of threads.
+    std::vector<PartUnfolding> done(np);
+    std::mutex progress_lock;
+    int finished = 0;
+    tbb::parallel_for(0, np, [&](int p) {
+        done[p] = unfold_part(mesh, seg, graph, options, L, p);
+        const std::lock_guard<std::mutex> hold(progress_lock);
+        report_progress(options.progress, "unfold", static_cast<double>(++finished) / np);
+    });
+    for (PartUnfolding& u : done) {
+        PaperModel& m = result.model;
+        const int base = m.mesh.num_vertices();
+        m.mesh.V.insert(m.mesh.V.end(), u.model.mesh.V.begin(), u.model.mesh.V.end());
+        m.flat_vertices.insert(m.flat_vertices.end(), u.model.flat_vertices.begin(),
+                               u.model.flat_vertices.end());
+        for (const Face& t : u.model.mesh.F)
+            m.mesh.F.push_back({base + t[0], base + t[1], base + t[2]});
+        m.face_part.insert(m.face_part.end(), u.model.face_part.begin(), u.model.face_part.end());
+        m.max_edge_change = std::max(m.max_edge_change, u.model.max_edge_change);
+        m.max_edge_change_off_apex =
+            std::max(m.max_edge_change_off_apex, u.model.max_edge_change_off_apex);
+        for (const auto& [seam, side, length] : u.seam_lengths)
+            result.seam_lengths[seam][side] += length;
+        result.ring_cuts += u.ring_cuts;
+        result.empty_parts += u.empty_parts;
+        result.overlapping_parts += u.overlapping_parts;
+        result.local_crossings_removed += u.local_crossings_removed;
+        result.parts.push_back(std::move(u.flat));
     }
 
     for (size_t s = 0; s < graph.seams.size(); ++s) {
         if (graph.seams[s].part_b < 0) continue;
         const auto [a, b] = result.seam_lengths[s];
         const double m = std::max(a, b);
-        if (m > 0.0) result.seam_mismatch_max = std::max(result.seam_mismatch_max, std::abs(a - b) / m);
+        if (m > 0.0)
+            result.seam_mismatch_max = std::max(result.seam_mismatch_max, std::abs(a - b) / m);
     }
     result.seconds = clock.seconds();
     return result;
