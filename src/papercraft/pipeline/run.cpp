@@ -2,38 +2,36 @@
 // Outputs are staged in OutputDir and moved into place only when the run succeeded.
 #include "papercraft/pipeline/run.hpp"
 
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <tbb/task_group.h>
+
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <numbers>
+#include <optional>
+
+#include "papercraft/assembly/assembly.hpp"
 #include "papercraft/core/error.hpp"
 #include "papercraft/core/geometry.hpp"
 #include "papercraft/core/output_dir.hpp"
 #include "papercraft/core/resources.hpp"
 #include "papercraft/core/topology.hpp"
+#include "papercraft/layout/from_unfold.hpp"
+#include "papercraft/layout/layout.hpp"
 #include "papercraft/preprocess/components.hpp"
 #include "papercraft/preprocess/symmetry.hpp"
+#include "papercraft/render/pages.hpp"
 #include "papercraft/render/write_mesh.hpp"
+#include "papercraft/report/metro.hpp"
 #include "papercraft/seams/mirror.hpp"
 #include "papercraft/seams/refine.hpp"
 #include "papercraft/seams/seams.hpp"
 #include "papercraft/segment/constrained.hpp"
 #include "papercraft/segment/segmentation.hpp"
-#include "papercraft/report/metro.hpp"
 #include "papercraft/unfold/mirror.hpp"
 #include "papercraft/unfold/unfold.hpp"
-#include "papercraft/layout/from_unfold.hpp"
-#include "papercraft/layout/layout.hpp"
-#include "papercraft/render/pages.hpp"
-#include "papercraft/assembly/assembly.hpp"
-
-#include <functional>
-#include <map>
-
-#include <cstdio>
-
-#include <tbb/global_control.h>
-#include <tbb/info.h>
-#include <tbb/task_group.h>
-
-#include <numbers>
-#include <optional>
 
 namespace papercraft {
 
@@ -41,10 +39,14 @@ namespace {
 
 std::string format_name(MeshFormat f) {
     switch (f) {
-        case MeshFormat::Obj: return "obj";
-        case MeshFormat::Off: return "off";
-        case MeshFormat::Ply: return "ply";
-        case MeshFormat::Stl: return "stl";
+        case MeshFormat::Obj:
+            return "obj";
+        case MeshFormat::Off:
+            return "off";
+        case MeshFormat::Ply:
+            return "ply";
+        case MeshFormat::Stl:
+            return "stl";
     }
     return "?";
 }
@@ -61,15 +63,16 @@ struct Preprocessed {
 nlohmann::json symmetry_search_json(const SymmetryResult& sym) {
     nlohmann::json cands = nlohmann::json::array();
     for (const SymmetryCandidate& c : sym.candidates)
-        cands.push_back({{"axis", vec_json(c.axis)},
-                         {"normal", vec_json(c.plane.normal)},
-                         {"offset_abs", c.plane.offset},
-                         {"quick_pca", c.quick_pca},
-                         {"quick", c.quick},
-                         {"hausdorff", c.hausdorff >= 0.0 ? nlohmann::json(c.hausdorff) : nlohmann::json()},
-                         {"turned_deg", c.turned * 180.0 / std::numbers::pi},
-                         {"iterations", c.iterations}});
-    return {{"found", sym.found}, {"chosen", sym.chosen}, {"hausdorff", sym.hausdorff},
+        cands.push_back(
+            {{"axis", vec_json(c.axis)},
+             {"normal", vec_json(c.plane.normal)},
+             {"offset_abs", c.plane.offset},
+             {"quick_pca", c.quick_pca},
+             {"quick", c.quick},
+             {"hausdorff", c.hausdorff >= 0.0 ? nlohmann::json(c.hausdorff) : nlohmann::json()},
+             {"turned_deg", c.turned * 180.0 / std::numbers::pi},
+             {"iterations", c.iterations}});
+    return {{"found", sym.found},  {"chosen", sym.chosen},   {"hausdorff", sym.hausdorff},
             {"candidates", cands}, {"message", sym.message}, {"seconds", sym.seconds}};
 }
 
@@ -86,10 +89,11 @@ nlohmann::json parts_json(const Segmentation& seg, double L) {
             {"max_error", p.max_error / L},
             {"rms_error", p.rms_error / L},
             {"neighbors", p.neighbors},
-            {"conic", {{"axis", vec_json(p.conic.axis)},
-                       {"center", vec_json(p.conic.center)},
-                       {"offset_abs", p.conic.offset},
-                       {"angle", p.conic.angle}}},
+            {"conic",
+             {{"axis", vec_json(p.conic.axis)},
+              {"center", vec_json(p.conic.center)},
+              {"offset_abs", p.conic.offset},
+              {"angle", p.conic.angle}}},
         });
     }
     return parts;
@@ -102,7 +106,8 @@ nlohmann::json seams_json(const SeamGraph& graph, double L) {
         const Seam& s = graph.seams[i];
         seams.push_back({
             {"id", i},
-            {"parts", s.part_b >= 0 ? nlohmann::json{s.part_a, s.part_b} : nlohmann::json{s.part_a}},
+            {"parts",
+             s.part_b >= 0 ? nlohmann::json{s.part_a, s.part_b} : nlohmann::json{s.part_a}},
             {"closed", s.closed},
             {"length_abs", s.length},
             {"max_residual", std::max(s.residual_a, s.residual_b) / L},
@@ -134,10 +139,10 @@ AssemblyInput assembly_input(const TriMesh& mesh, const Segmentation& seg, const
     AssemblyInput in;
     for (size_t p = 0; p < np; ++p)
         if (printed[p])
-            in.parts.push_back({.id = static_cast<int>(p),
-                                .area = seg.parts[p].area,
-                                .centroid = area[p] > 0.0 ? Vec3(centroid[p] / area[p])
-                                                          : Vec3::Zero()});
+            in.parts.push_back(
+                {.id = static_cast<int>(p),
+                 .area = seg.parts[p].area,
+                 .centroid = area[p] > 0.0 ? Vec3(centroid[p] / area[p]) : Vec3::Zero()});
     for (size_t s = 0; s < graph.seams.size(); ++s) {
         const Seam& sm = graph.seams[s];
         if (sm.part_b < 0 || !printed[sm.part_a] || !printed[sm.part_b]) continue;
@@ -208,17 +213,19 @@ LoadedInput load_input(const PipelineOptions& options) {
 }
 
 nlohmann::json options_to_json(const PipelineOptions& o) {
-    std::string components = o.components == 0    ? "off"
-                             : o.components < 0    ? "auto"
-                                                   : std::to_string(o.components);
+    std::string components = o.components == 0  ? "off"
+                             : o.components < 0 ? "auto"
+                                                : std::to_string(o.components);
     return {
         {"output_dir", o.effective_output_dir().string()},
         {"max_error", o.max_error},
         {"lambda", o.lambda},
         {"parts", o.parts},
         {"size_mm", o.size_mm},
-        {"paper", {{"name", o.paper.name}, {"width_mm", o.paper.width_mm},
-                   {"height_mm", o.paper.height_mm}}},
+        {"paper",
+         {{"name", o.paper.name},
+          {"width_mm", o.paper.width_mm},
+          {"height_mm", o.paper.height_mm}}},
         {"margin_mm", o.margin_mm},
         {"tab_width_mm", o.tab_width_mm},
         {"instructions", o.instructions == Instructions::Front ? "front" : "back"},
@@ -322,16 +329,16 @@ RunResult run_pipeline(const PipelineOptions& options) {
         int n = 0;
         for (int c : face_component) n = std::max(n, c + 1);
         report.preprocess["components"] = n;
-        report.preprocess["components_search"] = {
-            {"sdf_segments", pre.components->sdf_segments},
-            {"components", pre.components->num_components},
-            {"area_fraction", pre.components->area_fraction},
-            {"mean_sdf", pre.components->mean_sdf},
-            {"message", pre.components->message},
-            {"seconds", pre.components->seconds}};
+        report.preprocess["components_search"] = {{"sdf_segments", pre.components->sdf_segments},
+                                                  {"components", pre.components->num_components},
+                                                  {"area_fraction", pre.components->area_fraction},
+                                                  {"mean_sdf", pre.components->mean_sdf},
+                                                  {"message", pre.components->message},
+                                                  {"seconds", pre.components->seconds}};
     }
     // Segmentation time is the stages' own; the preprocess time is the search and the mirror.
-    report.timings_s.emplace_back("preprocess", clock.seconds() - seg.initial_seconds - seg.iterative_seconds);
+    report.timings_s.emplace_back("preprocess",
+                                  clock.seconds() - seg.initial_seconds - seg.iterative_seconds);
     report.timings_s.emplace_back("initial", seg.initial_seconds);
     report.timings_s.emplace_back("iterative", seg.iterative_seconds);
     {
@@ -346,26 +353,29 @@ RunResult run_pipeline(const PipelineOptions& options) {
         report.metrics["segmentation_rms_error"] = seg.rms_error / L;
         report.metrics["segmentation_max_error"] = max_error / L;
         report.metrics["initial_segments"] = seg.initial_segments;
-        report.metrics["segmentation_stats"] = {
-            {"levels", seg.levels},           {"merges", seg.merges},
-            {"ranking_fits", seg.ranking_fits}, {"plane_shortcuts", seg.plane_shortcuts},
-            {"refits", seg.refits},           {"rejected_rounds", seg.rejected_rounds},
-            {"assign_s", seg.assign_seconds}, {"fit_s", seg.fit_seconds},
-            {"merge_s", seg.merge_seconds}};
+        report.metrics["segmentation_stats"] = {{"levels", seg.levels},
+                                                {"merges", seg.merges},
+                                                {"ranking_fits", seg.ranking_fits},
+                                                {"plane_shortcuts", seg.plane_shortcuts},
+                                                {"refits", seg.refits},
+                                                {"rejected_rounds", seg.rejected_rounds},
+                                                {"assign_s", seg.assign_seconds},
+                                                {"fit_s", seg.fit_seconds},
+                                                {"merge_s", seg.merge_seconds}};
     }
     if (seg.status == SegmentStatus::TargetNotReached) report.message = seg.message + ". ";
 
     // The seam spacing follows the print scale: 0.25 mm on paper.
     const double spacing = std::clamp(0.25 / options.size_mm, 1e-5, 0.1);
-    RefineResult refined =
-        refine_boundaries(mesh, topology, seg.segmentation,
-                          {.lambda = options.lambda, .progress = options.progress});
+    RefineResult refined = refine_boundaries(
+        mesh, topology, seg.segmentation, {.lambda = options.lambda, .progress = options.progress});
     if (pre.mirrored) enforce_symmetry(*pre.mirrored, pre.mirror.part_mirror, refined.segmentation);
     report.timings_s.emplace_back("refine", refined.seconds);
     report.parts = parts_json(refined.segmentation, L);
     for (size_t i = 0; i < report.parts.size(); ++i) {
         if (pre.components)
-            report.parts[i]["component"] = face_component[refined.segmentation.parts[i].faces.front()];
+            report.parts[i]["component"] =
+                face_component[refined.segmentation.parts[i].faces.front()];
         if (pre.mirrored) report.parts[i]["mirror"] = pre.mirror.part_mirror[i];
     }
     auto gap_json = [&](const BoundaryGap& g) {
@@ -387,8 +397,9 @@ RunResult run_pipeline(const PipelineOptions& options) {
         seam_mirror = mirror_seams(seams.graph, pre.mirrored->plane, pre.mirror.part_mirror);
         report.preprocess["symmetry"]["seams_mirrored"] = !seam_mirror.empty();
         if (seam_mirror.empty())
-            report.message += "The seams could not be paired with their mirror images; the two "
-                              "halves' outlines are developed independently. ";
+            report.message +=
+                "The seams could not be paired with their mirror images; the two "
+                "halves' outlines are developed independently. ";
     }
     report.timings_s.emplace_back("seams", seams.seconds);
     report.seams = seams_json(seams.graph, L);
@@ -422,6 +433,8 @@ RunResult run_pipeline(const PipelineOptions& options) {
     report.metrics["seam_mismatch_max"] = unfolded.seam_mismatch_max;
     for (size_t i = 0; i < unfolded.parts.size() && i < report.parts.size(); ++i) {
         report.parts[i]["unrolls_onto_itself"] = unfolded.parts[i].overlaps;
+        if (unfolded.parts[i].overlaps)
+            report.parts[i]["overlap_reason"] = unfolded.parts[i].overlap_reason;
         report.parts[i]["ring_cut"] = unfolded.parts[i].ring_cut;
     }
     report.metrics["overlaps_in_parts"] = unfolded.overlapping_parts;
@@ -431,7 +444,8 @@ RunResult run_pipeline(const PipelineOptions& options) {
     report.metrics["model_edge_change_max_off_apex"] = unfolded.model.max_edge_change_off_apex;
     report.metrics["local_crossings_removed"] = unfolded.local_crossings_removed;
     for (size_t i = 0; i < report.seams.size(); ++i)
-        report.seams[i]["flat_length_abs"] = {unfolded.seam_lengths[i][0], unfolded.seam_lengths[i][1]};
+        report.seams[i]["flat_length_abs"] = {unfolded.seam_lengths[i][0],
+                                              unfolded.seam_lengths[i][1]};
 
     // The assembly order, printed under every part number.
     const AssemblyOrder order =
@@ -443,18 +457,18 @@ RunResult run_pipeline(const PipelineOptions& options) {
     clock = Stopwatch();
     LayoutInput kit_input = layout_input_from(unfolded, seams.graph);
     for (FlatOutline& p : kit_input.parts) p.step = order.step_of(p.id);
-    const LayoutResult kit = lay_out(
-        kit_input,
-        {.scale_mm_per_unit = options.size_mm / L,
-         .size_mm = options.size_mm,
-         .paper_name = options.paper.name,
-         .page_width_mm = options.paper.width_mm,
-         .page_height_mm = options.paper.height_mm,
-         .margin_mm = options.margin_mm,
-         .tab_width_mm = options.tab_width_mm,
-         .instructions = options.instructions == Instructions::Back ? InstructionSide::Back
-                                                                    : InstructionSide::Front,
-         .progress = options.progress});
+    const LayoutResult kit =
+        lay_out(kit_input, {.scale_mm_per_unit = options.size_mm / L,
+                            .size_mm = options.size_mm,
+                            .paper_name = options.paper.name,
+                            .page_width_mm = options.paper.width_mm,
+                            .page_height_mm = options.paper.height_mm,
+                            .margin_mm = options.margin_mm,
+                            .tab_width_mm = options.tab_width_mm,
+                            .instructions = options.instructions == Instructions::Back
+                                                ? InstructionSide::Back
+                                                : InstructionSide::Front,
+                            .progress = options.progress});
     const double layout_s = clock.seconds();
     measuring.wait();
     {
@@ -463,8 +477,10 @@ RunResult run_pipeline(const PipelineOptions& options) {
         report.metrics["mean_error"] = d.mean / L;
         report.metrics["max_error"] = d.hausdorff / L;
         report.metrics["hausdorff"] = d.hausdorff / L;
-        report.metrics["distance_input_to_model"] = {{"rms", d.a_to_b.rms / L}, {"max", d.a_to_b.max / L}};
-        report.metrics["distance_model_to_input"] = {{"rms", d.b_to_a.rms / L}, {"max", d.b_to_a.max / L}};
+        report.metrics["distance_input_to_model"] = {{"rms", d.a_to_b.rms / L},
+                                                     {"max", d.a_to_b.max / L}};
+        report.metrics["distance_model_to_input"] = {{"rms", d.b_to_a.rms / L},
+                                                     {"max", d.b_to_a.max / L}};
         report.metrics["rms_error_abs"] = d.rms;
         report.metrics["hausdorff_abs"] = d.hausdorff;
         report.timings_s.emplace_back("unfold", unfolded.seconds);

@@ -386,7 +386,10 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
     // A curved part wound round its axis that is not a ring (a tube closed at one end, far
     // from any apex) has no development without a cut inside it: flagged, so that its own
     // faces stand in for it in the 3D model.
-    if (!ring && !winding_loops.empty()) fp.overlaps = true;
+    if (!ring && !winding_loops.empty()) {
+        fp.overlaps = true;
+        fp.overlap_reason = "it winds round its axis but is not a ring (a tube closed at one end)";
+    }
     if (ring) {
         fp.ring_cut = true;
         ++out.ring_cuts;
@@ -442,6 +445,7 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
         } else {
             fp.ring_cut = false;
             fp.overlaps = true;  // could not cut: flagged, developed as is below
+            fp.overlap_reason = "it is a ring but no generator cuts it open once";
         }
     }
     if (!fp.ring_cut) {
@@ -455,7 +459,10 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
             // A loop that goes more than a turn round the axis (and back: it does not wind)
             // covers part of the surface twice; on a cone its development is a simple
             // spiral, but it cannot be rolled back (roll() reads angles within one turn).
-            if (part.kind != SurfaceKind::Plane && span > kTwoPi) fp.overlaps = true;
+            if (part.kind != SurfaceKind::Plane && span > kTwoPi) {
+                fp.overlaps = true;
+                fp.overlap_reason = "an outline loop goes more than a turn round the axis and back";
+            }
         }
     }
 
@@ -484,6 +491,7 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
     if (!fp.overlaps) {
         out.local_crossings_removed += remove_local_crossings(fp);
         fp.overlaps = polygons_self_intersect(fp.loops);
+        if (fp.overlaps) fp.overlap_reason = "its developed outline crosses itself";
     }
     const bool counted_overlap = fp.overlaps;
     if (counted_overlap) ++out.overlapping_parts;
@@ -528,7 +536,10 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
     if (tri.crossing || tri.triangles.empty()) {
         // No flat triangulation: the part's own faces, projected onto its surface, stand in
         // for it in the 3D model so the distance measure still sees the part.
-        if (!counted_overlap) ++out.overlapping_parts;
+        if (!counted_overlap) {
+            ++out.overlapping_parts;
+            fp.overlap_reason = "its outline could not be triangulated (touching edges)";
+        }
         fp.overlaps = true;
         std::map<int, int> local;
         for (int f : part.faces)

@@ -34,12 +34,12 @@ struct UnfoldOptions {
 
 /// A stretch of a flat loop that belongs to one seam (or to the ring cut).
 struct FlatSeamPiece {
-    int seam = -1;         ///< index into SeamGraph::seams; −1 for a ring cut
-    int loop = 0;          ///< which loop of the flat part
-    int begin = 0;         ///< first point index in the loop
-    int count = 0;         ///< points in the piece (≥ 2), consecutive modulo the loop size
-    bool reversed = false; ///< runs against the seam's own direction
-    int cut_twin = -1;     ///< for a ring-cut piece, the index of the other copy of the cut
+    int seam = -1;          ///< index into SeamGraph::seams; −1 for a ring cut
+    int loop = 0;           ///< which loop of the flat part
+    int begin = 0;          ///< first point index in the loop
+    int count = 0;          ///< points in the piece (≥ 2), consecutive modulo the loop size
+    bool reversed = false;  ///< runs against the seam's own direction
+    int cut_twin = -1;      ///< for a ring-cut piece, the index of the other copy of the cut
 };
 
 /// One part, developed. Loops are closed polygons without a repeated last point; the outer loop
@@ -49,9 +49,10 @@ struct FlatPart {
     SurfaceKind kind = SurfaceKind::Plane;
     std::vector<std::vector<Vec2>> loops;
     std::vector<FlatSeamPiece> pieces;
-    bool ring_cut = false;   ///< cut open along a generator
-    bool overlaps = false;   ///< the developed outline crosses itself
-    double area = 0.0;       ///< flat area, absolute
+    bool ring_cut = false;       ///< cut open along a generator
+    bool overlaps = false;       ///< the developed outline crosses itself
+    std::string overlap_reason;  ///< why `overlaps`, for the report (empty when it does not)
+    double area = 0.0;           ///< flat area, absolute
 };
 
 /// The 3D paper model: one triangle mesh per part (vertices not shared across parts).
@@ -90,8 +91,8 @@ UnfoldResult unfold(const TriMesh& mesh, const Segmentation& segmentation, const
 /// Removes small loops where a flat outline crosses itself locally: typically at a branch point,
 /// where the seams of a part meet at a point a little off their curves, or at a short zigzag of
 /// a seam. Edges i and j of one loop cross; the shorter way round between them (at most a
-/// quarter of the loop's points, or 8, and 2 % of its area) is replaced by their crossing point, and
-/// the pieces are renumbered. Stops at the first crossing it may not remove (two loops, a long
+/// quarter of the loop's points, or 8, and 2 % of its area) is replaced by their crossing point,
+/// and the pieces are renumbered. Stops at the first crossing it may not remove (two loops, a long
 /// or large way round, or a piece that would lose all its points). Returns the loops removed.
 int remove_local_crossings(FlatPart& part);
 
