@@ -50,6 +50,14 @@ double upright(double angle) {
 
 }  // namespace
 
+namespace {
+// Lines are drawn and written with the points Douglas–Peucker keeps within this tolerance, the
+// layout.json coordinates' rounding: on the bunny that halves the points (the outlines are
+// sampled every 0.25 mm, straight in places), and nothing moves by more than the rounding
+// already moves it.
+constexpr double kLineToleranceMm = 0.001;
+}  // namespace
+
 void draw_page(const LayoutResult& L, int pdf_page, Canvas& canvas, const PageStyle& style) {
     style.validate();
     const bool duplex = L.instructions == InstructionSide::Back;
@@ -64,15 +72,19 @@ void draw_page(const LayoutResult& L, int pdf_page, Canvas& canvas, const PageSt
             for (const PlacedPart& p : L.parts)
                 if (p.page == sheet)
                     for (const Tab& t : p.tabs)
-                        canvas.fill(Layer::Print, {t.polygon}, style.tab_fill);
+                        canvas.fill(Layer::Print,
+                                    {simplify_polyline(t.polygon, kLineToleranceMm, true)},
+                                    style.tab_fill);
         for (const PlacedPart& p : L.parts)
             if (p.page == sheet)
                 for (const auto& f : p.fold_lines)
-                    canvas.polyline(Layer::Fold, f, false, style.fold);
+                    canvas.polyline(Layer::Fold, simplify_polyline(f, kLineToleranceMm, false),
+                                    false, style.fold);
         for (const PlacedPart& p : L.parts)
             if (p.page == sheet)
                 for (const auto& c : p.cut_contours)
-                    canvas.polyline(Layer::Cut, c, true, style.cut);
+                    canvas.polyline(Layer::Cut, simplify_polyline(c, kLineToleranceMm, true), true,
+                                    style.cut);
     }
     if ((!duplex || back) && L.legend_mm > 0.0) {
         const std::string sheet_name =
@@ -264,14 +276,9 @@ double r3(double v) { return std::round(v * 1000.0) / 1000.0; }
 
 nlohmann::json point(const Vec2& p) { return nlohmann::json::array({r3(p.x()), r3(p.y())}); }
 
-// The lines are written with the points Douglas–Peucker keeps within this tolerance, the
-// coordinates' rounding: on the bunny that halves the points (the outlines are sampled every
-// 0.25 mm, straight in places), and nothing moves by more than the rounding already moves it.
-constexpr double kJsonToleranceMm = 0.001;
-
 nlohmann::json polyline(const std::vector<Vec2>& pts, bool closed) {
     nlohmann::json a = nlohmann::json::array();
-    for (const Vec2& p : simplify_polyline(pts, kJsonToleranceMm, closed)) a.push_back(point(p));
+    for (const Vec2& p : simplify_polyline(pts, kLineToleranceMm, closed)) a.push_back(point(p));
     return a;
 }
 
