@@ -36,7 +36,8 @@ fs::path write_obj(const fs::path& path, const TriMesh& mesh, double scale = 1.0
                       p.z() * scale);
         out << buf;
     }
-    for (const Face& f : mesh.F) out << "f " << f[0] + 1 << ' ' << f[1] + 1 << ' ' << f[2] + 1 << '\n';
+    for (const Face& f : mesh.F)
+        out << "f " << f[0] + 1 << ' ' << f[1] + 1 << ' ' << f[2] + 1 << '\n';
     return path;
 }
 
@@ -60,7 +61,8 @@ std::string read_all(const fs::path& p) {
 std::map<std::string, std::string> files_in(const fs::path& dir) {
     std::map<std::string, std::string> files;
     if (!fs::exists(dir)) return files;
-    for (const auto& e : fs::directory_iterator(dir)) files[e.path().filename().string()] = read_all(e.path());
+    for (const auto& e : fs::directory_iterator(dir))
+        files[e.path().filename().string()] = read_all(e.path());
     return files;
 }
 
@@ -213,8 +215,9 @@ TEST(Pipeline, PartsAreNumberedAcrossComponents) {
     // Three separate closed boxes of different sizes (and a tiny one): each is segmented on its
     // own and the part ids run 0 … N−1 over all of them, every part printed once.
     TriMesh mesh;
-    const std::vector<std::pair<Vec3, Vec3>> boxes = {
-        {{1.0, 0.6, 0.4}, {0, 0, 0}}, {{0.5, 0.5, 0.5}, {2, 0, 0}}, {{0.02, 0.02, 0.02}, {0, 2, 0}}};
+    const std::vector<std::pair<Vec3, Vec3>> boxes = {{{1.0, 0.6, 0.4}, {0, 0, 0}},
+                                                      {{0.5, 0.5, 0.5}, {2, 0, 0}},
+                                                      {{0.02, 0.02, 0.02}, {0, 2, 0}}};
     for (const auto& [extent, origin] : boxes) {
         const Shape b = test::closed_box(extent, 2, origin);
         const int base = mesh.num_vertices();
@@ -258,7 +261,8 @@ TEST(Pipeline, SaysSoWhenThePaperModelMissesTheInput) {
         ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
         const double miss = r.report.metrics["distance_input_to_model"]["max"].get<double>();
         const bool warned = r.report.message.find("from the input") != std::string::npos;
-        EXPECT_EQ(warned, miss > 2 * 0.05) << "distance " << miss << ", message: " << r.report.message;
+        EXPECT_EQ(warned, miss > 2 * 0.05)
+            << "distance " << miss << ", message: " << r.report.message;
         EXPECT_EQ(warned, input != box);
     }
 }
@@ -278,7 +282,8 @@ TEST(Pipeline, SeamEdgesMatchOnTheBunny) {
     std::vector<double> mismatch;
     for (const auto& s : r.report.seams) {
         if (s["parts"].size() < 2) continue;
-        const double a = s["flat_length_abs"][0].get<double>(), b = s["flat_length_abs"][1].get<double>();
+        const double a = s["flat_length_abs"][0].get<double>(),
+                     b = s["flat_length_abs"][1].get<double>();
         mismatch.push_back(std::abs(a - b) / std::max({a, b, 1e-300}));
     }
     ASSERT_GE(mismatch.size(), 20u);
@@ -310,6 +315,35 @@ TEST(Pipeline, CancelledAtAnyStageLeavesNoFile) {
         const auto left = files_in(out);
         ASSERT_EQ(left.size(), 1u) << "a file (or the staging folder) was left behind";
         EXPECT_EQ(left.begin()->second, "{\"earlier\": true}\n");
+    }
+}
+
+TEST(Pipeline, SymmetryTriesBothHalvesAndKeepsTheOneWithFewerParts) {
+    // A mirror-symmetric prism: both halves are segmented and mirrored, the report lists each
+    // half's part count, and the kit has the smaller one, every part paired with its mirror.
+    const fs::path dir = test::temp_dir("pipeline-symmetry");
+    const fs::path input =
+        write_obj(dir / "prism.obj", test::stadium_prism(1.0, 0.6, 2.5, 0.5).mesh);
+    PipelineOptions o = options_for(input, dir / "out", 1);
+    o.symmetry = SymmetryMode::Auto;
+    o.formats = {"obj"};
+    const RunResult r = run_pipeline(o);
+    ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
+    const auto report = nlohmann::json::parse(read_all(dir / "out" / "report.json"));
+    const auto& sym = report["preprocess"]["symmetry"];
+    ASSERT_TRUE(sym.is_object()) << report["message"];
+    const auto& tried = sym["halves_tried"];
+    ASSERT_EQ(tried.size(), 2u);
+    EXPECT_EQ(tried[0]["side"], 1);
+    EXPECT_EQ(tried[1]["side"], -1);
+    const int fewest = std::min(tried[0]["parts"].get<int>(), tried[1]["parts"].get<int>());
+    EXPECT_EQ(report["metrics"]["parts"].get<int>(), fewest);
+    ASSERT_EQ(report["parts"].size(), static_cast<size_t>(fewest));
+    for (const auto& p : report["parts"]) {
+        const int m = p["mirror"].get<int>();
+        ASSERT_GE(m, 0);
+        ASSERT_LT(m, fewest);
+        EXPECT_EQ(report["parts"][m]["mirror"], p["id"]);
     }
 }
 

@@ -264,46 +264,75 @@ RunResult run_pipeline(const PipelineOptions& options) {
     clock = Stopwatch();
     Preprocessed pre;
     report.preprocess = {{"symmetry", nullptr}, {"components", 1}};
+    const SegmentOptions seg_options{.max_error = options.max_error,
+                                     .lambda = options.lambda,
+                                     .target_parts = options.parts,
+                                     .threads = threads,
+                                     .progress = options.progress};
+    // Meaningful components of a mesh (of the half when symmetric), if asked for.
+    auto components_of = [&](const TriMesh& m) -> std::optional<ComponentsResult> {
+        if (options.components == 0) return std::nullopt;
+        return find_components(m, {.count = options.components});
+    };
+    auto has_cuts = [](const std::optional<ComponentsResult>& c) {
+        return c && c->num_components > 1;
+    };
+    // Parts per half tried: {side (+1, −1), parts}.
+    std::vector<std::pair<int, int>> halves_tried;
     if (options.symmetry == SymmetryMode::Auto) {
         const SymmetryResult sym =
             find_symmetry(input_mesh, {.max_hausdorff = options.effective_symmetry_tolerance()});
         report.preprocess["symmetry_search"] = symmetry_search_json(sym);
         std::string why = sym.message;
         if (sym.found) {
-            MirroredMesh mm = mirror_half(input_mesh, sym.plane);
-            const MeshTopology t(mm.mesh);
-            if (t.num_nonmanifold_edges() == 0 && t.num_misoriented_edges() == 0) {
-                pre.mirrored = std::move(mm);
-            } else {
-                why += "; not used: the mirrored halves do not join into a clean 2-manifold";
+            // Either half can be segmented and mirrored; their segmentations need not need as
+            // many parts (beetle: its plain segmentation has 11 parts on one side of the plane
+            // and 22 on the other). Both are segmented; the one with fewer parts is kept (the
+            // first on a tie).
+            bool clean = false;
+            for (const int side : {1, -1}) {
+                const SymmetryPlane plane{side * sym.plane.normal, side * sym.plane.offset};
+                MirroredMesh mm;
+                try {
+                    mm = mirror_half(input_mesh, plane);
+                } catch (const InvalidInputError&) {
+                    continue;  // nothing on this side
+                }
+                const MeshTopology t(mm.mesh);
+                if (t.num_nonmanifold_edges() != 0 || t.num_misoriented_edges() != 0) continue;
+                clean = true;
+                TriMesh half;
+                half.V.assign(mm.mesh.V.begin(), mm.mesh.V.begin() + mm.half_vertices);
+                half.F.assign(mm.mesh.F.begin(), mm.mesh.F.begin() + mm.half_faces);
+                std::optional<ComponentsResult> comps = components_of(half);
+                const bool cuts = has_cuts(comps);
+                MirrorSegmentation ms =
+                    segment_mirrored(mm, t, cuts ? &comps->face_component : nullptr,
+                                     cuts ? comps->num_components : 1, seg_options);
+                const int parts = static_cast<int>(ms.result.segmentation.parts.size());
+                halves_tried.emplace_back(side, parts);
+                if (!pre.mirrored ||
+                    parts < static_cast<int>(pre.mirror.result.segmentation.parts.size())) {
+                    pre.mirrored = std::move(mm);
+                    pre.mirror = std::move(ms);
+                    pre.components = std::move(comps);
+                }
             }
+            if (!clean)
+                why += "; not used: the mirrored halves do not join into a clean 2-manifold";
         }
         report.message += "--symmetry auto: " + why + ". ";
     }
     const TriMesh& mesh = pre.mirrored ? pre.mirrored->mesh : input_mesh;
     const MeshTopology topology(mesh);
-    if (options.components != 0) {
-        TriMesh half;
-        if (pre.mirrored) {
-            half.V.assign(mesh.V.begin(), mesh.V.begin() + pre.mirrored->half_vertices);
-            half.F.assign(mesh.F.begin(), mesh.F.begin() + pre.mirrored->half_faces);
-        }
-        pre.components = find_components(pre.mirrored ? half : mesh, {.count = options.components});
+    if (!pre.mirrored) pre.components = components_of(mesh);
+    if (pre.components)
         report.message += "--components: " + pre.components->message +
                           (pre.mirrored ? " (of the half, mirrored)" : "") + ". ";
-    }
-    const SegmentOptions seg_options{.max_error = options.max_error,
-                                     .lambda = options.lambda,
-                                     .target_parts = options.parts,
-                                     .threads = threads,
-                                     .progress = options.progress};
-    const bool cuts = pre.components && pre.components->num_components > 1;
+    const bool cuts = has_cuts(pre.components);
     SegmentResult seg;
     std::vector<int> face_component(mesh.num_faces(), 0);
     if (pre.mirrored) {
-        pre.mirror = segment_mirrored(*pre.mirrored, topology,
-                                      cuts ? &pre.components->face_component : nullptr,
-                                      cuts ? pre.components->num_components : 1, seg_options);
         seg = pre.mirror.result;
         face_component = pre.mirror.face_label;
     } else if (cuts) {
@@ -324,6 +353,10 @@ RunResult run_pipeline(const PipelineOptions& options) {
             {"half_parts", pre.mirror.half_parts},
             {"crossing_whole", pre.mirror.crossing_whole},
             {"crossing_split", pre.mirror.crossing_split}};
+        nlohmann::json tried = nlohmann::json::array();
+        for (const auto& [side, parts] : halves_tried)
+            tried.push_back({{"side", side}, {"parts", parts}});
+        report.preprocess["symmetry"]["halves_tried"] = tried;
     }
     if (pre.components) {
         int n = 0;
