@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <functional>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <numbers>
 #include <optional>
 
@@ -289,35 +291,62 @@ RunResult run_pipeline(const PipelineOptions& options) {
             // many parts (beetle: its plain segmentation has 11 parts on one side of the plane
             // and 22 on the other). Both are segmented; the one with fewer parts is kept (the
             // first on a tie).
-            bool clean = false;
-            for (const int side : {1, -1}) {
-                const SymmetryPlane plane{side * sym.plane.normal, side * sym.plane.offset};
+            // The halves are segmented side by side (each segmentation is the same for any
+            // number of threads; their progress reports are taken one at a time).
+            struct Half {
+                int side = 1;
                 MirroredMesh mm;
+                std::optional<MeshTopology> topology;
+                std::optional<ComponentsResult> comps;
+                MirrorSegmentation ms;
+            };
+            std::vector<std::unique_ptr<Half>> halves;
+            for (const int side : {1, -1}) {
+                auto h = std::make_unique<Half>();
+                h->side = side;
                 try {
-                    mm = mirror_half(input_mesh, plane);
+                    h->mm =
+                        mirror_half(input_mesh, {side * sym.plane.normal, side * sym.plane.offset});
                 } catch (const InvalidInputError&) {
                     continue;  // nothing on this side
                 }
-                const MeshTopology t(mm.mesh);
-                if (t.num_nonmanifold_edges() != 0 || t.num_misoriented_edges() != 0) continue;
-                clean = true;
+                h->topology.emplace(h->mm.mesh);
+                if (h->topology->num_nonmanifold_edges() != 0 ||
+                    h->topology->num_misoriented_edges() != 0)
+                    continue;
                 TriMesh half;
-                half.V.assign(mm.mesh.V.begin(), mm.mesh.V.begin() + mm.half_vertices);
-                half.F.assign(mm.mesh.F.begin(), mm.mesh.F.begin() + mm.half_faces);
-                std::optional<ComponentsResult> comps = components_of(half);
-                const bool cuts = has_cuts(comps);
-                MirrorSegmentation ms =
-                    segment_mirrored(mm, t, cuts ? &comps->face_component : nullptr,
-                                     cuts ? comps->num_components : 1, seg_options);
-                const int parts = static_cast<int>(ms.result.segmentation.parts.size());
-                halves_tried.emplace_back(side, parts);
+                half.V.assign(h->mm.mesh.V.begin(), h->mm.mesh.V.begin() + h->mm.half_vertices);
+                half.F.assign(h->mm.mesh.F.begin(), h->mm.mesh.F.begin() + h->mm.half_faces);
+                h->comps = components_of(half);
+                halves.push_back(std::move(h));
+            }
+            std::mutex progress_lock;
+            SegmentOptions half_options = seg_options;
+            if (seg_options.progress)
+                half_options.progress = [&](std::string_view stage, double fraction) {
+                    const std::lock_guard<std::mutex> hold(progress_lock);
+                    return seg_options.progress(stage, fraction);
+                };
+            tbb::task_group segmenting;
+            for (const auto& h : halves)
+                segmenting.run([&h, &half_options, &has_cuts] {
+                    const bool cuts = has_cuts(h->comps);
+                    h->ms = segment_mirrored(h->mm, *h->topology,
+                                             cuts ? &h->comps->face_component : nullptr,
+                                             cuts ? h->comps->num_components : 1, half_options);
+                });
+            segmenting.wait();
+            for (const auto& h : halves) {
+                const int parts = static_cast<int>(h->ms.result.segmentation.parts.size());
+                halves_tried.emplace_back(h->side, parts);
                 if (!pre.mirrored ||
                     parts < static_cast<int>(pre.mirror.result.segmentation.parts.size())) {
-                    pre.mirrored = std::move(mm);
-                    pre.mirror = std::move(ms);
-                    pre.components = std::move(comps);
+                    pre.mirrored = std::move(h->mm);
+                    pre.mirror = std::move(h->ms);
+                    pre.components = std::move(h->comps);
                 }
             }
+            const bool clean = !halves.empty();
             if (!clean)
                 why += "; not used: the mirrored halves do not join into a clean 2-manifold";
         }
