@@ -528,7 +528,37 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
                 chains.push_back(std::move(chain));
                 uses.push_back({id, false});
             }
-            graph.outlines[p].loops.push_back(std::move(uses));
+            // A loop through the same branch point twice (the part pinched to a point there: a
+            // band whose two borders touch, a disc touching itself) is two loops, split there:
+            // as one, a band's loop would wind round its axis and back instead of being a ring.
+            auto junction_after = [&](const SeamUse& u) {
+                const Seam& sm = graph.seams[u.seam];
+                return u.reversed ? sm.start : sm.end;
+            };
+            if (ring) {
+                graph.outlines[p].loops.push_back(std::move(uses));
+                continue;
+            }
+            std::vector<SeamUse> open;
+            std::map<int, size_t> seen;  // branch point → uses on `open` before it
+            seen[uses.front().reversed ? graph.seams[uses.front().seam].end
+                                       : graph.seams[uses.front().seam].start] = 0;
+            for (const SeamUse& u : uses) {
+                open.push_back(u);
+                const int b = junction_after(u);
+                auto it = seen.find(b);
+                if (it == seen.end()) {
+                    seen[b] = open.size();
+                    continue;
+                }
+                const size_t j = it->second;
+                graph.outlines[p].loops.emplace_back(open.begin() + static_cast<long>(j),
+                                                     open.end());
+                open.resize(j);
+                for (auto k = seen.begin(); k != seen.end();)
+                    k = k->second > j ? seen.erase(k) : std::next(k);
+            }
+            PAPERCRAFT_ASSERT(open.empty(), "a loop of seams that does not close");
         }
     }
     report_progress(options.progress, "seams", 0.2);
