@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "papercraft/core/geometry.hpp"
 #include "papercraft/seams/refine.hpp"
@@ -51,7 +53,8 @@ TEST(Seams, BoxHasTwelveStraightSeamsAndEightCorners) {
         // Each corner is at 0 or the extent in every coordinate.
         for (int i = 0; i < 3; ++i) {
             const double x = b.position[i];
-            EXPECT_LT(std::min(std::abs(x), std::abs(x - extent[i])), 1e-9 * L) << b.position.transpose();
+            EXPECT_LT(std::min(std::abs(x), std::abs(x - extent[i])), 1e-9 * L)
+                << b.position.transpose();
         }
     }
     for (const Seam& s : k.seams.graph.seams) {
@@ -65,7 +68,8 @@ TEST(Seams, BoxHasTwelveStraightSeamsAndEightCorners) {
 
 TEST(Seams, CappedCylinderHasTwoCircles) {
     const double r = 0.5;
-    const Kit k = make(test::capped_cylinder(r, 2.0, {.n_around = 48, .n_along = 16, .n_radial = 6}));
+    const Kit k =
+        make(test::capped_cylinder(r, 2.0, {.n_around = 48, .n_along = 16, .n_radial = 6}));
     const double L = k.shape.size();
     ASSERT_EQ(k.seg.parts.size(), 3u);
     EXPECT_TRUE(check_seam_graph(k.seams.graph, 3).empty()) << check_seam_graph(k.seams.graph, 3);
@@ -184,6 +188,68 @@ TEST(Seams, NearlyFlatBoundaryStaysNearTheMeshBoundary) {
         }
     }
     EXPECT_EQ(between, 1);
+}
+
+TEST(Seams, APartPinchedAtABranchPointHasTwoLoops) {
+    // A band round a cylinder whose two borders touch at one vertex, where the parts above and
+    // below it meet it: its boundary passes that branch point twice. It is two loops (each
+    // winding round the axis once, so the band unrolls as a ring), not one that winds round
+    // and back.
+    constexpr int kAround = 16, kAlong = 6;
+    test::Shape shape = test::cylinder_patch(
+        {.radius = 1.0, .length = 6.0, .n_around = kAround, .n_along = kAlong});
+    const Conic cylinder = shape.parts.front();
+    const MeshTopology topo(shape.mesh);
+    // Cell (column, row) of every face from its centroid.
+    auto cell = [&](int f) {
+        const Vec3 c = face_centroid(shape.mesh, f);
+        double a = std::atan2(c.y(), c.x());
+        if (a < 0) a += 2 * std::numbers::pi;
+        return std::pair(static_cast<int>(a / (2 * std::numbers::pi) * kAround),
+                         static_cast<int>(c.z()));
+    };
+    // Band: rows 1 and 2; column 0 lacks row 2 (above's), column 1 lacks row 1 (below's), so
+    // the vertex at column 1, height 2 is on both of the band's borders.
+    Segmentation seg;
+    seg.face_part.resize(shape.mesh.num_faces());
+    for (int f = 0; f < shape.mesh.num_faces(); ++f) {
+        const auto [col, row] = cell(f);
+        int part = row >= 3 ? 0 : row == 0 ? 2 : 1;
+        if (col == 0 && row == 2) part = 0;
+        if (col == 1 && row == 1) part = 2;
+        seg.face_part[f] = part;
+    }
+    seg.parts.resize(3);
+    for (int f = 0; f < shape.mesh.num_faces(); ++f) seg.parts[seg.face_part[f]].faces.push_back(f);
+    for (Part& p : seg.parts) {
+        p.conic = cylinder;
+        p.kind = SurfaceKind::Cylinder;
+        measure_part(shape.mesh, p);
+    }
+    for (Part& p : seg.parts) {
+        for (int f : p.faces)
+            for (int g : topo.neighbors(f))
+                if (g >= 0 && seg.face_part[g] != seg.face_part[f])
+                    p.neighbors.push_back(seg.face_part[g]);
+        std::sort(p.neighbors.begin(), p.neighbors.end());
+        p.neighbors.erase(std::unique(p.neighbors.begin(), p.neighbors.end()), p.neighbors.end());
+    }
+    const SeamResult r = extract_seams(shape.mesh, topo, seg);
+    EXPECT_EQ(check_seam_graph(r.graph, 3), "");
+    ASSERT_EQ(r.graph.outlines[1].loops.size(), 2u);
+    // Neither loop passes a branch point twice.
+    for (const auto& loop : r.graph.outlines[1].loops) {
+        std::vector<int> ends;
+        for (const SeamUse& u : loop) {
+            const Seam& sm = r.graph.seams[u.seam];
+            ends.push_back(u.reversed ? sm.start : sm.end);
+        }
+        std::sort(ends.begin(), ends.end());
+        EXPECT_EQ(std::adjacent_find(ends.begin(), ends.end()), ends.end());
+    }
+    // The parts above and below are bands too: the tube's open end and the band.
+    EXPECT_EQ(r.graph.outlines[0].loops.size(), 2u);
+    EXPECT_EQ(r.graph.outlines[2].loops.size(), 2u);
 }
 
 }  // namespace
