@@ -170,10 +170,11 @@ struct Piece2 {
 };
 
 // Develops pieces with continuous (unwrapped) angles starting from ψ_start (each piece's first
-// point repeats the last of the one before). `psi_span`, if given, receives the largest minus
-// the smallest ψ used.
+// point repeats the last of the one before). `psi_range`, if given, receives the smallest and
+// the largest ψ used.
 std::vector<Piece2> develop_pieces(const Development& dev, const std::vector<Piece3>& pieces,
-                                   double psi_start, double* psi_span = nullptr) {
+                                   double psi_start,
+                                   std::pair<double, double>* psi_range = nullptr) {
     std::vector<Piece2> out;
     double psi = psi_start, lo = psi_start, hi = psi_start;
     std::vector<double> angles;
@@ -184,7 +185,7 @@ std::vector<Piece2> develop_pieces(const Development& dev, const std::vector<Pie
         lo = std::min(lo, *std::min_element(angles.begin(), angles.end()));
         hi = std::max(hi, *std::max_element(angles.begin(), angles.end()));
     }
-    if (psi_span) *psi_span = hi - lo;
+    if (psi_range) *psi_range = {lo, hi};
     return out;
 }
 
@@ -454,14 +455,23 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
         for (const auto& l : loops3) {
             const double psi0 =
                 std::fmod(dev.angle_of(l.front().points.front()) - phi0 + 2 * kTwoPi, kTwoPi);
-            double span = 0.0;
-            append_loop(fp, develop_pieces(dev, l, psi0, &span));
-            // A loop that goes more than a turn round the axis (and back: it does not wind)
-            // covers part of the surface twice; on a cone its development is a simple
-            // spiral, but it cannot be rolled back (roll() reads angles within one turn).
-            if (part.kind != SurfaceKind::Plane && span > kTwoPi) {
+            std::pair<double, double> psi{psi0, psi0};
+            append_loop(fp, develop_pieces(dev, l, psi0, &psi));
+            // A loop may go more than a turn round the axis and back (it does not wind): a
+            // part wrapped round its axis a little more than once, at different heights. Its
+            // outline develops with continuous angles, and rolls back onto its part as long as
+            // roll() reads the angles back: a cylinder's from x with no wrap, a cone's
+            // developed polar angle ψ·sinα within ±π of the middle of the sector, that is ψ
+            // within π ± π/sinα. Only beyond that is it flagged (a crossing outline is found
+            // below, as for any part).
+            const double sector = dev.sector_angle();  // 2π·sinα for a cone, 0 for a cylinder
+            const double reach = sector > 0.0 ? kTwoPi * std::numbers::pi / sector
+                                              : std::numeric_limits<double>::infinity();
+            if (part.kind != SurfaceKind::Plane &&
+                (psi.first <= std::numbers::pi - reach || psi.second >= std::numbers::pi + reach)) {
                 fp.overlaps = true;
-                fp.overlap_reason = "an outline loop goes more than a turn round the axis and back";
+                fp.overlap_reason =
+                    "an outline loop goes further round the axis than its cone can be rolled back";
             }
         }
     }
