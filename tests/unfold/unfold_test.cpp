@@ -43,6 +43,36 @@ TEST(Unfold, HalfCylinderIsAThreeByPiRectangle) {
     EXPECT_LT(k.flat.model.max_edge_change, 1e-3);
 }
 
+TEST(Unfold, HelicalStripGoingMoreThanATurnRollsOut) {
+    // A strip 0.5 wide wound 1.25 times round a cylinder of radius 1 (pitch 0.25·2π, so its
+    // turns do not touch): its one loop goes more than a turn round the axis and back. It
+    // unrolls to a parallelogram 2.5π long and 0.5 high, and rolls back onto the strip.
+    test::Shape shape;
+    constexpr int kAlong = 120, kAcross = 4;
+    const double turns = 1.25;
+    for (int i = 0; i <= kAlong; ++i)
+        for (int j = 0; j <= kAcross; ++j) {
+            const double phi = 2.0 * M_PI * turns * i / kAlong;
+            shape.mesh.V.emplace_back(std::cos(phi), std::sin(phi), 0.25 * phi + 0.5 * j / kAcross);
+        }
+    auto id = [&](int i, int j) { return i * (kAcross + 1) + j; };
+    for (int i = 0; i < kAlong; ++i)
+        for (int j = 0; j < kAcross; ++j) {
+            shape.mesh.F.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+            shape.mesh.F.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+        }
+    const Kit k = make(std::move(shape));
+    ASSERT_EQ(k.flat.parts.size(), 1u);
+    ASSERT_EQ(k.seg.parts[0].kind, SurfaceKind::Cylinder);
+    const FlatPart& p = k.flat.parts[0];
+    EXPECT_FALSE(p.overlaps) << p.overlap_reason;
+    EXPECT_FALSE(p.ring_cut);
+    EXPECT_NEAR(std::abs(p.area), 2.0 * M_PI * turns * 0.5, 0.01);
+    EXPECT_LT(k.flat.model.max_edge_change, 1e-3);
+    // The paper model lies on the strip: every vertex within the chord error of the cylinder.
+    for (const Vec3& v : k.flat.model.mesh.V) EXPECT_NEAR(std::hypot(v.x(), v.y()), 1.0, 1e-3);
+}
+
 TEST(Unfold, BoxFacesAreItsRectanglesWithEqualSeams) {
     const Kit k = make(test::closed_box(Vec3(1.0, 0.7, 0.4), 6));
     ASSERT_EQ(k.flat.parts.size(), 6u);
@@ -59,7 +89,8 @@ TEST(Unfold, BoxFacesAreItsRectanglesWithEqualSeams) {
 
 TEST(Unfold, ConeRollsOutToASectorOfTwoPiSinAlpha) {
     const double radius = 0.6, height = 1.2;
-    const Kit k = make(test::cone_with_base(radius, height, {.n_around = 64, .n_along = 16, .n_radial = 6}));
+    const Kit k =
+        make(test::cone_with_base(radius, height, {.n_around = 64, .n_along = 16, .n_radial = 6}));
     ASSERT_EQ(k.seg.parts.size(), 2u);
     int cone = k.seg.parts[0].kind == SurfaceKind::Cone ? 0 : 1;
     const FlatPart& p = k.flat.parts[cone];
@@ -76,7 +107,8 @@ TEST(Unfold, ConeRollsOutToASectorOfTwoPiSinAlpha) {
 }
 
 TEST(Unfold, CappedCylinderSideIsCutOpen) {
-    const Kit k = make(test::capped_cylinder(0.5, 2.0, {.n_around = 48, .n_along = 16, .n_radial = 6}));
+    const Kit k =
+        make(test::capped_cylinder(0.5, 2.0, {.n_around = 48, .n_along = 16, .n_radial = 6}));
     ASSERT_EQ(k.flat.parts.size(), 3u);
     EXPECT_EQ(k.flat.ring_cuts, 1);
     EXPECT_EQ(k.flat.overlapping_parts, 0);
