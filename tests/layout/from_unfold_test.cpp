@@ -48,5 +48,51 @@ TEST(LayoutFromUnfold, CopiesPartsPiecesAndNeighbours) {
     EXPECT_EQ(L.metrics.overlaps, 0);
 }
 
+// A square whose bottom is the mesh border, whose sides are the two copies of a ring cut and
+// whose top is a free edge (seam −1, no twin: a tube's closed end): the cut gets one tab and its
+// labels, the free edge and the border neither.
+TEST(LayoutFromUnfold, FreeEdgeHasNoNeighbourTabOrLabel) {
+    SeamGraph graph;
+    graph.seams.resize(1);
+    graph.seams[0].part_a = 0;  // the border
+    UnfoldResult u;
+    FlatPart fp;
+    fp.part = 0;
+    fp.ring_cut = true;
+    fp.loops = {{Vec2(0, 0), Vec2(1, 0), Vec2(1, 1), Vec2(0, 1)}};
+    const int seam[4] = {0, -1, -1, -1}, twin[4] = {-1, 3, -1, 1};
+    for (int k = 0; k < 4; ++k) {
+        FlatSeamPiece piece;
+        piece.seam = seam[k];
+        piece.loop = 0;
+        piece.begin = k;
+        piece.count = 2;
+        piece.cut_twin = twin[k];
+        fp.pieces.push_back(piece);
+    }
+    u.parts.push_back(fp);
+    const LayoutInput in = layout_input_from(u, graph);
+    ASSERT_EQ(in.parts.size(), 1u);
+    EXPECT_EQ(in.parts[0].pieces[0].neighbor, -1);  // border
+    EXPECT_EQ(in.parts[0].pieces[1].neighbor, 0);   // cut: the part itself
+    EXPECT_EQ(in.parts[0].pieces[2].neighbor, -1);  // free edge
+    LayoutOptions o;
+    o.scale_mm_per_unit = 50.0;
+    const LayoutResult L = lay_out(in, o);
+    ASSERT_EQ(L.status, LayoutStatus::Ok) << L.message;
+    EXPECT_EQ(L.metrics.tabs, 1);
+    EXPECT_EQ(L.metrics.overlaps, 0);
+    ASSERT_EQ(L.parts.size(), 1u);
+    for (const PlacedEdge& e : L.parts[0].edges)
+        if (e.piece == 2 || e.piece == 0) {
+            EXPECT_EQ(e.neighbor, -1);
+            EXPECT_FALSE(e.has_tab);
+        }
+    int cut_labels = 0;
+    for (const Label& l : L.parts[0].labels) cut_labels += l.text.find(" c") != std::string::npos;
+    EXPECT_LE(cut_labels, 2);  // one per copy of the cut at most, none on the free edge
+    EXPECT_GE(cut_labels, 1);
+}
+
 }  // namespace
 }  // namespace papercraft

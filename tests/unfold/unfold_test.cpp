@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "papercraft/core/topology.hpp"
 #include "papercraft/seams/refine.hpp"
 #include "support/shapes.hpp"
 
@@ -71,6 +72,62 @@ TEST(Unfold, HelicalStripGoingMoreThanATurnRollsOut) {
     EXPECT_LT(k.flat.model.max_edge_change, 1e-3);
     // The paper model lies on the strip: every vertex within the chord error of the cylinder.
     for (const Vec3& v : k.flat.model.mesh.V) EXPECT_NEAR(std::hypot(v.x(), v.y()), 1.0, 1e-3);
+}
+
+TEST(Unfold, TubeClosedAtOneEndIsCutOpenWithAFreeEdge) {
+    // A cylinder of radius 0.5 and length 2 with its top disc but no bottom, taken as one part
+    // on the cylinder: its one loop (the open rim) winds round the axis and no apex closes it.
+    // It is cut open along a generator and runs on to its far end, where a free edge (seam −1,
+    // no twin) closes the outline: a 2π·0.5 × 2 rectangle; the closed end is left out.
+    const test::Shape closed =
+        test::capped_cylinder(0.5, 2.0, {.n_around = 48, .n_along = 16, .n_radial = 4});
+    const Conic cylinder = closed.parts[1];
+    ASSERT_EQ(cylinder.kind(), SurfaceKind::Cylinder);
+    TriMesh mesh;
+    mesh.V = closed.mesh.V;
+    for (int f = 0; f < closed.mesh.num_faces(); ++f)
+        if (closed.face_part[f] != 0) mesh.F.push_back(closed.mesh.F[f]);  // drop the bottom disc
+    const MeshTopology topo(mesh);
+    Segmentation seg;
+    seg.face_part.assign(mesh.num_faces(), 0);
+    seg.parts.resize(1);
+    for (int f = 0; f < mesh.num_faces(); ++f) seg.parts[0].faces.push_back(f);
+    seg.parts[0].conic = cylinder;
+    seg.parts[0].kind = SurfaceKind::Cylinder;
+    measure_part(mesh, seg.parts[0]);
+    const SeamResult seams = extract_seams(mesh, topo, seg);
+    const UnfoldResult flat = unfold(mesh, seg, seams.graph);
+    ASSERT_EQ(flat.parts.size(), 1u);
+    const FlatPart& p = flat.parts[0];
+    EXPECT_FALSE(p.overlaps) << p.overlap_reason;
+    EXPECT_TRUE(p.ring_cut);
+    ASSERT_EQ(p.loops.size(), 1u);
+    Vec2 lo = p.loops[0][0], hi = lo;
+    for (const Vec2& q : p.loops[0]) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+    EXPECT_NEAR(hi.x() - lo.x(), 2 * M_PI * 0.5, 1e-2);
+    EXPECT_NEAR(hi.y() - lo.y(), 2.0, 1e-6);
+    EXPECT_NEAR(std::abs(p.area), 2 * M_PI * 0.5 * 2.0, 2e-2);
+    // One free edge as long as the circumference, two twinned cuts as long as the tube.
+    int free_edges = 0, cuts = 0;
+    for (const FlatSeamPiece& piece : p.pieces) {
+        if (piece.seam >= 0) continue;
+        double len = 0.0;
+        for (int k = 0; k + 1 < piece.count; ++k)
+            len += (p.loops[0][(piece.begin + k + 1) % p.loops[0].size()] -
+                    p.loops[0][(piece.begin + k) % p.loops[0].size()])
+                       .norm();
+        if (piece.cut_twin < 0) {
+            ++free_edges;
+            EXPECT_NEAR(len, 2 * M_PI * 0.5, 1e-2);
+        } else {
+            ++cuts;
+            EXPECT_NEAR(len, 2.0, 1e-6);
+            EXPECT_EQ(p.pieces[piece.cut_twin].cut_twin, &piece - p.pieces.data());
+        }
+    }
+    EXPECT_EQ(free_edges, 1);
+    EXPECT_EQ(cuts, 2);
+    EXPECT_LT(flat.model.max_edge_change, 1e-3);
 }
 
 TEST(Unfold, BoxFacesAreItsRectanglesWithEqualSeams) {

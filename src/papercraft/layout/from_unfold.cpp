@@ -27,7 +27,7 @@ LayoutInput layout_input_from(const UnfoldResult& unfolded, const SeamGraph& gra
             q.reversed = p.reversed;
             q.cut_twin = p.cut_twin;
             if (p.seam < 0) {
-                q.neighbor = fp.part;
+                q.neighbor = p.cut_twin < 0 ? -1 : fp.part;  // a free edge has no neighbour
             } else {
                 const Seam& s = graph.seams[p.seam];
                 q.neighbor = s.part_b < 0 ? -1 : (s.part_a == fp.part ? s.part_b : s.part_a);

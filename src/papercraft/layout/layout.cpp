@@ -135,8 +135,11 @@ void check_input(const LayoutInput& in) {
             if (pc.seam >= static_cast<int>(in.seams.size()))
                 bad(name + ": piece " + std::to_string(k) + " names unknown seam " +
                     std::to_string(pc.seam));
-            if (pc.seam < 0) {
-                if (pc.cut_twin < 0 || pc.cut_twin >= static_cast<int>(p.pieces.size()) ||
+            if (pc.seam < 0 && pc.cut_twin < 0) {
+                if (pc.neighbor != -1)
+                    bad(name + ": free edge " + std::to_string(k) + " names a neighbour");
+            } else if (pc.seam < 0) {
+                if (pc.cut_twin >= static_cast<int>(p.pieces.size()) ||
                     p.pieces[pc.cut_twin].seam >= 0 ||
                     p.pieces[pc.cut_twin].cut_twin != static_cast<int>(k))
                     bad(name + ": ring-cut piece " + std::to_string(k) + " has no twin");
@@ -579,7 +582,7 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         std::vector<int> request_piece;
         for (size_t k = 0; k < part.pieces.size(); ++k) {
             const OutlinePiece& pc = part.pieces[k];
-            if (pc.neighbor < 0 && pc.seam >= 0) continue;  // mesh border
+            if (pc.neighbor < 0) continue;  // mesh border or free edge: nothing to glue
             EdgeLabelRequest r;
             for (const Vec2& v : piece_points(sheet, pc)) r.points.push_back(v);
             const std::string arrow = "\u2192";
@@ -637,7 +640,7 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
             PlacedEdge e;
             e.seam = pc.seam;
             e.piece = static_cast<int>(k);
-            e.neighbor = pc.seam < 0 ? part.id : pc.neighbor;
+            e.neighbor = pc.seam < 0 && pc.cut_twin >= 0 ? part.id : pc.neighbor;
             for (const Vec2& v : piece_points(sheet, pc)) e.points.push_back(to_page(v));
             e.has_tab = work[i].piece_has_tab[k] != 0;
             out.edges.push_back(std::move(e));

@@ -29,14 +29,16 @@ namespace papercraft {
 /// A run of consecutive points of one loop of a flat outline that belongs to one seam or to one
 /// copy of a ring cut.
 struct OutlinePiece {
-    int seam = -1;          ///< seam id (index into LayoutInput::seams); −1 for a ring cut
-    int loop = 0;           ///< which loop of the outline
-    int begin = 0;          ///< index of the first point in the loop
-    int count = 0;          ///< points in the piece, ≥ 2, consecutive modulo the loop size; the
-                            ///< last one is the first point of the next piece
-    int neighbor = -1;      ///< part on the other side; −1 mesh border; the part itself for a cut
+    int seam = -1;  ///< seam id (index into LayoutInput::seams); −1 for a ring cut
+    int loop = 0;   ///< which loop of the outline
+    int begin = 0;  ///< index of the first point in the loop
+    int count = 0;  ///< points in the piece, ≥ 2, consecutive modulo the loop size; the
+                    ///< last one is the first point of the next piece
+    int neighbor =
+        -1;  ///< part on the other side; −1 mesh border or free edge; the part itself for a cut
     bool reversed = false;  ///< runs against the seam's own direction
-    int cut_twin = -1;      ///< ring cut: index in `pieces` of the other copy of the cut
+    int cut_twin = -1;      ///< ring cut: index in `pieces` of the other copy of the cut; −1
+                        ///< with seam −1: a free edge (cut, glued to nothing: no tab, no label)
 };
 
 /// One developed part.
@@ -160,9 +162,9 @@ struct Tab {
 
 /// A seam edge of a placed part: where it is printed and what happens there.
 struct PlacedEdge {
-    int seam = -1;             ///< seam id; −1 for a ring cut
-    int piece = -1;            ///< index of the outline piece
-    int neighbor = -1;         ///< part on the other side (−1: mesh border; itself: ring cut)
+    int seam = -1;      ///< seam id; −1 for a ring cut
+    int piece = -1;     ///< index of the outline piece
+    int neighbor = -1;  ///< part on the other side (−1: mesh border or free edge; itself: ring cut)
     std::vector<Vec2> points;  ///< page mm, in loop direction
     bool has_tab = false;      ///< a tab strip is attached here (the hinges are fold lines)
 };

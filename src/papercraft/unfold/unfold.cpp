@@ -380,16 +380,23 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
             for (int v : mesh.F[f]) nearest = std::min(nearest, (mesh.V[v] - *apex).norm());
         reaches_apex = nearest <= std::max(2.0 * part.max_error, 0.02 * L);
     }
+    const bool cap = winding_loops.size() == 1 && dev.apex_2d().has_value() && reaches_apex;
+    // A single winding loop without the apex: a tube closed at one end (a horn, a finger tip).
+    // It is cut open along the generator and runs on to the end farthest from the loop along
+    // the generators, where a free edge (glued to nothing) closes the outline; the closed end
+    // itself is left out of the paper, within the part's distance of its surface.
+    const bool tube = winding_loops.size() == 1 && !cap;
     const bool ring =
         !winding_loops.empty() &&
         ((winding_loops.size() == 2 && windings[winding_loops[0]] == -windings[winding_loops[1]]) ||
-         (winding_loops.size() == 1 && dev.apex_2d().has_value() && reaches_apex));
-    // A curved part wound round its axis that is not a ring (a tube closed at one end, far
-    // from any apex) has no development without a cut inside it: flagged, so that its own
-    // faces stand in for it in the 3D model.
+         cap || tube);
+    // Any other winding (two loops winding the same way, three or more) has no development
+    // without a cut inside the part: flagged, so that its own faces stand in for it in the 3D
+    // model.
     if (!ring && !winding_loops.empty()) {
         fp.overlaps = true;
-        fp.overlap_reason = "it winds round its axis but is not a ring (a tube closed at one end)";
+        fp.overlap_reason =
+            "its loops wind round its axis in a way no cut along one generator opens";
     }
     if (ring) {
         fp.ring_cut = true;
@@ -423,11 +430,42 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
                 first_cut = static_cast<int>(all.size()) - 1;
                 all.insert(all.end(), flat[1].begin(), flat[1].end());
                 all.push_back(cut_piece(b_end, a_start));
-            } else {
+            } else if (cap) {
                 const Vec2 apex = *dev.apex_2d();
                 all.push_back(cut_piece(a_end, apex));
                 first_cut = static_cast<int>(all.size()) - 1;
                 all.push_back(cut_piece(apex, a_start));
+            } else {
+                // The tube's far end: the part's vertex farthest from the loop along the
+                // generators (flat height on a cylinder, flat distance from the apex on a cone).
+                auto along = [&](const Vec3& x) {
+                    const Vec2 q = dev.develop(x);
+                    return dev.apex_2d() ? (q - *dev.apex_2d()).norm() : q.y();
+                };
+                double loop_mean = 0.0;
+                const std::vector<Vec3> rim = pieces_points(loops3[winding_loops[0]]);
+                for (const Vec3& x : rim) loop_mean += along(x);
+                loop_mean /= std::max<size_t>(rim.size(), 1);
+                Vec3 far = rim.front();
+                double farthest = -1.0;
+                for (int f : part.faces)
+                    for (int v : mesh.F[f])
+                        if (const double d = std::abs(along(mesh.V[v]) - loop_mean); d > farthest)
+                            farthest = d, far = mesh.V[v];
+                const double psi_end = windings[order[0]] > 0 ? kTwoPi : 0.0;
+                const double psi_start = kTwoPi - psi_end;
+                const Vec2 top_end = dev.develop(far, psi_end),
+                           top_start = dev.develop(far, psi_start);
+                all.push_back(cut_piece(a_end, top_end));
+                first_cut = static_cast<int>(all.size()) - 1;
+                // The free edge, from ψ_end back to ψ_start at the far end (an arc on a cone).
+                Piece2 free_edge;
+                constexpr int kSteps = 64;
+                for (int k = 0; k <= kSteps; ++k)
+                    free_edge.points.push_back(
+                        dev.develop(far, psi_end + (psi_start - psi_end) * k / kSteps));
+                all.push_back(free_edge);  // seam −1 and no twin: glued to nothing
+                all.push_back(cut_piece(top_start, a_start));
             }
             const size_t before = fp.pieces.size();
             append_loop(fp, all);

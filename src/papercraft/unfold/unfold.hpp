@@ -39,7 +39,8 @@ struct FlatSeamPiece {
     int begin = 0;          ///< first point index in the loop
     int count = 0;          ///< points in the piece (≥ 2), consecutive modulo the loop size
     bool reversed = false;  ///< runs against the seam's own direction
-    int cut_twin = -1;      ///< for a ring-cut piece, the index of the other copy of the cut
+    int cut_twin = -1;      ///< for a ring-cut piece, the index of the other copy of the cut;
+                        ///< −1 with seam −1: a free edge (a tube's closed end, glued to nothing)
 };
 
 /// One part, developed. Loops are closed polygons without a repeated last point; the outer loop
