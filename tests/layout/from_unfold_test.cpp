@@ -6,6 +6,12 @@
 namespace papercraft {
 namespace {
 
+LayoutResult lay_out_at(const LayoutInput& in, double scale_mm_per_unit) {
+    LayoutOptions o;
+    o.scale_mm_per_unit = scale_mm_per_unit;
+    return lay_out(in, o);
+}
+
 // Two unit squares side by side sharing seam 0; the other edges on the mesh border.
 TEST(LayoutFromUnfold, CopiesPartsPiecesAndNeighbours) {
     SeamGraph graph;
@@ -40,9 +46,7 @@ TEST(LayoutFromUnfold, CopiesPartsPiecesAndNeighbours) {
     EXPECT_TRUE(in.parts[1].pieces[3].reversed);
     EXPECT_EQ(in.parts[0].pieces[0].neighbor, -1);
 
-    LayoutOptions o;
-    o.scale_mm_per_unit = 50.0;
-    const LayoutResult L = lay_out(in, o);
+    const LayoutResult L = lay_out_at(in, 50.0);
     ASSERT_EQ(L.status, LayoutStatus::Ok) << L.message;
     EXPECT_EQ(L.metrics.tabs, 1);
     EXPECT_EQ(L.metrics.overlaps, 0);
@@ -76,9 +80,7 @@ TEST(LayoutFromUnfold, FreeEdgeHasNoNeighbourTabOrLabel) {
     EXPECT_EQ(in.parts[0].pieces[0].neighbor, -1);  // border
     EXPECT_EQ(in.parts[0].pieces[1].neighbor, 0);   // cut: the part itself
     EXPECT_EQ(in.parts[0].pieces[2].neighbor, -1);  // free edge
-    LayoutOptions o;
-    o.scale_mm_per_unit = 50.0;
-    const LayoutResult L = lay_out(in, o);
+    const LayoutResult L = lay_out_at(in, 50.0);
     ASSERT_EQ(L.status, LayoutStatus::Ok) << L.message;
     EXPECT_EQ(L.metrics.tabs, 1);
     EXPECT_EQ(L.metrics.overlaps, 0);

@@ -285,6 +285,27 @@ TEST(Development, AngleOfIsMeasuredFromTheReferenceDirection) {
     EXPECT_EQ(dev.angle_of(k.center + k.axis), 0.0);
 }
 
+TEST(Development, RollsBackAnglesWithinItsWindow) {
+    // A cone with sinα = 0.4 reads ψ back within π ± 2.5π: a point developed at ψ rolls back
+    // to the angle φ0 + ψ exactly where rolls_back(ψ) says so (outside, a turn of the developed
+    // sector is 2.5 turns round the axis, so it lands half a turn off). A cylinder reads back
+    // any ψ.
+    const Conic cone = Conic::cone(Vec3(0, 0, 1), Vec3::Zero(), std::asin(0.4));
+    const Development dev(cone);
+    const Vec3 x = cone.project(Vec3(1.0, 0.0, 2.0));
+    for (double psi : {-1.6 * kPi, -1.4 * kPi, 0.5 * kPi, 3.4 * kPi, 3.6 * kPi}) {
+        const Vec3 back = dev.roll(dev.develop(x, psi));
+        const double expected = dev.options().angle_origin + psi;
+        const bool same = std::abs(std::remainder(dev.angle_of(back) - expected, 2 * kPi)) < 1e-9;
+        EXPECT_EQ(dev.rolls_back(psi), same) << "psi / pi = " << psi / kPi;
+    }
+    EXPECT_TRUE(dev.rolls_back(3.4 * kPi));
+    EXPECT_FALSE(dev.rolls_back(3.6 * kPi));
+    const Development cyl(Conic::cylinder(Vec3(0, 0, 1), Vec3::Zero(), 1.0));
+    EXPECT_TRUE(cyl.rolls_back(7.0 * kPi));
+    EXPECT_TRUE(cyl.rolls_back(-7.0 * kPi));
+}
+
 TEST(Development, BadInputThrows) {
     Conic k = Conic::cylinder(Vec3(0, 0, 1), Vec3::Zero(), 0.0);
     EXPECT_THROW(Development{k}, InvalidInputError);

@@ -143,6 +143,9 @@ void check_input(const LayoutInput& in) {
                     p.pieces[pc.cut_twin].seam >= 0 ||
                     p.pieces[pc.cut_twin].cut_twin != static_cast<int>(k))
                     bad(name + ": ring-cut piece " + std::to_string(k) + " has no twin");
+                if (pc.neighbor != p.id)
+                    bad(name + ": ring-cut piece " + std::to_string(k) + " names neighbour " +
+                        std::to_string(pc.neighbor) + ", not its own part");
             } else {
                 const LayoutSeam& s = in.seams[pc.seam];
                 if (s.part_a != p.id && s.part_b != p.id)
@@ -640,7 +643,7 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
             PlacedEdge e;
             e.seam = pc.seam;
             e.piece = static_cast<int>(k);
-            e.neighbor = pc.seam < 0 && pc.cut_twin >= 0 ? part.id : pc.neighbor;
+            e.neighbor = pc.neighbor;
             for (const Vec2& v : piece_points(sheet, pc)) e.points.push_back(to_page(v));
             e.has_tab = work[i].piece_has_tab[k] != 0;
             out.edges.push_back(std::move(e));

@@ -314,10 +314,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
                 if (h->topology->num_nonmanifold_edges() != 0 ||
                     h->topology->num_misoriented_edges() != 0)
                     continue;
-                TriMesh half;
-                half.V.assign(h->mm.mesh.V.begin(), h->mm.mesh.V.begin() + h->mm.half_vertices);
-                half.F.assign(h->mm.mesh.F.begin(), h->mm.mesh.F.begin() + h->mm.half_faces);
-                h->comps = components_of(half);
+                h->comps = components_of(h->mm.half());
                 halves.push_back(std::move(h));
             }
             std::mutex progress_lock;

@@ -105,6 +105,13 @@ struct MirroredMesh {
     int mirror_face(int f) const { return f < half_faces ? f + half_faces : f - half_faces; }
     /// True for faces of the positive half.
     bool in_half(int f) const { return f < half_faces; }
+    /// The half alone: its faces and vertices, numbered as in `mesh`.
+    TriMesh half() const {
+        TriMesh h;
+        h.V.assign(mesh.V.begin(), mesh.V.begin() + half_vertices);
+        h.F.assign(mesh.F.begin(), mesh.F.begin() + half_faces);
+        return h;
+    }
 };
 
 /// Cuts `mesh` by `plane` and mirrors the positive half. Vertices within snap·L of the plane are

@@ -396,6 +396,116 @@ std::optional<Crossing> crossing_near(const Conic& surface, const std::vector<Ve
     return best;
 }
 
+// The branch point a use of a seam starts from and the one it ends at, in loop direction
+// (−1 for a closed ring).
+int branch_before(const SeamGraph& graph, const SeamUse& u) {
+    const Seam& s = graph.seams[u.seam];
+    return u.reversed ? s.end : s.start;
+}
+int branch_after(const SeamGraph& graph, const SeamUse& u) {
+    const Seam& s = graph.seams[u.seam];
+    return u.reversed ? s.start : s.end;
+}
+
+// Largest |s_i(x)| over the surfaces of the parts.
+double largest_distance(const Segmentation& seg, const std::vector<int>& parts, const Vec3& x) {
+    double d = 0.0;
+    for (int q : parts) d = std::max(d, std::abs(seg.parts[q].conic.signed_distance(x)));
+    return d;
+}
+
+// Lenses at branch points. Where two seams leaving a branch point along one part cross just
+// beside it (their surfaces meet at a second triple point there), that part's outline loops
+// back over itself and the two neighbours' edges are longer than the part's by the loop. The
+// branch point moves to the crossing: both seams end there, and the third seam of the
+// junction, between the two neighbours, is extended to it along their intersection. Only
+// junctions of three parts without the border (`vertex_parts`: the parts, and −1 for the
+// border, round every mesh vertex). Returns the branch points moved.
+int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
+                         const std::vector<std::vector<int>>& vertex_parts, double h, double L,
+                         double tol) {
+    int moved_count = 0;
+    std::vector<char> moved(graph.branches.size(), 0);
+    auto outward = [](const std::vector<Vec3>& pts, bool forward) {
+        return forward ? pts : std::vector<Vec3>(pts.rbegin(), pts.rend());
+    };
+    for (int p = 0; p < static_cast<int>(seg.parts.size()); ++p) {
+        for (const std::vector<SeamUse>& loop : graph.outlines[p].loops) {
+            for (size_t k = 0; k < loop.size() && loop.size() >= 2; ++k) {
+                const SeamUse u_in = loop[k], u_out = loop[(k + 1) % loop.size()];
+                Seam& s_in = graph.seams[u_in.seam];
+                Seam& s_out = graph.seams[u_out.seam];
+                const int b = branch_after(graph, u_in);
+                if (u_in.seam == u_out.seam || b < 0 || moved[b] || s_in.start == s_in.end ||
+                    s_out.start == s_out.end)
+                    continue;
+                BranchPoint& branch = graph.branches[b];
+                const int q = s_in.part_a == p ? s_in.part_b : s_in.part_a;
+                const int r = s_out.part_a == p ? s_out.part_b : s_out.part_a;
+                // Three parts and no border.
+                if (q < 0 || r < 0 || q == r || vertex_parts[branch.mesh_vertex].size() != 3)
+                    continue;
+                // From b outwards: the loop ends u_in at b and starts u_out there.
+                const bool in_forward = u_in.reversed, out_forward = !u_out.reversed;
+                const std::vector<Vec3> in = outward(s_in.points, in_forward);
+                const std::vector<Vec3> out = outward(s_out.points, out_forward);
+                const double reach =
+                    kSeamReach * std::max({seg.parts[p].max_error, seg.parts[q].max_error,
+                                           seg.parts[r].max_error, h});
+                const std::optional<Crossing> x = crossing_near(seg.parts[p].conic, in, out, reach);
+                // Only a second triple point: the crossing on all three surfaces, within a
+                // quarter of the point spacing (two curves that cross off their surfaces, where
+                // these miss each other, say nothing of where the junction is).
+                if (!x || largest_distance(seg, {p, q, r}, x->point) > 0.25 * h) continue;
+                // The third seam: the one between q and r at b (one end there, not both).
+                int third = -1, thirds = 0;
+                for (size_t t = 0; t < graph.seams.size(); ++t) {
+                    const Seam& c = graph.seams[t];
+                    if (std::minmax(c.part_a, c.part_b) == std::minmax(q, r) &&
+                        (c.start == b || c.end == b)) {
+                        third = static_cast<int>(t);
+                        thirds += c.start == c.end ? 2 : 1;
+                    }
+                }
+                if (thirds != 1) continue;
+                // The two seams from the crossing on; the pieces cut off, from b to it.
+                std::vector<Vec3> cut_in(in.begin(), in.begin() + static_cast<long>(x->i) + 1);
+                std::vector<Vec3> cut_out(out.begin(), out.begin() + static_cast<long>(x->j) + 1);
+                cut_in.push_back(x->point);
+                cut_out.push_back(x->point);
+                std::vector<Vec3> kept_in{x->point}, kept_out{x->point};
+                kept_in.insert(kept_in.end(), in.begin() + static_cast<long>(x->i) + 1, in.end());
+                kept_out.insert(kept_out.end(), out.begin() + static_cast<long>(x->j) + 1,
+                                out.end());
+                s_in.points = outward(kept_in, in_forward);
+                s_out.points = outward(kept_out, out_forward);
+                // The third seam runs on from the crossing to b along the neighbours'
+                // intersection, started between the two cut-off pieces.
+                const int segments = std::max(
+                    2, static_cast<int>(std::ceil(
+                           std::max(polyline_length(cut_in), polyline_length(cut_out)) / h)));
+                const std::vector<Vec3> a = resample_n(cut_in, segments),
+                                        c = resample_n(cut_out, segments);
+                std::vector<Vec3> spine(a.size());
+                for (size_t t = 0; t < a.size(); ++t) spine[t] = 0.5 * (a[t] + c[t]);
+                const std::vector<Vec3> ext = solve_seam_curve(
+                    seg.parts[q].conic, seg.parts[r].conic, spine, spine, false, reach,
+                    std::pow(kBendingLength * L / h, 2), tol);  // from b to the crossing
+                Seam& s3 = graph.seams[third];
+                std::vector<Vec3> joined(ext.rbegin(), ext.rend());  // from the crossing to b
+                const std::vector<Vec3> rest = outward(s3.points, s3.start == b);
+                joined.insert(joined.end(), rest.begin() + 1, rest.end());
+                s3.points = outward(joined, s3.start == b);
+                branch.position = x->point;
+                branch.residual = largest_distance(seg, branch.parts, x->point);
+                moved[b] = 1;
+                ++moved_count;
+            }
+        }
+    }
+    return moved_count;
+}
+
 }  // namespace
 
 SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Segmentation& seg,
@@ -531,21 +641,16 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
             // A loop through the same branch point twice (the part pinched to a point there: a
             // band whose two borders touch, a disc touching itself) is two loops, split there:
             // as one, a band's loop would wind round its axis and back instead of being a ring.
-            auto junction_after = [&](const SeamUse& u) {
-                const Seam& sm = graph.seams[u.seam];
-                return u.reversed ? sm.start : sm.end;
-            };
             if (ring) {
                 graph.outlines[p].loops.push_back(std::move(uses));
                 continue;
             }
             std::vector<SeamUse> open;
             std::map<int, size_t> seen;  // branch point → uses on `open` before it
-            seen[uses.front().reversed ? graph.seams[uses.front().seam].end
-                                       : graph.seams[uses.front().seam].start] = 0;
+            seen[branch_before(graph, uses.front())] = 0;
             for (const SeamUse& u : uses) {
                 open.push_back(u);
-                const int b = junction_after(u);
+                const int b = branch_after(graph, u);
                 auto it = seen.find(b);
                 if (it == seen.end()) {
                     seen[b] = open.size();
@@ -578,8 +683,7 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
             if ((x - v).norm() <= reach) break;
         }
         b.position = x;
-        for (const Conic* c : surfaces)
-            b.residual = std::max(b.residual, std::abs(c->signed_distance(x)));
+        b.residual = largest_distance(seg, b.parts, x);
     }
 
     // 4. Seam curves, each on its own (in parallel; each seam's curve is the same for any
@@ -639,94 +743,8 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
     });
     for (const Seam& s : graph.seams) result.replaced += s.replaced ? 1 : 0;
 
-    // 5. Lenses at branch points. Where two seams leaving a branch point along one part cross
-    // just beside it (their surfaces meet at a second triple point there), that part's outline
-    // loops back over itself and the two neighbours' edges are longer than the part's by the
-    // loop. The branch point moves to the crossing: both seams end there, and the third seam
-    // of the junction, between the two neighbours, is extended to it along their intersection.
-    std::vector<char> moved(graph.branches.size(), 0);
-    auto outward = [](const std::vector<Vec3>& pts, bool forward) {
-        return forward ? pts : std::vector<Vec3>(pts.rbegin(), pts.rend());
-    };
-    for (int p = 0; p < np; ++p) {
-        for (const std::vector<SeamUse>& loop : graph.outlines[p].loops) {
-            for (size_t k = 0; k < loop.size() && loop.size() >= 2; ++k) {
-                const SeamUse u_in = loop[k], u_out = loop[(k + 1) % loop.size()];
-                Seam& s_in = graph.seams[u_in.seam];
-                Seam& s_out = graph.seams[u_out.seam];
-                const int b = u_in.reversed ? s_in.start : s_in.end;
-                if (u_in.seam == u_out.seam || b < 0 || moved[b] || s_in.start == s_in.end ||
-                    s_out.start == s_out.end)
-                    continue;
-                BranchPoint& branch = graph.branches[b];
-                const int q = s_in.part_a == p ? s_in.part_b : s_in.part_a;
-                const int r = s_out.part_a == p ? s_out.part_b : s_out.part_a;
-                // Three parts and no border.
-                if (q < 0 || r < 0 || q == r || vertex_parts[branch.mesh_vertex].size() != 3)
-                    continue;
-                int third = -1, thirds = 0;
-                for (size_t t = 0; t < graph.seams.size(); ++t) {
-                    const Seam& c = graph.seams[t];
-                    if (std::minmax(c.part_a, c.part_b) == std::minmax(q, r) &&
-                        (c.start == b || c.end == b)) {
-                        third = static_cast<int>(t);
-                        thirds += c.start == c.end ? 2 : 1;
-                    }
-                }
-                if (thirds != 1) continue;
-                // From b outwards: the loop ends u_in at b and starts u_out there.
-                const bool in_forward = u_in.reversed, out_forward = !u_out.reversed;
-                const std::vector<Vec3> in = outward(s_in.points, in_forward);
-                const std::vector<Vec3> out = outward(s_out.points, out_forward);
-                const double reach =
-                    kSeamReach * std::max({seg.parts[p].max_error, seg.parts[q].max_error,
-                                           seg.parts[r].max_error, h});
-                const std::optional<Crossing> x = crossing_near(seg.parts[p].conic, in, out, reach);
-                // Only a second triple point: the crossing on all three surfaces, within a
-                // quarter of the point spacing (two curves that cross off their surfaces, where
-                // these miss each other, say nothing of where the junction is).
-                auto off = [&](int part) {
-                    return std::abs(seg.parts[part].conic.signed_distance(x->point));
-                };
-                if (!x || std::max({off(p), off(q), off(r)}) > 0.25 * h) continue;
-                // The two seams from the crossing on; the pieces cut off, from b to it.
-                std::vector<Vec3> cut_in(in.begin(), in.begin() + static_cast<long>(x->i) + 1);
-                std::vector<Vec3> cut_out(out.begin(), out.begin() + static_cast<long>(x->j) + 1);
-                cut_in.push_back(x->point);
-                cut_out.push_back(x->point);
-                std::vector<Vec3> kept_in{x->point}, kept_out{x->point};
-                kept_in.insert(kept_in.end(), in.begin() + static_cast<long>(x->i) + 1, in.end());
-                kept_out.insert(kept_out.end(), out.begin() + static_cast<long>(x->j) + 1,
-                                out.end());
-                s_in.points = outward(kept_in, in_forward);
-                s_out.points = outward(kept_out, out_forward);
-                // The third seam runs on from the crossing to b along the neighbours'
-                // intersection, started between the two cut-off pieces.
-                const int segments = std::max(
-                    2, static_cast<int>(std::ceil(
-                           std::max(polyline_length(cut_in), polyline_length(cut_out)) / h)));
-                const std::vector<Vec3> a = resample_n(cut_in, segments),
-                                        c = resample_n(cut_out, segments);
-                std::vector<Vec3> spine(a.size());
-                for (size_t t = 0; t < a.size(); ++t) spine[t] = 0.5 * (a[t] + c[t]);
-                const std::vector<Vec3> ext = solve_seam_curve(
-                    seg.parts[q].conic, seg.parts[r].conic, spine, spine, false, reach,
-                    std::pow(kBendingLength * L / h, 2), tol);  // from b to the crossing
-                Seam& s3 = graph.seams[third];
-                std::vector<Vec3> joined(ext.rbegin(), ext.rend());  // from the crossing to b
-                const std::vector<Vec3> rest = outward(s3.points, s3.start == b);
-                joined.insert(joined.end(), rest.begin() + 1, rest.end());
-                s3.points = outward(joined, s3.start == b);
-                branch.position = x->point;
-                branch.residual = 0.0;
-                for (int part : branch.parts)
-                    branch.residual = std::max(
-                        branch.residual, std::abs(seg.parts[part].conic.signed_distance(x->point)));
-                moved[b] = 1;
-                ++result.lenses;
-            }
-        }
-    }
+    // 5. Lenses at branch points (remove_branch_lenses).
+    result.lenses = remove_branch_lenses(graph, seg, vertex_parts, h, L, tol);
 
     // 6. What each seam's points are: length, distance from its surfaces.
     for (Seam& s : graph.seams) {

@@ -181,9 +181,7 @@ MirrorSegmentation segment_mirrored(const MirroredMesh& mm, const MeshTopology& 
     const TriMesh& mesh = mm.mesh;
     const double L = bounding_box(mesh).longest_side();
     const double bound = options.max_error * L;
-    TriMesh half;
-    half.V.assign(mesh.V.begin(), mesh.V.begin() + mm.half_vertices);
-    half.F.assign(mesh.F.begin(), mesh.F.begin() + mm.half_faces);
+    const TriMesh half = mm.half();
     const MeshTopology half_topo(half);
     const double L_half = bounding_box(half).longest_side();
 

@@ -166,6 +166,11 @@ std::optional<Vec2> Development::apex_2d() const {
     return Vec2(0.0, options_.mirror ? -rho0_ : rho0_);
 }
 
+bool Development::rolls_back(double psi) const {
+    if (formula_ != Formula::Cone) return true;
+    return std::abs(psi - std::numbers::pi) < std::numbers::pi / sin_a_;
+}
+
 double Development::sector_angle() const {
     return formula_ == Formula::Cone ? kTwoPi * sin_a_ : 0.0;
 }

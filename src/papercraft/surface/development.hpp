@@ -75,6 +75,10 @@ class Development {
     /// The angle a full turn about the axis develops to: 2π·sinα for a cone, 0 for a cylinder
     /// (whose turn develops to the length 2πR instead) and a plane.
     double sector_angle() const;
+    /// Whether roll() reads back the angle ψ (develop(x, ψ) then roll() gives the point at ψ):
+    /// any ψ on a cylinder (and a plane, which ignores it), ψ within π ± π/sinα on a cone,
+    /// whose developed polar angle ψ·sinα roll() reads within ±π of the sector's middle.
+    bool rolls_back(double psi) const;
 
   private:
     enum class Formula { Plane, Cylinder, Cone };

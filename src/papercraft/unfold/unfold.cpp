@@ -380,16 +380,15 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
             for (int v : mesh.F[f]) nearest = std::min(nearest, (mesh.V[v] - *apex).norm());
         reaches_apex = nearest <= std::max(2.0 * part.max_error, 0.02 * L);
     }
+    // A single winding loop with the apex is a cone's cap, joined to the apex. Without it, a
+    // tube closed at one end (a horn, a finger tip): it is cut open along the generator and
+    // runs on to the end farthest from the loop along the generators, where a free edge
+    // (glued to nothing) closes the outline; the closed end itself is left out of the paper,
+    // within the part's distance of its surface.
     const bool cap = winding_loops.size() == 1 && dev.apex_2d().has_value() && reaches_apex;
-    // A single winding loop without the apex: a tube closed at one end (a horn, a finger tip).
-    // It is cut open along the generator and runs on to the end farthest from the loop along
-    // the generators, where a free edge (glued to nothing) closes the outline; the closed end
-    // itself is left out of the paper, within the part's distance of its surface.
-    const bool tube = winding_loops.size() == 1 && !cap;
     const bool ring =
-        !winding_loops.empty() &&
-        ((winding_loops.size() == 2 && windings[winding_loops[0]] == -windings[winding_loops[1]]) ||
-         cap || tube);
+        winding_loops.size() == 1 ||
+        (winding_loops.size() == 2 && windings[winding_loops[0]] == -windings[winding_loops[1]]);
     // Any other winding (two loops winding the same way, three or more) has no development
     // without a cut inside the part: flagged, so that its own faces stand in for it in the 3D
     // model.
@@ -497,16 +496,10 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
             append_loop(fp, develop_pieces(dev, l, psi0, &psi));
             // A loop may go more than a turn round the axis and back (it does not wind): a
             // part wrapped round its axis a little more than once, at different heights. Its
-            // outline develops with continuous angles, and rolls back onto its part as long as
-            // roll() reads the angles back: a cylinder's from x with no wrap, a cone's
-            // developed polar angle ψ·sinα within ±π of the middle of the sector, that is ψ
-            // within π ± π/sinα. Only beyond that is it flagged (a crossing outline is found
-            // below, as for any part).
-            const double sector = dev.sector_angle();  // 2π·sinα for a cone, 0 for a cylinder
-            const double reach = sector > 0.0 ? kTwoPi * std::numbers::pi / sector
-                                              : std::numeric_limits<double>::infinity();
-            if (part.kind != SurfaceKind::Plane &&
-                (psi.first <= std::numbers::pi - reach || psi.second >= std::numbers::pi + reach)) {
+            // outline develops with continuous angles and rolls back onto its part as long as
+            // roll() reads those angles back (always on a cylinder); only beyond that is it
+            // flagged (a crossing outline is found below, as for any part).
+            if (!dev.rolls_back(psi.first) || !dev.rolls_back(psi.second)) {
                 fp.overlaps = true;
                 fp.overlap_reason =
                     "an outline loop goes further round the axis than its cone can be rolled back";
@@ -580,7 +573,6 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
     const FlatTriangulation tri =
         fp.overlaps ? FlatTriangulation{.vertices = {}, .triangles = {}, .crossing = true}
                     : triangulate_outline(fp.loops, edge, grading);
-    const int base = out.model.mesh.num_vertices();
     if (tri.crossing || tri.triangles.empty()) {
         // No flat triangulation: the part's own faces, projected onto its surface, stand in
         // for it in the 3D model so the distance measure still sees the part.
@@ -592,7 +584,7 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
         std::map<int, int> local;
         for (int f : part.faces)
             for (int v : mesh.F[f])
-                if (local.emplace(v, base + static_cast<int>(local.size())).second) {
+                if (local.emplace(v, static_cast<int>(local.size())).second) {
                     out.model.mesh.V.push_back(part.conic.project(mesh.V[v]));
                     out.model.flat_vertices.push_back(dev.develop(mesh.V[v]));
                 }
@@ -609,7 +601,7 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
         out.model.flat_vertices.push_back(v);
     }
     for (const auto& t : tri.triangles) {
-        out.model.mesh.F.push_back({base + t[0], base + t[1], base + t[2]});
+        out.model.mesh.F.push_back(t);
         out.model.face_part.push_back(p);
         for (int i = 0; i < 3; ++i) {
             const Vec2& a = tri.vertices[t[i]];
