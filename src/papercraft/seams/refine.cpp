@@ -1,18 +1,20 @@
 // Boundary refinement (paper §4, eq. 7–8; DESIGN §6).
 //
-// One sparse Ceres problem holds every part's conic as four parameter blocks (axis on the unit
-// sphere, centre, offset d, angle θ). Residuals:
-//   - fit (eq. 6): per face f of part p, for each vertex v: √n_p · ω(f) · NormDiff(f) · s_p(v),
-//     ω(f) = area share of f in p; the constant √n_p (faces in the part's residual set) turns
-//     each part's sum into a mean so that it is on the scale of the gap term;
-//   - gap (eq. 7): per boundary vertex u of parts i and k: √(β / n_ik) · ω̄(u) · (u_i −
-//     Proj_i(u_k)), with u_i = Proj_i(u), u_k = Proj_k(u) and ω̄(u) = 1 / (|n_i × n_k| + ε)
-//     from the normals at the start of the round (eq. 8: flat boundaries move a lot when a
-//     surface moves a little, so they get more weight);
-//   - gauge: a weak pull of c towards the part's centroid along the directions that do not
-//     change the surface (along the axis; within the plane for planes).
-// Planes keep θ = 0 and cylinders θ = π/2 (constant blocks); cones keep θ inside (0, π/2).
-// β grows by beta_step per round, each round warm-started from the last, until the mean gap is
+// One sparse Ceres problem holds every part's conic as the two parameter blocks of
+// detail::FitCost (axis n on the unit sphere; a, b, d, θ), in the part's normalised frame
+// x' = (x − g) / L (g its area centroid, L the model's size) with the centre a·e1 + b·e2 in
+// the plane through g orthogonal to the axis at the start of the round: that removes the
+// centre's slide along the axis (and, for planes, which hold a and b, within the plane).
+// Residuals, all in units of L:
+//   - fit (eq. 6): per part, detail::CompressedFitCost over its faces, ω(f) = √n_p · area share
+//     of f in p: the per-face rows √n_p · ω(f) · NormDiff(f) · s_p(v) folded into 8 (the solver
+//     takes the same steps); the constant √n_p (faces in the part's residual set) turns each
+//     part's sum into a mean so that it is on the scale of the gap term;
+//   - gap (eq. 7): per boundary vertex u of parts i and k: √(β / n_ik) · (the distance from u to
+//     the intersection of the two surfaces, linearised at u), which weighs flat boundaries more
+//     (eq. 8: they move a lot when a surface moves a little).
+// Planes keep θ = 0 and cylinders θ = π/2; cones keep θ inside (0, π/2).
+// β grows by beta_step per round, each round started from the last, until the mean gap is
 // small; a round that lets the RMS vertex error grow beyond max_rms_growth is undone and tried
 // again with half the step (twice at most).
 // Large parts and long boundaries are subsampled with a fixed stride (deterministic); Ceres runs
@@ -30,6 +32,8 @@
 #include "papercraft/core/error.hpp"
 #include "papercraft/core/geometry.hpp"
 #include "papercraft/core/resources.hpp"
+#include "papercraft/surface/detail/fit_cost.hpp"
+#include "papercraft/surface/detail/frame.hpp"
 #include "papercraft/surface/fit.hpp"
 
 namespace papercraft {
@@ -51,54 +55,62 @@ namespace {
 
 constexpr int kMaxHalvings = 2;
 
-// s(x) and N(x) of the conic (n, c, d, θ) (DESIGN §2), with r = sqrt(|w|² + eps²) so that the
-// derivatives stay finite on the axis.
-// `st`, `ct`: sin θ and cos θ, which a caller evaluating several points computes once.
-template <typename T>
-T conic_eval(const T* n, const T* c, const T* d, const T& st, const T& ct, const T* x, double eps2,
-             T* N) {
-    T w[3] = {x[0] - c[0], x[1] - c[1], x[2] - c[2]};
-    const T h = w[0] * n[0] + w[1] * n[1] + w[2] * n[2];
-    for (int i = 0; i < 3; ++i) w[i] -= h * n[i];
-    const T r = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2] + T(eps2));
-    for (int i = 0; i < 3; ++i) N[i] = w[i] / r * st + n[i] * ct;
-    return r * st + h * ct - d[0];
-}
+// ε of the smoothed radius (in units of L): keeps the derivatives finite on a cone's axis.
+constexpr double kAxisSmoothing = 1e-9;
 
-template <typename T>
-T conic_eval(const T* n, const T* c, const T* d, const T* theta, const T* x, double eps2, T* N) {
-    const T st = sin(theta[0]), ct = cos(theta[0]);
-    return conic_eval(n, c, d, st, ct, x, eps2, N);
-}
+// A part's surface as the solver sees it: detail::FitCost's blocks in the part's frame.
+struct Params {
+    double n[3], rest[4];  // axis; a, b, d, θ
+    Vec3 g, e1, e2;        // the frame: origin, and the centre's plane (orthogonal to the axis)
+    double L = 1.0;
 
-template <typename T>
-void project(const T* n, const T* c, const T* d, const T* theta, const T* x, double eps2, T* out) {
-    T N[3];
-    const T s = conic_eval(n, c, d, theta, x, eps2, N);
-    for (int i = 0; i < 3; ++i) out[i] = x[i] - s * N[i];
-}
-
-struct FitResidual {
-    Vec3 v[3];
-    Vec3 face_normal;
-    double weight, lambda, eps2;
-
-    template <typename T>
-    bool operator()(const T* n, const T* c, const T* d, const T* theta, T* res) const {
-        T s[3];
-        T norm_diff = T(1.0);
-        const T st = sin(theta[0]), ct = cos(theta[0]);
-        for (int k = 0; k < 3; ++k) {
-            const T x[3] = {T(v[k].x()), T(v[k].y()), T(v[k].z())};
-            T N[3];
-            s[k] = conic_eval(n, c, d, st, ct, x, eps2, N);
-            const T dot = N[0] * face_normal.x() + N[1] * face_normal.y() + N[2] * face_normal.z();
-            norm_diff += T(lambda) * (T(1.0) - abs(dot));
-        }
-        for (int k = 0; k < 3; ++k) res[k] = T(weight) * norm_diff * s[k];
-        return true;
+    static Params of(const Conic& k, const Vec3& g, double L) {
+        Conic c = k;
+        c.fix_gauge(g);
+        Params p;
+        p.g = g;
+        p.L = L;
+        p.e1 = detail::perpendicular(c.axis);
+        p.e2 = c.axis.cross(p.e1);
+        const Vec3 centre = (c.center - g) / L;
+        p.n[0] = c.axis.x();
+        p.n[1] = c.axis.y();
+        p.n[2] = c.axis.z();
+        p.rest[0] = centre.dot(p.e1);
+        p.rest[1] = centre.dot(p.e2);
+        p.rest[2] = c.offset / L;
+        p.rest[3] = c.angle;
+        return p;
+    }
+    // The conic FitCost describes: (n, c − <c, n>·n, d, θ) with c = a·e1 + b·e2, in mesh units.
+    Conic conic() const {
+        Conic k;
+        k.axis = Vec3(n[0], n[1], n[2]).normalized();
+        const Vec3 c = rest[0] * e1 + rest[1] * e2;
+        k.center = g + L * (c - c.dot(k.axis) * k.axis);
+        k.offset = L * rest[2];
+        k.angle = rest[3];
+        return k;
     }
 };
+
+// s(x') and N(x') of FitCost's conic at a point x' of the part's frame (its formulas, with
+// ε = kAxisSmoothing and no smoothing of the normal).
+template <typename T>
+T conic_eval(const T* n, const T* rest, const Params& frame, const Vec3& x, T* N) {
+    T c[3];
+    for (int i = 0; i < 3; ++i) c[i] = rest[0] * frame.e1[i] + rest[1] * frame.e2[i];
+    const T cn = c[0] * n[0] + c[1] * n[1] + c[2] * n[2];
+    T w[3];
+    for (int i = 0; i < 3; ++i) w[i] = T(x[i]) - c[i];
+    const T hc = w[0] * n[0] + w[1] * n[1] + w[2] * n[2];
+    for (int i = 0; i < 3; ++i) w[i] -= hc * n[i];
+    const T w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+    const T rho = sqrt(w2 + T(kAxisSmoothing * kAxisSmoothing));
+    const T st = sin(rest[3]), ct = cos(rest[3]);
+    for (int i = 0; i < 3; ++i) N[i] = w[i] / rho * st + n[i] * ct;
+    return w2 / rho * st + (hc + cn) * ct - rest[2];
+}
 
 // Distance from u to the intersection of the two surfaces, linearised at u: with s = s(u),
 // c = <N_i, N_k> there, D² = (s_i² − 2c·s_i·s_k + s_k²) / (1 − c²), written as the two residuals
@@ -115,59 +127,20 @@ void to_intersection(T si, T sk, T c, double flat_eps2, T* res) {
 }
 
 struct GapResidual {
-    Vec3 u;
-    double weight, eps2, flat_eps2;
+    const Params* frame_i;
+    const Params* frame_k;
+    Vec3 ui, uk;  // the boundary vertex in each part's frame
+    double weight, flat_eps2;
 
     template <typename T>
-    bool operator()(const T* ni, const T* ci, const T* di, const T* ti, const T* nk, const T* ck,
-                    const T* dk, const T* tk, T* res) const {
-        const T x[3] = {T(u.x()), T(u.y()), T(u.z())};
+    bool operator()(const T* ni, const T* resti, const T* nk, const T* restk, T* res) const {
         T Ni[3], Nk[3];
-        const T si = conic_eval(ni, ci, di, ti, x, eps2, Ni);
-        const T sk = conic_eval(nk, ck, dk, tk, x, eps2, Nk);
+        const T si = conic_eval(ni, resti, *frame_i, ui, Ni);
+        const T sk = conic_eval(nk, restk, *frame_k, uk, Nk);
         to_intersection(si, sk, Ni[0] * Nk[0] + Ni[1] * Nk[1] + Ni[2] * Nk[2], flat_eps2, res);
         res[0] *= T(weight);
         res[1] *= T(weight);
         return true;
-    }
-};
-
-// Pull of c towards g along the axis (curved kinds) or within the plane (planes).
-struct GaugeResidual {
-    Vec3 g;
-    double weight;
-    bool plane;
-
-    template <typename T>
-    bool operator()(const T* n, const T* c, T* res) const {
-        const T w[3] = {c[0] - g.x(), c[1] - g.y(), c[2] - g.z()};
-        const T along = w[0] * n[0] + w[1] * n[1] + w[2] * n[2];
-        if (plane) {
-            for (int i = 0; i < 3; ++i) res[i] = T(weight) * (w[i] - along * n[i]);
-        } else {
-            res[0] = T(weight) * along;
-            res[1] = res[2] = T(0.0);
-        }
-        return true;
-    }
-};
-
-struct Params {
-    double n[3], c[3], d[1], theta[1];
-
-    static Params of(const Conic& k) {
-        return {{k.axis.x(), k.axis.y(), k.axis.z()},
-                {k.center.x(), k.center.y(), k.center.z()},
-                {k.offset},
-                {k.angle}};
-    }
-    Conic conic() const {
-        Conic k;
-        k.axis = Vec3(n[0], n[1], n[2]);
-        k.center = Vec3(c[0], c[1], c[2]);
-        k.offset = d[0];
-        k.angle = theta[0];
-        return k;
     }
 };
 
@@ -250,7 +223,6 @@ RefineResult refine_with(const TriMesh& mesh, const MeshTopology& topology,
     Segmentation& seg = result.segmentation;
     const int np = static_cast<int>(seg.parts.size());
     const double L = std::max(bounding_box(mesh).longest_side(), 1e-300);
-    const double eps2 = std::pow(1e-9 * L, 2);
 
     result.rms_before = update_errors(mesh, seg);
     result.gap_before = boundary_gap(mesh, topology, seg, options.flat_epsilon);
@@ -270,10 +242,10 @@ RefineResult refine_with(const TriMesh& mesh, const MeshTopology& topology,
         pair_ranges.emplace_back(b, e);
         b = e;
     }
-    // Faces per part (subsampled) and centroids.
-    std::vector<std::vector<int>> fit_faces(np);
+    // Faces per part (subsampled), centroids, and the fit term's data in each part's frame.
     std::vector<Vec3> centroid(np, Vec3::Zero());
-    std::vector<double> sample_area(np, 0.0);
+    std::vector<detail::FitData> fit_data(np);
+    std::vector<detail::Smoothing> smoothing(np);
     for (int p = 0; p < np; ++p) {
         const std::vector<int>& faces = seg.parts[p].faces;
         double area = 0.0;
@@ -283,17 +255,27 @@ RefineResult refine_with(const TriMesh& mesh, const MeshTopology& topology,
             area += a;
         }
         centroid[p] = area > 0.0 ? Vec3(centroid[p] / area) : face_centroid(mesh, faces.front());
+        std::vector<int> sample;
         const size_t want = static_cast<size_t>(options.max_faces_per_part);
         const double stride = faces.size() > want ? static_cast<double>(faces.size()) / want : 1.0;
-        for (double x = 0.0; x < faces.size(); x += stride) fit_faces[p].push_back(faces[static_cast<size_t>(x)]);
-        for (int f : fit_faces[p]) sample_area[p] += face_area(mesh, f);
+        for (double x = 0.0; x < faces.size(); x += stride) sample.push_back(faces[static_cast<size_t>(x)]);
+        double sample_area = 0.0;
+        for (int f : sample) sample_area += face_area(mesh, f);
+        const double n_faces = static_cast<double>(sample.size());
+        fit_data[p] = detail::make_fit_data(mesh, sample, centroid[p], L,
+                                            std::max(sample_area, 1e-300) / std::sqrt(n_faces));
+        // The normal is smoothed within half a typical edge of a cone's axis, as fit_surface
+        // does (FitOptions::normal_smoothing).
+        smoothing[p] = {kAxisSmoothing, 0.5 * 1.52 * std::sqrt(sample_area / n_faces) / L + kAxisSmoothing};
     }
 
-    std::vector<Params> params(np);
-    for (int p = 0; p < np; ++p) params[p] = Params::of(seg.parts[p].conic);
     std::vector<DevelopmentCheck> develops;
     for (int p = 0; p < np; ++p) develops.emplace_back(mesh, seg.parts[p].faces);
     const double half_pi = std::numbers::pi / 2;
+    const double flat_eps2 = options.flat_epsilon * options.flat_epsilon;
+    ceres::SphereManifold<3> sphere;
+    ceres::SubsetManifold hold_theta(4, {3});
+    ceres::SubsetManifold hold_plane(4, {0, 1, 3});
 
     // β of the last kept round, and the step to the next; a round that fails the RMS bound is
     // tried again with half the step, twice, before the stage ends (a CAD model's surfaces fit so
@@ -303,39 +285,26 @@ RefineResult refine_with(const TriMesh& mesh, const MeshTopology& topology,
     for (int round = 1; round <= options.max_rounds; ++round) {
         report_progress(options.progress, "refine", static_cast<double>(round - 1) / options.max_rounds);
         const double beta = kept_beta + step;
-        const std::vector<Params> saved = params;
+        std::vector<Params> params(np);
+        for (int p = 0; p < np; ++p) params[p] = Params::of(seg.parts[p].conic, centroid[p], L);
 
         ceres::Problem::Options po;
         po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
         ceres::Problem problem(po);
-        ceres::SphereManifold<3> sphere;
         for (int p = 0; p < np; ++p) {
             Params& q = params[p];
             const SurfaceKind kind = seg.parts[p].kind;
-            const double n_faces = static_cast<double>(fit_faces[p].size());
-            for (int f : fit_faces[p]) {
-                const Face& t = mesh.F[f];
-                auto* cost = new ceres::AutoDiffCostFunction<FitResidual, 3, 3, 3, 1, 1>(
-                    new FitResidual{{mesh.V[t[0]], mesh.V[t[1]], mesh.V[t[2]]},
-                                    face_normal(mesh, f),
-                                    std::sqrt(n_faces) * face_area(mesh, f) / std::max(sample_area[p], 1e-300),
-                                    options.lambda,
-                                    eps2});
-                problem.AddResidualBlock(cost, nullptr, q.n, q.c, q.d, q.theta);
-            }
-            problem.AddResidualBlock(
-                new ceres::AutoDiffCostFunction<GaugeResidual, 3, 3, 3>(
-                    new GaugeResidual{centroid[p], 1e-3, kind == SurfaceKind::Plane}),
-                nullptr, q.n, q.c);
+            problem.AddResidualBlock(new detail::CompressedFitCost(fit_data[p], q.e1, q.e2,
+                                                                   options.lambda, smoothing[p]),
+                                     nullptr, q.n, q.rest);
             problem.SetManifold(q.n, &sphere);
             if (kind == SurfaceKind::Plane) {
-                problem.SetParameterBlockConstant(q.theta);
-                problem.SetParameterBlockConstant(q.d);
+                problem.SetManifold(q.rest, &hold_plane);
             } else if (kind == SurfaceKind::Cylinder) {
-                problem.SetParameterBlockConstant(q.theta);
+                problem.SetManifold(q.rest, &hold_theta);
             } else {
-                problem.SetParameterLowerBound(q.theta, 0, 1e-3);
-                problem.SetParameterUpperBound(q.theta, 0, half_pi - 1e-3);
+                problem.SetParameterLowerBound(q.rest, 3, 1e-3);
+                problem.SetParameterUpperBound(q.rest, 3, half_pi - 1e-3);
             }
         }
         for (auto [b, e] : pair_ranges) {
@@ -346,12 +315,11 @@ RefineResult refine_with(const TriMesh& mesh, const MeshTopology& topology,
             const double n_used = std::ceil(count / stride);
             for (double x = 0.0; x < count; x += stride) {
                 const Vec3& u = mesh.V[boundary[b + static_cast<size_t>(x)].vertex];
-                const double w = std::sqrt(beta / n_used);
-                auto* cost = new ceres::AutoDiffCostFunction<GapResidual, 2, 3, 3, 1, 1, 3, 3, 1, 1>(
-                    new GapResidual{u, w, eps2, options.flat_epsilon * options.flat_epsilon});
-                problem.AddResidualBlock(cost, nullptr, params[i].n, params[i].c, params[i].d,
-                                         params[i].theta, params[k].n, params[k].c, params[k].d,
-                                         params[k].theta);
+                auto* cost = new ceres::AutoDiffCostFunction<GapResidual, 2, 3, 4, 3, 4>(
+                    new GapResidual{&params[i], &params[k], (u - params[i].g) / L,
+                                    (u - params[k].g) / L, std::sqrt(beta / n_used), flat_eps2});
+                problem.AddResidualBlock(cost, nullptr, params[i].n, params[i].rest, params[k].n,
+                                         params[k].rest);
             }
         }
         ceres::Solver::Options so;
@@ -360,9 +328,7 @@ RefineResult refine_with(const TriMesh& mesh, const MeshTopology& topology,
         so.num_threads = 1;
         so.function_tolerance = 1e-8;
         so.parameter_tolerance = 1e-10;
-        // Ceres' gradient tolerance is absolute and the gradient scales with the model's size:
-        // its default (1e-10) stopped the solve early on a model 1e-6 units across, so the
-        // kit depended on the input's unit. The relative tolerances above decide instead.
+        // The gradient tolerance is absolute; the relative tolerances above decide.
         so.gradient_tolerance = 1e-20;
         so.logging_type = ceres::SILENT;
         ceres::Solver::Summary summary;
@@ -371,11 +337,10 @@ RefineResult refine_with(const TriMesh& mesh, const MeshTopology& topology,
         Segmentation trial = seg;
         bool finite = summary.IsSolutionUsable();
         for (int p = 0; p < np && finite; ++p) {
-            Conic k = params[p].conic();
-            for (double v : {k.axis.x(), k.axis.y(), k.axis.z(), k.center.x(), k.center.y(),
-                             k.center.z(), k.offset, k.angle})
-                finite &= std::isfinite(v);
+            for (double v : params[p].n) finite &= std::isfinite(v);
+            for (double v : params[p].rest) finite &= std::isfinite(v);
             if (!finite) break;
+            Conic k = params[p].conic();
             k.canonicalize();
             k.fix_gauge(centroid[p]);
             if (seg.parts[p].kind == SurfaceKind::Plane) k.angle = 0.0;
@@ -385,14 +350,12 @@ RefineResult refine_with(const TriMesh& mesh, const MeshTopology& topology,
         }
         const double rms = finite ? update_errors(mesh, trial) : 0.0;
         if (!finite || rms > options.max_rms_growth * result.rms_before) {
-            params = saved;
             if (++halvings > kMaxHalvings) break;
             step *= 0.5;
             continue;
         }
         kept_beta = beta;
         seg = std::move(trial);
-        for (int p = 0; p < np; ++p) params[p] = Params::of(seg.parts[p].conic);
         result.rms_after = rms;
         ++result.rounds;
         result.final_beta = beta;

@@ -229,6 +229,24 @@ std::string format(const char* fmt, double a, double b = 0, double c = 0, double
 
 }  // namespace
 
+detail::FitData detail::make_fit_data(const TriMesh& mesh, std::span<const int> faces,
+                                      const Vec3& origin, double scale, double area) {
+    FitData data;
+    std::vector<int> ids;
+    gather_vertices(mesh, faces, ids, data.F);
+    data.X.resize(ids.size());
+    for (size_t i = 0; i < ids.size(); ++i) data.X[i] = (mesh.V[ids[i]] - origin) / scale;
+    data.N.resize(faces.size());
+    data.w.resize(faces.size());
+    for (size_t i = 0; i < faces.size(); ++i) {
+        const Vec3 cr = face_cross(mesh, faces[i]);
+        const double len = cr.norm();
+        data.N[i] = len > 0.0 ? Vec3(cr / len) : Vec3::Zero();
+        data.w[i] = 0.5 * len / area;
+    }
+    return data;
+}
+
 double face_distance(const Conic& conic, const TriMesh& mesh, int face, double lambda) {
     const Face& t = mesh.F[face];
     const Vec3 nf = face_normal(mesh, face);
@@ -524,19 +542,7 @@ FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces, const Fit
             result.candidates[0].rms_vertex_error = result.rms_vertex_error;
             return result;
         }
-        const int nf = static_cast<int>(faces.size());
-        std::vector<int> ids;
-        gather_vertices(mesh, faces, ids, p.data.F);
-        p.data.X.resize(ids.size());
-        for (size_t i = 0; i < ids.size(); ++i) p.data.X[i] = (mesh.V[ids[i]] - p.g) / p.L;
-        p.data.N.resize(nf);
-        p.data.w.resize(nf);
-        for (int i = 0; i < nf; ++i) {
-            const Vec3 cr = face_cross(mesh, faces[i]);
-            const double len = cr.norm();
-            p.data.N[i] = len > 0.0 ? Vec3(cr / len) : Vec3::Zero();
-            p.data.w[i] = 0.5 * len / p.area;
-        }
+        p.data = detail::make_fit_data(mesh, faces, p.g, p.L, p.area);
     }
     result.size = p.L;
     const double tol = options.exact_tolerance;  // normalised units

@@ -1,11 +1,13 @@
 #pragma once
 /// The least-squares cost of fit_surface (eq. 6 with smooth residuals) as Ceres cost functions
-/// over all faces of a segment, with a hand-written Jacobian. Private to surface/ (and its
-/// tests): it includes Ceres, which the public headers must not.
+/// over all faces of a segment, with a hand-written Jacobian. Private to surface/, its tests and
+/// the boundary refinement (seams/refine.cpp, whose fit term is this cost): it includes Ceres,
+/// which the public headers must not.
 
 #include <ceres/cost_function.h>
 
 #include <array>
+#include <span>
 #include <vector>
 
 #include "papercraft/core/mesh.hpp"
@@ -21,6 +23,11 @@ struct FitData {
     std::vector<double> w;              ///< per face: ω(f) = area / segment area (sums to 1)
     int num_faces() const { return static_cast<int>(F.size()); }
 };
+
+/// `faces` (indices into mesh.F, unchecked) as FitData with x' = (x − origin) / scale and
+/// ω(f) = area(f) / `area` (fit.cpp).
+FitData make_fit_data(const TriMesh& mesh, std::span<const int> faces, const Vec3& origin,
+                      double scale, double area);
 
 /// The two smoothing lengths of the cost (normalised units, > 0): ε of the distance's radius
 /// and ε_N of the normal's.
