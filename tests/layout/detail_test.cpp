@@ -378,7 +378,9 @@ Loop star(int spikes, double r_out, double r_in, double phase) {
     return l;
 }
 
-TEST(Pack, ShapesKeepTheGapByTrueDistance) {
+class PackRule : public ::testing::TestWithParam<PlaceRule> {};
+
+TEST_P(PackRule, ShapesKeepTheGapByTrueDistance) {
     // Spiky stars and thin slivers at odd rotations: every pair on a page stays gap_mm apart,
     // measured exactly between the placed polygons, and inside the printable area.
     std::vector<PackItem> items;
@@ -392,7 +394,8 @@ TEST(Pack, ShapesKeepTheGapByTrueDistance) {
                        .margin_mm = 8,
                        .gap_mm = 2,
                        .resolution_mm = 0.5,
-                       .first = {}};
+                       .first = {},
+                       .rule = GetParam()};
     const std::vector<Placement> pl = pack(items, p);
     std::vector<Loop> placed;
     for (size_t a = 0; a < items.size(); ++a) {
@@ -418,6 +421,30 @@ TEST(Pack, ShapesKeepTheGapByTrueDistance) {
     EXPECT_GT(pairs, 10);
 }
 
+INSTANTIATE_TEST_SUITE_P(Rules, PackRule,
+                         ::testing::Values(PlaceRule::BottomEdge, PlaceRule::Centroid));
+
+TEST(Pack, CentroidRuleTurnsATriangleItsWideSideUp) {
+    // Packed against the top of the page (y up: its high edge), a triangle apex up and apex
+    // down has its bottom edge at the same height: the bottom-edge rule keeps the first
+    // rotation, the centroid rule the one with the base at the top (its centroid a third of
+    // the height from the base, so higher).
+    std::vector<PackItem> items = {{{{{0, 0}, {40, 0}, {20, 30}}}, {0.0, std::numbers::pi}}};
+    PackParams p{.page_width_mm = 100,
+                 .page_height_mm = 100,
+                 .margin_mm = 10,
+                 .gap_mm = 0,
+                 .resolution_mm = 0.5,
+                 .first = {}};
+    EXPECT_EQ(pack(items, p)[0].rotation, 0.0);
+    p.rule = PlaceRule::Centroid;
+    const Placement pl = pack(items, p)[0];
+    EXPECT_EQ(pl.rotation, std::numbers::pi);
+    // Apex down: the base runs along the top of the printable area.
+    const Vec2 base = rotate(Vec2(20, 0), pl.rotation) + pl.translation;
+    EXPECT_NEAR(base.y(), 90.0, 0.5);
+}
+
 TEST(Pack, PackerRepacksLikePack) {
     // One Packer (each shape rasterised once) gives what pack() gives, for any `first`.
     std::vector<PackItem> items;
@@ -430,17 +457,19 @@ TEST(Pack, PackerRepacksLikePack) {
                  .resolution_mm = 0.5,
                  .first = {}};
     const Packer packer(items, p);
-    for (const std::vector<int>& first :
-         std::vector<std::vector<int>>{{}, {8}, {3, 1}, {8, 7, 6, 5, 4, 3, 2, 1, 0}}) {
-        p.first = first;
-        const std::vector<Placement> a = pack(items, p), b = packer.pack(first);
-        ASSERT_EQ(a.size(), b.size());
-        for (size_t k = 0; k < a.size(); ++k) {
-            EXPECT_EQ(a[k].page, b[k].page);
-            EXPECT_EQ(a[k].rotation, b[k].rotation);
-            EXPECT_EQ(a[k].translation, b[k].translation);
+    for (const PlaceRule rule : {PlaceRule::BottomEdge, PlaceRule::Centroid})
+        for (const std::vector<int>& first :
+             std::vector<std::vector<int>>{{}, {8}, {3, 1}, {8, 7, 6, 5, 4, 3, 2, 1, 0}}) {
+            p.first = first;
+            p.rule = rule;
+            const std::vector<Placement> a = pack(items, p), b = packer.pack(first, rule);
+            ASSERT_EQ(a.size(), b.size());
+            for (size_t k = 0; k < a.size(); ++k) {
+                EXPECT_EQ(a[k].page, b[k].page);
+                EXPECT_EQ(a[k].rotation, b[k].rotation);
+                EXPECT_EQ(a[k].translation, b[k].translation);
+            }
         }
-    }
     for (size_t k = 0; k < items.size(); ++k)
         EXPECT_EQ(packer.area(static_cast<int>(k)), region_area(items[k].shape));
 }

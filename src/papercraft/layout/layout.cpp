@@ -484,8 +484,10 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
     // 4. Packing.
     // First fit decreasing; then, while that leaves more sheets than the shapes' area needs at
     // full use, up to three repacks that place the parts of the last sheet first (the hardest
-    // to fit, as it turned out) before the rest by area, keeping the packing with the fewest
-    // sheets (the first on ties). A fixed sequence: deterministic.
+    // to fit, as it turned out) before the rest by area. All of it once with each placement
+    // rule (the highest bottom edge, then the highest centroid: neither packs tighter on every
+    // mesh), keeping the packing with the fewest sheets (the first on ties). A fixed sequence:
+    // deterministic.
     auto sheets = [](const std::vector<Placement>& pl) {
         int n = 0;
         for (const Placement& x : pl) n = std::max(n, x.page + 1);
@@ -496,11 +498,13 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
     double shapes_area = 0.0;
     for (int i = 0; i < np; ++i) shapes_area += packer.area(i);
     const int full_use = std::max(1, static_cast<int>(std::ceil(shapes_area / (pw * ph) - 1e-9)));
-    std::vector<Placement> places = packer.pack();
-    {
-        std::vector<Placement> current = places;
+    std::vector<Placement> places;
+    for (const PlaceRule rule : {PlaceRule::BottomEdge, PlaceRule::Centroid}) {
+        if (!places.empty() && sheets(places) <= full_use) break;
+        std::vector<Placement> best = packer.pack({}, rule);
+        std::vector<Placement> current = best;
         std::vector<int> first;
-        for (int round = 0; round < 3 && sheets(places) > full_use; ++round) {
+        for (int round = 0; round < 3 && sheets(best) > full_use; ++round) {
             const int last = sheets(current) - 1;
             std::vector<int> moved;
             for (int i = 0; i < np; ++i)
@@ -509,9 +513,10 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
                     moved.push_back(i);
             if (moved.empty()) break;
             first.insert(first.end(), moved.begin(), moved.end());
-            current = packer.pack(first);
-            if (sheets(current) < sheets(places)) places = current;
+            current = packer.pack(first, rule);
+            if (sheets(current) < sheets(best)) best = current;
         }
+        if (places.empty() || sheets(best) < sheets(places)) places = std::move(best);
     }
     report_progress(o.progress, "layout", 0.8);
 

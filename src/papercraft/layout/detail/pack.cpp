@@ -44,6 +44,7 @@ struct Raster {
     std::vector<std::vector<Run>> rows;
     std::vector<int> widest;  // per row, its longest run (0: none)
     long cells = 0;
+    double centroid_row = 0.0;  // mean row of the marked cells
     Box box;  // the rotated shape's exact bounds
     double rotation = 0.0;
 };
@@ -247,9 +248,11 @@ Raster rasterize(const Loops& shape, const Loops& coarse, double slack, double r
         r.widest.push_back(0);
         for (const Run& run : row) {
             r.cells += run.b - run.a + 1;
+            r.centroid_row += static_cast<double>(v) * (run.b - run.a + 1);
             r.widest.back() = std::max(r.widest.back(), run.b - run.a + 1);
         }
     }
+    if (r.cells > 0) r.centroid_row /= static_cast<double>(r.cells);
     return r;
 }
 
@@ -347,7 +350,7 @@ Packer::~Packer() = default;
 
 double Packer::area(int k) const { return impl_->area.at(k); }
 
-std::vector<Placement> Packer::pack(const std::vector<int>& first) const {
+std::vector<Placement> Packer::pack(const std::vector<int>& first, PlaceRule rule) const {
     const Impl& m = *impl_;
     const size_t n = m.area.size();
     const double res = m.p.resolution_mm;
@@ -373,23 +376,34 @@ std::vector<Placement> Packer::pack(const std::vector<int>& first) const {
     std::vector<Page> pages;
     for (size_t k : order) {
         const std::vector<Raster>& rasters = m.rasters[k];
+        // Each rotation's highest free position (y up: its largest row offset j), then the one
+        // whose bottom row j (BottomEdge) or centroid row j + centroid_row (Centroid) is
+        // highest, leftmost on ties. The search of a rotation starts no lower than the row that
+        // could still beat the best so far.
+        const bool by_centroid = rule == PlaceRule::Centroid;
         auto try_page = [&](const Page& page, Spot& best, int& best_r) {
             best = {};
             best_r = -1;
+            double best_height = 0.0;
             for (size_t ri = 0; ri < rasters.size(); ++ri) {
                 const Raster& r = rasters[ri];
                 if (r.cells > page.free_cells) continue;
                 const int imax = static_cast<int>(std::floor((m.pw - r.box.width()) / res + 1e-9));
                 const int jmax = static_cast<int>(std::floor((m.ph - r.box.height()) / res + 1e-9));
                 if (imax < 0 || jmax < 0) continue;
-                const int min_j = best.found() ? best.j : 0;
-                const int max_i = best.found() ? best.i : imax + 1;
-                const Spot s =
-                    search(page.grid, r, imax, jmax, min_j, best.found() ? max_i : imax + 1);
-                if (s.found() &&
-                    (!best.found() || s.j > best.j || (s.j == best.j && s.i < best.i))) {
+                const double lift = by_centroid ? r.centroid_row : 0.0;
+                const int min_j =
+                    best.found() ? static_cast<int>(std::floor(best_height - lift)) : 0;
+                const bool same_row_only = best.found() && !by_centroid;
+                const Spot s = search(page.grid, r, imax, jmax, min_j,
+                                      same_row_only ? best.i : imax + 1);
+                if (!s.found()) continue;
+                const double height = s.j + lift;
+                if (!best.found() || height > best_height ||
+                    (height == best_height && s.i < best.i)) {
                     best = s;
                     best_r = static_cast<int>(ri);
+                    best_height = height;
                 }
             }
             return best.found();
@@ -428,7 +442,7 @@ std::vector<Placement> Packer::pack(const std::vector<int>& first) const {
 }
 
 std::vector<Placement> pack(const std::vector<PackItem>& items, const PackParams& p) {
-    return Packer(items, p).pack(p.first);
+    return Packer(items, p).pack(p.first, p.rule);
 }
 
 }  // namespace papercraft::layout_detail

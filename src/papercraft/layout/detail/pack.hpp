@@ -11,6 +11,13 @@
 
 namespace papercraft::layout_detail {
 
+/// Where an item goes on a page, among the free positions of all its rotations (page terms, y
+/// down; ties go leftmost). Each rotation's candidate is its highest free position.
+enum class PlaceRule {
+    BottomEdge,  ///< the position whose bottom edge is highest
+    Centroid,    ///< the position whose centroid is highest (the shape's mass, not its lowest point)
+};
+
 struct PackParams {
     double page_width_mm = 210.0;
     double page_height_mm = 297.0;
@@ -21,6 +28,7 @@ struct PackParams {
     /// Items placed before all others, in this order (indices into the items); the rest follow
     /// largest area first.
     std::vector<int> first;
+    PlaceRule rule = PlaceRule::BottomEdge;
 };
 
 struct PackItem {
@@ -41,13 +49,13 @@ struct Placement {
 
 /// Places every item. Precondition: each item fits an empty page in one of its rotations
 /// (checked by the caller); asserts otherwise. Items are placed largest area first (ties by
-/// index); each goes on the first page where it fits, at the lowest position (in page terms:
-/// its bottom edge as high up as possible), then leftmost, over its rotations.
+/// index); each goes on the first page where it fits, at the position params.rule picks over
+/// its rotations.
 std::vector<Placement> pack(const std::vector<PackItem>& items, const PackParams& params);
 
 /// The same packing as a reusable object: every item is rasterised once in each of its
 /// rotations that fit the page, then `pack()` may run as often as wanted (repacks in another
-/// order cost only the search). `pack(items, p)` equals `Packer(items, p).pack(p.first)`.
+/// order cost only the search). `pack(items, p)` equals `Packer(items, p).pack(p.first, p.rule)`.
 class Packer {
   public:
     /// Asserts when an item fits the page in none of its rotations.
@@ -57,8 +65,9 @@ class Packer {
     Packer& operator=(const Packer&) = delete;
 
     /// Places every item: those in `first` (indices, no repeats) first and in that order, then
-    /// the rest largest area first (ties by index).
-    std::vector<Placement> pack(const std::vector<int>& first = {}) const;
+    /// the rest largest area first (ties by index), each where `rule` puts it.
+    std::vector<Placement> pack(const std::vector<int>& first = {},
+                                PlaceRule rule = PlaceRule::BottomEdge) const;
     /// Area of item k's shape, mm² (the packing order's key: PackItem::area if given).
     double area(int k) const;
 
