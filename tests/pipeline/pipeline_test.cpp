@@ -251,7 +251,8 @@ TEST(Pipeline, SaysSoWhenThePaperModelMissesTheInput) {
     // The message warns exactly when the input is farther than 2·max_error from the paper
     // model (metrics.distance_input_to_model.max): not on a fine box; on xcylinder.obj (80
     // faces), whose cylinder part passes through the input's vertices at a tilt and whose
-    // kit leaves half of the input uncovered.
+    // kit leaves half of the input uncovered. It also names the parts whose paper covers less
+    // than half of their faces.
     PAPERCRAFT_REQUIRE_SHARED_MESHES();
     const fs::path dir = test::temp_dir("pipeline-coverage");
     const fs::path box = write_obj(dir / "box.obj", test::closed_box({1.0, 0.8, 0.6}, 4).mesh);
@@ -264,6 +265,19 @@ TEST(Pipeline, SaysSoWhenThePaperModelMissesTheInput) {
         EXPECT_EQ(warned, miss > 2 * 0.05)
             << "distance " << miss << ", message: " << r.report.message;
         EXPECT_EQ(warned, input != box);
+        // Which parts: the box's exact planes print exactly their faces; xcylinder's cylinder
+        // part prints almost nothing of its faces (its outline runs the wrong way round).
+        const int short_parts = r.report.metrics["parts_short_of_paper"].get<int>();
+        const bool named = r.report.message.find("less than half the area of their faces") !=
+                           std::string::npos;
+        EXPECT_EQ(named, short_parts > 0) << r.report.message;
+        if (input == box) {
+            EXPECT_EQ(short_parts, 0);
+            for (const auto& part : r.report.parts)
+                EXPECT_NEAR(part["paper_area_ratio"].get<double>(), 1.0, 1e-6) << part["id"];
+        } else {
+            EXPECT_GE(short_parts, 1);
+        }
     }
 }
 

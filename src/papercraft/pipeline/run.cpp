@@ -490,12 +490,25 @@ RunResult run_pipeline(const PipelineOptions& options) {
         metric_s = metro_clock.seconds();
     });
     report.metrics["seam_mismatch_max"] = unfolded.seam_mismatch_max;
+    // Parts whose paper covers less than half of their faces: their seams run far inside them
+    // (armadillo's part 24: the surfaces of its two neighbours cut it down to 6 %), or the
+    // outline runs clockwise, against unfold's rule (a negative ratio), so the paper model has a
+    // hole there. The ratio means nothing for an outline that crosses itself, and unprinted
+    // parts are counted apart.
+    std::vector<std::pair<int, double>> short_of_paper;
     for (size_t i = 0; i < unfolded.parts.size() && i < report.parts.size(); ++i) {
-        report.parts[i]["unrolls_onto_itself"] = unfolded.parts[i].overlaps;
-        if (unfolded.parts[i].overlaps)
-            report.parts[i]["overlap_reason"] = unfolded.parts[i].overlap_reason;
-        report.parts[i]["ring_cut"] = unfolded.parts[i].ring_cut;
+        const FlatPart& fp = unfolded.parts[i];
+        report.parts[i]["unrolls_onto_itself"] = fp.overlaps;
+        if (fp.overlaps) report.parts[i]["overlap_reason"] = fp.overlap_reason;
+        report.parts[i]["ring_cut"] = fp.ring_cut;
+        const double faces_area = refined.segmentation.parts[i].area;
+        report.parts[i]["paper_area_abs"] = fp.area;
+        if (fp.overlaps || fp.loops.empty() || !(faces_area > 0.0)) continue;
+        const double ratio = fp.area / faces_area;
+        report.parts[i]["paper_area_ratio"] = ratio;
+        if (ratio < 0.5) short_of_paper.emplace_back(static_cast<int>(i), ratio);
     }
+    report.metrics["parts_short_of_paper"] = static_cast<int>(short_of_paper.size());
     report.metrics["overlaps_in_parts"] = unfolded.overlapping_parts;
     report.metrics["ring_cuts"] = unfolded.ring_cuts;
     report.metrics["unprinted_parts"] = unfolded.empty_parts;
@@ -579,6 +592,20 @@ RunResult run_pipeline(const PipelineOptions& options) {
                           "·L from the input, more than twice --max-error: some of the input "
                           "is not covered (a mesh too coarse for its parts' surfaces, or "
                           "unprinted parts; subdividing the mesh can help). ";
+    }
+    if (!short_of_paper.empty()) {
+        std::string which;
+        for (size_t k = 0; k < short_of_paper.size() && k < 5; ++k)
+            which += (k ? ", " : "") + std::string("part ") +
+                     std::to_string(short_of_paper[k].first) + " at " +
+                     std::to_string(static_cast<int>(std::lround(100.0 * short_of_paper[k].second))) +
+                     " %";
+        if (short_of_paper.size() > 5) which += ", …";
+        report.message += std::to_string(short_of_paper.size()) +
+                          " part(s) print at less than half the area of their faces (" + which +
+                          "; parts[].paper_area_ratio, negative where the developed outline runs "
+                          "the wrong way round): their outlines do not follow their faces, so "
+                          "the paper model has a hole there. ";
     }
     if (unfolded.overlapping_parts > 0)
         report.message += std::to_string(unfolded.overlapping_parts) +
