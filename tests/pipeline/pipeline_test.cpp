@@ -251,8 +251,7 @@ TEST(Pipeline, SaysSoWhenThePaperModelMissesTheInput) {
     // The message warns exactly when the input is farther than 2·max_error from the paper
     // model (metrics.distance_input_to_model.max): not on a fine box; on xcylinder.obj (80
     // faces), whose cylinder part passes through the input's vertices at a tilt and whose
-    // kit leaves half of the input uncovered. It also names the parts whose paper covers less
-    // than half of their faces.
+    // kit leaves half of the input uncovered; and it says at which parts' faces.
     PAPERCRAFT_REQUIRE_SHARED_MESHES();
     const fs::path dir = test::temp_dir("pipeline-coverage");
     const fs::path box = write_obj(dir / "box.obj", test::closed_box({1.0, 0.8, 0.6}, 4).mesh);
@@ -265,19 +264,21 @@ TEST(Pipeline, SaysSoWhenThePaperModelMissesTheInput) {
         EXPECT_EQ(warned, miss > 2 * 0.05)
             << "distance " << miss << ", message: " << r.report.message;
         EXPECT_EQ(warned, input != box);
-        // Which parts: the box's exact planes print exactly their faces; xcylinder's cylinder
-        // part prints almost nothing of its faces (its outline runs the wrong way round).
-        const int short_parts = r.report.metrics["parts_short_of_paper"].get<int>();
-        const bool named = r.report.message.find("less than half the area of their faces") !=
-                           std::string::npos;
-        EXPECT_EQ(named, short_parts > 0) << r.report.message;
-        if (input == box) {
-            EXPECT_EQ(short_parts, 0);
-            for (const auto& part : r.report.parts)
-                EXPECT_NEAR(part["paper_area_ratio"].get<double>(), 1.0, 1e-6) << part["id"];
-        } else {
-            EXPECT_GE(short_parts, 1);
+        // Where: the parts whose faces are that far are named, the farthest first, and the
+        // largest distance over the parts is the input-to-model maximum. The box's exact
+        // planes print exactly their faces.
+        double largest = 0.0;
+        int farthest = -1;
+        for (const auto& part : r.report.parts) {
+            const double d = part["distance_to_model_max"].get<double>();
+            if (d > largest) largest = d, farthest = part["id"].get<int>();
+            if (input == box) EXPECT_NEAR(part["paper_area_ratio"].get<double>(), 1.0, 1e-6);
         }
+        EXPECT_NEAR(largest, miss, 1e-12);
+        EXPECT_EQ(warned, r.report.message.find("at the faces of part(s) " +
+                                                std::to_string(farthest) + " (") !=
+                              std::string::npos)
+            << r.report.message;
     }
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 
+#include "papercraft/core/error.hpp"
 #include "papercraft/core/geometry.hpp"
 
 namespace papercraft {
@@ -158,6 +159,33 @@ TEST(Metro, SamplesAreSpreadByArea) {
         const bool in_large = p.x() >= 5 && p.y() >= 0 && (p.x() - 5) + p.y() <= 3 + 1e-12;
         EXPECT_TRUE(in_small || in_large) << p.transpose();
     }
+}
+
+TEST(Metro, LargestDistancePerGroupOfFaces) {
+    // Two unit squares far apart (groups 0 and 1, two triangles each) against a copy where the
+    // second is lifted by 0.3: group 0 is at 0, group 1 at 0.3 everywhere, and the groups'
+    // maxima make up the one-sided maximum.
+    auto squares = [](double lift) {
+        TriMesh m;
+        for (int k = 0; k < 2; ++k) {
+            const double x = 10.0 * k, z = k == 1 ? lift : 0.0;
+            const int b = m.num_vertices();
+            m.V.insert(m.V.end(), {Vec3(x, 0, z), Vec3(x + 1, 0, z), Vec3(x + 1, 1, z), Vec3(x, 1, z)});
+            m.F.push_back({b, b + 1, b + 2});
+            m.F.push_back({b, b + 2, b + 3});
+        }
+        return m;
+    };
+    const TriMesh a = squares(0.0), b = squares(0.3);
+    const std::vector<int> group = {0, 0, 1, 1};
+    const OneSidedDistance d = one_sided_distance(a, b, {.samples = 2000}, &group);
+    ASSERT_EQ(d.max_by_group.size(), 2u);
+    EXPECT_NEAR(d.max_by_group[0], 0.0, 1e-12);
+    EXPECT_NEAR(d.max_by_group[1], 0.3, 1e-12);
+    EXPECT_EQ(std::max(d.max_by_group[0], d.max_by_group[1]), d.max);
+    EXPECT_TRUE(one_sided_distance(a, b, {.samples = 2000}).max_by_group.empty());
+    const std::vector<int> short_list = {0, 1};
+    EXPECT_THROW(one_sided_distance(a, b, {.samples = 2000}, &short_list), InvalidInputError);
 }
 
 }  // namespace

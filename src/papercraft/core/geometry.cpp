@@ -51,14 +51,20 @@ double surface_area(const TriMesh& mesh) {
     return area;
 }
 
-std::vector<Vec3> sample_surface(const TriMesh& mesh, long long target) {
+std::vector<Vec3> sample_surface(const TriMesh& mesh, long long target,
+                                 std::vector<int>* face_of) {
     const double total = surface_area(mesh);
-    std::vector<bool> used(mesh.V.size(), false);
-    for (const Face& t : mesh.F)
-        for (int v : t) used[v] = true;
+    std::vector<int> first_face(mesh.V.size(), -1);
+    for (int f = 0; f < mesh.num_faces(); ++f)
+        for (int v : mesh.F[f])
+            if (first_face[v] < 0) first_face[v] = f;
     std::vector<Vec3> points;
+    if (face_of) face_of->clear();
     for (size_t v = 0; v < mesh.V.size(); ++v)
-        if (used[v]) points.push_back(mesh.V[v]);
+        if (first_face[v] >= 0) {
+            points.push_back(mesh.V[v]);
+            if (face_of) face_of->push_back(first_face[v]);
+        }
     if (!(total > 0.0)) return points;
     constexpr double g = 1.32471795724474602596;  // plastic number: the R2 sequence
     const double a1 = 1.0 / g, a2 = 1.0 / (g * g);
@@ -75,6 +81,7 @@ std::vector<Vec3> sample_surface(const TriMesh& mesh, long long target) {
             double v = std::fmod(0.5 + a2 * static_cast<double>(index), 1.0);
             if (u + v > 1.0) u = 1.0 - u, v = 1.0 - v;
             points.push_back(p0 + u * (p1 - p0) + v * (p2 - p0));
+            if (face_of) face_of->push_back(f);
         }
     }
     return points;

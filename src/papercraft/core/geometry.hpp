@@ -23,8 +23,10 @@ double surface_area(const TriMesh& mesh);
 /// Points of a surface for distance measures (Metro's sampling): every vertex that a face uses,
 /// plus about `target` points spread uniformly by area (each face gets its area's share,
 /// fractions carried to the next face, placed on the R2 low-discrepancy sequence folded into
-/// the triangle). Deterministic.
-std::vector<Vec3> sample_surface(const TriMesh& mesh, long long target);
+/// the triangle). Deterministic. `face_of`, if given, receives per point a face it lies on (for
+/// a vertex, the first face that uses it).
+std::vector<Vec3> sample_surface(const TriMesh& mesh, long long target,
+                                 std::vector<int>* face_of = nullptr);
 
 /// z of the 2D cross product.
 inline double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }

@@ -486,16 +486,16 @@ RunResult run_pipeline(const PipelineOptions& options) {
     tbb::task_group measuring;  // waited for below; on an exception its destructor waits
     measuring.run([&] {
         const Stopwatch metro_clock;
-        distance = metro_distance(input_mesh, unfolded.model.mesh);
+        // Per part of the input, its faces' largest distance from the paper model (the stage
+        // mesh is the input unless it was mirrored).
+        distance = metro_distance(input_mesh, unfolded.model.mesh, {},
+                                  pre.mirrored ? nullptr : &refined.segmentation.face_part);
         metric_s = metro_clock.seconds();
     });
     report.metrics["seam_mismatch_max"] = unfolded.seam_mismatch_max;
-    // Parts whose paper covers less than half of their faces: their seams run far inside them
-    // (armadillo's part 24: the surfaces of its two neighbours cut it down to 6 %), or the
-    // outline runs clockwise, against unfold's rule (a negative ratio), so the paper model has a
-    // hole there. The ratio means nothing for an outline that crosses itself, and unprinted
-    // parts are counted apart.
-    std::vector<std::pair<int, double>> short_of_paper;
+    // The paper's area against the faces': a thin part modelled by one plane (paper §6) has
+    // well under half; an outline running clockwise, against unfold's rule, a negative ratio.
+    // It means nothing for an outline that crosses itself or an unprinted part.
     for (size_t i = 0; i < unfolded.parts.size() && i < report.parts.size(); ++i) {
         const FlatPart& fp = unfolded.parts[i];
         report.parts[i]["unrolls_onto_itself"] = fp.overlaps;
@@ -503,12 +503,9 @@ RunResult run_pipeline(const PipelineOptions& options) {
         report.parts[i]["ring_cut"] = fp.ring_cut;
         const double faces_area = refined.segmentation.parts[i].area;
         report.parts[i]["paper_area_abs"] = fp.area;
-        if (fp.overlaps || fp.loops.empty() || !(faces_area > 0.0)) continue;
-        const double ratio = fp.area / faces_area;
-        report.parts[i]["paper_area_ratio"] = ratio;
-        if (ratio < 0.5) short_of_paper.emplace_back(static_cast<int>(i), ratio);
+        if (!fp.overlaps && !fp.loops.empty() && faces_area > 0.0)
+            report.parts[i]["paper_area_ratio"] = fp.area / faces_area;
     }
-    report.metrics["parts_short_of_paper"] = static_cast<int>(short_of_paper.size());
     report.metrics["overlaps_in_parts"] = unfolded.overlapping_parts;
     report.metrics["ring_cuts"] = unfolded.ring_cuts;
     report.metrics["unprinted_parts"] = unfolded.empty_parts;
@@ -555,6 +552,9 @@ RunResult run_pipeline(const PipelineOptions& options) {
                                                      {"max", d.b_to_a.max / L}};
         report.metrics["rms_error_abs"] = d.rms;
         report.metrics["hausdorff_abs"] = d.hausdorff;
+        const std::vector<double>& by_part = d.a_to_b.max_by_group;
+        for (size_t i = 0; i < by_part.size() && i < report.parts.size(); ++i)
+            report.parts[i]["distance_to_model_max"] = by_part[i] / L;
         report.timings_s.emplace_back("unfold", unfolded.seconds);
         report.timings_s.emplace_back("metric", metric_s);
     }
@@ -588,24 +588,28 @@ RunResult run_pipeline(const PipelineOptions& options) {
         miss > 2.0 * options.max_error) {
         char buf[96];
         std::snprintf(buf, sizeof buf, "%.3g", miss);
+        // Where: the parts whose faces are that far (farthest first, five at most).
+        std::vector<std::pair<double, int>> far;
+        const std::vector<double>& by_part = distance.a_to_b.max_by_group;
+        for (size_t i = 0; i < by_part.size(); ++i)
+            if (by_part[i] > 2.0 * options.max_error * L)
+                far.emplace_back(-by_part[i], static_cast<int>(i));
+        std::sort(far.begin(), far.end());
+        std::string where;
+        for (size_t k = 0; k < far.size() && k < 5; ++k) {
+            char part[64];
+            std::snprintf(part, sizeof part, "%s%d (%.3g·L)", k ? ", " : "", far[k].second,
+                          -far[k].first / L);
+            where += part;
+        }
+        if (far.size() > 5) where += ", …";
         report.message += std::string("the paper model is up to ") + buf +
-                          "·L from the input, more than twice --max-error: some of the input "
-                          "is not covered (a mesh too coarse for its parts' surfaces, or "
-                          "unprinted parts; subdividing the mesh can help). ";
-    }
-    if (!short_of_paper.empty()) {
-        std::string which;
-        for (size_t k = 0; k < short_of_paper.size() && k < 5; ++k)
-            which += (k ? ", " : "") + std::string("part ") +
-                     std::to_string(short_of_paper[k].first) + " at " +
-                     std::to_string(static_cast<int>(std::lround(100.0 * short_of_paper[k].second))) +
-                     " %";
-        if (short_of_paper.size() > 5) which += ", …";
-        report.message += std::to_string(short_of_paper.size()) +
-                          " part(s) print at less than half the area of their faces (" + which +
-                          "; parts[].paper_area_ratio, negative where the developed outline runs "
-                          "the wrong way round): their outlines do not follow their faces, so "
-                          "the paper model has a hole there. ";
+                          "·L from the input, more than twice --max-error" +
+                          (where.empty() ? "" : " (at the faces of part(s) " + where +
+                                                    "; parts[].distance_to_model_max)") +
+                          ": some of the input is not covered (a mesh too coarse for its parts' "
+                          "surfaces, unprinted parts, or seams that cut a part down; "
+                          "subdividing the mesh can help). ";
     }
     if (unfolded.overlapping_parts > 0)
         report.message += std::to_string(unfolded.overlapping_parts) +

@@ -27,13 +27,18 @@ void MetroOptions::validate() const {
 }
 
 OneSidedDistance one_sided_distance(const TriMesh& from, const TriMesh& to,
-                                    const MetroOptions& options) {
+                                    const MetroOptions& options,
+                                    const std::vector<int>* face_group) {
     options.validate();
+    if (face_group && face_group->size() != from.F.size())
+        throw InvalidInputError("distance measure: one group per face expected");
     if (!(surface_area(to) > 0.0) || !(surface_area(from) > 0.0))
         throw InvalidInputError("distance measure: a surface has no face of positive area");
     const TriangleTree tree(to);
 
-    const std::vector<Vec3> samples = sample_surface(from, options.samples);
+    std::vector<int> face_of;
+    const std::vector<Vec3> samples =
+        sample_surface(from, options.samples, face_group ? &face_of : nullptr);
     // sample_surface puts the vertices a face uses first, in order.
     std::vector<bool> used(from.V.size(), false);
     for (const Face& t : from.F)
@@ -58,6 +63,18 @@ OneSidedDistance one_sided_distance(const TriMesh& from, const TriMesh& to,
         sum += d;
         sum2 += d2[i];
     }
+    if (face_group) {
+        int groups = 0;
+        for (int g : *face_group) {
+            if (g < 0) throw InvalidInputError("distance measure: negative face group");
+            groups = std::max(groups, g + 1);
+        }
+        out.max_by_group.assign(static_cast<size_t>(groups), 0.0);
+        for (size_t i = 0; i < d2.size(); ++i) {
+            double& m = out.max_by_group[static_cast<size_t>((*face_group)[face_of[i]])];
+            m = std::max(m, std::sqrt(d2[i]));
+        }
+    }
     out.vertices = static_cast<long long>(vertices);
     out.samples = static_cast<long long>(samples.size() - vertices);
     out.mean = sum / static_cast<double>(out.samples);
@@ -65,9 +82,10 @@ OneSidedDistance one_sided_distance(const TriMesh& from, const TriMesh& to,
     return out;
 }
 
-SurfaceDistance metro_distance(const TriMesh& a, const TriMesh& b, const MetroOptions& options) {
+SurfaceDistance metro_distance(const TriMesh& a, const TriMesh& b, const MetroOptions& options,
+                               const std::vector<int>* a_face_group) {
     SurfaceDistance d;
-    d.a_to_b = one_sided_distance(a, b, options);
+    d.a_to_b = one_sided_distance(a, b, options, a_face_group);
     d.b_to_a = one_sided_distance(b, a, options);
     d.rms = std::max(d.a_to_b.rms, d.b_to_a.rms);
     d.mean = std::max(d.a_to_b.mean, d.b_to_a.mean);

@@ -29,6 +29,9 @@ struct OneSidedDistance {
     double max = 0.0;           ///< over the area samples and the vertices
     long long samples = 0;      ///< area samples
     long long vertices = 0;     ///< vertices measured (for the maximum)
+    /// With face groups (one_sided_distance's `face_group`): per group, `max` over the samples
+    /// and vertices on its faces (0 for a group with none).
+    std::vector<double> max_by_group;
 };
 
 struct SurfaceDistance {
@@ -41,11 +44,15 @@ struct SurfaceDistance {
 
 /// Samples a and b and measures both directions with an AABB tree (CGAL). Deterministic:
 /// samples are placed by a fixed low-discrepancy rule, queries run in parallel into fixed slots.
+/// `a_face_group` (optional, a group id ≥ 0 per face of a) gives a_to_b.max_by_group.
 /// Throws InvalidInputError if either mesh has no face of positive area.
-SurfaceDistance metro_distance(const TriMesh& a, const TriMesh& b, const MetroOptions& options = {});
+SurfaceDistance metro_distance(const TriMesh& a, const TriMesh& b, const MetroOptions& options = {},
+                               const std::vector<int>* a_face_group = nullptr);
 
-/// The one-sided distance from the samples of `from` to the surface `to`.
+/// The one-sided distance from the samples of `from` to the surface `to`; with `face_group`
+/// (a group id ≥ 0 per face of `from`), also the largest distance per group.
 OneSidedDistance one_sided_distance(const TriMesh& from, const TriMesh& to,
-                                    const MetroOptions& options = {});
+                                    const MetroOptions& options = {},
+                                    const std::vector<int>* face_group = nullptr);
 
 }  // namespace papercraft
