@@ -611,10 +611,17 @@ RunResult run_pipeline(const PipelineOptions& options) {
                           "surfaces, unprinted parts, or seams that cut a part down; "
                           "subdividing the mesh can help). ";
     }
-    if (unfolded.overlapping_parts > 0)
+    if (unfolded.overlapping_parts > 0) {
+        std::string which;
+        int named = 0;
+        for (const FlatPart& fp : unfolded.parts)
+            if (fp.overlaps && named++ < 8) which += (which.empty() ? "" : ", ") + std::to_string(fp.part);
+        if (named > 8) which += ", …";
         report.message += std::to_string(unfolded.overlapping_parts) +
-                          " part(s) unroll onto themselves (metrics.overlaps_in_parts); their "
-                          "printed outline overlaps. ";
+                          " part(s) unroll onto themselves (parts " + which +
+                          "; metrics.overlaps_in_parts, parts[].overlap_reason); their printed "
+                          "outline overlaps. ";
+    }
 
     result.output_dir = options.effective_output_dir();
     OutputDir out(result.output_dir);
