@@ -28,8 +28,8 @@ if(TARGET papercraft_test_support)
   papercraft_add_benchmark(bench_surface SOURCES surface_bench.cpp
                            DEPS papercraft::surface papercraft_test_support)
   papercraft_add_benchmark(bench_segment SOURCES segment_bench.cpp
-                           DEPS papercraft::segment papercraft::io papercraft::preprocess
-                                papercraft_test_support TBB::tbb)
+                           DEPS papercraft::segment papercraft::seams papercraft::io
+                                papercraft::preprocess papercraft_test_support TBB::tbb)
   # The layout stage on a real kit (the mesh run up to the layout input) and on a generated one.
   papercraft_add_benchmark(bench_layout SOURCES layout_bench.cpp
                            DEPS papercraft::layout_unfold papercraft::assembly papercraft::segment

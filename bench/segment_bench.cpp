@@ -1,5 +1,5 @@
-// Benchmarks of the segmentation (paper stages 1 and 2) and of its kernels on a real mesh,
-// single thread, CPU time. The mesh is $PAPERCRAFT_BENCH_MESH, else ../shared/meshes/bunny.obj
+// Benchmarks of the segmentation (paper stages 1 and 2), its kernels and the boundary
+// refinement (stage 3) on a real mesh, single thread, CPU time. The mesh is $PAPERCRAFT_BENCH_MESH, else ../shared/meshes/bunny.obj
 // beside the source tree; λ is $PAPERCRAFT_BENCH_LAMBDA, else the default 5. Run in Release:
 //   build/release/bin/bench_segment --benchmark_repetitions=3
 //   --benchmark_report_aggregates_only=true
@@ -13,6 +13,7 @@
 #include "papercraft/core/topology.hpp"
 #include "papercraft/io/read_mesh.hpp"
 #include "papercraft/preprocess/repair.hpp"
+#include "papercraft/seams/refine.hpp"
 #include "papercraft/segment/segmentation.hpp"
 #include "support/test_paths.hpp"
 
@@ -107,9 +108,28 @@ void BM_MergeLevel(benchmark::State& state) {
     state.counters["merges"] = merges;
 }
 
+// Stage 3 on the mesh's segmentation (made once), as the pipeline runs it.
+void BM_Refine(benchmark::State& state) {
+    const Input& in = input();
+    if (!in.ok) return state.SkipWithError("no mesh: set PAPERCRAFT_BENCH_MESH or ../shared");
+    static const Segmentation seg = segment(in.mesh, in.topology, options()).segmentation;
+    RefineOptions ro;
+    ro.lambda = options().lambda;
+    RefineResult r;
+    for (auto _ : state) {
+        r = refine_boundaries(in.mesh, in.topology, seg, ro);
+        benchmark::DoNotOptimize(r);
+    }
+    state.counters["parts"] = static_cast<double>(seg.parts.size());
+    state.counters["rounds"] = r.rounds;
+    state.counters["gap_before_L"] = r.gap_before.to_intersection_mean / in.L;
+    state.counters["gap_after_L"] = r.gap_after.to_intersection_mean / in.L;
+}
+
 }  // namespace
 
 BENCHMARK(BM_Segment)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Assign)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Refit)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MergeLevel)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Refine)->Unit(benchmark::kMillisecond);
