@@ -87,7 +87,7 @@ papercraft_add_test(surface_test
   DEPS papercraft::surface Ceres::ceres)
 
 papercraft_add_test(seams_test SOURCES seams/seams_test.cpp DEPS papercraft::seams)
-papercraft_add_test(refine_test SOURCES seams/refine_test.cpp DEPS papercraft::seams)
+papercraft_add_test(refine_test SOURCES seams/refine_test.cpp DEPS papercraft::seams Ceres::ceres)
 papercraft_add_test(unfold_test SOURCES unfold/unfold_test.cpp DEPS papercraft::unfold)
 
 # The whole pipeline in-process on generated shapes: determinism, scale invariance, components,

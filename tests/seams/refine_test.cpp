@@ -3,17 +3,74 @@
 // boundaries with them, keep every part's kind, and give the same answer in any unit.
 #include "papercraft/seams/refine.hpp"
 
+#include <ceres/gradient_checker.h>
+#include <ceres/sphere_manifold.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
 #include "papercraft/core/geometry.hpp"
+#include "papercraft/seams/detail/gap_cost.hpp"
 #include "papercraft/surface/fit.hpp"
 #include "support/shapes.hpp"
 
 namespace papercraft {
 namespace {
+
+// The gap residual's Jacobian against Ceres' numeric derivatives (Ridders), ambient and on the
+// sphere manifold the solver uses, for cone, cylinder and plane angles, a vertex near one
+// surface's axis, and nearly parallel surfaces (a flat boundary). Under AddressSanitizer the
+// results are not requested (see fit_cost_test.cpp).
+bool probe(const ceres::GradientChecker& checker, const double* const* params) {
+#if defined(__SANITIZE_ADDRESS__)
+    return checker.Probe(params, 1e-6, nullptr);
+#else
+    ceres::GradientChecker::ProbeResults results;
+    const bool ok = checker.Probe(params, 1e-6, &results);
+    if (!ok) ADD_FAILURE() << results.error_log;
+    return ok;
+#endif
+}
+
+TEST(Refine, GapResidualJacobianMatchesNumericDerivatives) {
+    struct Case {
+        Vec3 ni, nk, xi, xk;
+        double ri[4], rk[4];
+    };
+    const double half_pi = std::numbers::pi / 2;
+    const std::vector<Case> cases = {
+        // cone against cylinder, a sharp boundary
+        {{0.2, 0.9, 0.3}, {0.8, -0.1, 0.5}, {0.3, -0.2, 0.4}, {0.1, 0.25, -0.3},
+         {0.05, -0.1, 0.2, 0.7}, {0.02, 0.03, 0.15, half_pi}},
+        // plane against cone, nearly parallel (flat boundary)
+        {{0, 0, 1}, {0.02, 0.01, 1}, {0.3, 0.1, 0.01}, {0.2, -0.1, 0.05},
+         {0, 0, 0.01, 0}, {0.1, -0.05, 0.3, 1.4}},
+        // the vertex 10⁻³ from the cone's axis
+        {{0.1, 0.2, 1}, {1, 0, 0.1}, {0.0011, 0.0004, 0.2}, {0.3, 0.1, 0.1},
+         {0, 0, 0.05, 0.6}, {0.2, 0.1, 0.25, 0.9}},
+    };
+    ceres::NumericDiffOptions nd;
+    nd.ridders_relative_initial_step_size = 1e-4;
+    for (const Case& c : cases) {
+        const Vec3 ei1 = c.ni.normalized().unitOrthogonal(), ei2 = c.ni.normalized().cross(ei1);
+        const Vec3 ek1 = c.nk.normalized().unitOrthogonal(), ek2 = c.nk.normalized().cross(ek1);
+        const detail::GapCost cost({c.xi, ei1, ei2}, {c.xk, ek1, ek2}, 0.7, 0.05 * 0.05, 1e-9);
+        double ni[3] = {c.ni.x(), c.ni.y(), c.ni.z()}, nk[3] = {c.nk.x(), c.nk.y(), c.nk.z()};
+        double ri[4] = {c.ri[0], c.ri[1], c.ri[2], c.ri[3]};
+        double rk[4] = {c.rk[0], c.rk[1], c.rk[2], c.rk[3]};
+        const double* params[4] = {ni, ri, nk, rk};
+        const std::vector<const ceres::Manifold*>* none = nullptr;
+        EXPECT_TRUE(probe(ceres::GradientChecker(&cost, none, nd), params));
+        // On the sphere, with unit axes as the solver keeps them.
+        const Vec3 ui = c.ni.normalized(), uk = c.nk.normalized();
+        double ni1[3] = {ui.x(), ui.y(), ui.z()}, nk1[3] = {uk.x(), uk.y(), uk.z()};
+        const double* unit[4] = {ni1, ri, nk1, rk};
+        ceres::SphereManifold<3> sphere;
+        const std::vector<const ceres::Manifold*> manifolds = {&sphere, nullptr, &sphere, nullptr};
+        EXPECT_TRUE(probe(ceres::GradientChecker(&cost, &manifolds, nd), unit));
+    }
+}
 
 // The shape's ground-truth segmentation, with its surfaces as given.
 Segmentation segmentation_of(const test::Shape& shape, const std::vector<Conic>& surfaces) {

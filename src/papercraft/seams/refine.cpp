@@ -12,7 +12,8 @@
 //     part's sum into a mean so that it is on the scale of the gap term;
 //   - gap (eq. 7): per boundary vertex u of parts i and k: √(β / n_ik) · (the distance from u to
 //     the intersection of the two surfaces, linearised at u), which weighs flat boundaries more
-//     (eq. 8: they move a lot when a surface moves a little).
+//     (eq. 8: they move a lot when a surface moves a little); detail::GapCost, with its
+//     Jacobian written out.
 // Planes keep θ = 0 and cylinders θ = π/2; cones keep θ inside (0, π/2).
 // β grows by beta_step per round, each round started from the last, until the mean gap is
 // small; a round that lets the RMS vertex error grow beyond max_rms_growth is undone and tried
@@ -32,6 +33,7 @@
 #include "papercraft/core/error.hpp"
 #include "papercraft/core/geometry.hpp"
 #include "papercraft/core/resources.hpp"
+#include "papercraft/seams/detail/gap_cost.hpp"
 #include "papercraft/surface/detail/fit_cost.hpp"
 #include "papercraft/surface/detail/frame.hpp"
 #include "papercraft/surface/fit.hpp"
@@ -94,55 +96,19 @@ struct Params {
     }
 };
 
-// s(x') and N(x') of FitCost's conic at a point x' of the part's frame (its formulas, with
-// ε = kAxisSmoothing and no smoothing of the normal).
-template <typename T>
-T conic_eval(const T* n, const T* rest, const Params& frame, const Vec3& x, T* N) {
-    T c[3];
-    for (int i = 0; i < 3; ++i) c[i] = rest[0] * frame.e1[i] + rest[1] * frame.e2[i];
-    const T cn = c[0] * n[0] + c[1] * n[1] + c[2] * n[2];
-    T w[3];
-    for (int i = 0; i < 3; ++i) w[i] = T(x[i]) - c[i];
-    const T hc = w[0] * n[0] + w[1] * n[1] + w[2] * n[2];
-    for (int i = 0; i < 3; ++i) w[i] -= hc * n[i];
-    const T w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
-    const T rho = sqrt(w2 + T(kAxisSmoothing * kAxisSmoothing));
-    const T st = sin(rest[3]), ct = cos(rest[3]);
-    for (int i = 0; i < 3; ++i) N[i] = w[i] / rho * st + n[i] * ct;
-    return w2 / rho * st + (hc + cn) * ct - rest[2];
-}
-
 // Distance from u to the intersection of the two surfaces, linearised at u: with s = s(u),
 // c = <N_i, N_k> there, D² = (s_i² − 2c·s_i·s_k + s_k²) / (1 − c²), written as the two residuals
 // (s_i − c·s_k, √(1 − c²)·s_k) / √(1 − c² + ε²). For nearly tangent surfaces (a flat boundary)
 // this is |s_i − s_k| / √(sin²φ + ε²): the distance the seam runs from the mesh boundary (eq. 8);
 // for a sharp one about |s|. Independent of the surfaces' orientations.
-// (Templated for the solver's Jets; the report's boundary_gap() evaluates it in doubles.)
-template <typename T>
-void to_intersection(T si, T sk, T c, double flat_eps2, T* res) {
-    const T sin2 = T(1.0) - c * c;
-    const T scale = T(1.0) / sqrt(sin2 + T(flat_eps2));
+// The solver's residual is detail::GapCost (with its Jacobian); the report's boundary_gap()
+// evaluates the same formula here.
+void to_intersection(double si, double sk, double c, double flat_eps2, double* res) {
+    const double sin2 = 1.0 - c * c;
+    const double scale = 1.0 / std::sqrt(sin2 + flat_eps2);
     res[0] = scale * (si - c * sk);
-    res[1] = scale * sqrt(sin2 + T(1e-30)) * sk;
+    res[1] = scale * std::sqrt(sin2 + 1e-30) * sk;
 }
-
-struct GapResidual {
-    const Params* frame_i;
-    const Params* frame_k;
-    Vec3 ui, uk;  // the boundary vertex in each part's frame
-    double weight, flat_eps2;
-
-    template <typename T>
-    bool operator()(const T* ni, const T* resti, const T* nk, const T* restk, T* res) const {
-        T Ni[3], Nk[3];
-        const T si = conic_eval(ni, resti, *frame_i, ui, Ni);
-        const T sk = conic_eval(nk, restk, *frame_k, uk, Nk);
-        to_intersection(si, sk, Ni[0] * Nk[0] + Ni[1] * Nk[1] + Ni[2] * Nk[2], flat_eps2, res);
-        res[0] *= T(weight);
-        res[1] *= T(weight);
-        return true;
-    }
-};
 
 struct BoundaryVertex {
     int vertex, i, k;  // i < k
@@ -315,9 +281,10 @@ RefineResult refine_with(const TriMesh& mesh, const MeshTopology& topology,
             const double n_used = std::ceil(count / stride);
             for (double x = 0.0; x < count; x += stride) {
                 const Vec3& u = mesh.V[boundary[b + static_cast<size_t>(x)].vertex];
-                auto* cost = new ceres::AutoDiffCostFunction<GapResidual, 2, 3, 4, 3, 4>(
-                    new GapResidual{&params[i], &params[k], (u - params[i].g) / L,
-                                    (u - params[k].g) / L, std::sqrt(beta / n_used), flat_eps2});
+                auto* cost = new detail::GapCost(
+                    {(u - params[i].g) / L, params[i].e1, params[i].e2},
+                    {(u - params[k].g) / L, params[k].e1, params[k].e2}, std::sqrt(beta / n_used),
+                    flat_eps2, kAxisSmoothing);
                 problem.AddResidualBlock(cost, nullptr, params[i].n, params[i].rest, params[k].n,
                                          params[k].rest);
             }
