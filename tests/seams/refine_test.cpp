@@ -13,6 +13,7 @@
 #include "papercraft/core/geometry.hpp"
 #include "papercraft/seams/detail/gap_cost.hpp"
 #include "papercraft/surface/fit.hpp"
+#include "support/gradient_probe.hpp"
 #include "support/shapes.hpp"
 
 namespace papercraft {
@@ -20,19 +21,7 @@ namespace {
 
 // The gap residual's Jacobian against Ceres' numeric derivatives (Ridders), ambient and on the
 // sphere manifold the solver uses, for cone, cylinder and plane angles, a vertex near one
-// surface's axis, and nearly parallel surfaces (a flat boundary). Under AddressSanitizer the
-// results are not requested (see fit_cost_test.cpp).
-bool probe(const ceres::GradientChecker& checker, const double* const* params) {
-#if defined(__SANITIZE_ADDRESS__)
-    return checker.Probe(params, 1e-6, nullptr);
-#else
-    ceres::GradientChecker::ProbeResults results;
-    const bool ok = checker.Probe(params, 1e-6, &results);
-    if (!ok) ADD_FAILURE() << results.error_log;
-    return ok;
-#endif
-}
-
+// surface's axis, and nearly parallel surfaces (a flat boundary).
 TEST(Refine, GapResidualJacobianMatchesNumericDerivatives) {
     struct Case {
         Vec3 ni, nk, xi, xk;
@@ -61,14 +50,14 @@ TEST(Refine, GapResidualJacobianMatchesNumericDerivatives) {
         double rk[4] = {c.rk[0], c.rk[1], c.rk[2], c.rk[3]};
         const double* params[4] = {ni, ri, nk, rk};
         const std::vector<const ceres::Manifold*>* none = nullptr;
-        EXPECT_TRUE(probe(ceres::GradientChecker(&cost, none, nd), params));
+        EXPECT_TRUE(test::probe(ceres::GradientChecker(&cost, none, nd), params));
         // On the sphere, with unit axes as the solver keeps them.
         const Vec3 ui = c.ni.normalized(), uk = c.nk.normalized();
         double ni1[3] = {ui.x(), ui.y(), ui.z()}, nk1[3] = {uk.x(), uk.y(), uk.z()};
         const double* unit[4] = {ni1, ri, nk1, rk};
         ceres::SphereManifold<3> sphere;
         const std::vector<const ceres::Manifold*> manifolds = {&sphere, nullptr, &sphere, nullptr};
-        EXPECT_TRUE(probe(ceres::GradientChecker(&cost, &manifolds, nd), unit));
+        EXPECT_TRUE(test::probe(ceres::GradientChecker(&cost, &manifolds, nd), unit));
     }
 }
 

@@ -11,6 +11,7 @@
 #include <random>
 
 #include "papercraft/core/geometry.hpp"
+#include "support/gradient_probe.hpp"
 #include "support/shapes.hpp"
 
 namespace papercraft {
@@ -27,21 +28,6 @@ detail::FitData data_of(const test::Shape& s) {
         d.w.push_back(face_area(s.mesh, f) / area);
     }
     return d;
-}
-
-/// Probes at 1e-6 relative precision, with the error log on failure. Under AddressSanitizer the
-/// results are not requested: ProbeResults holds Eigen matrices allocated inside the
-/// (uninstrumented) Ceres library, and Eigen's allocator choice differs between instrumented and
-/// uninstrumented code, so freeing them here would be reported as a bad free.
-bool probe(const ceres::GradientChecker& checker, const double* const* params) {
-#if defined(__SANITIZE_ADDRESS__)
-    return checker.Probe(params, 1e-6, nullptr);
-#else
-    ceres::GradientChecker::ProbeResults results;
-    const bool ok = checker.Probe(params, 1e-6, &results);
-    if (!ok) ADD_FAILURE() << results.error_log;
-    return ok;
-#endif
 }
 
 void check(const detail::FitData& data, const Vec3& axis, const double rest[4], double eps,
@@ -65,14 +51,14 @@ void check(const detail::FitData& data, const Vec3& axis, const double rest[4], 
     {
         const std::vector<const ceres::Manifold*>* none = nullptr;
         const ceres::GradientChecker checker(&cost, none, nd);
-        EXPECT_TRUE(probe(checker, params));
+        EXPECT_TRUE(test::probe(checker, params));
     }
     // On the manifold the solver uses.
     {
         ceres::SphereManifold<3> sphere;
         const std::vector<const ceres::Manifold*> manifolds = {&sphere, nullptr};
         const ceres::GradientChecker checker(&cost, &manifolds, nd);
-        EXPECT_TRUE(probe(checker, params));
+        EXPECT_TRUE(test::probe(checker, params));
     }
     // Residuals without Jacobians equal those with.
     std::vector<double> r1(cost.num_residuals()), r2(cost.num_residuals());

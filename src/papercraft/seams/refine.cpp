@@ -35,7 +35,6 @@
 #include "papercraft/core/resources.hpp"
 #include "papercraft/seams/detail/gap_cost.hpp"
 #include "papercraft/surface/detail/fit_cost.hpp"
-#include "papercraft/surface/detail/frame.hpp"
 #include "papercraft/surface/fit.hpp"
 
 namespace papercraft {
@@ -60,39 +59,29 @@ constexpr int kMaxHalvings = 2;
 // ε of the smoothed radius (in units of L): keeps the derivatives finite on a cone's axis.
 constexpr double kAxisSmoothing = 1e-9;
 
-// A part's surface as the solver sees it: detail::FitCost's blocks in the part's frame.
+// A part's surface as the solver sees it: detail::FitCost's blocks in the part's frame
+// x' = (x − g) / L.
 struct Params {
-    double n[3], rest[4];  // axis; a, b, d, θ
-    Vec3 g, e1, e2;        // the frame: origin, and the centre's plane (orthogonal to the axis)
+    detail::FitBlocks blocks;
+    Vec3 g;
     double L = 1.0;
 
     static Params of(const Conic& k, const Vec3& g, double L) {
         Conic c = k;
-        c.fix_gauge(g);
-        Params p;
-        p.g = g;
-        p.L = L;
-        p.e1 = detail::perpendicular(c.axis);
-        p.e2 = c.axis.cross(p.e1);
-        const Vec3 centre = (c.center - g) / L;
-        p.n[0] = c.axis.x();
-        p.n[1] = c.axis.y();
-        p.n[2] = c.axis.z();
-        p.rest[0] = centre.dot(p.e1);
-        p.rest[1] = centre.dot(p.e2);
-        p.rest[2] = c.offset / L;
-        p.rest[3] = c.angle;
-        return p;
+        c.fix_gauge(g);  // then gauge-fixed at the frame's origin
+        return {detail::fit_blocks(detail::to_frame(c, g, L)), g, L};
     }
-    // The conic FitCost describes: (n, c − <c, n>·n, d, θ) with c = a·e1 + b·e2, in mesh units.
+    double* n() { return blocks.axis; }
+    double* rest() { return blocks.rest; }
+    bool finite() const {
+        bool ok = true;
+        for (double v : blocks.axis) ok &= std::isfinite(v);
+        for (double v : blocks.rest) ok &= std::isfinite(v);
+        return ok;
+    }
     Conic conic() const {
-        Conic k;
-        k.axis = Vec3(n[0], n[1], n[2]).normalized();
-        const Vec3 c = rest[0] * e1 + rest[1] * e2;
-        k.center = g + L * (c - c.dot(k.axis) * k.axis);
-        k.offset = L * rest[2];
-        k.angle = rest[3];
-        return k;
+        return detail::from_frame(detail::conic_of(blocks.axis, blocks.rest, blocks.e1, blocks.e2),
+                                  g, L);
     }
 };
 
@@ -228,11 +217,12 @@ RefineResult refine_with(const TriMesh& mesh, const MeshTopology& topology,
         double sample_area = 0.0;
         for (int f : sample) sample_area += face_area(mesh, f);
         const double n_faces = static_cast<double>(sample.size());
+        // ω(f) = √n · area(f) / sample area: the area given is the sample's over √n.
         fit_data[p] = detail::make_fit_data(mesh, sample, centroid[p], L,
                                             std::max(sample_area, 1e-300) / std::sqrt(n_faces));
-        // The normal is smoothed within half a typical edge of a cone's axis, as fit_surface
-        // does (FitOptions::normal_smoothing).
-        smoothing[p] = {kAxisSmoothing, 0.5 * 1.52 * std::sqrt(sample_area / n_faces) / L + kAxisSmoothing};
+        // The normal is smoothed near a cone's axis as fit_surface does.
+        smoothing[p] = detail::smoothing_for(kAxisSmoothing, FitOptions{}.normal_smoothing,
+                                             sample_area, n_faces, L);
     }
 
     std::vector<DevelopmentCheck> develops;
@@ -260,17 +250,18 @@ RefineResult refine_with(const TriMesh& mesh, const MeshTopology& topology,
         for (int p = 0; p < np; ++p) {
             Params& q = params[p];
             const SurfaceKind kind = seg.parts[p].kind;
-            problem.AddResidualBlock(new detail::CompressedFitCost(fit_data[p], q.e1, q.e2,
-                                                                   options.lambda, smoothing[p]),
-                                     nullptr, q.n, q.rest);
-            problem.SetManifold(q.n, &sphere);
+            problem.AddResidualBlock(new detail::CompressedFitCost(fit_data[p], q.blocks.e1,
+                                                                   q.blocks.e2, options.lambda,
+                                                                   smoothing[p]),
+                                     nullptr, q.n(), q.rest());
+            problem.SetManifold(q.n(), &sphere);
             if (kind == SurfaceKind::Plane) {
-                problem.SetManifold(q.rest, &hold_plane);
+                problem.SetManifold(q.rest(), &hold_plane);
             } else if (kind == SurfaceKind::Cylinder) {
-                problem.SetManifold(q.rest, &hold_theta);
+                problem.SetManifold(q.rest(), &hold_theta);
             } else {
-                problem.SetParameterLowerBound(q.rest, 3, 1e-3);
-                problem.SetParameterUpperBound(q.rest, 3, half_pi - 1e-3);
+                problem.SetParameterLowerBound(q.rest(), 3, 1e-3);
+                problem.SetParameterUpperBound(q.rest(), 3, half_pi - 1e-3);
             }
         }
         for (auto [b, e] : pair_ranges) {
@@ -281,12 +272,12 @@ RefineResult refine_with(const TriMesh& mesh, const MeshTopology& topology,
             const double n_used = std::ceil(count / stride);
             for (double x = 0.0; x < count; x += stride) {
                 const Vec3& u = mesh.V[boundary[b + static_cast<size_t>(x)].vertex];
-                auto* cost = new detail::GapCost(
-                    {(u - params[i].g) / L, params[i].e1, params[i].e2},
-                    {(u - params[k].g) / L, params[k].e1, params[k].e2}, std::sqrt(beta / n_used),
-                    flat_eps2, kAxisSmoothing);
-                problem.AddResidualBlock(cost, nullptr, params[i].n, params[i].rest, params[k].n,
-                                         params[k].rest);
+                Params& pi = params[i];
+                Params& pk = params[k];
+                auto* cost = new detail::GapCost({(u - pi.g) / L, pi.blocks.e1, pi.blocks.e2},
+                                                 {(u - pk.g) / L, pk.blocks.e1, pk.blocks.e2},
+                                                 std::sqrt(beta / n_used), flat_eps2, kAxisSmoothing);
+                problem.AddResidualBlock(cost, nullptr, pi.n(), pi.rest(), pk.n(), pk.rest());
             }
         }
         ceres::Solver::Options so;
@@ -295,7 +286,9 @@ RefineResult refine_with(const TriMesh& mesh, const MeshTopology& topology,
         so.num_threads = 1;
         so.function_tolerance = 1e-8;
         so.parameter_tolerance = 1e-10;
-        // The gradient tolerance is absolute; the relative tolerances above decide.
+        // Ceres' gradient tolerance is absolute and the gradient scales with the model's size:
+        // its default (1e-10) stopped the solve early on a model 1e-6 units across, so the
+        // kit depended on the input's unit. The relative tolerances above decide instead.
         so.gradient_tolerance = 1e-20;
         so.logging_type = ceres::SILENT;
         ceres::Solver::Summary summary;
@@ -304,8 +297,7 @@ RefineResult refine_with(const TriMesh& mesh, const MeshTopology& topology,
         Segmentation trial = seg;
         bool finite = summary.IsSolutionUsable();
         for (int p = 0; p < np && finite; ++p) {
-            for (double v : params[p].n) finite &= std::isfinite(v);
-            for (double v : params[p].rest) finite &= std::isfinite(v);
+            finite = params[p].finite();
             if (!finite) break;
             Conic k = params[p].conic();
             k.canonicalize();

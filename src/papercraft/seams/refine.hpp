@@ -21,7 +21,7 @@ struct RefineOptions {
     /// ends. [1, 10]
     double max_rms_growth = 1.1;
     double flat_epsilon = 0.05;  ///< ε of the flat-boundary weight 1/(|n_i × n_k| + ε), (0, 1]
-    int max_faces_per_part = 250;         ///< fit residuals per part (deterministic subsample), ≥ 16
+    int max_faces_per_part = 250;         ///< fit-term faces per part (deterministic subsample), ≥ 16
     int max_vertices_per_boundary = 80;   ///< gap residuals per neighbouring pair, ≥ 4
     int threads = 1;                      ///< Ceres threads (results do not depend on it), ≥ 1
     ProgressCallback progress;

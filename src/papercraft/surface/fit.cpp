@@ -164,9 +164,7 @@ FitCandidate to_absolute(const Solved& s, SurfaceKind kind, const Prepared& p) {
     c.kind = kind;
     c.status = s.status;
     c.iterations = s.iterations;
-    Conic k = s.conic;
-    k.center = p.g + p.L * s.conic.center;
-    k.offset = p.L * s.conic.offset;
+    Conic k = detail::from_frame(s.conic, p.g, p.L);
     k.fix_gauge(p.g);
     if (kind == SurfaceKind::Plane) k.angle = 0.0;
     if (kind == SurfaceKind::Cylinder) k.angle = kHalfPi;
@@ -549,9 +547,8 @@ FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces, const Fit
     const int nf = p.data.num_faces();
     // Smoothing lengths (normalised): ε as given, ε_N in units of the typical edge length
     // (that of an equilateral triangle of the mean face area).
-    const detail::Smoothing eps{
-        options.axis_smoothing,
-        options.normal_smoothing * 1.52 * std::sqrt(p.area / nf) / p.L + options.axis_smoothing};
+    const detail::Smoothing eps = detail::smoothing_for(
+        options.axis_smoothing, options.normal_smoothing, p.area, nf, p.L);
 
     // Large segments are solved on a subsample first, then polished on all faces.
     const bool subsampled = options.subsample_faces > 0 && nf > options.subsample_faces;
@@ -653,8 +650,7 @@ FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces, const Fit
         if (w.axis.allFinite() && w.center.allFinite() && std::isfinite(w.offset) &&
             std::isfinite(w.angle) && w.axis.norm() > 0.0) {
             w.canonicalize();
-            w.center = (w.center - p.g) / p.L;
-            w.offset /= p.L;
+            w = detail::to_frame(w, p.g, p.L);
             w.fix_gauge(Vec3::Zero());
             axes.push_back(w.axis);
             extra.push_back(w);

@@ -160,6 +160,44 @@ void evaluate_rows(const FitData& data, const Vec3& e1, const Vec3& e2, double l
 
 }  // namespace
 
+Conic to_frame(Conic k, const Vec3& g, double L) {
+    k.center = (k.center - g) / L;
+    k.offset /= L;
+    return k;
+}
+
+Conic from_frame(Conic k, const Vec3& g, double L) {
+    k.center = g + L * k.center;
+    k.offset *= L;
+    return k;
+}
+
+Smoothing smoothing_for(double axis, double normal_edges, double area, double faces, double L) {
+    return {axis, normal_edges * 1.52 * std::sqrt(area / faces) / L + axis};
+}
+
+FitBlocks fit_blocks(const Conic& c) {
+    FitBlocks b;
+    b.e1 = perpendicular(c.axis);
+    b.e2 = c.axis.cross(b.e1);
+    for (int i = 0; i < 3; ++i) b.axis[i] = c.axis[i];
+    b.rest[0] = c.center.dot(b.e1);
+    b.rest[1] = c.center.dot(b.e2);
+    b.rest[2] = c.offset;
+    b.rest[3] = c.angle;
+    return b;
+}
+
+Conic conic_of(const double* axis, const double* rest, const Vec3& e1, const Vec3& e2) {
+    Conic k;
+    k.axis = Vec3(axis[0], axis[1], axis[2]).normalized();
+    const Vec3 c = rest[0] * e1 + rest[1] * e2;
+    k.center = c - c.dot(k.axis) * k.axis;
+    k.offset = rest[2];
+    k.angle = rest[3];
+    return k;
+}
+
 FitCost::FitCost(const FitData& data, const Vec3& e1, const Vec3& e2, double lambda,
                  const Smoothing& eps)
     : data_(data), e1_(e1), e2_(e2), lambda_(lambda), eps_(eps) {
@@ -265,11 +303,11 @@ Solved solve(const FitData& data, const Conic& init, SurfaceKind kind, const Fit
     if (kind == SurfaceKind::Plane) start.angle = 0.0;
     if (kind == SurfaceKind::Cylinder) start.angle = kHalfPi;
     start.fix_gauge(Vec3::Zero());
-    const Vec3 n0 = start.axis;
-    const Vec3 e1 = perpendicular(n0);
-    const Vec3 e2 = n0.cross(e1);
-    double axis[3] = {n0.x(), n0.y(), n0.z()};
-    double rest[4] = {start.center.dot(e1), start.center.dot(e2), start.offset, start.angle};
+    FitBlocks blocks = fit_blocks(start);
+    double* axis = blocks.axis;
+    double* rest = blocks.rest;
+    const Vec3& e1 = blocks.e1;
+    const Vec3& e2 = blocks.e2;
     if (kind == SurfaceKind::Plane) rest[0] = rest[1] = 0.0;
 
     FitCost full(data, e1, e2, options.lambda, eps);
@@ -306,20 +344,15 @@ Solved solve(const FitData& data, const Conic& init, SurfaceKind kind, const Fit
         if (it.iteration > 0 && it.step_is_successful && it.cost + it.cost_change > 0.0)
             out.last_decrease = it.cost_change / (it.cost + it.cost_change);
     // The cost measures h from the centroid 0, so the conic is (n, c − <c, n>·n, d, θ).
-    Conic k;
-    k.axis = Vec3(axis[0], axis[1], axis[2]);
-    k.offset = rest[2];
-    k.angle = rest[3];
-    const double len = k.axis.norm();
-    if (!k.axis.allFinite() || !std::isfinite(k.offset) || !std::isfinite(k.angle) ||
-        !(len > 0.0) || !std::isfinite(rest[0]) || !std::isfinite(rest[1])) {
+    const double len = Vec3(axis[0], axis[1], axis[2]).norm();
+    bool finite = std::isfinite(len) && len > 0.0;
+    for (int i = 0; i < 4; ++i) finite &= std::isfinite(rest[i]);
+    if (!finite) {
         out.conic = start;
         out.status = FitStatus::Failed;
         return out;
     }
-    k.axis /= len;
-    const Vec3 c = rest[0] * e1 + rest[1] * e2;
-    k.center = c - c.dot(k.axis) * k.axis;
+    Conic k = conic_of(axis, rest, e1, e2);
     k.canonicalize();
     if (kind == SurfaceKind::Plane) k.angle = 0.0;
     if (kind == SurfaceKind::Cylinder) k.angle = kHalfPi;

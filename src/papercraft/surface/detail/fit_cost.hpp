@@ -36,6 +36,28 @@ struct Smoothing {
     double normal = 1e-3;
 };
 
+/// A conic in the frame x' = (x − g) / L of a segment (FitData's coordinates), and back. The
+/// description is kept as it is (no gauge fixing).
+Conic to_frame(Conic k, const Vec3& g, double L);
+Conic from_frame(Conic k, const Vec3& g, double L);
+
+/// The smoothing lengths for a segment of `faces` faces of total `area` in a frame of scale
+/// `L`: ε = axis (already in frame units) and ε_N = normal_edges typical edge lengths (that of an
+/// equilateral triangle of the mean face area) + ε.
+Smoothing smoothing_for(double axis, double normal_edges, double area, double faces, double L);
+
+/// FitCost's parameter blocks (below) for a conic in the frame, gauge-fixed at the origin
+/// (fix_gauge(0)): e1, e2 orthogonal to its axis, axis = n, rest = (<c, e1>, <c, e2>, d, θ).
+struct FitBlocks {
+    double axis[3];
+    double rest[4];
+    Vec3 e1, e2;
+};
+FitBlocks fit_blocks(const Conic& k);
+/// The conic the blocks describe, in the frame: (n/|n|, c − <c, n̂>·n̂, d, θ), c = a·e1 + b·e2
+/// (not canonicalised). `axis` must not be zero.
+Conic conic_of(const double* axis, const double* rest, const Vec3& e1, const Vec3& e2);
+
 /// Parameter layout. Block 0: the axis n (3, kept unit by ceres::SphereManifold<3>).
 /// Block 1: (a, b, d, θ) with the center c = a·e1 + b·e2 restricted to the plane through the
 /// (normalised) centroid 0 orthogonal to the initial axis n0 = e1 × e2, which removes the gauge
