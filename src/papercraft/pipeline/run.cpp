@@ -79,6 +79,14 @@ nlohmann::json symmetry_search_json(const SymmetryResult& sym) {
 }
 
 // The `parts` list of report.json: lengths as fractions of L, conic in input units.
+// The first `most` items joined by ", ", then ", …" if there were more.
+std::string first_few(const std::vector<std::string>& items, size_t most) {
+    std::string out;
+    for (size_t k = 0; k < items.size() && k < most; ++k) out += (k ? ", " : "") + items[k];
+    if (items.size() > most) out += ", …";
+    return out;
+}
+
 nlohmann::json parts_json(const Segmentation& seg, double L) {
     nlohmann::json parts = nlohmann::json::array();
     for (size_t i = 0; i < seg.parts.size(); ++i) {
@@ -588,21 +596,20 @@ RunResult run_pipeline(const PipelineOptions& options) {
         miss > 2.0 * options.max_error) {
         char buf[96];
         std::snprintf(buf, sizeof buf, "%.3g", miss);
-        // Where: the parts whose faces are that far (farthest first, five at most).
+        // Where: the parts whose faces are that far, farthest first.
         std::vector<std::pair<double, int>> far;
         const std::vector<double>& by_part = distance.a_to_b.max_by_group;
         for (size_t i = 0; i < by_part.size(); ++i)
             if (by_part[i] > 2.0 * options.max_error * L)
                 far.emplace_back(-by_part[i], static_cast<int>(i));
         std::sort(far.begin(), far.end());
-        std::string where;
-        for (size_t k = 0; k < far.size() && k < 5; ++k) {
-            char part[64];
-            std::snprintf(part, sizeof part, "%s%d (%.3g·L)", k ? ", " : "", far[k].second,
-                          -far[k].first / L);
-            where += part;
+        std::vector<std::string> named;
+        for (const auto& [d, part] : far) {
+            char item[64];
+            std::snprintf(item, sizeof item, "%d (%.3g·L)", part, -d / L);
+            named.push_back(item);
         }
-        if (far.size() > 5) where += ", …";
+        const std::string where = first_few(named, 5);
         report.message += std::string("the paper model is up to ") + buf +
                           "·L from the input, more than twice --max-error" +
                           (where.empty() ? "" : " (at the faces of part(s) " + where +
@@ -612,13 +619,11 @@ RunResult run_pipeline(const PipelineOptions& options) {
                           "subdividing the mesh can help). ";
     }
     if (unfolded.overlapping_parts > 0) {
-        std::string which;
-        int named = 0;
+        std::vector<std::string> named;
         for (const FlatPart& fp : unfolded.parts)
-            if (fp.overlaps && named++ < 8) which += (which.empty() ? "" : ", ") + std::to_string(fp.part);
-        if (named > 8) which += ", …";
+            if (fp.overlaps) named.push_back(std::to_string(fp.part));
         report.message += std::to_string(unfolded.overlapping_parts) +
-                          " part(s) unroll onto themselves (parts " + which +
+                          " part(s) unroll onto themselves (parts " + first_few(named, 8) +
                           "; metrics.overlaps_in_parts, parts[].overlap_reason); their printed "
                           "outline overlaps. ";
     }
