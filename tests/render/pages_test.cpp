@@ -238,6 +238,23 @@ TEST(Pages, GuideIsTheFirstPdfPageAndKeepsDuplexLeavesTogether) {
     EXPECT_EQ(read_all(dir / "g.png").substr(1, 3), "PNG");
 }
 
+TEST(Pages, GuidePreviewsAreImagesInThePdf) {
+    // Each view's triangles go into one image (Cairo's PDF surface pays per path); the kit
+    // pages stay vector.
+    const fs::path dir = test::temp_dir("pages-guide-images");
+    Guide g;
+    g.model.V = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
+    g.model.F = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+    g.face_part = {0, 0, 1, 1};
+    g.steps = {{.step = 1, .part = 0, .sheet = 1, .glue_to = {}},
+               {.step = 2, .part = 1, .sheet = 1, .glue_to = {0}}};
+    const LayoutResult L = lay(test::l_prism_net(0.6), 35.0);
+    write_pdf(dir / "g.pdf", L, {}, &g);
+    EXPECT_EQ(count(read_all(dir / "g.pdf"), "/Subtype /Image"), static_cast<int>(g.views.size()));
+    write_pdf(dir / "k.pdf", L);
+    EXPECT_EQ(count(read_all(dir / "k.pdf"), "/Subtype /Image"), 0);
+}
+
 TEST(Pages, PngPreview) {
     const fs::path dir = test::temp_dir("pages-png");
     const LayoutResult L = lay(test::cube_net(), 40.0);

@@ -70,7 +70,7 @@ class CairoCanvas : public Canvas {
 
     void polyline(Layer, const std::vector<Vec2>& pts, bool closed, const Pen& pen) override {
         if (pts.size() < 2) return;
-        path(pts, closed);
+        path(cr_, pts, closed);
         cairo_set_source_rgb(cr_, pen.color.r, pen.color.g, pen.color.b);
         cairo_set_line_width(cr_, pen.width_mm);
         cairo_set_dash(cr_, pen.dash_mm.data(), static_cast<int>(pen.dash_mm.size()), 0.0);
@@ -78,11 +78,47 @@ class CairoCanvas : public Canvas {
     }
 
     void fill(Layer, const std::vector<std::vector<Vec2>>& loops, const Rgb& c) override {
+        cairo_t* cr = image_cr_ ? image_cr_ : cr_;
         for (const auto& l : loops)
-            if (l.size() >= 3) path(l, true);
-        cairo_set_fill_rule(cr_, CAIRO_FILL_RULE_EVEN_ODD);
-        cairo_set_source_rgb(cr_, c.r, c.g, c.b);
-        cairo_fill(cr_);
+            if (l.size() >= 3) path(cr, l, true);
+        cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);
+        cairo_set_source_rgb(cr, c.r, c.g, c.b);
+        cairo_fill(cr);
+    }
+
+    // In the PDF, the picture's fills go to an image of its box, white where nothing is drawn,
+    // painted onto the page at end_image(): Cairo's PDF surface spends per path (the assembly
+    // guide's ~20 000 preview triangles were most of the render stage). A PNG is pixels anyway.
+    void begin_image(double x, double y, double w, double h) override {
+        if (kind_ != Kind::Pdf || image_cr_ || !(w > 0.0 && h > 0.0)) return;
+        const double px = kImageDpi / 25.4;
+        image_ = cairo_image_surface_create(CAIRO_FORMAT_RGB24, static_cast<int>(std::ceil(w * px)),
+                                            static_cast<int>(std::ceil(h * px)));
+        check(cairo_surface_status(image_));
+        image_cr_ = cairo_create(image_);
+        cairo_set_source_rgb(image_cr_, 1, 1, 1);
+        cairo_paint(image_cr_);
+        cairo_scale(image_cr_, px, px);
+        cairo_translate(image_cr_, -x, -y);
+        image_x_ = x;
+        image_y_ = y;
+    }
+
+    void end_image() override {
+        if (!image_cr_) return;
+        check(cairo_status(image_cr_));
+        cairo_destroy(image_cr_);
+        image_cr_ = nullptr;
+        cairo_surface_flush(image_);
+        const double px = kImageDpi / 25.4;
+        cairo_save(cr_);
+        cairo_translate(cr_, image_x_, image_y_);
+        cairo_scale(cr_, 1.0 / px, 1.0 / px);
+        cairo_set_source_surface(cr_, image_, 0.0, 0.0);
+        cairo_paint(cr_);
+        cairo_restore(cr_);
+        cairo_surface_destroy(image_);
+        image_ = nullptr;
     }
 
     void text(Layer, const std::string& utf8, const Vec2& center, double angle, double size,
@@ -124,16 +160,20 @@ class CairoCanvas : public Canvas {
     }
 
   private:
-    void path(const std::vector<Vec2>& pts, bool closed) {
-        cairo_move_to(cr_, pts[0].x(), pts[0].y());
-        for (size_t k = 1; k < pts.size(); ++k) cairo_line_to(cr_, pts[k].x(), pts[k].y());
-        if (closed) cairo_close_path(cr_);
+    static void path(cairo_t* cr, const std::vector<Vec2>& pts, bool closed) {
+        cairo_move_to(cr, pts[0].x(), pts[0].y());
+        for (size_t k = 1; k < pts.size(); ++k) cairo_line_to(cr, pts[k].x(), pts[k].y());
+        if (closed) cairo_close_path(cr);
     }
     void check(cairo_status_t st) const {
         if (st != CAIRO_STATUS_SUCCESS)
             throw IoError("cannot write " + path_.string() + ": " + cairo_status_to_string(st));
     }
     void release() {
+        if (image_cr_) cairo_destroy(image_cr_);
+        if (image_) cairo_surface_destroy(image_);
+        image_cr_ = nullptr;
+        image_ = nullptr;
         if (cr_) cairo_destroy(cr_);
         if (surface_) cairo_surface_destroy(surface_);
         cr_ = nullptr;
@@ -145,6 +185,9 @@ class CairoCanvas : public Canvas {
     double dpi_;
     cairo_surface_t* surface_ = nullptr;
     cairo_t* cr_ = nullptr;
+    cairo_surface_t* image_ = nullptr;  // begin_image()'s picture, until end_image()
+    cairo_t* image_cr_ = nullptr;
+    double image_x_ = 0.0, image_y_ = 0.0;
 };
 
 }  // namespace

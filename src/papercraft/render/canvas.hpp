@@ -42,7 +42,16 @@ class Canvas {
                       double size_mm, const Rgb& color) = 0;
     /// Ends the page.
     virtual void end_page() = 0;
+    /// The fills from here to end_image() lie in the box [x, x + w] × [y, y + h] and make one
+    /// picture: a writer may draw them as one image of that box (the PDF writer does, at
+    /// kImageDpi) instead of one vector path each. Polylines and text stay vector. Pairs
+    /// do not nest.
+    virtual void begin_image(double /*x*/, double /*y*/, double /*w*/, double /*h*/) {}
+    virtual void end_image() {}
 };
+
+/// Resolution of begin_image()'s pictures in the PDF.
+inline constexpr double kImageDpi = 200.0;
 
 /// Keeps every primitive, page by page, for tests.
 class RecordingCanvas : public Canvas {

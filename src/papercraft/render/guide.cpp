@@ -1,8 +1,8 @@
 // The assembly guide page: previews of the paper model, the facts, the gluing order.
 //
-// The preview is drawn with the page writer's own primitives (filled triangles on the Canvas),
-// so it is vector art in the PDF, pixels in the PNG and countable in tests, with no second
-// graphics library: Cairo (already the page writer, confined to render/) has no depth buffer,
+// The preview is drawn with the page writer's own primitives (filled triangles on the Canvas,
+// between begin_image() and end_image()), so it is countable in tests and pixels in the PNG
+// and, at kImageDpi, in the PDF, with no second graphics library: Cairo (already the page writer, confined to render/) has no depth buffer,
 // so the triangles are drawn back to front (painter's algorithm) after culling those facing
 // away. The paper model is a closed or nearly closed surface of small, similar triangles, for
 // which sorting by centroid depth is right except where triangles cross or nearly touch at a
@@ -15,7 +15,9 @@
 // it was filled and stroked in its own colour 0.12 mm wide, which looks the same and cost
 // Cairo twice the work (a stroke per triangle, and 70 % more PDF content).
 // Before any of this the model is clustered to about a millimetre on the page (cluster()): the
-// paper model has up to a million triangles, and each becomes a path in the PDF.
+// paper model has up to a million triangles. Until session 7 each triangle was a vector path in
+// the PDF, and Cairo's PDF surface pays per path: bunny.obj's render stage took 0.43 s with the
+// PDF, 0.20 s with the previews as images (PDF 1.12 → 0.62 MB), and looks the same printed.
 //
 // A coarse item and depth buffer (per cell the nearest triangle and its depth) serves twice.
 // Seams — the part boundaries, drawn dark over the triangles — are shown where they are not
@@ -219,6 +221,7 @@ void draw_view(Canvas& canvas, const TriMesh& M, const std::vector<int>& face_pa
     const int gw = kGrid, gh = std::max(1, static_cast<int>(std::ceil(h / cell)));
     std::vector<int> item(static_cast<size_t>(gw) * gh, -1);
     std::vector<double> zbuf(item.size(), -1e300);  // depth of the nearest surface per cell
+    canvas.begin_image(x, y, w, h);
     for (int f : tris) {
         const Face& F = M.F[f];
         const Rgb base = preview_color(face_part[f]);
@@ -255,6 +258,7 @@ void draw_view(Canvas& canvas, const TriMesh& M, const std::vector<int>& face_pa
                 }
             }
     }
+    canvas.end_image();
 
     // Seams (the part boundaries), where they are not behind the surface: a segment is drawn
     // when its midpoint is within kSeamDepthTolerance·radius of the nearest surface there (or
