@@ -58,6 +58,7 @@ struct Kit {
     std::vector<int> seam_mirror;
     UnfoldResult raw;
     UnfoldResult mirrored;
+    UnfoldResult half;  // only the primary parts developed, then mirrored
     double L = 0;
 };
 
@@ -80,8 +81,14 @@ Kit make_kit() {
     k.mirrored = k.raw;
     std::vector<bool> primary;
     for (const Part& p : k.refined.segmentation.parts) primary.push_back(k.mm.in_half(p.faces.front()));
-    if (!k.seam_mirror.empty())
+    std::vector<bool> develop;
+    for (size_t i = 0; i < primary.size(); ++i)
+        develop.push_back(primary[i] || k.ms.part_mirror[i] == static_cast<int>(i));
+    k.half = unfold(k.mm.mesh, k.refined.segmentation, k.seams.graph, {.develop = develop});
+    if (!k.seam_mirror.empty()) {
         mirror_unfold(k.mirrored, k.seams.graph, k.mm.plane, k.ms.part_mirror, k.seam_mirror, primary);
+        mirror_unfold(k.half, k.seams.graph, k.mm.plane, k.ms.part_mirror, k.seam_mirror, primary);
+    }
     return k;
 }
 
@@ -168,6 +175,28 @@ TEST(SymmetricKit, MirroredPartsHaveEqualFlatOutlines) {
     };
     for (size_t i = 0; i < k.ms.part_mirror.size(); ++i)
         EXPECT_EQ(faces_of(k.mirrored, static_cast<int>(i)), faces_of(k.mirrored, k.ms.part_mirror[i]));
+}
+
+TEST(SymmetricKit, DevelopingOneHalfGivesTheSameKit) {
+    // The mirrored parts need not be developed: mirror_unfold overwrites them.
+    const Kit& k = kit();
+    ASSERT_FALSE(k.seam_mirror.empty());
+    int skipped = 0;
+    for (size_t i = 0; i < k.ms.part_mirror.size(); ++i)
+        skipped += k.ms.part_mirror[i] != static_cast<int>(i) &&
+                   !k.mm.in_half(k.ms.result.segmentation.parts[i].faces.front());
+    EXPECT_GE(skipped, 1);
+    ASSERT_EQ(k.half.parts.size(), k.mirrored.parts.size());
+    for (size_t i = 0; i < k.half.parts.size(); ++i) {
+        EXPECT_EQ(k.half.parts[i].loops, k.mirrored.parts[i].loops) << "part " << i;
+        EXPECT_EQ(k.half.parts[i].area, k.mirrored.parts[i].area);
+    }
+    EXPECT_EQ(k.half.model.mesh.V, k.mirrored.model.mesh.V);
+    EXPECT_EQ(k.half.model.mesh.F, k.mirrored.model.mesh.F);
+    EXPECT_EQ(k.half.seam_lengths, k.mirrored.seam_lengths);
+    EXPECT_EQ(k.half.overlapping_parts, k.mirrored.overlapping_parts);
+    EXPECT_EQ(k.half.ring_cuts, k.mirrored.ring_cuts);
+    EXPECT_EQ(k.half.empty_parts, 0);
 }
 
 }  // namespace

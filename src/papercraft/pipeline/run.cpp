@@ -477,15 +477,20 @@ RunResult run_pipeline(const PipelineOptions& options) {
     report.metrics["seams_replaced"] = seams.replaced;
     report.metrics["branch_lenses_removed"] = seams.lenses;
 
-    UnfoldResult unfolded =
-        unfold(mesh, refined.segmentation, seams.graph, {.progress = options.progress});
-    if (pre.mirrored && !seam_mirror.empty()) {
-        std::vector<bool> primary(refined.segmentation.parts.size());
-        for (size_t i = 0; i < primary.size(); ++i)
-            primary[i] = pre.mirrored->in_half(refined.segmentation.parts[i].faces.front());
+    // With a mirror, the parts of the half (and those across the plane) are developed, and
+    // the others get their twins' outlines reflected.
+    const bool mirror_parts = pre.mirrored && !seam_mirror.empty();
+    std::vector<bool> primary, develop;
+    if (mirror_parts)
+        for (size_t i = 0; i < refined.segmentation.parts.size(); ++i) {
+            primary.push_back(pre.mirrored->in_half(refined.segmentation.parts[i].faces.front()));
+            develop.push_back(primary.back() || pre.mirror.part_mirror[i] == static_cast<int>(i));
+        }
+    UnfoldResult unfolded = unfold(mesh, refined.segmentation, seams.graph,
+                                   {.develop = develop, .progress = options.progress});
+    if (mirror_parts)
         mirror_unfold(unfolded, seams.graph, pre.mirrored->plane, pre.mirror.part_mirror,
                       seam_mirror, primary);
-    }
     // The distance measure needs only the input and the paper model: it runs beside the
     // assembly order and the layout (on the other core when there is one). It writes only
     // `distance` and `metric_s`; the report gets them after the layout.

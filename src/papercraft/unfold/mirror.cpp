@@ -77,27 +77,7 @@ void mirror_unfold(UnfoldResult& result, const SeamGraph& graph, const SymmetryP
         }
     }
 
-    // Seam lengths, as unfold() measures them.
-    result.seam_lengths.assign(graph.seams.size(), {0.0, 0.0});
-    for (int p = 0; p < np; ++p) {
-        const FlatPart& fp = result.parts[p];
-        for (const FlatSeamPiece& piece : fp.pieces) {
-            if (piece.seam < 0) continue;
-            const std::vector<Vec2>& loop = fp.loops[piece.loop];
-            double len = 0.0;
-            for (int k = 0; k + 1 < piece.count; ++k)
-                len += (loop[(piece.begin + k + 1) % loop.size()] - loop[(piece.begin + k) % loop.size()]).norm();
-            const Seam& s = graph.seams[piece.seam];
-            result.seam_lengths[piece.seam][s.part_a == p && !piece.reversed ? 0 : 1] += len;
-        }
-    }
-    result.seam_mismatch_max = 0.0;
-    for (size_t s = 0; s < graph.seams.size(); ++s) {
-        if (graph.seams[s].part_b < 0) continue;
-        const auto [a, b] = result.seam_lengths[s];
-        const double m = std::max(a, b);
-        if (m > 0.0) result.seam_mismatch_max = std::max(result.seam_mismatch_max, std::abs(a - b) / m);
-    }
+    tally_flat_parts(result, graph);
 }
 
 }  // namespace papercraft

@@ -307,14 +307,8 @@ namespace {
 // One part developed, with its piece of the paper model (vertex indices from 0) and what it
 // adds to the result's counts and seam lengths.
 struct PartUnfolding {
-    struct SeamLength {
-        int seam, side;
-        double length;
-    };
     FlatPart flat;
     PaperModel model;
-    std::vector<SeamLength> seam_lengths;  // in the order they are added up
-    int ring_cuts = 0, empty_parts = 0, overlapping_parts = 0, local_crossings_removed = 0;
 };
 
 PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const SeamGraph& graph,
@@ -399,7 +393,6 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
     }
     if (ring) {
         fp.ring_cut = true;
-        ++out.ring_cuts;
         // The loop whose angle increases runs ψ from 0 to 2π; the other from 2π back to 0.
         int first_cut = -1;
         std::vector<int> order = winding_loops;
@@ -508,7 +501,6 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
     }
 
     if (fp.loops.empty()) {
-        ++out.empty_parts;
         out.flat = std::move(fp);
         return out;
     }
@@ -530,25 +522,11 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
         for (size_t l = 1; l < fp.loops.size(); ++l) fp.area += signed_area(fp.loops[l]);
     }
     if (!fp.overlaps) {
-        out.local_crossings_removed += remove_local_crossings(fp);
+        fp.local_crossings_removed = remove_local_crossings(fp);
         fp.overlaps = polygons_self_intersect(fp.loops);
         if (fp.overlaps) fp.overlap_reason = "its developed outline crosses itself";
     }
     const bool counted_overlap = fp.overlaps;
-    if (counted_overlap) ++out.overlapping_parts;
-
-    // Seam lengths on this part.
-    for (const FlatSeamPiece& piece : fp.pieces) {
-        if (piece.seam < 0) continue;
-        const std::vector<Vec2>& loop = fp.loops[piece.loop];
-        double len = 0.0;
-        for (int k = 0; k + 1 < piece.count; ++k)
-            len +=
-                (loop[(piece.begin + k + 1) % loop.size()] - loop[(piece.begin + k) % loop.size()])
-                    .norm();
-        const Seam& s = graph.seams[piece.seam];
-        out.seam_lengths.push_back({piece.seam, s.part_a == p && !piece.reversed ? 0 : 1, len});
-    }
 
     // Paper model: triangulate and roll back.
     auto change = [&](const Vec2& a, const Vec2& b) {
@@ -577,7 +555,6 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
         // No flat triangulation: the part's own faces, projected onto its surface, stand in
         // for it in the 3D model so the distance measure still sees the part.
         if (!counted_overlap) {
-            ++out.overlapping_parts;
             fp.overlap_reason = "its outline could not be triangulated (touching edges)";
         }
         fp.overlaps = true;
@@ -622,6 +599,38 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
 
 }  // namespace
 
+void tally_flat_parts(UnfoldResult& result, const SeamGraph& graph) {
+    result.seam_lengths.assign(graph.seams.size(), {0.0, 0.0});
+    result.seam_mismatch_max = 0.0;
+    result.overlapping_parts = result.local_crossings_removed = result.empty_parts =
+        result.ring_cuts = 0;
+    for (const FlatPart& fp : result.parts) {
+        result.ring_cuts += fp.ring_cut ? 1 : 0;
+        result.empty_parts += fp.loops.empty() ? 1 : 0;
+        result.overlapping_parts += fp.overlaps ? 1 : 0;
+        result.local_crossings_removed += fp.local_crossings_removed;
+        for (const FlatSeamPiece& piece : fp.pieces) {
+            if (piece.seam < 0) continue;
+            const std::vector<Vec2>& loop = fp.loops[piece.loop];
+            double len = 0.0;
+            for (int k = 0; k + 1 < piece.count; ++k)
+                len += (loop[(piece.begin + k + 1) % loop.size()] -
+                        loop[(piece.begin + k) % loop.size()])
+                           .norm();
+            const Seam& s = graph.seams[piece.seam];
+            result.seam_lengths[piece.seam][s.part_a == fp.part && !piece.reversed ? 0 : 1] +=
+                len;
+        }
+    }
+    for (size_t s = 0; s < graph.seams.size(); ++s) {
+        if (graph.seams[s].part_b < 0) continue;
+        const auto [a, b] = result.seam_lengths[s];
+        const double m = std::max(a, b);
+        if (m > 0.0)
+            result.seam_mismatch_max = std::max(result.seam_mismatch_max, std::abs(a - b) / m);
+    }
+}
+
 UnfoldResult unfold(const TriMesh& mesh, const Segmentation& seg, const SeamGraph& graph,
                     const UnfoldOptions& options) {
     options.validate();
@@ -629,15 +638,19 @@ UnfoldResult unfold(const TriMesh& mesh, const Segmentation& seg, const SeamGrap
     UnfoldResult result;
     const int np = static_cast<int>(seg.parts.size());
     const double L = std::max(bounding_box(mesh).longest_side(), 1e-300);
-    result.seam_lengths.assign(graph.seams.size(), {0.0, 0.0});
 
     // Parts are developed in parallel and gathered in order: the result is the same for any
     // number of threads.
     std::vector<PartUnfolding> done(np);
     std::mutex progress_lock;
     int finished = 0;
+    PAPERCRAFT_ASSERT(options.develop.empty() || static_cast<int>(options.develop.size()) == np,
+                      "unfold: options.develop needs one flag per part");
     tbb::parallel_for(0, np, [&](int p) {
-        done[p] = unfold_part(mesh, seg, graph, options, L, p);
+        if (options.develop.empty() || options.develop[p])
+            done[p] = unfold_part(mesh, seg, graph, options, L, p);
+        else
+            done[p].flat.part = p;
         const std::lock_guard<std::mutex> hold(progress_lock);
         report_progress(options.progress, "unfold", static_cast<double>(++finished) / np);
     });
@@ -653,22 +666,9 @@ UnfoldResult unfold(const TriMesh& mesh, const Segmentation& seg, const SeamGrap
         m.max_edge_change = std::max(m.max_edge_change, u.model.max_edge_change);
         m.max_edge_change_off_apex =
             std::max(m.max_edge_change_off_apex, u.model.max_edge_change_off_apex);
-        for (const auto& [seam, side, length] : u.seam_lengths)
-            result.seam_lengths[seam][side] += length;
-        result.ring_cuts += u.ring_cuts;
-        result.empty_parts += u.empty_parts;
-        result.overlapping_parts += u.overlapping_parts;
-        result.local_crossings_removed += u.local_crossings_removed;
         result.parts.push_back(std::move(u.flat));
     }
-
-    for (size_t s = 0; s < graph.seams.size(); ++s) {
-        if (graph.seams[s].part_b < 0) continue;
-        const auto [a, b] = result.seam_lengths[s];
-        const double m = std::max(a, b);
-        if (m > 0.0)
-            result.seam_mismatch_max = std::max(result.seam_mismatch_max, std::abs(a - b) / m);
-    }
+    tally_flat_parts(result, graph);
     result.seconds = clock.seconds();
     return result;
 }

@@ -26,6 +26,9 @@ struct UnfoldOptions {
     /// apex stop at this distance from it, and a cylinder's spacing does not go below it.
     /// Range (0, max_edge].
     double min_edge = 0.0001;
+    /// The parts to develop (empty: every part). The others get a FlatPart with only their
+    /// part id and nothing in the paper model: mirror_unfold() gives them their twins'.
+    std::vector<bool> develop;
     ProgressCallback progress;
 
     /// Throws InvalidOptionError.
@@ -54,6 +57,7 @@ struct FlatPart {
     bool overlaps = false;       ///< the developed outline crosses itself
     std::string overlap_reason;  ///< why `overlaps`, for the report (empty when it does not)
     double area = 0.0;           ///< flat area, absolute
+    int local_crossings_removed = 0;  ///< see remove_local_crossings()
 };
 
 /// The 3D paper model: one triangle mesh per part (vertices not shared across parts).
@@ -85,9 +89,13 @@ struct UnfoldResult {
     double seconds = 0.0;
 };
 
-/// Develops every part. Throws InvalidOptionError.
+/// Develops every part (every part options.develop names). Throws InvalidOptionError.
 UnfoldResult unfold(const TriMesh& mesh, const Segmentation& segmentation, const SeamGraph& seams,
                     const UnfoldOptions& options = {});
+
+/// Sets result's seam lengths, seam_mismatch_max and counts from its flat parts (in part order,
+/// so the sums are the same for any thread count).
+void tally_flat_parts(UnfoldResult& result, const SeamGraph& seams);
 
 /// Removes small loops where a flat outline crosses itself locally: typically at a branch point,
 /// where the seams of a part meet at a point a little off their curves, or at a short zigzag of
