@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "papercraft/core/topology.hpp"
 #include "papercraft/seams/refine.hpp"
@@ -217,6 +219,47 @@ TEST(Unfold, LocalCrossingInALoopOfOneSeamIsCutOut) {
     ASSERT_EQ(fp.pieces.size(), 1u);
     EXPECT_EQ(fp.pieces[0].begin, 0);
     EXPECT_EQ(fp.pieces[0].count, static_cast<int>(fp.loops[0].size()) + 1);
+}
+
+// The unit square with the overshoot at its top right corner drawn out into a quarter circle of
+// `radius` round the corner, clockwise: a loop turned inside out, of many points.
+FlatPart square_with_inverted_arc(double radius) {
+    FlatPart fp;
+    fp.loops = {{Vec2(0, 0), Vec2(1, 0), Vec2(1.0, 0.5)}};
+    const int arc = 20;
+    for (int k = 0; k <= arc; ++k) {
+        const double t = std::numbers::pi / 2 * (1.0 - static_cast<double>(k) / arc);
+        fp.loops[0].push_back(Vec2(1.0 + radius * std::cos(t), 1.0 + radius * std::sin(t)));
+    }
+    const int corner = static_cast<int>(fp.loops[0].size()) - 1;
+    fp.loops[0].push_back(Vec2(0.5, 1.0));
+    fp.loops[0].push_back(Vec2(0, 1));
+    const int n = static_cast<int>(fp.loops[0].size());
+    fp.pieces = {{.seam = 0, .loop = 0, .begin = 0, .count = corner + 1},
+                 {.seam = 1, .loop = 0, .begin = corner, .count = n - corner + 1}};
+    return fp;
+}
+
+TEST(Unfold, LongInvertedLoopBetweenCrossingSeamsIsCutOut) {
+    // 21 of 26 points and 3 % of the area: no local loop, but no paper either.
+    FlatPart fp = square_with_inverted_arc(0.2);
+    ASSERT_TRUE(polygons_self_intersect(fp.loops));
+    EXPECT_EQ(remove_local_crossings(fp), 1);
+    EXPECT_FALSE(polygons_self_intersect(fp.loops));
+    EXPECT_NEAR(signed_area(fp.loops[0]), 1.0, 1e-12);
+    EXPECT_EQ(fp.loops[0].size(), 6u);
+    ASSERT_EQ(fp.pieces.size(), 2u);
+    const int n = static_cast<int>(fp.loops[0].size());
+    EXPECT_EQ((fp.pieces[0].begin + fp.pieces[0].count - 1) % n, fp.pieces[1].begin);
+    EXPECT_EQ((fp.pieces[1].begin + fp.pieces[1].count - 1) % n, fp.pieces[0].begin);
+    EXPECT_NE(std::find(fp.loops[0].begin(), fp.loops[0].end(), Vec2(1, 1)), fp.loops[0].end());
+}
+
+TEST(Unfold, LargeInvertedLoopIsLeft) {
+    // The same turned inside out over 20 % of the area: too much to drop without a word.
+    FlatPart fp = square_with_inverted_arc(0.5);
+    EXPECT_EQ(remove_local_crossings(fp), 0);
+    EXPECT_TRUE(polygons_self_intersect(fp.loops));
 }
 
 TEST(Unfold, LargeSelfOverlapIsLeftAndReported) {

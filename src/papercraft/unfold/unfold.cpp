@@ -24,6 +24,7 @@
 #include <mutex>
 #include <numbers>
 #include <optional>
+#include <tuple>
 
 #include "papercraft/core/error.hpp"
 #include "papercraft/core/geometry.hpp"
@@ -214,6 +215,13 @@ void append_loop(FlatPart& fp, const std::vector<Piece2>& pieces) {
 
 }  // namespace
 
+// Largest area, as a fraction of its loop's, of a loop cut out of a flat outline because it runs
+// the wrong way round (see remove_local_crossings). Measured (session 7, --size 150mm, parts
+// over themselves): knight 4 → 2, armadillo 2 → 1, cow 4 → 3, elephant 3 → 2, lion 4 → 3 with
+// 0.1 and with 0.25; truck 25 → 25 with 0.1, 23 with 0.25 and 21 without a bound. Truck has
+// outlines that run clockwise as a whole, where a bound matters most.
+constexpr double kInvertedLoopArea = 0.1;
+
 int remove_local_crossings(FlatPart& fp) {
     int removed = 0;
     for (int pass = 0; pass < 256; ++pass) {
@@ -221,20 +229,36 @@ int remove_local_crossings(FlatPart& fp) {
         if (!c || c->line_i != c->line_j) break;
         std::vector<Vec2>& loop = fp.loops[c->line_i];
         const int n = static_cast<int>(loop.size());
-        // The run of points cut out: i+1 … j, or (the other way round) j+1 … i, modulo n.
-        const int inner = c->j - c->i;
-        const bool forward = inner <= n - inner;
-        const int first = forward ? c->i + 1 : c->j + 1;
-        const int count = forward ? inner : n - inner;
-        if (count > std::max(8, n / 4)) break;
         const Vec2 &p1 = loop[c->i], &p2 = loop[(c->i + 1) % n];
         const Vec2 &q1 = loop[c->j], &q2 = loop[(c->j + 1) % n];
         const Vec2 d = p2 - p1, e = q2 - q1;
         const double t = cross2(q1 - p1, e) / cross2(d, e);
         const Vec2 x = p1 + t * d;
-        std::vector<Vec2> cut = {x};
-        for (int k = 0; k < count; ++k) cut.push_back(loop[(first + k) % n]);
-        if (std::abs(signed_area(cut)) > 0.02 * std::abs(signed_area(loop))) break;
+        // The run of points cut out: i+1 … j, or (the other way round) j+1 … i, modulo n; with
+        // the crossing point it closes a loop of its own.
+        const double whole = signed_area(loop);
+        auto way = [&](bool forward) {
+            const int inner = c->j - c->i;
+            const int first = forward ? c->i + 1 : c->j + 1;
+            const int count = forward ? inner : n - inner;
+            std::vector<Vec2> cut = {x};
+            for (int k = 0; k < count; ++k) cut.push_back(loop[(first + k) % n]);
+            return std::tuple{first, count, signed_area(cut)};
+        };
+        // Either the shorter way round is small (a zigzag, a crossing beside a branch point),
+        // or one way round runs against the loop (the outline turned inside out between two
+        // seams that cross: no paper there) and goes.
+        const bool shorter_forward = c->j - c->i <= n - (c->j - c->i);
+        auto [first, count, area] = way(shorter_forward);
+        const bool small =
+            count <= std::max(8, n / 4) && std::abs(area) <= 0.02 * std::abs(whole);
+        auto inverted = [&](double a) {
+            return a * whole < 0.0 && std::abs(a) <= kInvertedLoopArea * std::abs(whole);
+        };
+        if (!small && !inverted(area)) {
+            std::tie(first, count, area) = way(!shorter_forward);
+            if (!inverted(area)) break;
+        }
         // Owner piece of every point of this loop (each piece owns its points but its last,
         // which is the next piece's first).
         std::vector<int> owner(n, -1);
@@ -518,14 +542,14 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
                 else if (piece.loop == static_cast<int>(outer))
                     piece.loop = 0;
         }
-        fp.area = signed_area(fp.loops[0]);
-        for (size_t l = 1; l < fp.loops.size(); ++l) fp.area += signed_area(fp.loops[l]);
     }
     if (!fp.overlaps) {
         fp.local_crossings_removed = remove_local_crossings(fp);
         fp.overlaps = polygons_self_intersect(fp.loops);
         if (fp.overlaps) fp.overlap_reason = "its developed outline crosses itself";
     }
+    fp.area = 0.0;
+    for (const std::vector<Vec2>& loop : fp.loops) fp.area += signed_area(loop);
     const bool counted_overlap = fp.overlaps;
 
     // Paper model: triangulate and roll back.

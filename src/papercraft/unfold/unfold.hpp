@@ -101,8 +101,11 @@ void tally_flat_parts(UnfoldResult& result, const SeamGraph& seams);
 /// where the seams of a part meet at a point a little off their curves, or at a short zigzag of
 /// a seam. Edges i and j of one loop cross; the shorter way round between them (at most a
 /// quarter of the loop's points, or 8, and 2 % of its area) is replaced by their crossing point,
-/// and the pieces are renumbered. Stops at the first crossing it may not remove (two loops, a long
-/// or large way round, or a piece that would lose all its points). Returns the loops removed.
+/// and the pieces are renumbered. So is a way round of any length that runs against its loop
+/// (the outline turned inside out between two seams that cross: no paper there) with at most
+/// 10 % of its loop's area. Stops at the first crossing it may not remove (two loops, a long or
+/// large way round that runs with its loop, or a piece that would lose all its points). Returns
+/// the loops removed.
 int remove_local_crossings(FlatPart& part);
 
 /// Signed area of a closed polygon (no repeated last point); positive counter-clockwise.
