@@ -262,6 +262,50 @@ TEST(Unfold, LargeInvertedLoopIsLeft) {
     EXPECT_TRUE(polygons_self_intersect(fp.loops));
 }
 
+// The unit square whose right side, before the top right corner, makes a small loop inward
+// (counter-clockwise, like the loop of a cursive "e") of `size`, each edge of it cut into 10:
+// the outline crosses itself where the loop comes back over the right side. With
+// `corner_in_loop` a piece ends inside the loop (the branch point whose two seams cross beyond
+// it); otherwise at the top right corner.
+FlatPart square_with_curl(double size, bool corner_in_loop) {
+    FlatPart fp;
+    std::vector<Vec2>& loop = fp.loops.emplace_back();
+    const std::vector<Vec2> curl = {Vec2(1, 0.6), Vec2(1, 0.6 + size), Vec2(1 - size, 0.6 + size),
+                                    Vec2(1 - size, 0.6 + size / 2), Vec2(1.05, 0.6 + size / 2)};
+    loop = {Vec2(0, 0), Vec2(1, 0), Vec2(1, 0.3)};
+    int corner = -1;
+    for (size_t e = 0; e + 1 < curl.size(); ++e)
+        for (int k = 0; k < 10; ++k) {
+            if (corner_in_loop && e == 2 && k == 0) corner = static_cast<int>(loop.size());
+            loop.push_back(curl[e] + (curl[e + 1] - curl[e]) * (k / 10.0));
+        }
+    loop.push_back(Vec2(1.05, 1.0));
+    if (!corner_in_loop) corner = static_cast<int>(loop.size()) - 1;
+    loop.push_back(Vec2(0, 1));
+    const int n = static_cast<int>(loop.size());
+    fp.pieces = {{.seam = 0, .loop = 0, .begin = 0, .count = corner + 1},
+                 {.seam = 1, .loop = 0, .begin = corner, .count = n - corner + 1}};
+    return fp;
+}
+
+TEST(Unfold, CornerTipOverThePartIsCutOut) {
+    // The loop holds most of the points and 1.4 % of the area, runs with the outline, and a branch
+    // point lies in it: the corner's tip, cut off where its two seams cross.
+    FlatPart fp = square_with_curl(0.17, true);
+    ASSERT_TRUE(polygons_self_intersect(fp.loops));
+    EXPECT_EQ(remove_local_crossings(fp), 1);
+    EXPECT_FALSE(polygons_self_intersect(fp.loops));
+    const int n = static_cast<int>(fp.loops[0].size());
+    ASSERT_EQ(fp.pieces.size(), 2u);
+    EXPECT_EQ((fp.pieces[0].begin + fp.pieces[0].count - 1) % n, fp.pieces[1].begin);
+    EXPECT_EQ((fp.pieces[1].begin + fp.pieces[1].count - 1) % n, fp.pieces[0].begin);
+    // Without the branch point in it, or over 5 % of the area, the loop is a real overlap.
+    FlatPart plain = square_with_curl(0.17, false);
+    EXPECT_EQ(remove_local_crossings(plain), 0);
+    FlatPart large = square_with_curl(0.35, true);
+    EXPECT_EQ(remove_local_crossings(large), 0);
+}
+
 TEST(Unfold, LargeSelfOverlapIsLeftAndReported) {
     // A bow tie: the two halves are half of the loop each, not a local loop.
     FlatPart fp;

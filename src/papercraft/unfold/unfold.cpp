@@ -221,6 +221,11 @@ void append_loop(FlatPart& fp, const std::vector<Piece2>& pieces) {
 // 0.1 and with 0.25; truck 25 → 25 with 0.1, 23 with 0.25 and 21 without a bound. Truck has
 // outlines that run clockwise as a whole, where a bound matters most.
 constexpr double kInvertedLoopArea = 0.1;
+// Largest area, as a fraction of its loop's, of a loop through one branch point cut out at any
+// length: the two seams leaving the branch point cross beyond it, and the corner's tip lies
+// over the part. Sweep of session 7 (31 kits): parts over themselves 68 → 64 (knight 3 → 1,
+// ogre 9 → 7), no Hausdorff distance changed.
+constexpr double kCornerTipArea = 0.05;
 
 int remove_local_crossings(FlatPart& fp) {
     int removed = 0;
@@ -245,19 +250,26 @@ int remove_local_crossings(FlatPart& fp) {
             for (int k = 0; k < count; ++k) cut.push_back(loop[(first + k) % n]);
             return std::tuple{first, count, signed_area(cut)};
         };
-        // Either the shorter way round is small (a zigzag, a crossing beside a branch point),
-        // or one way round runs against the loop (the outline turned inside out between two
-        // seams that cross: no paper there) and goes.
+        // The shorter way round goes if it is small (a zigzag, a crossing beside a branch
+        // point); either way goes if it runs against the loop (the outline turned inside out
+        // between two seams that cross: no paper there), or if it holds one branch point (a
+        // piece starts in it: the two seams leaving that point cross beyond it, and the
+        // corner's tip lies over the part) and little area.
+        auto may_go = [&](int from, int points, double a, bool shorter) {
+            int starts = 0;
+            for (const FlatSeamPiece& piece : fp.pieces)
+                if (piece.loop == c->line_i && ((piece.begin - from) % n + n) % n < points)
+                    ++starts;
+            const double share = std::abs(a) / std::abs(whole);
+            return (shorter && points <= std::max(8, n / 4) && share <= 0.02) ||
+                   (a * whole < 0.0 && share <= kInvertedLoopArea) ||
+                   (starts == 1 && share <= kCornerTipArea);
+        };
         const bool shorter_forward = c->j - c->i <= n - (c->j - c->i);
         auto [first, count, area] = way(shorter_forward);
-        const bool small =
-            count <= std::max(8, n / 4) && std::abs(area) <= 0.02 * std::abs(whole);
-        auto inverted = [&](double a) {
-            return a * whole < 0.0 && std::abs(a) <= kInvertedLoopArea * std::abs(whole);
-        };
-        if (!small && !inverted(area)) {
+        if (!may_go(first, count, area, true)) {
             std::tie(first, count, area) = way(!shorter_forward);
-            if (!inverted(area)) break;
+            if (!may_go(first, count, area, false)) break;
         }
         // Owner piece of every point of this loop (each piece owns its points but its last,
         // which is the next piece's first).

@@ -103,7 +103,9 @@ void tally_flat_parts(UnfoldResult& result, const SeamGraph& seams);
 /// quarter of the loop's points, or 8, and 2 % of its area) is replaced by their crossing point,
 /// and the pieces are renumbered. So is a way round of any length that runs against its loop
 /// (the outline turned inside out between two seams that cross: no paper there) with at most
-/// 10 % of its loop's area. Stops at the first crossing it may not remove (two loops, a long or
+/// 10 % of its loop's area, and a way round through one branch point (where one piece ends
+/// and the next begins) with at most 5 % of it: the two seams leaving that point cross, and the
+/// corner's tip lies over the part. Stops at the first crossing it may not remove (two loops, a long or
 /// large way round that runs with its loop, or a piece that would lose all its points). Returns
 /// the loops removed.
 int remove_local_crossings(FlatPart& part);
