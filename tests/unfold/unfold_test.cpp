@@ -255,6 +255,32 @@ TEST(Unfold, LongInvertedLoopBetweenCrossingSeamsIsCutOut) {
     EXPECT_NE(std::find(fp.loops[0].begin(), fp.loops[0].end(), Vec2(1, 1)), fp.loops[0].end());
 }
 
+TEST(Unfold, ShortSeamInsideAnInvertedLoopGoesWithIt) {
+    // A third seam piece over arc points 5 … 8 (3 of its 20 edges, 1 % of the perimeter) lies
+    // inside the loop that goes: it goes too, and its seam is printed on the other part only.
+    auto with_inner_piece = [](int last) {
+        FlatPart fp = square_with_inverted_arc(0.2);
+        const int n = static_cast<int>(fp.loops[0].size());
+        const int a = 2 + 5, b = 2 + last;  // loop indices of arc points 5 and `last`
+        fp.pieces = {{.seam = 0, .loop = 0, .begin = 0, .count = a + 1},
+                     {.seam = 2, .loop = 0, .begin = a, .count = b - a + 1},
+                     {.seam = 1, .loop = 0, .begin = b, .count = n - b + 1}};
+        return fp;
+    };
+    FlatPart fp = with_inner_piece(8);
+    EXPECT_EQ(remove_local_crossings(fp), 1);
+    EXPECT_FALSE(polygons_self_intersect(fp.loops));
+    ASSERT_EQ(fp.pieces.size(), 2u);
+    EXPECT_EQ(fp.pieces[0].seam, 0);
+    EXPECT_EQ(fp.pieces[1].seam, 1);
+    const int n = static_cast<int>(fp.loops[0].size());
+    EXPECT_EQ((fp.pieces[0].begin + fp.pieces[0].count - 1) % n, fp.pieces[1].begin);
+    EXPECT_EQ((fp.pieces[1].begin + fp.pieces[1].count - 1) % n, fp.pieces[0].begin);
+    // Over 15 of the arc's edges (5 % of the perimeter) the piece is too long to lose.
+    FlatPart long_piece = with_inner_piece(20);
+    EXPECT_EQ(remove_local_crossings(long_piece), 0);
+}
+
 TEST(Unfold, LargeInvertedLoopIsLeft) {
     // The same turned inside out over 20 % of the area: too much to drop without a word.
     FlatPart fp = square_with_inverted_arc(0.5);

@@ -226,6 +226,11 @@ constexpr double kInvertedLoopArea = 0.1;
 // over the part. Sweep of session 7 (31 kits): parts over themselves 68 → 64 (knight 3 → 1,
 // ogre 9 → 7), no Hausdorff distance changed.
 constexpr double kCornerTipArea = 0.05;
+// Longest seam piece, as a fraction of its loop's perimeter, that may go with a loop cut out
+// (its seam is then printed on the neighbour only, and layout gives it no tab). Sweep of
+// session 7: parts over themselves 64 → 61 with 0.01, 58 with 0.03, 51 without a bound (where
+// pieces of up to 20 mm went).
+constexpr double kLostPieceLength = 0.03;
 
 int remove_local_crossings(FlatPart& fp) {
     int removed = 0;
@@ -285,10 +290,24 @@ int remove_local_crossings(FlatPart& fp) {
         std::vector<int> kept(fp.pieces.size(), 0);
         for (int k = 0; k < n; ++k)
             if (!drop[k] && owner[k] >= 0) ++kept[owner[k]];
-        bool piece_lost = false;
-        for (size_t pc = 0; pc < fp.pieces.size(); ++pc)
-            piece_lost |= fp.pieces[pc].loop == c->line_i && kept[pc] == 0;
-        if (piece_lost) break;
+        // A piece with no point left (the crossing point goes to the owner of the first dropped
+        // point) goes too if it is short: its seam is then printed on its other part only.
+        // Not a ring cut's or a free edge's piece, which the outline needs.
+        double perimeter = 0.0;
+        for (int k = 0; k < n; ++k) perimeter += (loop[(k + 1) % n] - loop[k]).norm();
+        std::vector<bool> lost(fp.pieces.size(), false);
+        bool refuse = false;
+        for (size_t pc = 0; pc < fp.pieces.size(); ++pc) {
+            const FlatSeamPiece& piece = fp.pieces[pc];
+            lost[pc] = piece.loop == c->line_i && kept[pc] == 0 &&
+                       static_cast<int>(pc) != owner[first % n];
+            if (!lost[pc]) continue;
+            double len = 0.0;
+            for (int k = 0; k + 1 < piece.count; ++k)
+                len += (loop[(piece.begin + k + 1) % n] - loop[(piece.begin + k) % n]).norm();
+            refuse |= piece.seam < 0 || len > kLostPieceLength * perimeter;
+        }
+        if (refuse) break;
         // The crossing point takes the place of the first dropped point, with its owner.
         std::vector<Vec2> pts;
         std::vector<int> own;
@@ -309,7 +328,7 @@ int remove_local_crossings(FlatPart& fp) {
         int covered = 0;
         for (size_t pc = 0; pc < pieces.size(); ++pc) {
             FlatSeamPiece& piece = pieces[pc];
-            if (piece.loop != c->line_i) continue;
+            if (piece.loop != c->line_i || lost[pc]) continue;
             int begin = -1, cnt = 0;
             for (int k = 0; k < m; ++k) {
                 if (own[k] != static_cast<int>(pc)) continue;
@@ -321,12 +340,25 @@ int remove_local_crossings(FlatPart& fp) {
             covered += cnt;
         }
         bool tiles = covered == m;
-        for (const FlatSeamPiece& piece : pieces)
-            if (piece.loop == c->line_i)
+        for (size_t pc = 0; pc < pieces.size(); ++pc) {
+            const FlatSeamPiece& piece = pieces[pc];
+            if (piece.loop == c->line_i && !lost[pc])
                 tiles &= own[piece.begin] == own[(piece.begin + piece.count - 2) % m] &&
                          (piece.count - 1 == m ||
                           own[(piece.begin + piece.count - 1) % m] != own[piece.begin]);
+        }
         if (!tiles) break;
+        // Drop the lost pieces; ring cuts' twins are indices into the list.
+        std::vector<int> index(pieces.size(), -1);
+        std::vector<FlatSeamPiece> left;
+        for (size_t pc = 0; pc < pieces.size(); ++pc)
+            if (!lost[pc]) {
+                index[pc] = static_cast<int>(left.size());
+                left.push_back(pieces[pc]);
+            }
+        for (FlatSeamPiece& piece : left)
+            if (piece.cut_twin >= 0) piece.cut_twin = index[piece.cut_twin];
+        pieces = std::move(left);
         fp.pieces = std::move(pieces);
         loop = std::move(pts);
         ++removed;

@@ -105,9 +105,11 @@ void tally_flat_parts(UnfoldResult& result, const SeamGraph& seams);
 /// (the outline turned inside out between two seams that cross: no paper there) with at most
 /// 10 % of its loop's area, and a way round through one branch point (where one piece ends
 /// and the next begins) with at most 5 % of it: the two seams leaving that point cross, and the
-/// corner's tip lies over the part. Stops at the first crossing it may not remove (two loops, a long or
-/// large way round that runs with its loop, or a piece that would lose all its points). Returns
-/// the loops removed.
+/// corner's tip lies over the part. A seam piece left with no point goes too if it is at most
+/// 3 % of its loop's perimeter long (its seam is then printed on the other part only). Stops at
+/// the first crossing it may not remove (two loops, a long or large way round that runs with
+/// its loop, or a longer piece, a ring cut's or a free edge's, that would lose all its points).
+/// Returns the loops removed.
 int remove_local_crossings(FlatPart& part);
 
 /// Signed area of a closed polygon (no repeated last point); positive counter-clockwise.
