@@ -268,16 +268,21 @@ TEST(Labels, TooShortEdgeIsSkipped) {
     EXPECT_EQ(pl.edge_labels[0].size_mm, 0.0);
 }
 
+// A 100 × 100 mm page with an 80 × 80 printable area, no gap, 0.5 mm cells.
+PackParams small_page() {
+    return {.page_width_mm = 100,
+            .page_height_mm = 100,
+            .margin_mm = 10,
+            .gap_mm = 0,
+            .resolution_mm = 0.5,
+            .first = {}};
+}
+
 TEST(Pack, ItemsListedFirstArePlacedFirst) {
     // Two 70 × 35 rectangles fit an 80 × 80 printable area, three do not.
     std::vector<PackItem> items;
     for (int k = 0; k < 3; ++k) items.push_back({{rect(0, 0, 70, 35)}, {0.0}});
-    PackParams p{.page_width_mm = 100,
-                 .page_height_mm = 100,
-                 .margin_mm = 10,
-                 .gap_mm = 0,
-                 .resolution_mm = 0.5,
-                 .first = {}};
+    PackParams p = small_page();
     const std::vector<Placement> plain = pack(items, p);
     EXPECT_EQ(plain[0].page, 0);
     EXPECT_EQ(plain[1].page, 0);
@@ -430,12 +435,7 @@ TEST(Pack, CentroidRuleTurnsATriangleItsWideSideUp) {
     // rotation, the centroid rule the one with the base at the top (its centroid a third of
     // the height from the base, so higher).
     std::vector<PackItem> items = {{{{{0, 0}, {40, 0}, {20, 30}}}, {0.0, std::numbers::pi}}};
-    PackParams p{.page_width_mm = 100,
-                 .page_height_mm = 100,
-                 .margin_mm = 10,
-                 .gap_mm = 0,
-                 .resolution_mm = 0.5,
-                 .first = {}};
+    PackParams p = small_page();
     EXPECT_EQ(pack(items, p)[0].rotation, 0.0);
     p.rule = PlaceRule::Centroid;
     const Placement pl = pack(items, p)[0];

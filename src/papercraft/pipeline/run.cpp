@@ -78,7 +78,6 @@ nlohmann::json symmetry_search_json(const SymmetryResult& sym) {
             {"candidates", cands}, {"message", sym.message}, {"seconds", sym.seconds}};
 }
 
-// The `parts` list of report.json: lengths as fractions of L, conic in input units.
 // The first `most` items joined by ", ", then ", …" if there were more.
 std::string first_few(const std::vector<std::string>& items, size_t most) {
     std::string out;
@@ -87,6 +86,7 @@ std::string first_few(const std::vector<std::string>& items, size_t most) {
     return out;
 }
 
+// The `parts` list of report.json: lengths as fractions of L, conic in input units.
 nlohmann::json parts_json(const Segmentation& seg, double L) {
     nlohmann::json parts = nlohmann::json::array();
     for (size_t i = 0; i < seg.parts.size(); ++i) {

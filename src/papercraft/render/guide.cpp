@@ -2,8 +2,8 @@
 //
 // The preview is drawn with the page writer's own primitives (filled triangles on the Canvas,
 // between begin_image() and end_image()), so it is countable in tests and pixels in the PNG
-// and, at kImageDpi, in the PDF, with no second graphics library: Cairo (already the page writer, confined to render/) has no depth buffer,
-// so the triangles are drawn back to front (painter's algorithm) after culling those facing
+// and, at kImageDpi, in the PDF, with no second graphics library: Cairo (already the page
+// writer, confined to render/) has no depth buffer, so the triangles are drawn back to front (painter's algorithm) after culling those facing
 // away. The paper model is a closed or nearly closed surface of small, similar triangles, for
 // which sorting by centroid depth is right except where triangles cross or nearly touch at a
 // steep angle — invisible at preview size. A proper offscreen renderer (OSMesa/EGL) would add a

@@ -213,6 +213,15 @@ void append_loop(FlatPart& fp, const std::vector<Piece2>& pieces) {
     fp.loops.push_back(std::move(pts));
 }
 
+// Flat length of a seam piece along its loop.
+double piece_length(const std::vector<Vec2>& loop, const FlatSeamPiece& piece) {
+    const size_t n = loop.size();
+    double len = 0.0;
+    for (int k = 0; k + 1 < piece.count; ++k)
+        len += (loop[(piece.begin + k + 1) % n] - loop[(piece.begin + k) % n]).norm();
+    return len;
+}
+
 }  // namespace
 
 // Largest area, as a fraction of its loop's, of a loop cut out of a flat outline because it runs
@@ -301,11 +310,9 @@ int remove_local_crossings(FlatPart& fp) {
             const FlatSeamPiece& piece = fp.pieces[pc];
             lost[pc] = piece.loop == c->line_i && kept[pc] == 0 &&
                        static_cast<int>(pc) != owner[first % n];
-            if (!lost[pc]) continue;
-            double len = 0.0;
-            for (int k = 0; k + 1 < piece.count; ++k)
-                len += (loop[(piece.begin + k + 1) % n] - loop[(piece.begin + k) % n]).norm();
-            refuse |= piece.seam < 0 || len > kLostPieceLength * perimeter;
+            if (lost[pc])
+                refuse |=
+                    piece.seam < 0 || piece_length(loop, piece) > kLostPieceLength * perimeter;
         }
         if (refuse) break;
         // The crossing point takes the place of the first dropped point, with its owner.
@@ -358,8 +365,7 @@ int remove_local_crossings(FlatPart& fp) {
             }
         for (FlatSeamPiece& piece : left)
             if (piece.cut_twin >= 0) piece.cut_twin = index[piece.cut_twin];
-        pieces = std::move(left);
-        fp.pieces = std::move(pieces);
+        fp.pieces = std::move(left);
         loop = std::move(pts);
         ++removed;
     }
@@ -372,8 +378,7 @@ bool polygons_self_intersect(const std::vector<std::vector<Vec2>>& loops) {
 
 namespace {
 
-// One part developed, with its piece of the paper model (vertex indices from 0) and what it
-// adds to the result's counts and seam lengths.
+// One part developed, with its piece of the paper model (vertex indices from 0).
 struct PartUnfolding {
     FlatPart flat;
     PaperModel model;
@@ -679,15 +684,9 @@ void tally_flat_parts(UnfoldResult& result, const SeamGraph& graph) {
         result.local_crossings_removed += fp.local_crossings_removed;
         for (const FlatSeamPiece& piece : fp.pieces) {
             if (piece.seam < 0) continue;
-            const std::vector<Vec2>& loop = fp.loops[piece.loop];
-            double len = 0.0;
-            for (int k = 0; k + 1 < piece.count; ++k)
-                len += (loop[(piece.begin + k + 1) % loop.size()] -
-                        loop[(piece.begin + k) % loop.size()])
-                           .norm();
             const Seam& s = graph.seams[piece.seam];
             result.seam_lengths[piece.seam][s.part_a == fp.part && !piece.reversed ? 0 : 1] +=
-                len;
+                piece_length(fp.loops[piece.loop], piece);
         }
     }
     for (size_t s = 0; s < graph.seams.size(); ++s) {
