@@ -32,6 +32,16 @@ Kit make(test::Shape shape) {
     return {std::move(shape), std::move(seg), std::move(seams), std::move(flat)};
 }
 
+// Length of a piece of a flat part along its loop.
+double flat_piece_length(const FlatPart& p, const FlatSeamPiece& piece) {
+    const std::vector<Vec2>& loop = p.loops[piece.loop];
+    double len = 0.0;
+    for (int k = 0; k + 1 < piece.count; ++k)
+        len += (loop[(piece.begin + k + 1) % loop.size()] - loop[(piece.begin + k) % loop.size()])
+                   .norm();
+    return len;
+}
+
 TEST(Unfold, HalfCylinderIsAThreeByPiRectangle) {
     const Kit k = make(test::half_cylinder(1.0, 3.0, 48, 16));
     ASSERT_EQ(k.flat.parts.size(), 1u);
@@ -113,11 +123,7 @@ TEST(Unfold, TubeClosedAtOneEndIsCutOpenWithAFreeEdge) {
     int free_edges = 0, cuts = 0;
     for (const FlatSeamPiece& piece : p.pieces) {
         if (piece.seam >= 0) continue;
-        double len = 0.0;
-        for (int k = 0; k + 1 < piece.count; ++k)
-            len += (p.loops[0][(piece.begin + k + 1) % p.loops[0].size()] -
-                    p.loops[0][(piece.begin + k) % p.loops[0].size()])
-                       .norm();
+        const double len = flat_piece_length(p, piece);
         if (piece.cut_twin < 0) {
             ++free_edges;
             EXPECT_NEAR(len, 2 * M_PI * 0.5, 1e-2);
@@ -130,6 +136,49 @@ TEST(Unfold, TubeClosedAtOneEndIsCutOpenWithAFreeEdge) {
     EXPECT_EQ(free_edges, 1);
     EXPECT_EQ(cuts, 2);
     EXPECT_LT(flat.model.max_edge_change, 1e-3);
+}
+
+TEST(Unfold, RingIsCutAtItsNarrowestGenerator) {
+    // A band round the cylinder of radius 1: from z = 0 up to z = 1 − 0.3·(1 + cos(φ − 1)), as
+    // one part. Every generator crosses each of its two edges once; the cut goes along the
+    // shortest, at φ = 1 where the band is 0.4 high (it is 0.86 high at φ = −π, the first
+    // generator tried).
+    test::Shape shape;
+    constexpr int kAround = 90, kAlong = 6;
+    for (int i = 0; i < kAround; ++i)
+        for (int j = 0; j <= kAlong; ++j) {
+            const double phi = 2.0 * M_PI * i / kAround;
+            const double top = 1.0 - 0.3 * (1.0 + std::cos(phi - 1.0));
+            shape.mesh.V.emplace_back(std::cos(phi), std::sin(phi), top * j / kAlong);
+        }
+    auto id = [&](int i, int j) { return (i % kAround) * (kAlong + 1) + j; };
+    for (int i = 0; i < kAround; ++i)
+        for (int j = 0; j < kAlong; ++j) {
+            shape.mesh.F.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+            shape.mesh.F.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+        }
+    const TriMesh& mesh = shape.mesh;
+    const MeshTopology topo(mesh);
+    Segmentation seg;
+    seg.face_part.assign(mesh.num_faces(), 0);
+    seg.parts.resize(1);
+    for (int f = 0; f < mesh.num_faces(); ++f) seg.parts[0].faces.push_back(f);
+    seg.parts[0].conic = Conic::cylinder(Vec3::UnitZ(), Vec3::Zero(), 1.0);
+    seg.parts[0].kind = SurfaceKind::Cylinder;
+    measure_part(mesh, seg.parts[0]);
+    const SeamResult seams = extract_seams(mesh, topo, seg);
+    const UnfoldResult flat = unfold(mesh, seg, seams.graph);
+    ASSERT_EQ(flat.parts.size(), 1u);
+    const FlatPart& p = flat.parts[0];
+    EXPECT_FALSE(p.overlaps) << p.overlap_reason;
+    ASSERT_TRUE(p.ring_cut);
+    int cuts = 0;
+    for (const FlatSeamPiece& piece : p.pieces)
+        if (piece.seam < 0 && piece.cut_twin >= 0) {
+            ++cuts;
+            EXPECT_NEAR(flat_piece_length(p, piece), 0.4, 2e-3);
+        }
+    EXPECT_EQ(cuts, 2);
 }
 
 TEST(Unfold, BoxFacesAreItsRectanglesWithEqualSeams) {
@@ -330,6 +379,41 @@ TEST(Unfold, CornerTipOverThePartIsCutOut) {
     EXPECT_EQ(remove_local_crossings(plain), 0);
     FlatPart large = square_with_curl(0.35, true);
     EXPECT_EQ(remove_local_crossings(large), 0);
+}
+
+// A strip from a band cut open through its narrow neck: its two long edges (seams 0 and 1)
+// cross just before the cut's copy at the right end (0.014 long, 0.3 % of the perimeter), so
+// that end is turned inside out. The copy at the left end is 0.2 long. With `twinned` false
+// both copies are free edges instead.
+FlatPart strip_with_inverted_tip(bool twinned) {
+    FlatPart fp;
+    fp.loops = {{Vec2(0, 0), Vec2(1, 0), Vec2(1.9, 0), Vec2(2.1, 0.1), Vec2(2.12, 0.1),
+                 Vec2(2.12, 0.09), Vec2(2.11, 0.08), Vec2(1.9, 0.2), Vec2(1, 0.3), Vec2(0, 0.2)}};
+    fp.pieces = {{.seam = 0, .loop = 0, .begin = 0, .count = 6},
+                 {.seam = -1, .loop = 0, .begin = 5, .count = 2, .cut_twin = twinned ? 3 : -1},
+                 {.seam = 1, .loop = 0, .begin = 6, .count = 4},
+                 {.seam = -1, .loop = 0, .begin = 9, .count = 2, .cut_twin = twinned ? 1 : -1}};
+    return fp;
+}
+
+TEST(Unfold, ShortRingCutCopyInAnInvertedTipGoesAndItsTwinIsGluedToNothing) {
+    FlatPart fp = strip_with_inverted_tip(true);
+    ASSERT_TRUE(polygons_self_intersect(fp.loops));
+    EXPECT_EQ(remove_local_crossings(fp), 1);
+    EXPECT_FALSE(polygons_self_intersect(fp.loops));
+    ASSERT_EQ(fp.pieces.size(), 3u);
+    EXPECT_EQ(fp.pieces[0].seam, 0);
+    EXPECT_EQ(fp.pieces[1].seam, 1);
+    EXPECT_EQ(fp.pieces[2].seam, -1);
+    EXPECT_EQ(fp.pieces[2].cut_twin, -1);  // the left copy: now glued to nothing
+    EXPECT_NEAR(flat_piece_length(fp, fp.pieces[2]), 0.2, 1e-12);
+    const int n = static_cast<int>(fp.loops[0].size());
+    for (size_t k = 0; k < fp.pieces.size(); ++k)
+        EXPECT_EQ((fp.pieces[k].begin + fp.pieces[k].count - 1) % n,
+                  fp.pieces[(k + 1) % fp.pieces.size()].begin);
+    // A free edge there is never lost: it closes the outline.
+    FlatPart free_edges = strip_with_inverted_tip(false);
+    EXPECT_EQ(remove_local_crossings(free_edges), 0);
 }
 
 TEST(Unfold, LargeSelfOverlapIsLeftAndReported) {

@@ -6,10 +6,11 @@
 // outline always runs counter-clockwise around the part on paper.
 //
 // Curved parts: the angle φ of every outline point about the axis is measured. A loop whose φ
-// winds once round the axis makes the part a ring, which is cut along the generator at φ0 (in
-// the largest gap of the other loops' angles): the two winding loops are joined by the two
-// copies of the cut, or, for a cone cap around its apex, the one winding loop is joined to the
-// apex. Otherwise φ0 goes in the middle of the largest gap of all the outline's angles.
+// winds once round the axis makes the part a ring, which is cut along the generator at φ0 (the
+// shortest cut that crosses each winding loop once and no other loop): the two winding loops are
+// joined by the two copies of the cut, or, for a cone cap around its apex, the one winding loop
+// is joined to the apex. Otherwise φ0 goes in the middle of the largest gap of all the outline's
+// angles.
 //
 // The flat outline is triangulated (triangulate.hpp) and rolled back onto the surface: that is
 // the 3D paper model, so model and print come from one polygon.
@@ -93,6 +94,20 @@ int crossings(const std::vector<double>& angles, double phi0) {
             ++n;
     }
     return n;
+}
+
+// Where a closed loop first crosses the generator at angle phi0 along a segment short enough
+// for start_at_cut() to split there, or nullopt.
+std::optional<Vec3> crossing_point(const std::vector<Vec3>& pts, const std::vector<double>& angles,
+                                   double phi0) {
+    for (size_t i = 0; i < angles.size(); ++i) {
+        const size_t j = (i + 1) % angles.size();
+        const double a = wrap_pi(angles[i] - phi0);
+        const double b = wrap_pi(angles[j] - phi0);
+        if (((a <= 0.0 && b > 0.0) || (a >= 0.0 && b < 0.0)) && std::abs(a - b) <= 1.0)
+            return pts[i] + (a == b ? 0.0 : a / (a - b)) * (pts[j] - pts[i]);
+    }
+    return std::nullopt;
 }
 
 // Total turn of a closed loop about the axis, in turns (rounded).
@@ -300,8 +315,10 @@ int remove_local_crossings(FlatPart& fp) {
         for (int k = 0; k < n; ++k)
             if (!drop[k] && owner[k] >= 0) ++kept[owner[k]];
         // A piece with no point left (the crossing point goes to the owner of the first dropped
-        // point) goes too if it is short: its seam is then printed on its other part only.
-        // Not a ring cut's or a free edge's piece, which the outline needs.
+        // point) goes too if it is short: its seam is then printed on its other part only. A
+        // short copy of a ring cut may go too (a band cut through its neck, where the two
+        // edges cross just before the cut): the other copy is then an edge glued to nothing.
+        // Never a free edge, which closes the outline.
         double perimeter = 0.0;
         for (int k = 0; k < n; ++k) perimeter += (loop[(k + 1) % n] - loop[k]).norm();
         std::vector<bool> lost(fp.pieces.size(), false);
@@ -311,8 +328,8 @@ int remove_local_crossings(FlatPart& fp) {
             lost[pc] = piece.loop == c->line_i && kept[pc] == 0 &&
                        static_cast<int>(pc) != owner[first % n];
             if (lost[pc])
-                refuse |=
-                    piece.seam < 0 || piece_length(loop, piece) > kLostPieceLength * perimeter;
+                refuse |= (piece.seam < 0 && piece.cut_twin < 0) ||
+                          piece_length(loop, piece) > kLostPieceLength * perimeter;
         }
         if (refuse) break;
         // The crossing point takes the place of the first dropped point, with its owner.
@@ -364,7 +381,7 @@ int remove_local_crossings(FlatPart& fp) {
                 left.push_back(pieces[pc]);
             }
         for (FlatSeamPiece& piece : left)
-            if (piece.cut_twin >= 0) piece.cut_twin = index[piece.cut_twin];
+            if (piece.cut_twin >= 0) piece.cut_twin = index[piece.cut_twin];  // −1 if it went
         fp.pieces = std::move(left);
         loop = std::move(pts);
         ++removed;
@@ -418,13 +435,27 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
     } else if (part.kind != SurfaceKind::Plane) {
         // A ring is cut along the generator that each winding loop crosses once and no other
         // loop crosses: a wavy loop may cross some generators several times, and a cut
-        // through a hole would split it.
+        // through a hole would split it. Among those, the shortest cut: between the two
+        // winding loops of a band, or from the one loop of a cone's cap to the apex. It is the
+        // shortest seam to glue, and where a band narrows to a neck, the cut goes through the
+        // neck rather than leaving it in the middle of the strip.
+        std::vector<std::vector<Vec3>> loop_points;
         std::vector<std::vector<double>> loop_angles;
         for (const auto& l : loops3) {
+            loop_points.push_back(pieces_points(l));
             loop_angles.emplace_back();
-            for (const Vec3& x : pieces_points(l)) loop_angles.back().push_back(probe.angle_of(x));
+            for (const Vec3& x : loop_points.back()) loop_angles.back().push_back(probe.angle_of(x));
         }
-        double best = std::numeric_limits<double>::infinity();
+        const std::optional<Vec3> apex = part.conic.apex();
+        auto cut_length = [&](double cand) {
+            std::vector<Vec3> ends;
+            for (int l : winding_loops)
+                if (const auto x = crossing_point(loop_points[l], loop_angles[l], cand)) ends.push_back(*x);
+            if (ends.size() == 1 && apex) ends.push_back(*apex);
+            return ends.size() == 2 ? (ends[0] - ends[1]).norm()
+                                    : std::numeric_limits<double>::infinity();
+        };
+        double best = std::numeric_limits<double>::infinity(), shortest = best;
         constexpr int kCandidates = 180;
         for (int c = 0; c < kCandidates; ++c) {
             const double cand = -std::numbers::pi + kTwoPi * (c + 0.5) / kCandidates;
@@ -433,7 +464,9 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
                 const int n = crossings(loop_angles[l], cand);
                 cost += windings[l] != 0 ? std::abs(n - 1) : 10.0 * n;
             }
-            if (cost < best) best = cost, phi0 = cand;
+            if (cost > best) continue;
+            const double length = cut_length(cand);
+            if (cost < best || length < shortest) best = cost, shortest = length, phi0 = cand;
         }
     }
     const Development dev(part.conic, {.angle_origin = phi0, .mirror = mirror});
