@@ -36,8 +36,10 @@ struct SymmetryOptions {
     /// so a candidate above the tolerance there is refused without the full measure.
     /// Range [100, samples].
     int refine_samples = 4000;
-    /// Most refinement steps per candidate plane. Range [0, 200]. The refinement stops earlier
-    /// when its trimmed mean distance has not improved by 0.1 % for three steps.
+    /// Most refinement steps per candidate plane, on a quarter of the refinement samples and
+    /// then on all of them. Range [0, 200]. The steps on the quarter stop earlier when their
+    /// trimmed mean distance has not improved by 0.1 % for three steps, those on all the
+    /// refinement samples at the first such step.
     int refine_iterations = 40;
 
     /// Throws InvalidOptionError when a field is out of range.
