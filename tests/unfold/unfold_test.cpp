@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -414,6 +415,89 @@ TEST(Unfold, ShortRingCutCopyInAnInvertedTipGoesAndItsTwinIsGluedToNothing) {
     // A free edge there is never lost: it closes the outline.
     FlatPart free_edges = strip_with_inverted_tip(false);
     EXPECT_EQ(remove_local_crossings(free_edges), 0);
+}
+
+// Total flat length of a seam's pieces on a part, and how many pieces it has there.
+std::pair<double, int> seam_on_part(const FlatPart& fp, int seam) {
+    double len = 0.0;
+    int pieces = 0;
+    for (const FlatSeamPiece& piece : fp.pieces)
+        if (piece.seam == seam) len += flat_piece_length(fp, piece), ++pieces;
+    return {len, pieces};
+}
+
+// Every loop's pieces follow each other round it, end to start.
+void expect_tiled(const FlatPart& fp) {
+    for (size_t l = 0; l < fp.loops.size(); ++l) {
+        const int n = static_cast<int>(fp.loops[l].size());
+        std::vector<const FlatSeamPiece*> on;
+        for (const FlatSeamPiece& piece : fp.pieces)
+            if (piece.loop == static_cast<int>(l)) on.push_back(&piece);
+        int points = 0;
+        for (const FlatSeamPiece* a : on) {
+            points += a->count - 1;
+            const int end = (a->begin + a->count - 1) % n;
+            EXPECT_EQ(std::count_if(on.begin(), on.end(),
+                                    [&](const FlatSeamPiece* b) { return b->begin == end; }),
+                      1)
+                << "loop " << l << ": no piece starts where one ends";
+        }
+        EXPECT_EQ(points, n) << "loop " << l;
+    }
+}
+
+// The unit square (seam 0 along the bottom and up the right side, seam 1 back along the top
+// and down the left) with clockwise rectangular holes, each one closed seam.
+FlatPart square_with_holes(const std::vector<std::array<double, 4>>& holes) {
+    FlatPart fp;
+    fp.loops = {{Vec2(0, 0), Vec2(1, 0), Vec2(1, 1), Vec2(0, 1)}};
+    fp.pieces = {{.seam = 0, .loop = 0, .begin = 0, .count = 3},
+                 {.seam = 1, .loop = 0, .begin = 2, .count = 3}};
+    for (const auto& [x0, y0, x1, y1] : holes) {
+        const int l = static_cast<int>(fp.loops.size());
+        fp.loops.push_back({Vec2(x0, y0), Vec2(x0, y1), Vec2(x1, y1), Vec2(x1, y0)});
+        fp.pieces.push_back({.seam = 1 + l, .loop = l, .begin = 0, .count = 5});
+    }
+    return fp;
+}
+
+TEST(Unfold, HoleOverTheOutlineBecomesANotch) {
+    // A 0.4 × 0.2 hole over the right side: the paper is the square less the hole's 0.2 × 0.2
+    // inside it. The right side's seam comes out in two pieces, the hole's is the notch.
+    FlatPart fp = square_with_holes({{0.8, 0.4, 1.2, 0.6}});
+    ASSERT_TRUE(polygons_self_intersect(fp.loops));
+    EXPECT_EQ(remove_local_crossings(fp), 1);
+    EXPECT_FALSE(polygons_self_intersect(fp.loops));
+    ASSERT_EQ(fp.loops.size(), 1u);
+    EXPECT_NEAR(signed_area(fp.loops[0]), 1.0 - 0.04, 1e-12);
+    expect_tiled(fp);
+    EXPECT_NEAR(seam_on_part(fp, 0).first, 1.0 + 0.4 + 0.4, 1e-12);
+    EXPECT_EQ(seam_on_part(fp, 0).second, 2);
+    EXPECT_NEAR(seam_on_part(fp, 1).first, 2.0, 1e-12);
+    EXPECT_NEAR(seam_on_part(fp, 2).first, 0.6, 1e-12);
+    EXPECT_EQ(seam_on_part(fp, 2).second, 1);
+}
+
+TEST(Unfold, HolesOverEachOtherBecomeOneHole) {
+    // Two 0.4 × 0.4 holes overlapping by 0.2 × 0.2: one hole, their union (0.28).
+    FlatPart fp = square_with_holes({{0.2, 0.2, 0.6, 0.6}, {0.4, 0.4, 0.8, 0.8}});
+    EXPECT_EQ(remove_local_crossings(fp), 1);
+    EXPECT_FALSE(polygons_self_intersect(fp.loops));
+    ASSERT_EQ(fp.loops.size(), 2u);
+    EXPECT_NEAR(signed_area(fp.loops[0]), 1.0, 1e-12);
+    EXPECT_NEAR(signed_area(fp.loops[1]), -0.28, 1e-12);
+    expect_tiled(fp);
+    EXPECT_NEAR(seam_on_part(fp, 2).first, 1.2, 1e-12);
+    EXPECT_NEAR(seam_on_part(fp, 3).first, 1.2, 1e-12);
+}
+
+TEST(Unfold, HoleAcrossThePartIsLeft) {
+    // A hole from below the square to above it crosses its outline four times: it would cut the
+    // part in two, which one loop cannot be. Left, and still crossing.
+    FlatPart fp = square_with_holes({{0.4, -0.2, 0.6, 1.2}});
+    EXPECT_EQ(remove_local_crossings(fp), 0);
+    EXPECT_TRUE(polygons_self_intersect(fp.loops));
+    EXPECT_EQ(fp.loops.size(), 2u);
 }
 
 TEST(Unfold, LargeSelfOverlapIsLeftAndReported) {

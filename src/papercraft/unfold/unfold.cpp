@@ -256,11 +256,191 @@ constexpr double kCornerTipArea = 0.05;
 // pieces of up to 20 mm went).
 constexpr double kLostPieceLength = 0.03;
 
+namespace {
+
+// Winding number of the loops round x (each counter-clockwise turn +1).
+int winding_number(const std::vector<std::vector<Vec2>>& loops, const Vec2& x) {
+    int w = 0;
+    for (const std::vector<Vec2>& l : loops)
+        for (size_t k = 0; k < l.size(); ++k) {
+            const Vec2& a = l[k];
+            const Vec2& b = l[(k + 1) % l.size()];
+            if (a.y() <= x.y()) {
+                if (b.y() > x.y() && cross2(b - a, x - a) > 0.0) ++w;
+            } else if (b.y() <= x.y() && cross2(b - a, x - a) < 0.0) {
+                --w;
+            }
+        }
+    return w;
+}
+
+// Where two loops of a part cross each other at exactly two points (a hole over the outer
+// loop, two holes over each other), the paper is where the loops' winding number is positive:
+// its boundary is the arc of each loop between the crossings that has paper on its left and
+// none on its right. The two arcs are joined into one loop at the crossing points, replacing
+// loop `li` (loop `lj` goes). Each point keeps the piece it belonged to (a crossing point, the
+// piece of the edge it continues), so a piece may come out in two runs (a hole notching one
+// seam's edge: two pieces of that seam). A piece left with no point goes if it may (see
+// remove_local_crossings). Returns false, changing nothing, if the loops cross other than
+// twice, the arcs do not close one loop, or a piece may not go.
+bool merge_crossing_loops(FlatPart& fp, int li, int lj, double lost_length) {
+    if (li > lj) std::swap(li, lj);
+    const std::vector<Vec2>& P = fp.loops[li];
+    const std::vector<Vec2>& Q = fp.loops[lj];
+    const int n = static_cast<int>(P.size()), m = static_cast<int>(Q.size());
+    struct Hit {
+        int a, b;       // edges P[a]→P[a+1] and Q[b]→Q[b+1]
+        double ta, tb;  // where along them
+        Vec2 x;
+    };
+    std::vector<Hit> hits;
+    for (int a = 0; a < n; ++a) {
+        const Vec2 &p1 = P[a], &p2 = P[(a + 1) % n];
+        const Vec2 lo = p1.cwiseMin(p2), hi = p1.cwiseMax(p2);
+        for (int b = 0; b < m; ++b) {
+            const Vec2 &q1 = Q[b], &q2 = Q[(b + 1) % m];
+            if (std::max(q1.x(), q2.x()) < lo.x() || std::min(q1.x(), q2.x()) > hi.x() ||
+                std::max(q1.y(), q2.y()) < lo.y() || std::min(q1.y(), q2.y()) > hi.y())
+                continue;
+            const Vec2 d = p2 - p1, e = q2 - q1;
+            const double den = cross2(d, e);
+            if (den == 0.0) continue;
+            const double ta = cross2(q1 - p1, e) / den, tb = cross2(q1 - p1, d) / den;
+            if (ta < 0.0 || ta > 1.0 || tb < 0.0 || tb > 1.0) continue;
+            hits.push_back({a, b, ta, tb, p1 + ta * d});
+            if (hits.size() > 2) return false;
+        }
+    }
+    if (hits.size() != 2) return false;
+    // Loop points strictly between two crossings, going forward: from one on edge `from` (at
+    // t_from along it) to one on edge `to`.
+    auto arc = [](int from, int to, double t_from, double t_to, int size) {
+        const int count = ((to - from) % size + size) % size;
+        return count == 0 && t_to < t_from ? size : count;  // same edge, behind: all round
+    };
+    double extent = 0.0;
+    for (const Vec2& v : P) extent = std::max(extent, v.cwiseAbs().maxCoeff());
+    const double eps = 1e-9 * std::max(extent, 1e-300);
+    // Whether the arc of `loop` from crossing point x (on edge `first`), over `count` points,
+    // to crossing point y has paper on its left and none on its right (tested beside the
+    // middle edge of the arc).
+    auto bounds_paper = [&](const std::vector<Vec2>& loop, const Vec2& x, int first, int count,
+                            const Vec2& y) {
+        std::vector<Vec2> line = {x};
+        for (int k = 1; k <= count; ++k) line.push_back(loop[(first + k) % loop.size()]);
+        line.push_back(y);
+        const size_t e = (line.size() - 1) / 2;
+        const Vec2 dir = line[e + 1] - line[e];
+        if (dir.norm() == 0.0) return false;
+        const Vec2 mid = 0.5 * (line[e] + line[e + 1]);
+        const Vec2 left = Vec2(-dir.y(), dir.x()).normalized() * eps;
+        return winding_number(fp.loops, mid + left) > 0 && winding_number(fp.loops, mid - left) <= 0;
+    };
+    // P: from hits[0] to hits[1] or from hits[1] to hits[0]; Q likewise.
+    int ps = -1, qs = -1;  // index of the hit each kept arc starts at
+    for (int h = 0; h < 2; ++h) {
+        const Hit &u = hits[h], &v = hits[1 - h];
+        if (bounds_paper(P, u.x, u.a, arc(u.a, v.a, u.ta, v.ta, n), v.x)) {
+            if (ps >= 0) return false;
+            ps = h;
+        }
+        if (bounds_paper(Q, u.x, u.b, arc(u.b, v.b, u.tb, v.tb, m), v.x)) {
+            if (qs >= 0) return false;
+            qs = h;
+        }
+    }
+    if (ps < 0 || qs < 0 || ps == qs) return false;  // the arcs must join end to start
+    const Hit &ph = hits[ps], &qh = hits[qs];        // P's arc runs ph → qh, Q's qh → ph
+    const int pc = arc(ph.a, qh.a, ph.ta, qh.ta, n), qc = arc(qh.b, ph.b, qh.tb, ph.tb, m);
+
+    // Owner piece of every point of the two loops.
+    auto owners = [&](int l, int size) {
+        std::vector<int> own(size, -1);
+        for (size_t pc2 = 0; pc2 < fp.pieces.size(); ++pc2) {
+            const FlatSeamPiece& piece = fp.pieces[pc2];
+            if (piece.loop != l) continue;
+            for (int k = 0; k + 1 < piece.count; ++k) own[(piece.begin + k) % size] = static_cast<int>(pc2);
+        }
+        return own;
+    };
+    const std::vector<int> own_p = owners(li, n), own_q = owners(lj, m);
+    std::vector<Vec2> pts;
+    std::vector<int> own;
+    pts.push_back(ph.x);
+    own.push_back(own_p[ph.a]);
+    for (int k = 1; k <= pc; ++k) {
+        pts.push_back(P[(ph.a + k) % n]);
+        own.push_back(own_p[(ph.a + k) % n]);
+    }
+    pts.push_back(qh.x);
+    own.push_back(own_q[qh.b]);
+    for (int k = 1; k <= qc; ++k) {
+        pts.push_back(Q[(qh.b + k) % m]);
+        own.push_back(own_q[(qh.b + k) % m]);
+    }
+    const int size = static_cast<int>(pts.size());
+    if (size < 3 || std::count(own.begin(), own.end(), -1) > 0) return false;
+    // Runs of one owner along the new loop (cyclic), each a piece.
+    int start = 0;
+    while (start < size && own[start] == own[(start + size - 1) % size]) ++start;
+    if (start == size) start = 0;  // one owner all round
+    std::vector<std::vector<std::pair<int, int>>> runs(fp.pieces.size());  // (begin, points)
+    for (int k = 0; k < size;) {
+        const int first = (start + k) % size, o = own[first];
+        int len = 0;
+        while (k < size && own[(start + k) % size] == o) ++k, ++len;
+        runs[o].emplace_back(first, len);
+    }
+    double perimeter = 0.0;
+    for (int k = 0; k < n; ++k) perimeter += (P[(k + 1) % n] - P[k]).norm();
+    std::vector<FlatSeamPiece> left;
+    std::vector<int> index(fp.pieces.size(), -1);
+    for (size_t pc2 = 0; pc2 < fp.pieces.size(); ++pc2) {
+        const FlatSeamPiece& piece = fp.pieces[pc2];
+        if (piece.loop != li && piece.loop != lj) {
+            index[pc2] = static_cast<int>(left.size());
+            left.push_back(piece);
+            if (left.back().loop > lj) --left.back().loop;
+            continue;
+        }
+        const auto& r = runs[pc2];
+        if (r.empty()) {
+            const std::vector<Vec2>& loop = piece.loop == li ? P : Q;
+            if ((piece.seam < 0 && piece.cut_twin < 0) ||
+                piece_length(loop, piece) > lost_length * perimeter)
+                return false;
+            continue;
+        }
+        if (piece.cut_twin >= 0 && r.size() != 1) return false;
+        index[pc2] = static_cast<int>(left.size());
+        for (const auto& [b, len] : r) {
+            FlatSeamPiece q = piece;
+            q.loop = li;
+            q.begin = b;
+            q.count = len + 1;
+            left.push_back(q);
+        }
+    }
+    for (FlatSeamPiece& piece : left)
+        if (piece.cut_twin >= 0) piece.cut_twin = index[piece.cut_twin];
+    fp.pieces = std::move(left);
+    fp.loops[li] = std::move(pts);
+    fp.loops.erase(fp.loops.begin() + lj);
+    return true;
+}
+
+}  // namespace
+
 int remove_local_crossings(FlatPart& fp) {
     int removed = 0;
     for (int pass = 0; pass < 256; ++pass) {
         const std::optional<PolylineCrossing> c = find_crossing(fp.loops, true);
-        if (!c || c->line_i != c->line_j) break;
+        if (!c) break;
+        if (c->line_i != c->line_j) {
+            if (!merge_crossing_loops(fp, c->line_i, c->line_j, kLostPieceLength)) break;
+            ++removed;
+            continue;
+        }
         std::vector<Vec2>& loop = fp.loops[c->line_i];
         const int n = static_cast<int>(loop.size());
         const Vec2 &p1 = loop[c->i], &p2 = loop[(c->i + 1) % n];

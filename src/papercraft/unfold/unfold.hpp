@@ -106,10 +106,13 @@ void tally_flat_parts(UnfoldResult& result, const SeamGraph& seams);
 /// 10 % of its loop's area, and a way round through one branch point (where one piece ends
 /// and the next begins) with at most 5 % of it: the two seams leaving that point cross, and the
 /// corner's tip lies over the part. A seam piece left with no point goes too if it is at most
-/// 3 % of its loop's perimeter long (its seam is then printed on the other part only). Stops at
-/// the first crossing it may not remove (two loops, a long or large way round that runs with
-/// its loop, or a longer piece, a ring cut's or a free edge's, that would lose all its points).
-/// Returns the loops removed.
+/// 3 % of its loop's perimeter long (its seam is then printed on the other part only); so may
+/// a ring cut's copy as short (its twin is then glued to nothing). Two loops that cross each
+/// other twice (a hole over the outer loop, two holes over each other) become one: the paper
+/// is where the winding number is positive, so a hole over the outline becomes a notch in it
+/// and two holes their union. Stops at the first crossing it may not remove (two loops crossing
+/// more than twice, a long or large way round that runs with its loop, or a longer piece or a
+/// free edge that would lose all its points). Returns the crossings removed.
 int remove_local_crossings(FlatPart& part);
 
 /// Signed area of a closed polygon (no repeated last point); positive counter-clockwise.
