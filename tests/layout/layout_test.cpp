@@ -122,6 +122,40 @@ TEST(Layout, LoneSquareHasOnlyItsNumberAndOneCutLine) {
     EXPECT_NEAR(b.height(), 50.0, 1e-6);
 }
 
+TEST(Layout, PartInTwoPiecesHasItsNumberInEach) {
+    // A part whose paper is two squares (unfold splits a part so where its outline turns
+    // inside out): each piece shows the part number, the step only the first (larger) one.
+    LayoutInput in;
+    FlatOutline p;
+    p.id = 0;
+    p.step = 1;
+    p.loops = {{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, {{1.5, 0}, {2.2, 0}, {2.2, 0.7}, {1.5, 0.7}}};
+    for (int l = 0; l < 2; ++l)
+        for (int k = 0; k < 4; ++k) {
+            in.seams.push_back({4 * l + k, 0, -1});
+            p.pieces.push_back({.seam = 4 * l + k, .loop = l, .begin = k, .count = 2, .neighbor = -1});
+        }
+    in.parts.push_back(p);
+    const LayoutResult L = lay_out(in, options(50.0));
+    expect_valid(in, L);
+    const PlacedPart& placed = L.parts[0];
+    std::vector<Vec2> numbers;
+    int steps = 0;
+    for (const Label& label : placed.labels) {
+        if (label.kind == LabelKind::Part) {
+            EXPECT_EQ(label.text, "0");
+            numbers.push_back(label.center);
+        }
+        steps += label.kind == LabelKind::Step ? 1 : 0;
+    }
+    ASSERT_EQ(numbers.size(), 2u);
+    EXPECT_EQ(steps, 1);
+    for (int l = 0; l < 2; ++l)
+        EXPECT_EQ(std::count_if(numbers.begin(), numbers.end(),
+                                [&](const Vec2& c) { return layout_detail::contains({placed.loops[l]}, c); }),
+                  1);
+}
+
 TEST(Layout, CubeNetGetsTwelveTabsAndAllLabels) {
     const LayoutInput in = test::cube_net();
     const LayoutResult L = lay_out(in, options(40.0));

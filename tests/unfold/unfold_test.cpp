@@ -491,13 +491,33 @@ TEST(Unfold, HolesOverEachOtherBecomeOneHole) {
     EXPECT_NEAR(seam_on_part(fp, 3).first, 1.2, 1e-12);
 }
 
-TEST(Unfold, HoleAcrossThePartIsLeft) {
-    // A hole from below the square to above it crosses its outline four times: it would cut the
-    // part in two, which one loop cannot be. Left, and still crossing.
+TEST(Unfold, HoleAcrossThePartSplitsItsPaperInTwo) {
+    // A hole from below the square to above it crosses its outline four times: the paper is
+    // the two 0.4 × 1 strips on either side, two pieces of one part; the square's two seams
+    // each come out in two pieces, the hole's seam in two, one along each strip.
     FlatPart fp = square_with_holes({{0.4, -0.2, 0.6, 1.2}});
+    EXPECT_EQ(remove_local_crossings(fp), 1);
+    EXPECT_FALSE(polygons_self_intersect(fp.loops));
+    ASSERT_EQ(fp.loops.size(), 2u);
+    EXPECT_NEAR(signed_area(fp.loops[0]), 0.4, 1e-12);
+    EXPECT_NEAR(signed_area(fp.loops[1]), 0.4, 1e-12);
+    expect_tiled(fp);
+    EXPECT_NEAR(seam_on_part(fp, 0).first, 0.4 + 1.0 + 0.4, 1e-12);
+    EXPECT_EQ(seam_on_part(fp, 0).second, 2);
+    EXPECT_NEAR(seam_on_part(fp, 2).first, 2.0, 1e-12);
+    EXPECT_EQ(seam_on_part(fp, 2).second, 2);
+}
+
+TEST(Unfold, PaperTwiceOverIsLeft) {
+    // The square's right side loops out and back over the square (a curl running with the
+    // outline, no branch point in it): that paper lies twice over, which no cut may settle.
+    FlatPart fp;
+    fp.loops = {{Vec2(0, 0), Vec2(1, 0), Vec2(1, 0.4), Vec2(1.3, 0.4), Vec2(1.3, 0.6),
+                 Vec2(0.8, 0.6), Vec2(0.8, 0.5), Vec2(1.2, 0.5), Vec2(1.2, 1), Vec2(0, 1)}};
+    fp.pieces = {{.seam = 0, .loop = 0, .begin = 0, .count = 11}};
+    ASSERT_TRUE(polygons_self_intersect(fp.loops));
     EXPECT_EQ(remove_local_crossings(fp), 0);
     EXPECT_TRUE(polygons_self_intersect(fp.loops));
-    EXPECT_EQ(fp.loops.size(), 2u);
 }
 
 TEST(Unfold, LargeSelfOverlapIsLeftAndReported) {

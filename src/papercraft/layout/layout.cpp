@@ -586,6 +586,7 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         }
 
         // Labels (sheet frame, y up).
+        std::vector<TextBox> extra_numbers;  // the part number in its other pieces
         std::vector<EdgeLabelRequest> requests;
         std::vector<int> request_piece;
         for (size_t k = 0; k < part.pieces.size(); ++k) {
@@ -605,10 +606,40 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
             requests.push_back(std::move(r));
             request_piece.push_back(static_cast<int>(k));
         }
-        const PartLabels labels = place_labels(
-            sheet, std::to_string(part.id),
-            part.step > 0 ? "step " + std::to_string(part.step) : std::string(), requests, lp);
-        labels_shrunk += labels.shrunk;
+        // A part printed in pieces (unfold: its paper fell apart where its outline turned
+        // inside out) gets its number in every piece, with that piece's edges; the step goes
+        // with the first (largest) piece.
+        PartLabels labels;
+        labels.edge_labels.resize(requests.size());
+        const std::vector<std::vector<int>> groups = paper_pieces(sheet);
+        for (size_t g = 0; g < groups.size(); ++g) {
+            Loops piece_loops;
+            for (int l : groups[g]) piece_loops.push_back(sheet[l]);
+            std::vector<EdgeLabelRequest> mine;
+            std::vector<size_t> which;
+            for (size_t r = 0; r < requests.size(); ++r)
+                if (std::find(groups[g].begin(), groups[g].end(),
+                              part.pieces[request_piece[r]].loop) != groups[g].end()) {
+                    mine.push_back(requests[r]);
+                    which.push_back(r);
+                }
+            const PartLabels got = place_labels(
+                piece_loops, std::to_string(part.id),
+                part.step > 0 && g == 0 ? "step " + std::to_string(part.step) : std::string(), mine,
+                lp);
+            labels_shrunk += got.shrunk;
+            for (size_t r = 0; r < which.size(); ++r) labels.edge_labels[which[r]] = got.edge_labels[r];
+            if (g == 0) {
+                labels.has_part_label = got.has_part_label;
+                labels.part_label = got.part_label;
+                labels.has_step_label = got.has_step_label;
+                labels.step_label = got.step_label;
+            } else if (got.has_part_label) {
+                extra_numbers.push_back(got.part_label);
+            } else {
+                ++labels_skipped;
+            }
+        }
         auto emit = [&](LabelKind kind, int seam, const TextBox& b) {
             Label L;
             L.kind = kind;
@@ -626,6 +657,10 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
             L.box = {box.x0, box.y0, box.x1, box.y1};
             out.labels.push_back(std::move(L));
         };
+        for (const TextBox& b : extra_numbers) {
+            emit(LabelKind::Part, -1, b);
+            ++labels_placed;
+        }
         if (labels.has_part_label) {
             emit(LabelKind::Part, -1, labels.part_label);
             if (labels.has_step_label) emit(LabelKind::Step, -1, labels.step_label);

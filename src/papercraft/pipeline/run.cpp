@@ -519,6 +519,16 @@ RunResult run_pipeline(const PipelineOptions& options) {
         if (!fp.overlaps && !fp.loops.empty() && faces_area > 0.0)
             report.parts[i]["paper_area_ratio"] = fp.area / faces_area;
     }
+    // A part whose paper fell apart where its outline turned inside out prints in pieces.
+    int parts_in_pieces = 0;
+    for (size_t i = 0; i < unfolded.parts.size() && i < report.parts.size(); ++i) {
+        int pieces = 0;
+        for (const std::vector<Vec2>& loop : unfolded.parts[i].loops)
+            pieces += signed_area(loop) > 0.0 ? 1 : 0;
+        report.parts[i]["paper_pieces"] = pieces;
+        parts_in_pieces += pieces > 1 ? 1 : 0;
+    }
+    report.metrics["parts_in_pieces"] = parts_in_pieces;
     report.metrics["overlaps_in_parts"] = unfolded.overlapping_parts;
     report.metrics["ring_cuts"] = unfolded.ring_cuts;
     report.metrics["unprinted_parts"] = unfolded.empty_parts;

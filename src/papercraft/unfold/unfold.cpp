@@ -23,6 +23,7 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <numeric>
 #include <numbers>
 #include <optional>
 #include <tuple>
@@ -274,158 +275,275 @@ int winding_number(const std::vector<std::vector<Vec2>>& loops, const Vec2& x) {
     return w;
 }
 
-// Where two loops of a part cross each other at exactly two points (a hole over the outer
-// loop, two holes over each other), the paper is where the loops' winding number is positive:
-// its boundary is the arc of each loop between the crossings that has paper on its left and
-// none on its right. The two arcs are joined into one loop at the crossing points, replacing
-// loop `li` (loop `lj` goes). Each point keeps the piece it belonged to (a crossing point, the
-// piece of the edge it continues), so a piece may come out in two runs (a hole notching one
-// seam's edge: two pieces of that seam). A piece left with no point goes if it may (see
-// remove_local_crossings). Returns false, changing nothing, if the loops cross other than
-// twice, the arcs do not close one loop, or a piece may not go.
-bool merge_crossing_loops(FlatPart& fp, int li, int lj, double lost_length) {
-    if (li > lj) std::swap(li, lj);
-    const std::vector<Vec2>& P = fp.loops[li];
-    const std::vector<Vec2>& Q = fp.loops[lj];
-    const int n = static_cast<int>(P.size()), m = static_cast<int>(Q.size());
-    struct Hit {
-        int a, b;       // edges P[a]→P[a+1] and Q[b]→Q[b+1]
-        double ta, tb;  // where along them
-        Vec2 x;
+// The paper of a part whose loops cross (DESIGN §8): where their winding number is positive.
+// Its boundary is made of the arcs of the loops between crossing points that have paper on
+// their left and none on their right, joined at the crossing points into loops. This is right
+// only where no paper lies twice (winding number 2: the outline really overlaps itself, and
+// one layer of it would be lost), so that is refused, and so are: regions turned inside out
+// (winding −1, dropped) of more than `max_inverted` of the paper kept, an arrangement where
+// arcs do not join one way only (loops that touch), and pieces that may not go (as in
+// remove_local_crossings: free edges, pieces longer than `lost_length` of their loop's
+// perimeter, a ring cut split in two). The paper may come out in several pieces (more than one
+// outer loop, the largest first): where the outline turned inside out across the part, the
+// paper falls apart there, and each piece is printed with the part's number. Each point
+// keeps the piece it belonged to (a crossing point, that of the edge it starts), so a piece may
+// come out in several runs (a hole notching one seam's edge: two pieces of that seam). Returns
+// false, changing nothing, when refused.
+// Smallest piece of paper kept, as a fraction of a part's paper, where an outline is replaced
+// by its paper's boundary (keep_positive_paper). Session 8 sweep: pieces of 2–30 % (amo, igea,
+// bunny00, cow) are real; below 1 % they were slivers between a loop and one running close
+// beside it and crossing it (elephant's part 19: 24 of them, 0.2 % in all).
+constexpr double kMinPaperPiece = 0.01;
+
+bool keep_positive_paper(FlatPart& fp, double lost_length, double max_inverted, bool drop_slivers) {
+    const std::vector<std::vector<Vec2>>& loops = fp.loops;
+    const int nl = static_cast<int>(loops.size());
+    // 1. Proper crossings between non-adjacent edges, by a sweep over x.
+    struct Edge {
+        int loop, k;
+        double x0, x1;
     };
-    std::vector<Hit> hits;
-    for (int a = 0; a < n; ++a) {
-        const Vec2 &p1 = P[a], &p2 = P[(a + 1) % n];
-        const Vec2 lo = p1.cwiseMin(p2), hi = p1.cwiseMax(p2);
-        for (int b = 0; b < m; ++b) {
-            const Vec2 &q1 = Q[b], &q2 = Q[(b + 1) % m];
-            if (std::max(q1.x(), q2.x()) < lo.x() || std::min(q1.x(), q2.x()) > hi.x() ||
-                std::max(q1.y(), q2.y()) < lo.y() || std::min(q1.y(), q2.y()) > hi.y())
+    std::vector<Edge> edges;
+    for (int l = 0; l < nl; ++l)
+        for (int k = 0; k < static_cast<int>(loops[l].size()); ++k) {
+            const Vec2 &a = loops[l][k], &b = loops[l][(k + 1) % loops[l].size()];
+            edges.push_back({l, k, std::min(a.x(), b.x()), std::max(a.x(), b.x())});
+        }
+    std::sort(edges.begin(), edges.end(), [](const Edge& u, const Edge& v) {
+        return std::tie(u.x0, u.loop, u.k) < std::tie(v.x0, v.loop, v.k);
+    });
+    struct Event {
+        int k;     // edge of the loop
+        double t;  // where along it
+        int node;  // crossing point
+    };
+    std::vector<std::vector<Event>> events(nl);
+    std::vector<Vec2> nodes;
+    for (size_t e = 0; e < edges.size(); ++e) {
+        const Edge& u = edges[e];
+        const std::vector<Vec2>& lu = loops[u.loop];
+        const Vec2 &p1 = lu[u.k], &p2 = lu[(u.k + 1) % lu.size()];
+        for (size_t f = e + 1; f < edges.size() && edges[f].x0 <= u.x1; ++f) {
+            const Edge& v = edges[f];
+            const std::vector<Vec2>& lv = loops[v.loop];
+            const int nv = static_cast<int>(lv.size());
+            if (u.loop == v.loop && ((u.k + 1) % nv == v.k || (v.k + 1) % nv == u.k)) continue;
+            const Vec2 &q1 = lv[v.k], &q2 = lv[(v.k + 1) % nv];
+            if (std::max(q1.y(), q2.y()) < std::min(p1.y(), p2.y()) ||
+                std::min(q1.y(), q2.y()) > std::max(p1.y(), p2.y()))
                 continue;
-            const Vec2 d = p2 - p1, e = q2 - q1;
-            const double den = cross2(d, e);
-            if (den == 0.0) continue;
-            const double ta = cross2(q1 - p1, e) / den, tb = cross2(q1 - p1, d) / den;
-            if (ta < 0.0 || ta > 1.0 || tb < 0.0 || tb > 1.0) continue;
-            hits.push_back({a, b, ta, tb, p1 + ta * d});
-            if (hits.size() > 2) return false;
+            const Vec2 d = p2 - p1, g = q2 - q1;
+            const double den = cross2(d, g);
+            const double ta = den == 0.0 ? -1.0 : cross2(q1 - p1, g) / den;
+            const double tb = den == 0.0 ? -1.0 : cross2(q1 - p1, d) / den;
+            if (den == 0.0 || ta <= 0.0 || ta >= 1.0 || tb <= 0.0 || tb >= 1.0) {
+                // Touching or overlapping edges have no crossing point to join arcs at.
+                const bool touch = den == 0.0 ? std::abs(cross2(q1 - p1, d)) == 0.0
+                                              : ta >= 0.0 && ta <= 1.0 && tb >= 0.0 && tb <= 1.0;
+                if (touch) return false;
+                continue;
+            }
+            const int node = static_cast<int>(nodes.size());
+            nodes.push_back(p1 + ta * d);
+            events[u.loop].push_back({u.k, ta, node});
+            events[v.loop].push_back({v.k, tb, node});
         }
     }
-    if (hits.size() != 2) return false;
-    // Loop points strictly between two crossings, going forward: from one on edge `from` (at
-    // t_from along it) to one on edge `to`.
-    auto arc = [](int from, int to, double t_from, double t_to, int size) {
-        const int count = ((to - from) % size + size) % size;
-        return count == 0 && t_to < t_from ? size : count;  // same edge, behind: all round
+    if (nodes.empty()) return false;
+    // 2. Arcs: each loop between consecutive crossing points (a loop without any is one arc).
+    struct Arc {
+        int loop, from_node, to_node;  // −1, −1: a whole loop
+        std::vector<Vec2> pts;         // from its first point (a crossing point) to the last
+                                       // before its end
+        std::vector<int> edge;         // per point, the loop edge it starts
     };
+    std::vector<Arc> arcs;
+    for (int l = 0; l < nl; ++l) {
+        const std::vector<Vec2>& L = loops[l];
+        const int n = static_cast<int>(L.size());
+        std::vector<Event>& ev = events[l];
+        std::sort(ev.begin(), ev.end(),
+                  [](const Event& u, const Event& v) { return std::tie(u.k, u.t) < std::tie(v.k, v.t); });
+        if (ev.empty()) {
+            Arc arc{l, -1, -1, L, {}};
+            for (int k = 0; k < n; ++k) arc.edge.push_back(k);
+            arcs.push_back(std::move(arc));
+            continue;
+        }
+        for (size_t e = 0; e < ev.size(); ++e) {
+            const Event &u = ev[e], &v = ev[(e + 1) % ev.size()];
+            Arc arc{l, u.node, v.node, {nodes[u.node]}, {u.k}};
+            // Loop points after u's edge start, up to v's edge start.
+            int count = ((v.k - u.k) % n + n) % n;
+            if (ev.size() == 1 || (count == 0 && e + 1 == ev.size())) count = count == 0 ? n : count;
+            for (int c = 1; c <= count; ++c) {
+                arc.pts.push_back(L[(u.k + c) % n]);
+                arc.edge.push_back((u.k + c) % n);
+            }
+            arcs.push_back(std::move(arc));
+        }
+    }
+    // 3. Which arcs bound the paper: the winding number just left and right of each.
     double extent = 0.0;
-    for (const Vec2& v : P) extent = std::max(extent, v.cwiseAbs().maxCoeff());
+    for (const auto& l : loops)
+        for (const Vec2& v : l) extent = std::max(extent, v.cwiseAbs().maxCoeff());
     const double eps = 1e-9 * std::max(extent, 1e-300);
-    // Whether the arc of `loop` from crossing point x (on edge `first`), over `count` points,
-    // to crossing point y has paper on its left and none on its right (tested beside the
-    // middle edge of the arc).
-    auto bounds_paper = [&](const std::vector<Vec2>& loop, const Vec2& x, int first, int count,
-                            const Vec2& y) {
-        std::vector<Vec2> line = {x};
-        for (int k = 1; k <= count; ++k) line.push_back(loop[(first + k) % loop.size()]);
-        line.push_back(y);
+    std::vector<char> keep(arcs.size(), 0);
+    for (size_t i = 0; i < arcs.size(); ++i) {
+        const Arc& arc = arcs[i];
+        std::vector<Vec2> line = arc.pts;
+        line.push_back(arc.to_node >= 0 ? nodes[arc.to_node] : arc.pts.front());
         const size_t e = (line.size() - 1) / 2;
         const Vec2 dir = line[e + 1] - line[e];
         if (dir.norm() == 0.0) return false;
         const Vec2 mid = 0.5 * (line[e] + line[e + 1]);
         const Vec2 left = Vec2(-dir.y(), dir.x()).normalized() * eps;
-        return winding_number(fp.loops, mid + left) > 0 && winding_number(fp.loops, mid - left) <= 0;
-    };
-    // P: from hits[0] to hits[1] or from hits[1] to hits[0]; Q likewise.
-    int ps = -1, qs = -1;  // index of the hit each kept arc starts at
-    for (int h = 0; h < 2; ++h) {
-        const Hit &u = hits[h], &v = hits[1 - h];
-        if (bounds_paper(P, u.x, u.a, arc(u.a, v.a, u.ta, v.ta, n), v.x)) {
-            if (ps >= 0) return false;
-            ps = h;
+        const int wl = winding_number(loops, mid + left), wr = winding_number(loops, mid - left);
+        if (wl >= 2 || wr >= 2) return false;  // paper twice over
+        if (wr > 0 && wl <= 0) return false;   // paper on the wrong side
+        keep[i] = wl > 0 && wr <= 0;
+    }
+    // 4. Join the kept arcs at their crossing points: one leaves where one arrives.
+    std::vector<int> leaving(nodes.size(), -1);
+    for (size_t i = 0; i < arcs.size(); ++i) {
+        if (!keep[i] || arcs[i].from_node < 0) continue;
+        if (leaving[arcs[i].from_node] >= 0) return false;
+        leaving[arcs[i].from_node] = static_cast<int>(i);
+    }
+    std::vector<std::vector<Vec2>> out;
+    std::vector<std::vector<std::pair<int, int>>> out_src;  // per point: (loop, edge)
+    std::vector<char> used(arcs.size(), 0);
+    for (size_t i = 0; i < arcs.size(); ++i) {
+        if (!keep[i] || used[i]) continue;
+        std::vector<Vec2> pts;
+        std::vector<std::pair<int, int>> src;
+        for (int j = static_cast<int>(i); j >= 0 && !used[j];) {
+            used[j] = 1;
+            const Arc& arc = arcs[j];
+            for (size_t k = 0; k < arc.pts.size(); ++k) {
+                pts.push_back(arc.pts[k]);
+                src.emplace_back(arc.loop, arc.edge[k]);
+            }
+            if (arc.to_node < 0) break;
+            j = leaving[arc.to_node];
+            if (j < 0) return false;  // nothing leaves where this arrives
         }
-        if (bounds_paper(Q, u.x, u.b, arc(u.b, v.b, u.tb, v.tb, m), v.x)) {
-            if (qs >= 0) return false;
-            qs = h;
+        if (pts.size() < 3) return false;
+        out.push_back(std::move(pts));
+        out_src.push_back(std::move(src));
+    }
+    // 5. Outer loops first, the largest first, then holes; the inside-out regions small.
+    // With `drop_slivers`, slivers of paper (pieces under kMinPaperPiece of it, where a loop
+    // runs close beside another and crosses it) are dropped with their holes.
+    double kept = 0.0, before = 0.0;
+    for (const auto& l : loops) before += signed_area(l);
+    std::vector<double> area(out.size());
+    for (size_t l = 0; l < out.size(); ++l) kept += area[l] = signed_area(out[l]);
+    if (!(*std::max_element(area.begin(), area.end()) > 0.0) || kept - before > max_inverted * kept)
+        return false;
+    {
+        // Each hole belongs to the smallest outer loop round the middle of its first edge.
+        std::vector<int> piece_of(out.size(), -1);
+        for (size_t l = 0; l < out.size(); ++l) {
+            if (area[l] > 0.0) {
+                piece_of[l] = static_cast<int>(l);
+                continue;
+            }
+            const Vec2 probe = 0.5 * (out[l][0] + out[l][1]);
+            for (size_t o = 0; o < out.size(); ++o)
+                if (area[o] > 0.0 && winding_number({out[o]}, probe) != 0 &&
+                    (piece_of[l] < 0 || area[o] < area[piece_of[l]]))
+                    piece_of[l] = static_cast<int>(o);
+        }
+        std::vector<double> piece_area(out.size(), 0.0);
+        for (size_t l = 0; l < out.size(); ++l)
+            if (piece_of[l] >= 0) piece_area[piece_of[l]] += area[l];
+        double dropped = 0.0;
+        std::vector<std::vector<Vec2>> o;
+        std::vector<std::vector<std::pair<int, int>>> src;
+        std::vector<double> a;
+        for (size_t l = 0; l < out.size(); ++l) {
+            const int pc = piece_of[l];
+            if (drop_slivers && pc >= 0 && piece_area[pc] < kMinPaperPiece * kept) {
+                if (pc == static_cast<int>(l)) dropped += piece_area[pc];
+                continue;
+            }
+            o.push_back(std::move(out[l]));
+            src.push_back(std::move(out_src[l]));
+            a.push_back(area[l]);
+        }
+        if (dropped > max_inverted * kept) return false;
+        out = std::move(o);
+        out_src = std::move(src);
+        area = std::move(a);
+    }
+    std::vector<size_t> order(out.size());
+    std::iota(order.begin(), order.end(), size_t{0});
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+        return (area[a] > 0.0) != (area[b] > 0.0) ? area[a] > 0.0 : std::abs(area[a]) > std::abs(area[b]);
+    });
+    {
+        std::vector<std::vector<Vec2>> o;
+        std::vector<std::vector<std::pair<int, int>>> src;
+        for (size_t l : order) o.push_back(std::move(out[l])), src.push_back(std::move(out_src[l]));
+        out = std::move(o);
+        out_src = std::move(src);
+    }
+    if (find_crossing(out, true)) return false;
+    // 6. Pieces from their points' owners.
+    std::vector<std::vector<int>> owner(nl);
+    for (int l = 0; l < nl; ++l) owner[l].assign(loops[l].size(), -1);
+    for (size_t pc = 0; pc < fp.pieces.size(); ++pc) {
+        const FlatSeamPiece& piece = fp.pieces[pc];
+        const int n = static_cast<int>(loops[piece.loop].size());
+        for (int k = 0; k + 1 < piece.count; ++k)
+            owner[piece.loop][(piece.begin + k) % n] = static_cast<int>(pc);
+    }
+    std::vector<std::vector<std::tuple<int, int, int>>> runs(fp.pieces.size());  // loop, begin, points
+    for (size_t l = 0; l < out.size(); ++l) {
+        const int size = static_cast<int>(out[l].size());
+        std::vector<int> own(size);
+        for (int k = 0; k < size; ++k) {
+            own[k] = owner[out_src[l][k].first][out_src[l][k].second];
+            if (own[k] < 0) return false;
+        }
+        int start = 0;
+        while (start < size && own[start] == own[(start + size - 1) % size]) ++start;
+        if (start == size) start = 0;  // one owner all round
+        for (int k = 0; k < size;) {
+            const int first = (start + k) % size, o = own[first];
+            int len = 0;
+            while (k < size && own[(start + k) % size] == o) ++k, ++len;
+            runs[o].emplace_back(static_cast<int>(l), first, len);
         }
     }
-    if (ps < 0 || qs < 0 || ps == qs) return false;  // the arcs must join end to start
-    const Hit &ph = hits[ps], &qh = hits[qs];        // P's arc runs ph → qh, Q's qh → ph
-    const int pc = arc(ph.a, qh.a, ph.ta, qh.ta, n), qc = arc(qh.b, ph.b, qh.tb, ph.tb, m);
-
-    // Owner piece of every point of the two loops.
-    auto owners = [&](int l, int size) {
-        std::vector<int> own(size, -1);
-        for (size_t pc2 = 0; pc2 < fp.pieces.size(); ++pc2) {
-            const FlatSeamPiece& piece = fp.pieces[pc2];
-            if (piece.loop != l) continue;
-            for (int k = 0; k + 1 < piece.count; ++k) own[(piece.begin + k) % size] = static_cast<int>(pc2);
-        }
-        return own;
-    };
-    const std::vector<int> own_p = owners(li, n), own_q = owners(lj, m);
-    std::vector<Vec2> pts;
-    std::vector<int> own;
-    pts.push_back(ph.x);
-    own.push_back(own_p[ph.a]);
-    for (int k = 1; k <= pc; ++k) {
-        pts.push_back(P[(ph.a + k) % n]);
-        own.push_back(own_p[(ph.a + k) % n]);
-    }
-    pts.push_back(qh.x);
-    own.push_back(own_q[qh.b]);
-    for (int k = 1; k <= qc; ++k) {
-        pts.push_back(Q[(qh.b + k) % m]);
-        own.push_back(own_q[(qh.b + k) % m]);
-    }
-    const int size = static_cast<int>(pts.size());
-    if (size < 3 || std::count(own.begin(), own.end(), -1) > 0) return false;
-    // Runs of one owner along the new loop (cyclic), each a piece.
-    int start = 0;
-    while (start < size && own[start] == own[(start + size - 1) % size]) ++start;
-    if (start == size) start = 0;  // one owner all round
-    std::vector<std::vector<std::pair<int, int>>> runs(fp.pieces.size());  // (begin, points)
-    for (int k = 0; k < size;) {
-        const int first = (start + k) % size, o = own[first];
-        int len = 0;
-        while (k < size && own[(start + k) % size] == o) ++k, ++len;
-        runs[o].emplace_back(first, len);
-    }
-    double perimeter = 0.0;
-    for (int k = 0; k < n; ++k) perimeter += (P[(k + 1) % n] - P[k]).norm();
     std::vector<FlatSeamPiece> left;
     std::vector<int> index(fp.pieces.size(), -1);
-    for (size_t pc2 = 0; pc2 < fp.pieces.size(); ++pc2) {
-        const FlatSeamPiece& piece = fp.pieces[pc2];
-        if (piece.loop != li && piece.loop != lj) {
-            index[pc2] = static_cast<int>(left.size());
-            left.push_back(piece);
-            if (left.back().loop > lj) --left.back().loop;
-            continue;
-        }
-        const auto& r = runs[pc2];
-        if (r.empty()) {
-            const std::vector<Vec2>& loop = piece.loop == li ? P : Q;
+    for (size_t pc = 0; pc < fp.pieces.size(); ++pc) {
+        const FlatSeamPiece& piece = fp.pieces[pc];
+        if (runs[pc].empty()) {
+            const std::vector<Vec2>& loop = loops[piece.loop];
+            double perimeter = 0.0;
+            for (size_t k = 0; k < loop.size(); ++k) perimeter += (loop[(k + 1) % loop.size()] - loop[k]).norm();
             if ((piece.seam < 0 && piece.cut_twin < 0) ||
                 piece_length(loop, piece) > lost_length * perimeter)
                 return false;
             continue;
         }
-        if (piece.cut_twin >= 0 && r.size() != 1) return false;
-        index[pc2] = static_cast<int>(left.size());
-        for (const auto& [b, len] : r) {
+        if (piece.cut_twin >= 0 && runs[pc].size() != 1) return false;
+        index[pc] = static_cast<int>(left.size());
+        for (const auto& [l, begin, len] : runs[pc]) {
             FlatSeamPiece q = piece;
-            q.loop = li;
-            q.begin = b;
+            q.loop = l;
+            q.begin = begin;
             q.count = len + 1;
             left.push_back(q);
         }
     }
     for (FlatSeamPiece& piece : left)
-        if (piece.cut_twin >= 0) piece.cut_twin = index[piece.cut_twin];
+        if (piece.cut_twin >= 0) piece.cut_twin = index[piece.cut_twin];  // −1 if it went
     fp.pieces = std::move(left);
-    fp.loops[li] = std::move(pts);
-    fp.loops.erase(fp.loops.begin() + lj);
+    fp.loops = std::move(out);
     return true;
 }
 
@@ -436,10 +554,17 @@ int remove_local_crossings(FlatPart& fp) {
     for (int pass = 0; pass < 256; ++pass) {
         const std::optional<PolylineCrossing> c = find_crossing(fp.loops, true);
         if (!c) break;
+        // What the local rules below may not cut out, the paper's own region may still settle
+        // (loops crossing each other, a loop turned inside out in larger or several places).
+        auto last_resort = [&] {
+            // Without its slivers if their seam pieces may go, else with them.
+            if (keep_positive_paper(fp, kLostPieceLength, kInvertedLoopArea, true) ||
+                keep_positive_paper(fp, kLostPieceLength, kInvertedLoopArea, false))
+                ++removed;
+        };
         if (c->line_i != c->line_j) {
-            if (!merge_crossing_loops(fp, c->line_i, c->line_j, kLostPieceLength)) break;
-            ++removed;
-            continue;
+            last_resort();
+            break;
         }
         std::vector<Vec2>& loop = fp.loops[c->line_i];
         const int n = static_cast<int>(loop.size());
@@ -478,7 +603,10 @@ int remove_local_crossings(FlatPart& fp) {
         auto [first, count, area] = way(shorter_forward);
         if (!may_go(first, count, area, true)) {
             std::tie(first, count, area) = way(!shorter_forward);
-            if (!may_go(first, count, area, false)) break;
+            if (!may_go(first, count, area, false)) {
+                last_resort();
+                break;
+            }
         }
         // Owner piece of every point of this loop (each piece owns its points but its last,
         // which is the next piece's first).
@@ -511,7 +639,10 @@ int remove_local_crossings(FlatPart& fp) {
                 refuse |= (piece.seam < 0 && piece.cut_twin < 0) ||
                           piece_length(loop, piece) > kLostPieceLength * perimeter;
         }
-        if (refuse) break;
+        if (refuse) {
+            last_resort();
+            break;
+        }
         // The crossing point takes the place of the first dropped point, with its owner.
         std::vector<Vec2> pts;
         std::vector<int> own;
@@ -551,7 +682,10 @@ int remove_local_crossings(FlatPart& fp) {
                          (piece.count - 1 == m ||
                           own[(piece.begin + piece.count - 1) % m] != own[piece.begin]);
         }
-        if (!tiles) break;
+        if (!tiles) {
+            last_resort();
+            break;
+        }
         // Drop the lost pieces; ring cuts' twins are indices into the list.
         std::vector<int> index(pieces.size(), -1);
         std::vector<FlatSeamPiece> left;

@@ -107,12 +107,14 @@ void tally_flat_parts(UnfoldResult& result, const SeamGraph& seams);
 /// and the next begins) with at most 5 % of it: the two seams leaving that point cross, and the
 /// corner's tip lies over the part. A seam piece left with no point goes too if it is at most
 /// 3 % of its loop's perimeter long (its seam is then printed on the other part only); so may
-/// a ring cut's copy as short (its twin is then glued to nothing). Two loops that cross each
-/// other twice (a hole over the outer loop, two holes over each other) become one: the paper
-/// is where the winding number is positive, so a hole over the outline becomes a notch in it
-/// and two holes their union. Stops at the first crossing it may not remove (two loops crossing
-/// more than twice, a long or large way round that runs with its loop, or a longer piece or a
-/// free edge that would lose all its points). Returns the crossings removed.
+/// a ring cut's copy as short (its twin is then glued to nothing). Where those rules stop (two
+/// loops crossing, a long or large way round that runs with its loop, a longer piece or a free
+/// edge that would lose all its points), the outline is replaced by the boundary of its paper,
+/// where the loops' winding number is positive, if no paper lies twice over and what is
+/// dropped as turned inside out is at most 10 % of what is kept: a hole over the outline
+/// becomes a notch in it, two holes over each other their union, and the paper may fall into
+/// pieces (several outer loops, the largest first). Returns the crossings removed (that last
+/// step counts one).
 int remove_local_crossings(FlatPart& part);
 
 /// Signed area of a closed polygon (no repeated last point); positive counter-clockwise.

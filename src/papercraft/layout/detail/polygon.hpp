@@ -56,6 +56,9 @@ Loops simplify(const Loops& region, double tolerance_mm);
 
 /// Even-odd point-in-region test.
 bool contains(const Loops& region, const Vec2& p);
+/// The separate pieces of paper of a region whose outer loops run counter-clockwise and holes
+/// clockwise: per piece, the index of its outer loop (largest first) and of the holes in it.
+std::vector<std::vector<int>> paper_pieces(const Loops& region);
 /// Distance from p to the nearest loop edge.
 double boundary_distance(const Loops& region, const Vec2& p);
 
