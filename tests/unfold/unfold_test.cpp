@@ -231,6 +231,35 @@ TEST(Unfold, CappedCylinderSideIsCutOpen) {
 namespace papercraft {
 namespace {
 
+// Total flat length of a seam's pieces on a part, and how many pieces it has there.
+std::pair<double, int> seam_on_part(const FlatPart& fp, int seam) {
+    double len = 0.0;
+    int pieces = 0;
+    for (const FlatSeamPiece& piece : fp.pieces)
+        if (piece.seam == seam) len += flat_piece_length(fp, piece), ++pieces;
+    return {len, pieces};
+}
+
+// Every loop's pieces follow each other round it, end to start.
+void expect_tiled(const FlatPart& fp) {
+    for (size_t l = 0; l < fp.loops.size(); ++l) {
+        const int n = static_cast<int>(fp.loops[l].size());
+        std::vector<const FlatSeamPiece*> on;
+        for (const FlatSeamPiece& piece : fp.pieces)
+            if (piece.loop == static_cast<int>(l)) on.push_back(&piece);
+        int points = 0;
+        for (const FlatSeamPiece* a : on) {
+            points += a->count - 1;
+            const int end = (a->begin + a->count - 1) % n;
+            EXPECT_EQ(std::count_if(on.begin(), on.end(),
+                                    [&](const FlatSeamPiece* b) { return b->begin == end; }),
+                      1)
+                << "loop " << l << ": no piece starts where one ends";
+        }
+        EXPECT_EQ(points, n) << "loop " << l;
+    }
+}
+
 // A unit square whose two seam pieces meet at a corner with a small overshoot: the end of the
 // first piece runs past the corner and the second starts behind it, so the outline crosses
 // itself in a tiny loop there (what a branch point a little off the seams' curves gives).
@@ -347,7 +376,8 @@ FlatPart square_with_curl(double size, bool corner_in_loop) {
     FlatPart fp;
     std::vector<Vec2>& loop = fp.loops.emplace_back();
     const std::vector<Vec2> curl = {Vec2(1, 0.6), Vec2(1, 0.6 + size), Vec2(1 - size, 0.6 + size),
-                                    Vec2(1 - size, 0.6 + size / 2), Vec2(1.05, 0.6 + size / 2)};
+                                    Vec2(1 - size, 0.6 + 0.45 * size),
+                                    Vec2(1.05, 0.6 + 0.45 * size)};
     loop = {Vec2(0, 0), Vec2(1, 0), Vec2(1, 0.3)};
     int corner = -1;
     for (size_t e = 0; e + 1 < curl.size(); ++e)
@@ -375,11 +405,20 @@ TEST(Unfold, CornerTipOverThePartIsCutOut) {
     ASSERT_EQ(fp.pieces.size(), 2u);
     EXPECT_EQ((fp.pieces[0].begin + fp.pieces[0].count - 1) % n, fp.pieces[1].begin);
     EXPECT_EQ((fp.pieces[1].begin + fp.pieces[1].count - 1) % n, fp.pieces[0].begin);
-    // Without the branch point in it, or over 5 % of the area, the loop is a real overlap.
-    FlatPart plain = square_with_curl(0.17, false);
-    EXPECT_EQ(remove_local_crossings(plain), 0);
-    FlatPart large = square_with_curl(0.35, true);
-    EXPECT_EQ(remove_local_crossings(large), 0);
+    // Without the branch point in it, or over 5 % of the area, the loop is paper twice over,
+    // which the local cuts leave; the paper's boundary then prints it once: the square and
+    // the strip beside its right side above the crossing (0.9 of the way along the curl's last
+    // edge, then straight to (1.05, 1)).
+    for (const auto& [size, corner] : {std::pair{0.17, false}, std::pair{0.35, true}}) {
+        FlatPart fp2 = square_with_curl(size, corner);
+        EXPECT_EQ(remove_local_crossings(fp2), 1) << size;
+        EXPECT_FALSE(polygons_self_intersect(fp2.loops)) << size;
+        ASSERT_EQ(fp2.loops.size(), 1u);
+        const double bottom = 0.9 * (0.05 + size) - size, height = 0.4 - 0.45 * size;
+        EXPECT_NEAR(signed_area(fp2.loops[0]), 1.0 + 0.5 * (bottom + 0.05) * height, 1e-12)
+            << size;
+        expect_tiled(fp2);
+    }
 }
 
 // A strip from a band cut open through its narrow neck: its two long edges (seams 0 and 1)
@@ -415,35 +454,6 @@ TEST(Unfold, ShortRingCutCopyInAnInvertedTipGoesAndItsTwinIsGluedToNothing) {
     // A free edge there is never lost: it closes the outline.
     FlatPart free_edges = strip_with_inverted_tip(false);
     EXPECT_EQ(remove_local_crossings(free_edges), 0);
-}
-
-// Total flat length of a seam's pieces on a part, and how many pieces it has there.
-std::pair<double, int> seam_on_part(const FlatPart& fp, int seam) {
-    double len = 0.0;
-    int pieces = 0;
-    for (const FlatSeamPiece& piece : fp.pieces)
-        if (piece.seam == seam) len += flat_piece_length(fp, piece), ++pieces;
-    return {len, pieces};
-}
-
-// Every loop's pieces follow each other round it, end to start.
-void expect_tiled(const FlatPart& fp) {
-    for (size_t l = 0; l < fp.loops.size(); ++l) {
-        const int n = static_cast<int>(fp.loops[l].size());
-        std::vector<const FlatSeamPiece*> on;
-        for (const FlatSeamPiece& piece : fp.pieces)
-            if (piece.loop == static_cast<int>(l)) on.push_back(&piece);
-        int points = 0;
-        for (const FlatSeamPiece* a : on) {
-            points += a->count - 1;
-            const int end = (a->begin + a->count - 1) % n;
-            EXPECT_EQ(std::count_if(on.begin(), on.end(),
-                                    [&](const FlatSeamPiece* b) { return b->begin == end; }),
-                      1)
-                << "loop " << l << ": no piece starts where one ends";
-        }
-        EXPECT_EQ(points, n) << "loop " << l;
-    }
 }
 
 // The unit square (seam 0 along the bottom and up the right side, seam 1 back along the top
@@ -508,16 +518,21 @@ TEST(Unfold, HoleAcrossThePartSplitsItsPaperInTwo) {
     EXPECT_EQ(seam_on_part(fp, 2).second, 2);
 }
 
-TEST(Unfold, PaperTwiceOverIsLeft) {
+TEST(Unfold, PaperTwiceOverIsPrintedOnce) {
     // The square's right side loops out and back over the square (a curl running with the
-    // outline, no branch point in it): that paper lies twice over, which no cut may settle.
+    // outline, no branch point in it): paper twice over there, which the local cuts leave.
+    // On a developable surface the flat map is one to one, so twice over is two sheets of the
+    // mesh at one place (a thin part, paper §6) or a seam's curl: printed once, the union.
     FlatPart fp;
     fp.loops = {{Vec2(0, 0), Vec2(1, 0), Vec2(1, 0.4), Vec2(1.3, 0.4), Vec2(1.3, 0.6),
                  Vec2(0.8, 0.6), Vec2(0.8, 0.5), Vec2(1.2, 0.5), Vec2(1.2, 1), Vec2(0, 1)}};
     fp.pieces = {{.seam = 0, .loop = 0, .begin = 0, .count = 11}};
     ASSERT_TRUE(polygons_self_intersect(fp.loops));
-    EXPECT_EQ(remove_local_crossings(fp), 0);
-    EXPECT_TRUE(polygons_self_intersect(fp.loops));
+    EXPECT_EQ(remove_local_crossings(fp), 1);
+    EXPECT_FALSE(polygons_self_intersect(fp.loops));
+    ASSERT_EQ(fp.loops.size(), 1u);
+    EXPECT_NEAR(signed_area(fp.loops[0]), 1.0 + 0.3 * 0.2 + 0.2 * 0.5 - 0.2 * 0.1, 1e-12);
+    expect_tiled(fp);
 }
 
 TEST(Unfold, LargeSelfOverlapIsLeftAndReported) {

@@ -277,9 +277,10 @@ int winding_number(const std::vector<std::vector<Vec2>>& loops, const Vec2& x) {
 
 // The paper of a part whose loops cross (DESIGN §8): where their winding number is positive.
 // Its boundary is made of the arcs of the loops between crossing points that have paper on
-// their left and none on their right, joined at the crossing points into loops. This is right
-// only where no paper lies twice (winding number 2: the outline really overlaps itself, and
-// one layer of it would be lost), so that is refused, and so are: regions turned inside out
+// their left and none on their right, joined at the crossing points into loops. Paper twice
+// over (winding 2) is printed once: the development of a plane, a cone or a cylinder is one to
+// one, so there the mesh has two sheets at one place (a thin part, modelled by one surface as
+// in paper §6) or a seam curls over itself. Refused: regions turned inside out
 // (winding −1, dropped) of more than `max_inverted` of the paper kept, an arrangement where
 // arcs do not join one way only (loops that touch), and pieces that may not go (as in
 // remove_local_crossings: free edges, pieces longer than `lost_length` of their loop's
@@ -399,8 +400,7 @@ bool keep_positive_paper(FlatPart& fp, double lost_length, double max_inverted, 
         const Vec2 mid = 0.5 * (line[e] + line[e + 1]);
         const Vec2 left = Vec2(-dir.y(), dir.x()).normalized() * eps;
         const int wl = winding_number(loops, mid + left), wr = winding_number(loops, mid - left);
-        if (wl >= 2 || wr >= 2) return false;  // paper twice over
-        if (wr > 0 && wl <= 0) return false;   // paper on the wrong side
+        if (wr > 0 && wl <= 0) return false;  // paper on the wrong side
         keep[i] = wl > 0 && wr <= 0;
     }
     // 4. Join the kept arcs at their crossing points: one leaves where one arrives.

@@ -110,7 +110,7 @@ void tally_flat_parts(UnfoldResult& result, const SeamGraph& seams);
 /// a ring cut's copy as short (its twin is then glued to nothing). Where those rules stop (two
 /// loops crossing, a long or large way round that runs with its loop, a longer piece or a free
 /// edge that would lose all its points), the outline is replaced by the boundary of its paper,
-/// where the loops' winding number is positive, if no paper lies twice over and what is
+/// where the loops' winding number is positive (paper twice over printed once), if what is
 /// dropped as turned inside out is at most 10 % of what is kept: a hole over the outline
 /// becomes a notch in it, two holes over each other their union, and the paper may fall into
 /// pieces (several outer loops, the largest first). Returns the crossings removed (that last
