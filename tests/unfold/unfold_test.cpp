@@ -284,7 +284,8 @@ TEST(Unfold, LocalCrossingAtABranchPointIsCutOut) {
     // The pieces still cover the loop in order, each with its own points.
     const int n = static_cast<int>(fp.loops[0].size());
     ASSERT_EQ(fp.pieces.size(), 2u);
-    EXPECT_EQ(fp.pieces[0].begin, 0);
+    EXPECT_EQ(fp.pieces[0].seam, 0);
+    EXPECT_EQ(fp.pieces[1].seam, 1);
     EXPECT_EQ((fp.pieces[0].begin + fp.pieces[0].count - 1) % n, fp.pieces[1].begin);
     EXPECT_EQ((fp.pieces[1].begin + fp.pieces[1].count - 1) % n, fp.pieces[0].begin);
 }

@@ -550,17 +550,23 @@ bool keep_positive_paper(FlatPart& fp, double lost_length, double max_inverted, 
 }  // namespace
 
 int remove_local_crossings(FlatPart& fp) {
+    // The paper's boundary first, without its slivers if their seam pieces may go, else with
+    // them. Where it is refused (a region turned inside out too large for the whole outline,
+    // loops that touch, a long piece lost), the local rules below cut out what they may, one
+    // loop at a time, and where they stop the paper's boundary is tried again on what is left.
+    // Sweep of session 8 (31 kits): parts over themselves 37 with the paper's boundary alone,
+    // 34 with it only where the local rules stop, 33 with it first.
+    auto paper_boundary = [&fp] {
+        return keep_positive_paper(fp, kLostPieceLength, kInvertedLoopArea, true) ||
+               keep_positive_paper(fp, kLostPieceLength, kInvertedLoopArea, false);
+    };
+    if (find_crossing(fp.loops, true) && paper_boundary()) return 1;
     int removed = 0;
     for (int pass = 0; pass < 256; ++pass) {
         const std::optional<PolylineCrossing> c = find_crossing(fp.loops, true);
         if (!c) break;
-        // What the local rules below may not cut out, the paper's own region may still settle
-        // (loops crossing each other, a loop turned inside out in larger or several places).
         auto last_resort = [&] {
-            // Without its slivers if their seam pieces may go, else with them.
-            if (keep_positive_paper(fp, kLostPieceLength, kInvertedLoopArea, true) ||
-                keep_positive_paper(fp, kLostPieceLength, kInvertedLoopArea, false))
-                ++removed;
+            if (removed > 0 && paper_boundary()) ++removed;
         };
         if (c->line_i != c->line_j) {
             last_resort();

@@ -97,24 +97,22 @@ UnfoldResult unfold(const TriMesh& mesh, const Segmentation& segmentation, const
 /// so the sums are the same for any thread count).
 void tally_flat_parts(UnfoldResult& result, const SeamGraph& seams);
 
-/// Removes small loops where a flat outline crosses itself locally: typically at a branch point,
-/// where the seams of a part meet at a point a little off their curves, or at a short zigzag of
-/// a seam. Edges i and j of one loop cross; the shorter way round between them (at most a
-/// quarter of the loop's points, or 8, and 2 % of its area) is replaced by their crossing point,
-/// and the pieces are renumbered. So is a way round of any length that runs against its loop
-/// (the outline turned inside out between two seams that cross: no paper there) with at most
-/// 10 % of its loop's area, and a way round through one branch point (where one piece ends
-/// and the next begins) with at most 5 % of it: the two seams leaving that point cross, and the
-/// corner's tip lies over the part. A seam piece left with no point goes too if it is at most
-/// 3 % of its loop's perimeter long (its seam is then printed on the other part only); so may
-/// a ring cut's copy as short (its twin is then glued to nothing). Where those rules stop (two
-/// loops crossing, a long or large way round that runs with its loop, a longer piece or a free
-/// edge that would lose all its points), the outline is replaced by the boundary of its paper,
-/// where the loops' winding number is positive (paper twice over printed once), if what is
-/// dropped as turned inside out is at most 10 % of what is kept: a hole over the outline
+/// Settles where a flat outline crosses itself, first as a whole: the outline is replaced by
+/// the boundary of its paper, where the loops' winding number is positive (paper twice over
+/// printed once), if what is dropped as turned inside out is at most 10 % of what is kept and
+/// no seam piece longer than 3 % of its loop's perimeter loses all its points (a ring cut's
+/// copy may go, its twin then glued to nothing; a free edge never). A hole over the outline
 /// becomes a notch in it, two holes over each other their union, and the paper may fall into
-/// pieces (several outer loops, the largest first). Returns the crossings removed (that last
-/// step counts one).
+/// pieces (several outer loops, the largest first); slivers under 1 % of the paper go.
+/// Where that is refused, loops are cut out one at a time where edges i and j of one loop cross:
+/// the shorter way round between them (at most a quarter of the loop's points, or 8, and 2 % of
+/// its area: a branch point a little off the seams' curves, a short zigzag of a seam); a way
+/// round of any length that runs against its loop (turned inside out between two seams that
+/// cross: no paper there) with at most 10 % of its loop's area; a way round through one branch
+/// point (where one piece ends and the next begins) with at most 5 % of it (the corner's tip
+/// over the part). The same rule for pieces left with no point. Where those cuts stop, the
+/// paper's boundary is tried again on what is left. Returns the crossings removed (the
+/// paper's boundary counts one).
 int remove_local_crossings(FlatPart& part);
 
 /// Signed area of a closed polygon (no repeated last point); positive counter-clockwise.
