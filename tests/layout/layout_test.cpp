@@ -156,6 +156,27 @@ TEST(Layout, PartInTwoPiecesHasItsNumberInEach) {
                   1);
 }
 
+TEST(Layout, OutlineStillOverItselfIsLabelledAsPrinted) {
+    // Two counter-clockwise squares over each other (an outline unfold could not settle): as
+    // printed, even-odd, their overlap is not paper, and no label may go there.
+    LayoutInput in;
+    FlatOutline p;
+    p.id = 0;
+    p.step = 1;
+    p.loops = {{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, {{0.5, 0.2}, {1.5, 0.2}, {1.5, 0.8}, {0.5, 0.8}}};
+    for (int l = 0; l < 2; ++l)
+        for (int k = 0; k < 4; ++k) {
+            in.seams.push_back({4 * l + k, 0, -1});
+            p.pieces.push_back({.seam = 4 * l + k, .loop = l, .begin = k, .count = 2, .neighbor = -1});
+        }
+    in.parts.push_back(p);
+    const LayoutResult L = lay_out(in, options(50.0));
+    EXPECT_EQ(check_layout(L).labels_outside, 0);
+    int numbers = 0;
+    for (const Label& label : L.parts[0].labels) numbers += label.kind == LabelKind::Part ? 1 : 0;
+    EXPECT_EQ(numbers, 1);
+}
+
 TEST(Layout, CubeNetGetsTwelveTabsAndAllLabels) {
     const LayoutInput in = test::cube_net();
     const LayoutResult L = lay_out(in, options(40.0));
