@@ -122,20 +122,27 @@ TEST(Layout, LoneSquareHasOnlyItsNumberAndOneCutLine) {
     EXPECT_NEAR(b.height(), 50.0, 1e-6);
 }
 
-TEST(Layout, PartInTwoPiecesHasItsNumberInEach) {
-    // A part whose paper is two squares (unfold splits a part so where its outline turns
-    // inside out): each piece shows the part number, the step only the first (larger) one.
+// Part 0, step 1, of the given four-point loops, every edge a border seam.
+LayoutInput part_of_quads(const std::vector<std::vector<Vec2>>& loops) {
     LayoutInput in;
     FlatOutline p;
     p.id = 0;
     p.step = 1;
-    p.loops = {{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, {{1.5, 0}, {2.2, 0}, {2.2, 0.7}, {1.5, 0.7}}};
-    for (int l = 0; l < 2; ++l)
+    p.loops = loops;
+    for (int l = 0; l < static_cast<int>(loops.size()); ++l)
         for (int k = 0; k < 4; ++k) {
             in.seams.push_back({4 * l + k, 0, -1});
             p.pieces.push_back({.seam = 4 * l + k, .loop = l, .begin = k, .count = 2, .neighbor = -1});
         }
     in.parts.push_back(p);
+    return in;
+}
+
+TEST(Layout, PartInTwoPiecesHasItsNumberInEach) {
+    // A part whose paper is two squares (unfold splits a part so where its outline turns
+    // inside out): each piece shows the part number, the step only the first (larger) one.
+    const LayoutInput in =
+        part_of_quads({{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, {{1.5, 0}, {2.2, 0}, {2.2, 0.7}, {1.5, 0.7}}});
     const LayoutResult L = lay_out(in, options(50.0));
     expect_valid(in, L);
     const PlacedPart& placed = L.parts[0];
@@ -159,17 +166,8 @@ TEST(Layout, PartInTwoPiecesHasItsNumberInEach) {
 TEST(Layout, OutlineStillOverItselfIsLabelledAsPrinted) {
     // Two counter-clockwise squares over each other (an outline unfold could not settle): as
     // printed, even-odd, their overlap is not paper, and no label may go there.
-    LayoutInput in;
-    FlatOutline p;
-    p.id = 0;
-    p.step = 1;
-    p.loops = {{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, {{0.5, 0.2}, {1.5, 0.2}, {1.5, 0.8}, {0.5, 0.8}}};
-    for (int l = 0; l < 2; ++l)
-        for (int k = 0; k < 4; ++k) {
-            in.seams.push_back({4 * l + k, 0, -1});
-            p.pieces.push_back({.seam = 4 * l + k, .loop = l, .begin = k, .count = 2, .neighbor = -1});
-        }
-    in.parts.push_back(p);
+    const LayoutInput in = part_of_quads(
+        {{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, {{0.5, 0.2}, {1.5, 0.2}, {1.5, 0.8}, {0.5, 0.8}}});
     const LayoutResult L = lay_out(in, options(50.0));
     EXPECT_EQ(check_layout(L).labels_outside, 0);
     int numbers = 0;

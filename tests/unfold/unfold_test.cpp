@@ -43,6 +43,19 @@ double flat_piece_length(const FlatPart& p, const FlatSeamPiece& piece) {
     return len;
 }
 
+// The whole mesh as one part on the given cylinder, its seams and its unfolding.
+UnfoldResult unfold_as_one_cylinder(const TriMesh& mesh, const Conic& cylinder) {
+    const MeshTopology topo(mesh);
+    Segmentation seg;
+    seg.face_part.assign(mesh.num_faces(), 0);
+    seg.parts.resize(1);
+    for (int f = 0; f < mesh.num_faces(); ++f) seg.parts[0].faces.push_back(f);
+    seg.parts[0].conic = cylinder;
+    seg.parts[0].kind = SurfaceKind::Cylinder;
+    measure_part(mesh, seg.parts[0]);
+    return unfold(mesh, seg, extract_seams(mesh, topo, seg).graph);
+}
+
 TEST(Unfold, HalfCylinderIsAThreeByPiRectangle) {
     const Kit k = make(test::half_cylinder(1.0, 3.0, 48, 16));
     ASSERT_EQ(k.flat.parts.size(), 1u);
@@ -100,16 +113,7 @@ TEST(Unfold, TubeClosedAtOneEndIsCutOpenWithAFreeEdge) {
     mesh.V = closed.mesh.V;
     for (int f = 0; f < closed.mesh.num_faces(); ++f)
         if (closed.face_part[f] != 0) mesh.F.push_back(closed.mesh.F[f]);  // drop the bottom disc
-    const MeshTopology topo(mesh);
-    Segmentation seg;
-    seg.face_part.assign(mesh.num_faces(), 0);
-    seg.parts.resize(1);
-    for (int f = 0; f < mesh.num_faces(); ++f) seg.parts[0].faces.push_back(f);
-    seg.parts[0].conic = cylinder;
-    seg.parts[0].kind = SurfaceKind::Cylinder;
-    measure_part(mesh, seg.parts[0]);
-    const SeamResult seams = extract_seams(mesh, topo, seg);
-    const UnfoldResult flat = unfold(mesh, seg, seams.graph);
+    const UnfoldResult flat = unfold_as_one_cylinder(mesh, cylinder);
     ASSERT_EQ(flat.parts.size(), 1u);
     const FlatPart& p = flat.parts[0];
     EXPECT_FALSE(p.overlaps) << p.overlap_reason;
@@ -158,17 +162,8 @@ TEST(Unfold, RingIsCutAtItsNarrowestGenerator) {
             shape.mesh.F.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
             shape.mesh.F.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
         }
-    const TriMesh& mesh = shape.mesh;
-    const MeshTopology topo(mesh);
-    Segmentation seg;
-    seg.face_part.assign(mesh.num_faces(), 0);
-    seg.parts.resize(1);
-    for (int f = 0; f < mesh.num_faces(); ++f) seg.parts[0].faces.push_back(f);
-    seg.parts[0].conic = Conic::cylinder(Vec3::UnitZ(), Vec3::Zero(), 1.0);
-    seg.parts[0].kind = SurfaceKind::Cylinder;
-    measure_part(mesh, seg.parts[0]);
-    const SeamResult seams = extract_seams(mesh, topo, seg);
-    const UnfoldResult flat = unfold(mesh, seg, seams.graph);
+    const UnfoldResult flat =
+        unfold_as_one_cylinder(shape.mesh, Conic::cylinder(Vec3::UnitZ(), Vec3::Zero(), 1.0));
     ASSERT_EQ(flat.parts.size(), 1u);
     const FlatPart& p = flat.parts[0];
     EXPECT_FALSE(p.overlaps) << p.overlap_reason;

@@ -180,7 +180,9 @@ nlohmann::json assembly_json(const AssemblyOrder& order) {
 }
 
 std::string paper_display_name(const std::string& name) {
-    if (name == "a4" || name == "a3") return "A" + name.substr(1);
+    // (Not "A" + name.substr(1): GCC 12 warns of an overlapping memcpy there, -Wrestrict,
+    // a false positive of its inlining.)
+    if (name == "a4" || name == "a3") return std::string("A").append(name, 1);
     if (name == "letter") return "Letter";
     return name;
 }
@@ -520,15 +522,15 @@ RunResult run_pipeline(const PipelineOptions& options) {
             report.parts[i]["paper_area_ratio"] = fp.area / faces_area;
     }
     // A part whose paper fell apart where its outline turned inside out prints in pieces.
-    int parts_in_pieces = 0;
+    std::vector<std::string> in_pieces;
     for (size_t i = 0; i < unfolded.parts.size() && i < report.parts.size(); ++i) {
         int pieces = 0;
         for (const std::vector<Vec2>& loop : unfolded.parts[i].loops)
             pieces += signed_area(loop) > 0.0 ? 1 : 0;
         report.parts[i]["paper_pieces"] = pieces;
-        parts_in_pieces += pieces > 1 ? 1 : 0;
+        if (pieces > 1) in_pieces.push_back(std::to_string(unfolded.parts[i].part));
     }
-    report.metrics["parts_in_pieces"] = parts_in_pieces;
+    report.metrics["parts_in_pieces"] = in_pieces.size();
     report.metrics["overlaps_in_parts"] = unfolded.overlapping_parts;
     report.metrics["ring_cuts"] = unfolded.ring_cuts;
     report.metrics["unprinted_parts"] = unfolded.empty_parts;
@@ -641,6 +643,14 @@ RunResult run_pipeline(const PipelineOptions& options) {
                           " part(s) unroll onto themselves (parts " + first_few(named, 8) +
                           "; metrics.overlaps_in_parts, parts[].overlap_reason); their printed "
                           "outline overlaps. ";
+    }
+    if (!in_pieces.empty()) {
+        std::ostringstream m;
+        m << in_pieces.size() << " part(s) print in several pieces (parts "
+          << first_few(in_pieces, 8)
+          << "; parts[].paper_pieces): their paper falls apart where the developed outline "
+             "turned inside out; each piece carries the part's number where it fits. ";
+        report.message += m.str();
     }
 
     result.output_dir = options.effective_output_dir();
