@@ -484,6 +484,23 @@ TEST(Unfold, HoleOverTheOutlineBecomesANotch) {
     EXPECT_EQ(seam_on_part(fp, 2).second, 1);
 }
 
+TEST(Unfold, LoopsMeetingAtAPointDoNotStopTheNotch) {
+    // Two squares that meet at one corner (a part pinched to a point there: two loops sharing
+    // that point) and a hole over the first one's bottom side: the shared corner is no
+    // crossing, and the hole still becomes a notch.
+    FlatPart fp;
+    fp.loops = {{Vec2(0, 0), Vec2(1, 0), Vec2(1, 1), Vec2(0, 1)},
+                {Vec2(1, 1), Vec2(2, 1), Vec2(2, 2), Vec2(1, 2)},
+                {Vec2(0.3, -0.1), Vec2(0.3, 0.1), Vec2(0.6, 0.1), Vec2(0.6, -0.1)}};
+    for (int l = 0; l < 3; ++l) fp.pieces.push_back({.seam = l, .loop = l, .begin = 0, .count = 5});
+    ASSERT_TRUE(polygons_self_intersect(fp.loops));
+    EXPECT_EQ(remove_local_crossings(fp), 1);
+    EXPECT_FALSE(polygons_self_intersect(fp.loops));
+    ASSERT_EQ(fp.loops.size(), 2u);
+    EXPECT_NEAR(signed_area(fp.loops[0]) + signed_area(fp.loops[1]), 2.0 - 0.03, 1e-12);
+    expect_tiled(fp);
+}
+
 TEST(Unfold, HolesOverEachOtherBecomeOneHole) {
     // Two 0.4 × 0.4 holes overlapping by 0.2 × 0.2: one hole, their union (0.28).
     FlatPart fp = square_with_holes({{0.2, 0.2, 0.6, 0.6}, {0.4, 0.4, 0.8, 0.8}});

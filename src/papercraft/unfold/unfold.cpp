@@ -330,6 +330,9 @@ bool keep_positive_paper(FlatPart& fp, double lost_length, double max_inverted, 
             const int nv = static_cast<int>(lv.size());
             if (u.loop == v.loop && ((u.k + 1) % nv == v.k || (v.k + 1) % nv == u.k)) continue;
             const Vec2 &q1 = lv[v.k], &q2 = lv[(v.k + 1) % nv];
+            // Edges that share a point (loops split where a part is pinched to a point) meet
+            // there without crossing, as find_crossing() takes them.
+            if (p1 == q1 || p1 == q2 || p2 == q1 || p2 == q2) continue;
             if (std::max(q1.y(), q2.y()) < std::min(p1.y(), p2.y()) ||
                 std::min(q1.y(), q2.y()) > std::max(p1.y(), p2.y()))
                 continue;
