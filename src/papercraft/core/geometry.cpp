@@ -191,4 +191,56 @@ std::vector<Vec2> simplify_polyline(const std::vector<Vec2>& line, double tolera
     return out;
 }
 
+double signed_area(const std::vector<Vec2>& p) {
+    double a = 0.0;
+    for (size_t i = 0; i < p.size(); ++i) a += cross2(p[i], p[(i + 1) % p.size()]);
+    return 0.5 * a;
+}
+
+namespace {
+
+int loop_winding(const std::vector<Vec2>& l, const Vec2& x) {
+    int w = 0;
+    for (size_t k = 0; k < l.size(); ++k) {
+        const Vec2& a = l[k];
+        const Vec2& b = l[(k + 1) % l.size()];
+        if (a.y() <= x.y()) {
+            if (b.y() > x.y() && cross2(b - a, x - a) > 0.0) ++w;
+        } else if (b.y() <= x.y() && cross2(b - a, x - a) < 0.0) {
+            --w;
+        }
+    }
+    return w;
+}
+
+}  // namespace
+
+int winding_number(const std::vector<std::vector<Vec2>>& loops, const Vec2& x) {
+    int w = 0;
+    for (const std::vector<Vec2>& l : loops) w += loop_winding(l, x);
+    return w;
+}
+
+std::vector<std::vector<int>> paper_pieces(const std::vector<std::vector<Vec2>>& loops) {
+    std::vector<double> area(loops.size());
+    std::vector<int> outer, holes;
+    for (size_t l = 0; l < loops.size(); ++l)
+        ((area[l] = signed_area(loops[l])) > 0.0 ? outer : holes).push_back(static_cast<int>(l));
+    std::stable_sort(outer.begin(), outer.end(), [&](int a, int b) { return area[a] > area[b]; });
+    std::vector<std::vector<int>> pieces;
+    for (int o : outer) pieces.push_back({o});
+    if (pieces.empty()) return pieces;
+    for (int h : holes) {
+        const std::vector<Vec2>& hole = loops[h];
+        const Vec2 probe = 0.5 * (hole[0] + hole[1 % hole.size()]);
+        int best = -1;  // in `outer`
+        for (size_t k = 0; k < outer.size(); ++k)
+            if (loop_winding(loops[outer[k]], probe) != 0 &&
+                (best < 0 || area[outer[k]] < area[outer[best]]))
+                best = static_cast<int>(k);
+        pieces[std::max(best, 0)].push_back(h);
+    }
+    return pieces;
+}
+
 }  // namespace papercraft

@@ -30,6 +30,15 @@ std::vector<Vec3> sample_surface(const TriMesh& mesh, long long target,
 
 /// z of the 2D cross product.
 inline double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+/// Signed area of a closed polygon (no repeated last point); positive counter-clockwise.
+double signed_area(const std::vector<Vec2>& polygon);
+/// Winding number of closed loops round x (each counter-clockwise turn +1).
+int winding_number(const std::vector<std::vector<Vec2>>& loops, const Vec2& x);
+/// The separate pieces of paper of closed loops whose outer loops run counter-clockwise and
+/// holes clockwise: per piece, the index of its outer loop (largest first) and of the holes in
+/// it (each with the smallest outer loop round the middle of its first edge). No piece when no
+/// loop runs counter-clockwise.
+std::vector<std::vector<int>> paper_pieces(const std::vector<std::vector<Vec2>>& loops);
 /// Whether segments p1p2 and q1q2 cross at a point inside both (touching and collinear
 /// overlaps are not crossings).
 bool segments_cross(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& q2);

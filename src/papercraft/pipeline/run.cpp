@@ -524,9 +524,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
     // A part whose paper fell apart where its outline turned inside out prints in pieces.
     std::vector<std::string> in_pieces;
     for (size_t i = 0; i < unfolded.parts.size() && i < report.parts.size(); ++i) {
-        int pieces = 0;
-        for (const std::vector<Vec2>& loop : unfolded.parts[i].loops)
-            pieces += signed_area(loop) > 0.0 ? 1 : 0;
+        const size_t pieces = paper_pieces(unfolded.parts[i].loops).size();
         report.parts[i]["paper_pieces"] = pieces;
         if (pieces > 1) in_pieces.push_back(std::to_string(unfolded.parts[i].part));
     }

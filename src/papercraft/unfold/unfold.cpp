@@ -45,16 +45,6 @@ void UnfoldOptions::validate() const {
         throw InvalidOptionError("min_edge must be in (0, max_edge]");
 }
 
-double signed_area(const std::vector<Vec2>& p) {
-    double a = 0.0;
-    for (size_t i = 0; i < p.size(); ++i) {
-        const Vec2& u = p[i];
-        const Vec2& v = p[(i + 1) % p.size()];
-        a += u.x() * v.y() - u.y() * v.x();
-    }
-    return 0.5 * a;
-}
-
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
@@ -99,14 +89,21 @@ int crossings(const std::vector<double>& angles, double phi0) {
 
 // Where a closed loop first crosses the generator at angle phi0 along a segment short enough
 // for start_at_cut() to split there, or nullopt.
+// Where a segment between angles a and b (measured from a cut's generator, in (−π, π])
+// crosses that generator (ψ = 0, not ±π: a and b on both sides of 0 and close), as a fraction
+// of the segment, or nullopt.
+std::optional<double> crosses_cut(double a, double b) {
+    if (!((a <= 0.0 && b > 0.0) || (a >= 0.0 && b < 0.0)) || std::abs(a - b) > 1.0)
+        return std::nullopt;
+    return a == b ? 0.0 : a / (a - b);
+}
+
 std::optional<Vec3> crossing_point(const std::vector<Vec3>& pts, const std::vector<double>& angles,
                                    double phi0) {
     for (size_t i = 0; i < angles.size(); ++i) {
         const size_t j = (i + 1) % angles.size();
-        const double a = wrap_pi(angles[i] - phi0);
-        const double b = wrap_pi(angles[j] - phi0);
-        if (((a <= 0.0 && b > 0.0) || (a >= 0.0 && b < 0.0)) && std::abs(a - b) <= 1.0)
-            return pts[i] + (a == b ? 0.0 : a / (a - b)) * (pts[j] - pts[i]);
+        if (const auto t = crosses_cut(wrap_pi(angles[i] - phi0), wrap_pi(angles[j] - phi0)))
+            return pts[i] + *t * (pts[j] - pts[i]);
     }
     return std::nullopt;
 }
@@ -147,13 +144,10 @@ bool start_at_cut(const Development& dev, std::vector<Piece3>& pieces) {
     for (size_t pi = 0; pi < pieces.size(); ++pi) {
         const std::vector<Vec3>& pts = pieces[pi].points;
         for (size_t k = 0; k + 1 < pts.size(); ++k) {
-            const double a = wrap_pi(dev.angle_of(pts[k]) - phi0);
-            const double b = wrap_pi(dev.angle_of(pts[k + 1]) - phi0);
-            // Crossing of ψ = 0 (not of ±π): a and b on both sides of 0, close to each other.
-            if (!((a <= 0.0 && b > 0.0) || (a >= 0.0 && b < 0.0)) || std::abs(a - b) > 1.0)
-                continue;
-            const double t = a == b ? 0.0 : a / (a - b);
-            const Vec3 x = pts[k] + t * (pts[k + 1] - pts[k]);
+            const std::optional<double> t = crosses_cut(wrap_pi(dev.angle_of(pts[k]) - phi0),
+                                                        wrap_pi(dev.angle_of(pts[k + 1]) - phi0));
+            if (!t) continue;
+            const Vec3 x = pts[k] + *t * (pts[k + 1] - pts[k]);
             Piece3 head = pieces[pi], tail = pieces[pi];
             head.points.assign(pts.begin(), pts.begin() + static_cast<long>(k) + 1);
             head.points.push_back(x);
@@ -259,44 +253,41 @@ constexpr double kLostPieceLength = 0.03;
 
 namespace {
 
-// Winding number of the loops round x (each counter-clockwise turn +1).
-int winding_number(const std::vector<std::vector<Vec2>>& loops, const Vec2& x) {
-    int w = 0;
-    for (const std::vector<Vec2>& l : loops)
-        for (size_t k = 0; k < l.size(); ++k) {
-            const Vec2& a = l[k];
-            const Vec2& b = l[(k + 1) % l.size()];
-            if (a.y() <= x.y()) {
-                if (b.y() > x.y() && cross2(b - a, x - a) > 0.0) ++w;
-            } else if (b.y() <= x.y() && cross2(b - a, x - a) < 0.0) {
-                --w;
-            }
-        }
-    return w;
+// Whether `piece` of `loop` may lose all its points where a crossing is removed: a seam's or
+// a ring cut's piece of at most kLostPieceLength of the loop's perimeter (the seam is then
+// printed on the other part only; the cut's other copy is glued to nothing), never a free
+// edge, which closes the outline.
+bool may_lose(const std::vector<Vec2>& loop, const FlatSeamPiece& piece) {
+    if (piece.seam < 0 && piece.cut_twin < 0) return false;
+    double perimeter = 0.0;
+    for (size_t k = 0; k < loop.size(); ++k) perimeter += (loop[(k + 1) % loop.size()] - loop[k]).norm();
+    return piece_length(loop, piece) <= kLostPieceLength * perimeter;
 }
+
+// Smallest piece of paper kept, as a fraction of a part's paper, where an outline is replaced
+// by its paper's boundary (apply_paper). Session 8 sweep: pieces of 2–30 % (amo, igea,
+// bunny00, cow) are real; below 1 % they were slivers between a loop and one running close
+// beside it and crossing it (elephant's part 19: 24 of them, 0.2 % in all).
+constexpr double kMinPaperPiece = 0.01;
+
+// The boundary of a crossing outline's paper, with each point's source (loop, edge).
+struct PaperLoops {
+    std::vector<std::vector<Vec2>> loops;
+    std::vector<std::vector<std::pair<int, int>>> src;
+};
 
 // The paper of a part whose loops cross (DESIGN §8): where their winding number is positive.
 // Its boundary is made of the arcs of the loops between crossing points that have paper on
 // their left and none on their right, joined at the crossing points into loops. Paper twice
 // over (winding 2) is printed once: the development of a plane, a cone or a cylinder is one to
 // one, so there the mesh has two sheets at one place (a thin part, modelled by one surface as
-// in paper §6) or a seam curls over itself. Refused: regions turned inside out
-// (winding −1, dropped) of more than `max_inverted` of the paper kept, an arrangement where
-// arcs do not join one way only (loops that touch), and pieces that may not go (as in
-// remove_local_crossings: free edges, pieces longer than `lost_length` of their loop's
-// perimeter, a ring cut split in two). The paper may come out in several pieces (more than one
-// outer loop, the largest first): where the outline turned inside out across the part, the
-// paper falls apart there, and each piece is printed with the part's number. Each point
-// keeps the piece it belonged to (a crossing point, that of the edge it starts), so a piece may
-// come out in several runs (a hole notching one seam's edge: two pieces of that seam). Returns
-// false, changing nothing, when refused.
-// Smallest piece of paper kept, as a fraction of a part's paper, where an outline is replaced
-// by its paper's boundary (keep_positive_paper). Session 8 sweep: pieces of 2–30 % (amo, igea,
-// bunny00, cow) are real; below 1 % they were slivers between a loop and one running close
-// beside it and crossing it (elephant's part 19: 24 of them, 0.2 % in all).
-constexpr double kMinPaperPiece = 0.01;
-
-bool keep_positive_paper(FlatPart& fp, double lost_length, double max_inverted, bool drop_slivers) {
+// in paper §6) or a seam curls over itself. The paper may come out in several pieces (more
+// than one outer loop): where the outline turned inside out across the part, the paper falls
+// apart there. Each point keeps the edge it lies on (a crossing point, the edge it starts),
+// so the pieces can be rebuilt (apply_paper). nullopt where the loops do not cross, where
+// edges touch or overlap, where an arc has paper on its right and none on its left, or where
+// arcs do not join one way only.
+std::optional<PaperLoops> paper_loops(const FlatPart& fp) {
     const std::vector<std::vector<Vec2>>& loops = fp.loops;
     const int nl = static_cast<int>(loops.size());
     // 1. Proper crossings between non-adjacent edges, by a sweep over x.
@@ -344,7 +335,7 @@ bool keep_positive_paper(FlatPart& fp, double lost_length, double max_inverted, 
                 // Touching or overlapping edges have no crossing point to join arcs at.
                 const bool touch = den == 0.0 ? std::abs(cross2(q1 - p1, d)) == 0.0
                                               : ta >= 0.0 && ta <= 1.0 && tb >= 0.0 && tb <= 1.0;
-                if (touch) return false;
+                if (touch) return std::nullopt;
                 continue;
             }
             const int node = static_cast<int>(nodes.size());
@@ -353,7 +344,7 @@ bool keep_positive_paper(FlatPart& fp, double lost_length, double max_inverted, 
             events[v.loop].push_back({v.k, tb, node});
         }
     }
-    if (nodes.empty()) return false;
+    if (nodes.empty()) return std::nullopt;
     // 2. Arcs: each loop between consecutive crossing points (a loop without any is one arc).
     struct Arc {
         int loop, from_node, to_node;  // −1, −1: a whole loop
@@ -399,18 +390,18 @@ bool keep_positive_paper(FlatPart& fp, double lost_length, double max_inverted, 
         line.push_back(arc.to_node >= 0 ? nodes[arc.to_node] : arc.pts.front());
         const size_t e = (line.size() - 1) / 2;
         const Vec2 dir = line[e + 1] - line[e];
-        if (dir.norm() == 0.0) return false;
+        if (dir.norm() == 0.0) return std::nullopt;
         const Vec2 mid = 0.5 * (line[e] + line[e + 1]);
         const Vec2 left = Vec2(-dir.y(), dir.x()).normalized() * eps;
         const int wl = winding_number(loops, mid + left), wr = winding_number(loops, mid - left);
-        if (wr > 0 && wl <= 0) return false;  // paper on the wrong side
+        if (wr > 0 && wl <= 0) return std::nullopt;  // paper on the wrong side
         keep[i] = wl > 0 && wr <= 0;
     }
     // 4. Join the kept arcs at their crossing points: one leaves where one arrives.
     std::vector<int> leaving(nodes.size(), -1);
     for (size_t i = 0; i < arcs.size(); ++i) {
         if (!keep[i] || arcs[i].from_node < 0) continue;
-        if (leaving[arcs[i].from_node] >= 0) return false;
+        if (leaving[arcs[i].from_node] >= 0) return std::nullopt;
         leaving[arcs[i].from_node] = static_cast<int>(i);
     }
     std::vector<std::vector<Vec2>> out;
@@ -429,73 +420,44 @@ bool keep_positive_paper(FlatPart& fp, double lost_length, double max_inverted, 
             }
             if (arc.to_node < 0) break;
             j = leaving[arc.to_node];
-            if (j < 0) return false;  // nothing leaves where this arrives
+            if (j < 0) return std::nullopt;  // nothing leaves where this arrives
         }
-        if (pts.size() < 3) return false;
+        if (pts.size() < 3) return std::nullopt;
         out.push_back(std::move(pts));
         out_src.push_back(std::move(src));
     }
-    // 5. Outer loops first, the largest first, then holes; the inside-out regions small.
-    // With `drop_slivers`, slivers of paper (pieces under kMinPaperPiece of it, where a loop
-    // runs close beside another and crosses it) are dropped with their holes.
+    return PaperLoops{std::move(out), std::move(out_src)};
+}
+
+// Replaces fp's loops by `paper` (paper_loops of them), each piece of paper its outer loop
+// then its holes, the largest first; with `drop_slivers`, pieces under kMinPaperPiece of the
+// paper go with their holes. Refused (false, nothing changed): regions turned inside out, or
+// slivers dropped, of more than `max_inverted` of the paper kept; a piece that may not lose
+// all its points (may_lose); a ring cut in two runs.
+bool apply_paper(FlatPart& fp, const PaperLoops& paper, double max_inverted, bool drop_slivers) {
+    const std::vector<std::vector<Vec2>>& loops = fp.loops;
     double kept = 0.0, before = 0.0;
     for (const auto& l : loops) before += signed_area(l);
-    std::vector<double> area(out.size());
-    for (size_t l = 0; l < out.size(); ++l) kept += area[l] = signed_area(out[l]);
-    if (!(*std::max_element(area.begin(), area.end()) > 0.0) || kept - before > max_inverted * kept)
-        return false;
-    {
-        // Each hole belongs to the smallest outer loop round the middle of its first edge.
-        std::vector<int> piece_of(out.size(), -1);
-        for (size_t l = 0; l < out.size(); ++l) {
-            if (area[l] > 0.0) {
-                piece_of[l] = static_cast<int>(l);
-                continue;
-            }
-            const Vec2 probe = 0.5 * (out[l][0] + out[l][1]);
-            for (size_t o = 0; o < out.size(); ++o)
-                if (area[o] > 0.0 && winding_number({out[o]}, probe) != 0 &&
-                    (piece_of[l] < 0 || area[o] < area[piece_of[l]]))
-                    piece_of[l] = static_cast<int>(o);
+    for (const auto& l : paper.loops) kept += signed_area(l);
+    const std::vector<std::vector<int>> pieces = paper_pieces(paper.loops);
+    if (pieces.empty() || kept - before > max_inverted * kept) return false;
+    std::vector<std::vector<Vec2>> out;
+    std::vector<std::vector<std::pair<int, int>>> out_src;
+    double dropped = 0.0;
+    for (const std::vector<int>& piece : pieces) {
+        double area = 0.0;
+        for (int l : piece) area += signed_area(paper.loops[l]);
+        if (drop_slivers && area < kMinPaperPiece * kept) {
+            dropped += area;
+            continue;
         }
-        std::vector<double> piece_area(out.size(), 0.0);
-        for (size_t l = 0; l < out.size(); ++l)
-            if (piece_of[l] >= 0) piece_area[piece_of[l]] += area[l];
-        double dropped = 0.0;
-        std::vector<std::vector<Vec2>> o;
-        std::vector<std::vector<std::pair<int, int>>> src;
-        std::vector<double> a;
-        for (size_t l = 0; l < out.size(); ++l) {
-            const int pc = piece_of[l];
-            if (drop_slivers && pc >= 0 && piece_area[pc] < kMinPaperPiece * kept) {
-                if (pc == static_cast<int>(l)) dropped += piece_area[pc];
-                continue;
-            }
-            o.push_back(std::move(out[l]));
-            src.push_back(std::move(out_src[l]));
-            a.push_back(area[l]);
-        }
-        if (dropped > max_inverted * kept) return false;
-        out = std::move(o);
-        out_src = std::move(src);
-        area = std::move(a);
+        for (int l : piece) out.push_back(paper.loops[l]), out_src.push_back(paper.src[l]);
     }
-    std::vector<size_t> order(out.size());
-    std::iota(order.begin(), order.end(), size_t{0});
-    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-        return (area[a] > 0.0) != (area[b] > 0.0) ? area[a] > 0.0 : std::abs(area[a]) > std::abs(area[b]);
-    });
-    {
-        std::vector<std::vector<Vec2>> o;
-        std::vector<std::vector<std::pair<int, int>>> src;
-        for (size_t l : order) o.push_back(std::move(out[l])), src.push_back(std::move(out_src[l]));
-        out = std::move(o);
-        out_src = std::move(src);
-    }
+    if (out.empty() || dropped > max_inverted * kept) return false;
     if (find_crossing(out, true)) return false;
     // 6. Pieces from their points' owners.
-    std::vector<std::vector<int>> owner(nl);
-    for (int l = 0; l < nl; ++l) owner[l].assign(loops[l].size(), -1);
+    std::vector<std::vector<int>> owner(loops.size());
+    for (size_t l = 0; l < loops.size(); ++l) owner[l].assign(loops[l].size(), -1);
     for (size_t pc = 0; pc < fp.pieces.size(); ++pc) {
         const FlatSeamPiece& piece = fp.pieces[pc];
         const int n = static_cast<int>(loops[piece.loop].size());
@@ -525,12 +487,7 @@ bool keep_positive_paper(FlatPart& fp, double lost_length, double max_inverted, 
     for (size_t pc = 0; pc < fp.pieces.size(); ++pc) {
         const FlatSeamPiece& piece = fp.pieces[pc];
         if (runs[pc].empty()) {
-            const std::vector<Vec2>& loop = loops[piece.loop];
-            double perimeter = 0.0;
-            for (size_t k = 0; k < loop.size(); ++k) perimeter += (loop[(k + 1) % loop.size()] - loop[k]).norm();
-            if ((piece.seam < 0 && piece.cut_twin < 0) ||
-                piece_length(loop, piece) > lost_length * perimeter)
-                return false;
+            if (!may_lose(loops[piece.loop], piece)) return false;
             continue;
         }
         if (piece.cut_twin >= 0 && runs[pc].size() != 1) return false;
@@ -560,8 +517,9 @@ int remove_local_crossings(FlatPart& fp) {
     // Sweep of session 8 (31 kits): parts over themselves 37 with the paper's boundary alone,
     // 34 with it only where the local rules stop, 33 with it first.
     auto paper_boundary = [&fp] {
-        return keep_positive_paper(fp, kLostPieceLength, kInvertedLoopArea, true) ||
-               keep_positive_paper(fp, kLostPieceLength, kInvertedLoopArea, false);
+        const std::optional<PaperLoops> paper = paper_loops(fp);
+        return paper && (apply_paper(fp, *paper, kInvertedLoopArea, true) ||
+                         apply_paper(fp, *paper, kInvertedLoopArea, false));
     };
     if (find_crossing(fp.loops, true) && paper_boundary()) return 1;
     int removed = 0;
@@ -636,17 +594,13 @@ int remove_local_crossings(FlatPart& fp) {
         // short copy of a ring cut may go too (a band cut through its neck, where the two
         // edges cross just before the cut): the other copy is then an edge glued to nothing.
         // Never a free edge, which closes the outline.
-        double perimeter = 0.0;
-        for (int k = 0; k < n; ++k) perimeter += (loop[(k + 1) % n] - loop[k]).norm();
         std::vector<bool> lost(fp.pieces.size(), false);
         bool refuse = false;
         for (size_t pc = 0; pc < fp.pieces.size(); ++pc) {
             const FlatSeamPiece& piece = fp.pieces[pc];
             lost[pc] = piece.loop == c->line_i && kept[pc] == 0 &&
                        static_cast<int>(pc) != owner[first % n];
-            if (lost[pc])
-                refuse |= (piece.seam < 0 && piece.cut_twin < 0) ||
-                          piece_length(loop, piece) > kLostPieceLength * perimeter;
+            if (lost[pc]) refuse |= !may_lose(loop, piece);
         }
         if (refuse) {
             last_resort();

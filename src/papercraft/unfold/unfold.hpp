@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "papercraft/core/geometry.hpp"
 #include "papercraft/core/mesh.hpp"
 #include "papercraft/core/progress.hpp"
 #include "papercraft/seams/seams.hpp"
@@ -115,8 +116,6 @@ void tally_flat_parts(UnfoldResult& result, const SeamGraph& seams);
 /// paper's boundary counts one).
 int remove_local_crossings(FlatPart& part);
 
-/// Signed area of a closed polygon (no repeated last point); positive counter-clockwise.
-double signed_area(const std::vector<Vec2>& polygon);
 /// True if any two non-adjacent edges of the polygons cross or touch.
 bool polygons_self_intersect(const std::vector<std::vector<Vec2>>& loops);
 

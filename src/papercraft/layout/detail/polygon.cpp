@@ -112,12 +112,6 @@ Box bounds(const Loops& loops) {
     return b;
 }
 
-double signed_area(const Loop& p) {
-    double a = 0.0;
-    for (size_t i = 0; i < p.size(); ++i) a += cross(p[i], p[(i + 1) % p.size()]);
-    return 0.5 * a;
-}
-
 double region_area(const Loops& region) { return paths_area_mm2(normalized(to_paths(region))); }
 
 double intersection_area(const Loops& a, const Loops& b) {
@@ -170,31 +164,6 @@ bool contains(const Loops& region, const Vec2& p) {
         }
     }
     return inside;
-}
-
-std::vector<std::vector<int>> paper_pieces(const Loops& region) {
-    std::vector<int> outer, holes;
-    for (size_t l = 0; l < region.size(); ++l)
-        (signed_area(region[l]) > 0.0 ? outer : holes).push_back(static_cast<int>(l));
-    std::stable_sort(outer.begin(), outer.end(), [&](int a, int b) {
-        return signed_area(region[a]) > signed_area(region[b]);
-    });
-    std::vector<std::vector<int>> pieces;
-    for (int o : outer) pieces.push_back({o});
-    if (pieces.empty()) return pieces;
-    for (int h : holes) {
-        // The smallest outer loop round the middle of the hole's first edge.
-        const Loop& hole = region[h];
-        const Vec2 probe = 0.5 * (hole[0] + hole[1 % hole.size()]);
-        size_t best = 0;
-        double best_area = std::numeric_limits<double>::infinity();
-        for (size_t k = 0; k < outer.size(); ++k) {
-            const double a = signed_area(region[outer[k]]);
-            if (a < best_area && contains({region[outer[k]]}, probe)) best = k, best_area = a;
-        }
-        pieces[best].push_back(h);
-    }
-    return pieces;
 }
 
 double boundary_distance(const Loops& region, const Vec2& p) {

@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "papercraft/core/geometry.hpp"
 #include "papercraft/core/mesh.hpp"
 
 namespace papercraft::layout_detail {
@@ -37,8 +38,7 @@ struct Box {
 };
 Box bounds(const Loops& loops);
 
-/// Shoelace area, positive counter-clockwise (y up).
-double signed_area(const Loop& loop);
+// signed_area(): core/geometry.hpp.
 /// Area of a region after even-odd normalisation, mm² (on the 1 µm grid).
 double region_area(const Loops& region);
 /// Area of a ∩ b, mm², on the 1 µm grid: 0 for regions that only touch.
@@ -56,9 +56,6 @@ Loops simplify(const Loops& region, double tolerance_mm);
 
 /// Even-odd point-in-region test.
 bool contains(const Loops& region, const Vec2& p);
-/// The separate pieces of paper of a region whose outer loops run counter-clockwise and holes
-/// clockwise: per piece, the index of its outer loop (largest first) and of the holes in it.
-std::vector<std::vector<int>> paper_pieces(const Loops& region);
 /// Distance from p to the nearest loop edge.
 double boundary_distance(const Loops& region, const Vec2& p);
 
