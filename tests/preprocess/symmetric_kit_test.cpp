@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "papercraft/core/error.hpp"
 #include "papercraft/core/geometry.hpp"
 #include "papercraft/core/topology.hpp"
 #include "papercraft/preprocess/symmetry.hpp"
@@ -146,6 +147,46 @@ TEST(SymmetricKit, SeamsAreMirroredAndStillAGraph) {
         for (size_t i = 0; i < n; ++i)
             EXPECT_LT((k.mm.plane.reflect(a.points[i]) - b.points[rev ? n - 1 - i : i]).norm(), 1e-12 * k.L);
     }
+}
+
+// With the mirror in SeamOptions, one seam of each pair is solved and the other reflected: the
+// graph is already its own mirror image, and after mirror_seams it is the graph solved whole.
+TEST(SymmetricKit, SeamsSolvedOnOneSideAreTheSeamsSolvedWhole) {
+    const Kit& k = kit();
+    const MeshTopology topo(k.mm.mesh);
+    SeamOptions o;
+    o.mirror = SeamOptions::Mirror{
+        .plane = k.mm.plane, .vertex = k.mm.mirror_vertex, .part = k.ms.part_mirror};
+    SeamResult half = extract_seams(k.mm.mesh, topo, k.refined.segmentation, o);
+    const SeamGraph& g = half.graph;
+    ASSERT_EQ(g.seams.size(), k.seams.graph.seams.size());
+    int reflected = 0;
+    for (size_t s = 0; s < g.seams.size(); ++s) {
+        const int t = k.seam_mirror[s];
+        if (t == static_cast<int>(s)) continue;
+        const Seam& a = g.seams[s];
+        const Seam& b = g.seams[t];
+        ASSERT_EQ(a.points.size(), b.points.size());
+        const bool rev = mirror_reverses(g, k.ms.part_mirror, k.seam_mirror, static_cast<int>(s));
+        const size_t n = a.points.size();
+        double worst = 0.0;
+        for (size_t i = 0; i < n; ++i)
+            worst = std::max(worst, (k.mm.plane.reflect(a.points[i]) - b.points[rev ? n - 1 - i : i]).norm());
+        EXPECT_LT(worst, 1e-12 * k.L) << "seam " << s;
+        ++reflected;
+    }
+    EXPECT_GE(reflected, 2);
+    EXPECT_EQ(mirror_seams(half.graph, k.mm.plane, k.ms.part_mirror), k.seam_mirror);
+    for (size_t s = 0; s < g.seams.size(); ++s) {
+        const Seam& a = g.seams[s];
+        const Seam& b = k.seams.graph.seams[s];
+        ASSERT_EQ(a.points.size(), b.points.size());
+        for (size_t i = 0; i < a.points.size(); ++i)
+            EXPECT_LT((a.points[i] - b.points[i]).norm(), 1e-9 * k.L) << "seam " << s;
+    }
+    // A mirror that does not match the mesh is refused.
+    o.mirror->vertex.pop_back();
+    EXPECT_THROW(extract_seams(k.mm.mesh, topo, k.refined.segmentation, o), InvalidOptionError);
 }
 
 TEST(SymmetricKit, MirroredPartsHaveEqualFlatOutlines) {

@@ -459,8 +459,12 @@ RunResult run_pipeline(const PipelineOptions& options) {
     report.metrics["refine_rounds"] = refined.rounds;
     report.metrics["refine_lambda"] = refined.lambda;
 
-    SeamResult seams = extract_seams(mesh, topology, refined.segmentation,
-                                     {.spacing = spacing, .progress = options.progress});
+    SeamOptions seam_options{.spacing = spacing, .progress = options.progress, .mirror = {}};
+    if (pre.mirrored)
+        seam_options.mirror = SeamOptions::Mirror{.plane = pre.mirrored->plane,
+                                                  .vertex = pre.mirrored->mirror_vertex,
+                                                  .part = pre.mirror.part_mirror};
+    SeamResult seams = extract_seams(mesh, topology, refined.segmentation, seam_options);
     std::vector<int> seam_mirror;
     if (pre.mirrored) {
         seam_mirror = mirror_seams(seams.graph, pre.mirrored->plane, pre.mirror.part_mirror);

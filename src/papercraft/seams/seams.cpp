@@ -508,9 +508,54 @@ int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
 
 }  // namespace
 
+// A seam's mesh boundary: the vertices of its run of edges, in part_a's direction (a ring's
+// last vertex repeats its first).
+struct Chain {
+    std::vector<int> vertices;
+};
+
+// For every seam, the seam whose chain is the exact mirror image of its own (joining the
+// mirrored parts), and whether that chain runs against the reflected one; −1 where there is
+// none, where the pairing is not mutual, or where a ring's mirror starts at another vertex.
+struct Twin {
+    int seam = -1;
+    bool reversed = false;
+};
+std::vector<Twin> mirror_twins(const std::vector<Chain>& chains, const std::vector<Seam>& seams,
+                               const SeamOptions::Mirror& m) {
+    auto key = [](int a, int b, std::vector<int> v) {
+        std::sort(v.begin(), v.end());
+        return std::make_pair(std::minmax(a, b), std::move(v));
+    };
+    auto part = [&](int q) { return q < 0 ? -1 : m.part[q]; };
+    std::map<std::pair<std::pair<int, int>, std::vector<int>>, int> by_key;
+    for (size_t s = 0; s < seams.size(); ++s)
+        by_key.emplace(key(seams[s].part_a, seams[s].part_b, chains[s].vertices),
+                       static_cast<int>(s));
+    std::vector<Twin> twin(seams.size());
+    for (size_t s = 0; s < seams.size(); ++s) {
+        std::vector<int> mirrored;
+        for (int v : chains[s].vertices) mirrored.push_back(m.vertex[v]);
+        const auto it = by_key.find(key(part(seams[s].part_a), part(seams[s].part_b), mirrored));
+        if (it == by_key.end()) continue;
+        const std::vector<int>& other = chains[it->second].vertices;
+        if (other == mirrored) {
+            twin[s] = {it->second, false};
+        } else if (std::equal(other.begin(), other.end(), mirrored.rbegin(), mirrored.rend())) {
+            twin[s] = {it->second, true};
+        }
+    }
+    for (size_t s = 0; s < seams.size(); ++s)
+        if (twin[s].seam >= 0 && twin[twin[s].seam].seam != static_cast<int>(s)) twin[s] = {};
+    return twin;
+}
+
 SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Segmentation& seg,
                          const SeamOptions& options) {
     options.validate();
+    if (options.mirror && (options.mirror->vertex.size() != mesh.V.size() ||
+                           options.mirror->part.size() != seg.parts.size()))
+        throw InvalidOptionError("seam mirror: one mirror per vertex and per part expected");
     const Stopwatch clock;
     SeamResult result;
     SeamGraph& graph = result.graph;
@@ -588,9 +633,6 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
         graph.branches.push_back(b);
         branch_of_vertex[v] = id;
         return id;
-    };
-    struct Chain {
-        std::vector<int> vertices;
     };
     std::vector<Chain> chains;
     std::map<std::pair<int, int>, int> seam_of_edge;  // directed edge as walked by part_a
@@ -688,9 +730,14 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
 
     // 4. Seam curves, each on its own (in parallel; each seam's curve is the same for any
     // number of threads).
+    // With a mirror, the twin of higher index gets the reflection of the other's curve.
+    std::vector<Twin> twin(graph.seams.size());
+    if (options.mirror) twin = mirror_twins(chains, graph.seams, *options.mirror);
+    auto reflected = [&](size_t si) { return twin[si].seam >= 0 && twin[si].seam < static_cast<int>(si); };
     std::mutex progress_lock;
     size_t solved = 0;
     tbb::parallel_for(size_t{0}, graph.seams.size(), [&](size_t si) {
+        if (reflected(si)) return;
         Seam& s = graph.seams[si];
         const Conic& A = seg.parts[s.part_a].conic;
         const Conic* B = s.part_b >= 0 ? &seg.parts[s.part_b].conic : nullptr;
@@ -741,6 +788,15 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
             report_progress(options.progress, "seams",
                             0.2 + 0.7 * static_cast<double>(solved) / graph.seams.size());
     });
+    for (size_t si = 0; si < graph.seams.size(); ++si) {
+        if (!reflected(si)) continue;
+        const Seam& a = graph.seams[twin[si].seam];
+        Seam& s = graph.seams[si];
+        s.points.clear();
+        for (const Vec3& x : a.points) s.points.push_back(options.mirror->plane.reflect(x));
+        if (twin[si].reversed) std::reverse(s.points.begin(), s.points.end());
+        s.replaced = a.replaced;
+    }
     for (const Seam& s : graph.seams) result.replaced += s.replaced ? 1 : 0;
 
     // 5. Lenses at branch points (remove_branch_lenses).

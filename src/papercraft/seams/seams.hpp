@@ -3,12 +3,14 @@
 /// on both parts' surfaces, the branch points where three or more parts meet, and every part's
 /// outline as closed loops of seams.
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "papercraft/core/mesh.hpp"
 #include "papercraft/core/progress.hpp"
 #include "papercraft/core/topology.hpp"
+#include "papercraft/preprocess/symmetry.hpp"
 #include "papercraft/segment/segmentation.hpp"
 
 namespace papercraft {
@@ -18,6 +20,15 @@ struct SeamOptions {
     /// the print scale so that points are well under a millimetre apart on paper.
     double spacing = 1.0 / 400.0;
     ProgressCallback progress;
+    /// A mirror symmetry of the mesh and its segmentation (preprocessing): of two seams whose
+    /// mesh boundaries are exact mirror images, only the lower-numbered one's curve is solved,
+    /// and the other gets its reflection. Seams without such a twin are solved as usual.
+    struct Mirror {
+        SymmetryPlane plane;
+        std::vector<int> vertex;  ///< the mirror of every mesh vertex
+        std::vector<int> part;    ///< the mirror of every part
+    };
+    std::optional<Mirror> mirror;
 
     /// Throws InvalidOptionError.
     void validate() const;
