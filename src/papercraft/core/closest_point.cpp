@@ -30,24 +30,30 @@ Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, cons
 }
 
 TriangleTree::TriangleTree(const TriMesh& mesh) {
+    // The faces of positive area and their centroids; the triangles are copied once, in the
+    // tree's order, after the build.
+    std::vector<int> order;
+    std::vector<Vec3> centroid;
+    order.reserve(mesh.F.size());
+    centroid.reserve(mesh.F.size());
     for (int f = 0; f < mesh.num_faces(); ++f) {
         if (!(face_area(mesh, f) > 0.0)) continue;
         const Face& t = mesh.F[f];
-        tri_.push_back({mesh.V[t[0]], mesh.V[t[1]], mesh.V[t[2]]});
+        centroid.push_back((mesh.V[t[0]] + mesh.V[t[1]] + mesh.V[t[2]]) / 3.0);
+        order.push_back(static_cast<int>(order.size()));
         face_.push_back(f);
     }
-    if (tri_.empty()) throw InvalidInputError("closest points: the mesh has no face of positive area");
-    std::vector<int> order(tri_.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-    std::vector<Vec3> centroid(tri_.size());
-    for (size_t i = 0; i < tri_.size(); ++i) centroid[i] = (tri_[i][0] + tri_[i][1] + tri_[i][2]) / 3.0;
-    nodes_.reserve(4 * tri_.size() / kLeaf + 2);
+    if (order.empty()) throw InvalidInputError("closest points: the mesh has no face of positive area");
+    nodes_.reserve(4 * order.size() / kLeaf + 2);
     nodes_.emplace_back();
-    build(0, order, centroid, 0, static_cast<int>(order.size()));
-    std::vector<std::array<Vec3, 3>> sorted(tri_.size());
-    std::vector<int> face(tri_.size());
-    for (size_t i = 0; i < order.size(); ++i) sorted[i] = tri_[order[i]], face[i] = face_[order[i]];
-    tri_ = std::move(sorted);
+    build(0, mesh, order, centroid, 0, static_cast<int>(order.size()));
+    tri_.resize(order.size());
+    std::vector<int> face(order.size());
+    for (size_t i = 0; i < order.size(); ++i) {
+        const Face& t = mesh.F[face_[order[i]]];
+        tri_[i] = {mesh.V[t[0]], mesh.V[t[1]], mesh.V[t[2]]};
+        face[i] = face_[order[i]];
+    }
     face_ = std::move(face);
 }
 
@@ -89,23 +95,26 @@ double TriangleTree::box_distance2(const Node& n, const Vec3& p) {
     return d.squaredNorm();
 }
 
-void TriangleTree::build(int id, std::vector<int>& order, const std::vector<Vec3>& centroid, int begin,
-                         int end) {
-
-    Vec3 lo = tri_[order[begin]][0], hi = lo, clo = centroid[order[begin]], chi = clo;
-    for (int i = begin; i < end; ++i) {
-        for (const Vec3& v : tri_[order[i]]) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-        clo = clo.cwiseMin(centroid[order[i]]);
-        chi = chi.cwiseMax(centroid[order[i]]);
-    }
-    nodes_[id].lo = lo;
-    nodes_[id].hi = hi;
+void TriangleTree::build(int id, const TriMesh& mesh, std::vector<int>& order,
+                         const std::vector<Vec3>& centroid, int begin, int end) {
+    Node& node = nodes_[id];
     if (end - begin <= kLeaf) {
-        nodes_[id].first = begin;
-        nodes_[id].count = end - begin;
+        node.lo = node.hi = mesh.V[mesh.F[face_[order[begin]]][0]];
+        for (int i = begin; i < end; ++i)
+            for (int v : mesh.F[face_[order[i]]]) {
+                node.lo = node.lo.cwiseMin(mesh.V[v]);
+                node.hi = node.hi.cwiseMax(mesh.V[v]);
+            }
+        node.first = begin;
+        node.count = end - begin;
         return;
     }
     // Median splits keep the depth below log2(n / kLeaf) + 2, far under the query's stack.
+    Vec3 clo = centroid[order[begin]], chi = clo;
+    for (int i = begin; i < end; ++i) {
+        clo = clo.cwiseMin(centroid[order[i]]);
+        chi = chi.cwiseMax(centroid[order[i]]);
+    }
     int axis = 0;
     (chi - clo).maxCoeff(&axis);
     const int mid = begin + (end - begin) / 2;
@@ -118,8 +127,11 @@ void TriangleTree::build(int id, std::vector<int>& order, const std::vector<Vec3
     nodes_.emplace_back();  // the children are adjacent: left, then right
     nodes_.emplace_back();
     nodes_[id].first = left;
-    build(left, order, centroid, begin, mid);
-    build(left + 1, order, centroid, mid, end);
+    build(left, mesh, order, centroid, begin, mid);
+    build(left + 1, mesh, order, centroid, mid, end);
+    // A box is the union of its children's (exact: min and max round nothing).
+    nodes_[id].lo = nodes_[left].lo.cwiseMin(nodes_[left + 1].lo);
+    nodes_[id].hi = nodes_[left].hi.cwiseMax(nodes_[left + 1].hi);
 }
 
 }  // namespace papercraft

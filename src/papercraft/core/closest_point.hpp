@@ -47,7 +47,8 @@ class TriangleTree {
         int count = 0;  // triangles in a leaf, 0 for an inner node
     };
     static double box_distance2(const Node& n, const Vec3& p);
-    void build(int id, std::vector<int>& order, const std::vector<Vec3>& centroid, int begin, int end);
+    void build(int id, const TriMesh& mesh, std::vector<int>& order,
+               const std::vector<Vec3>& centroid, int begin, int end);
 
     std::vector<std::array<Vec3, 3>> tri_;
     std::vector<int> face_;  ///< mesh face of every triangle
