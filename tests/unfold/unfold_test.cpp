@@ -10,8 +10,11 @@
 #include <cmath>
 #include <numbers>
 
+#include "papercraft/core/error.hpp"
+#include "papercraft/core/geometry.hpp"
 #include "papercraft/core/topology.hpp"
 #include "papercraft/seams/refine.hpp"
+#include "papercraft/unfold/triangulate.hpp"
 #include "support/shapes.hpp"
 
 namespace papercraft {
@@ -205,9 +208,81 @@ TEST(Unfold, ConeRollsOutToASectorOfTwoPiSinAlpha) {
     // Sector of radius = slant and angle 2π sinα: area = ½ slant² · 2π sinα.
     EXPECT_NEAR(p.area, M_PI * slant * slant * sin_alpha, 5e-3 * M_PI * slant * slant * sin_alpha);
     EXPECT_LT(k.flat.seam_mismatch_max, 1e-3);
-    // Not checked here: the paper-model triangles at the apex (issue 6 is open on it; the
-    // triangulation's size bound stops at min_edge there, and a flat triangle spanning a wide
-    // angle at the apex rolls onto a much shorter chord).
+    // Away from the apex every paper-model edge keeps its length within 0.1 %. At the apex it
+    // cannot: the size bound stops at min_edge there, and a flat triangle spanning a wide angle
+    // at the apex rolls onto a much shorter chord.
+    EXPECT_LT(k.flat.model.max_edge_change_off_apex, 1e-3);
+}
+
+// The paper model's outline is the flat outline simplified within model_outline_tolerance:
+// fewer vertices, the same paper, the same edge-length bound.
+TEST(Unfold, PaperModelOutlineIsTheFlatOutlineSimplified) {
+    const test::Shape shape =
+        test::capped_cylinder(0.5, 2.0, {.n_around = 48, .n_along = 16, .n_radial = 6});
+    const MeshTopology topo(shape.mesh);
+    Segmentation seg = segment(shape.mesh, topo, {.max_error = 0.01}).segmentation;
+    seg = refine_boundaries(shape.mesh, topo, seg).segmentation;
+    const SeamResult seams = extract_seams(shape.mesh, topo, seg);
+    UnfoldOptions all_points;
+    all_points.model_outline_tolerance = 0.0;
+    const UnfoldResult full = unfold(shape.mesh, seg, seams.graph, all_points);
+    const UnfoldResult simple = unfold(shape.mesh, seg, seams.graph);
+    EXPECT_LT(simple.model.mesh.V.size(), full.model.mesh.V.size());
+    EXPECT_LT(simple.model.max_edge_change, 1e-3);
+    // The flat outline the layout prints is the same; the model's paper differs by at most the
+    // tolerance along the outline.
+    auto flat_area = [](const UnfoldResult& u) {
+        double a = 0.0;
+        for (const auto& t : u.model.mesh.F) {
+            const Vec2 &p = u.model.flat_vertices[t[0]], &q = u.model.flat_vertices[t[1]],
+                       &r = u.model.flat_vertices[t[2]];
+            a += 0.5 * ((q - p).x() * (r - p).y() - (q - p).y() * (r - p).x());
+        }
+        return a;
+    };
+    double perimeter = 0.0;
+    for (size_t i = 0; i < full.parts.size(); ++i) {
+        EXPECT_EQ(full.parts[i].loops, simple.parts[i].loops);
+        for (const auto& loop : full.parts[i].loops)
+            for (size_t k = 0; k < loop.size(); ++k)
+                perimeter += (loop[(k + 1) % loop.size()] - loop[k]).norm();
+    }
+    const double L = bounding_box(shape.mesh).longest_side();
+    EXPECT_NEAR(flat_area(simple), flat_area(full), UnfoldOptions{}.model_outline_tolerance * L * perimeter);
+    UnfoldOptions bad;
+    bad.model_outline_tolerance = 0.01;
+    EXPECT_THROW(unfold(shape.mesh, seg, seams.graph, bad), InvalidOptionError);
+}
+
+// The triangulation's refinement: interior edges the predicate names get their midpoints until
+// none is left (here, within the four passes).
+TEST(Triangulate, EdgesTheSplitPredicateNamesAreSplit) {
+    std::vector<Vec2> circle;
+    for (int i = 0; i < 400; ++i) {
+        const double a = 2 * std::numbers::pi * i / 400;
+        circle.emplace_back(std::cos(a), std::sin(a));
+    }
+    const double limit = 0.15;
+    auto long_edges = [&](const FlatTriangulation& t) {
+        int n = 0;
+        for (const auto& tri : t.triangles)
+            for (int i = 0; i < 3; ++i)
+                n += (t.vertices[tri[i]] - t.vertices[tri[(i + 1) % 3]]).norm() > limit;
+        return n;
+    };
+    const FlatTriangulation plain = triangulate_outline({circle}, 0.4);
+    const FlatTriangulation split = triangulate_outline(
+        {circle}, 0.4, std::nullopt, 20000,
+        [&](const Vec2& a, const Vec2& b) { return (a - b).norm() > limit; });
+    EXPECT_GT(long_edges(plain), 0);
+    EXPECT_EQ(long_edges(split), 0);
+    EXPECT_GT(split.vertices.size(), plain.vertices.size());
+    double area = 0.0;
+    for (const auto& tri : split.triangles) {
+        const Vec2 &p = split.vertices[tri[0]], &q = split.vertices[tri[1]], &r = split.vertices[tri[2]];
+        area += 0.5 * ((q - p).x() * (r - p).y() - (q - p).y() * (r - p).x());
+    }
+    EXPECT_NEAR(area, 200 * std::sin(2 * std::numbers::pi / 400), 1e-9);  // the 400-gon's area
 }
 
 TEST(Unfold, CappedCylinderSideIsCutOpen) {

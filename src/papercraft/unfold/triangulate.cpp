@@ -66,7 +66,8 @@ void mark_domain(CDT& cdt) {
 
 FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loops, double max_edge,
                                       const std::optional<ApexGrading>& grading,
-                                      size_t max_vertices) {
+                                      size_t max_vertices,
+                                      const std::function<bool(const Vec2&, const Vec2&)>& split) {
     FlatTriangulation out;
     CDT cdt;
     // Outline points are spaced at most this far apart (long straight pieces, such as a ring's
@@ -82,6 +83,7 @@ FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loop
         return std::min(h, 0.8 * grading->per_radius * rho);
     };
     Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    double merge = 0.0;  // points closer than this are one
     try {
         // Points closer than this to the previous one are merged: near-duplicates make
         // constraints nearly touch.
@@ -92,7 +94,7 @@ FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loop
                 lo = lo.cwiseMin(p);
                 hi = hi.cwiseMax(p);
             }
-        const double merge = 1e-9 * std::max(extent, 1e-300);
+        merge = 1e-9 * std::max(extent, 1e-300);
         for (const std::vector<Vec2>& loop : loops) {
             std::vector<Vec2> clean;
             for (const Vec2& p : loop)
@@ -208,6 +210,32 @@ FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loop
     for (const auto& [p, local_spacing] : rings) consider(p, local_spacing);
     cdt.insert(interior.begin(), interior.end());
     mark_domain(cdt);
+    // Interior edges that `split` names get their midpoints, unless a midpoint comes within
+    // 1e-9 of the extent of a constrained edge of the two faces (it would split a constraint).
+    auto vec = [](const Point& p) { return Vec2(p.x(), p.y()); };
+    for (int pass = 0; split && pass < 4 && cdt.number_of_vertices() < 2 * max_vertices; ++pass) {
+        std::vector<Point> mids;
+        for (auto e = cdt.finite_edges_begin(); e != cdt.finite_edges_end(); ++e) {
+            const CDT::Face_handle f = e->first, g = f->neighbor(e->second);
+            if (cdt.is_constrained(*e) || !f->is_in_domain() || cdt.is_infinite(g) ||
+                !g->is_in_domain())
+                continue;
+            const Point& a = f->vertex(cdt.cw(e->second))->point();
+            const Point& b = f->vertex(cdt.ccw(e->second))->point();
+            if (!split(vec(a), vec(b))) continue;
+            const Point m = CGAL::midpoint(a, b);
+            bool clear = true;
+            for (const CDT::Face_handle& face : {f, g})
+                for (int k = 0; k < 3; ++k)
+                    if (face->is_constrained(k) &&
+                        CGAL::squared_distance(cdt.segment(face, k), m) <= merge * merge)
+                        clear = false;
+            if (clear) mids.push_back(m);
+        }
+        if (mids.empty()) break;
+        cdt.insert(mids.begin(), mids.end());
+        mark_domain(cdt);
+    }
 
     std::map<CDT::Vertex_handle, int> index;
     for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {

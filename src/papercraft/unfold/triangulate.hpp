@@ -3,6 +3,7 @@
 /// that every triangle is small enough to follow its curved surface once rolled onto it.
 
 #include <array>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -30,10 +31,14 @@ struct ApexGrading {
 /// pieces longer than 0.8·max_edge are split, and interior points lie on a triangular lattice of
 /// that spacing, with `grading` on rings around the apex where that is finer (all coarser, and
 /// `budget_reached`, if they would exceed `max_vertices` vertices).
+/// Then, while `split` (if given) asks for it, up to four times: the midpoints of the interior
+/// edges it names are added (the Delaunay edges from the outline to the lattice can be longer
+/// than the spacing).
 /// Outline vertices are kept; vertices are shared between triangles. Never throws: a crossing
 /// outline returns no triangle and `crossing`.
-FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loops, double max_edge,
-                                      const std::optional<ApexGrading>& grading = std::nullopt,
-                                      size_t max_vertices = 20000);
+FlatTriangulation triangulate_outline(
+    const std::vector<std::vector<Vec2>>& loops, double max_edge,
+    const std::optional<ApexGrading>& grading = std::nullopt, size_t max_vertices = 20000,
+    const std::function<bool(const Vec2&, const Vec2&)>& split = {});
 
 }  // namespace papercraft

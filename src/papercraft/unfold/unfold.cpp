@@ -43,6 +43,8 @@ void UnfoldOptions::validate() const {
         throw InvalidOptionError("max_edge must be in (0, 1]");
     if (!(min_edge > 0.0 && min_edge <= max_edge))
         throw InvalidOptionError("min_edge must be in (0, max_edge]");
+    if (!(model_outline_tolerance >= 0.0 && model_outline_tolerance <= 0.001))
+        throw InvalidOptionError("model_outline_tolerance must be in [0, 0.001]");
 }
 
 namespace {
@@ -931,9 +933,30 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
                               .min_radius = options.min_edge * L};
     // An outline known to cross itself is not handed to the triangulation (CGAL's mesher is
     // not safe on crossing or touching constraints).
-    const FlatTriangulation tri =
-        fp.overlaps ? FlatTriangulation{.vertices = {}, .triangles = {}, .crossing = true}
-                    : triangulate_outline(fp.loops, edge, grading);
+    // Edges near a cone's apex cannot keep their length (the curvature grows without bound
+    // there): the rings stop at min_radius and such edges are counted apart.
+    auto at_apex = [&](const Vec2& a, const Vec2& b) {
+        return grading && std::min((a - grading->apex).norm(), (b - grading->apex).norm()) <
+                              2.0 * grading->min_radius;
+    };
+    // Interior edges changing length by more than 1.6 × the aim are split (the Delaunay edges
+    // from the outline to the lattice can be longer than the spacing).
+    const auto split = [&](const Vec2& a, const Vec2& b) {
+        return !at_apex(a, b) && change(a, b) > 1.6 * options.max_edge_change;
+    };
+    // The model's outline is the flat outline simplified within model_outline_tolerance: the
+    // seams' points are far denser than its triangles need. If that makes it cross itself, the
+    // outline as it is. An outline known to cross itself is not handed to the triangulation
+    // (CGAL's mesher is not safe on crossing or touching constraints).
+    FlatTriangulation tri{.vertices = {}, .triangles = {}, .crossing = true};
+    if (!fp.overlaps) {
+        std::vector<std::vector<Vec2>> coarse;
+        for (const std::vector<Vec2>& loop : fp.loops)
+            coarse.push_back(simplify_polyline(loop, options.model_outline_tolerance * L, true));
+        tri = triangulate_outline(coarse, edge, grading, 20000, split);
+        if (tri.crossing || tri.triangles.empty())
+            tri = triangulate_outline(fp.loops, edge, grading, 20000, split);
+    }
     if (tri.crossing || tri.triangles.empty()) {
         // No flat triangulation: the part's own faces, projected onto its surface, stand in
         // for it in the 3D model so the distance measure still sees the part.
@@ -968,10 +991,7 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
             const Vec2& b = tri.vertices[t[(i + 1) % 3]];
             const double ch = change(a, b);
             out.model.max_edge_change = std::max(out.model.max_edge_change, ch);
-            const bool at_apex =
-                grading && std::min((a - grading->apex).norm(), (b - grading->apex).norm()) <
-                               2.0 * grading->min_radius;
-            if (!at_apex)
+            if (!at_apex(a, b))
                 out.model.max_edge_change_off_apex =
                     std::max(out.model.max_edge_change_off_apex, ch);
         }

@@ -27,6 +27,11 @@ struct UnfoldOptions {
     /// apex stop at this distance from it, and a cylinder's spacing does not go below it.
     /// Range (0, max_edge].
     double min_edge = 0.0001;
+    /// The paper model's outline is the flat outline simplified within this, fraction of L
+    /// (Douglas–Peucker; the flat outline the layout prints is not changed): the seams' points,
+    /// a quarter of a millimetre apart on paper, are far denser than its triangles need.
+    /// Range [0, 0.001]; 0 keeps every point.
+    double model_outline_tolerance = 2e-5;
     /// The parts to develop (empty: every part). The others get a FlatPart with only their
     /// part id and nothing in the paper model: mirror_unfold() gives them their twins'.
     std::vector<bool> develop;
