@@ -254,6 +254,23 @@ TEST(Unfold, PaperModelOutlineIsTheFlatOutlineSimplified) {
     EXPECT_THROW(unfold(shape.mesh, seg, seams.graph, bad), InvalidOptionError);
 }
 
+// A hole whose corner lies on the outer loop's edge: the outline touches itself there without
+// crossing. The strict triangulation refuses it; allowed to touch, it triangulates the region.
+TEST(Triangulate, OutlineTouchingItselfIsTriangulatedWhenAllowed) {
+    const std::vector<std::vector<Vec2>> loops = {
+        {{0, 0}, {2, 0}, {2, 2}, {0, 2}},
+        {{1, 0}, {0.5, 0.5}, {1.5, 0.5}}};
+    EXPECT_TRUE(triangulate_outline(loops, 0.5).crossing);
+    const FlatTriangulation t = triangulate_outline(loops, 0.5, std::nullopt, 20000, {}, true);
+    ASSERT_FALSE(t.crossing);
+    double area = 0.0;
+    for (const auto& tri : t.triangles) {
+        const Vec2 &p = t.vertices[tri[0]], &q = t.vertices[tri[1]], &r = t.vertices[tri[2]];
+        area += 0.5 * ((q - p).x() * (r - p).y() - (q - p).y() * (r - p).x());
+    }
+    EXPECT_NEAR(area, 4.0 - 0.25, 1e-12);
+}
+
 // The triangulation's refinement: interior edges the predicate names get their midpoints until
 // none is left (here, within the four passes).
 TEST(Triangulate, EdgesTheSplitPredicateNamesAreSplit) {

@@ -22,8 +22,11 @@ using Vb = CGAL::Delaunay_mesh_vertex_base_2<K>;
 using Fb = CGAL::Delaunay_mesh_face_base_2<K>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 // Constraints that cross are refused (an exception), not resolved: a crossing outline is a
-// defect the caller reports.
-using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constraint_intersection_tag>;
+// defect the caller reports. The tolerant one splits constraints where they meet, for an
+// outline its caller knows only touches itself (an edge through another loop's vertex).
+using StrictCDT =
+    CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constraint_intersection_tag>;
+using TolerantCDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>;
 using Point = K::Point_2;
 
 }  // namespace
@@ -32,24 +35,26 @@ namespace {
 
 // Marks the faces inside the outline: nesting level 0 outside, +1 across every constraint, odd
 // levels are in the domain.
+template <class CDT>
 void mark_domain(CDT& cdt) {
-    std::map<CDT::Face_handle, int> level;
+    using Face_handle = typename CDT::Face_handle;
+    std::map<Face_handle, int> level;
     for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->set_in_domain(false);
-    std::queue<std::pair<CDT::Face_handle, int>> border;
+    std::queue<std::pair<Face_handle, int>> border;
     border.push({cdt.infinite_face(), 0});
     while (!border.empty()) {
         auto [start, lvl] = border.front();
         border.pop();
         if (level.count(start)) continue;
-        std::queue<CDT::Face_handle> q;
+        std::queue<Face_handle> q;
         q.push(start);
         level[start] = lvl;
         while (!q.empty()) {
-            const CDT::Face_handle f = q.front();
+            const Face_handle f = q.front();
             q.pop();
             f->set_in_domain(lvl % 2 == 1);
             for (int i = 0; i < 3; ++i) {
-                const CDT::Face_handle n = f->neighbor(i);
+                const Face_handle n = f->neighbor(i);
                 if (level.count(n)) continue;
                 if (cdt.is_constrained({f, i})) {
                     border.push({n, lvl + 1});
@@ -62,12 +67,12 @@ void mark_domain(CDT& cdt) {
     }
 }
 
-}  // namespace
-
-FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loops, double max_edge,
-                                      const std::optional<ApexGrading>& grading,
-                                      size_t max_vertices,
-                                      const std::function<bool(const Vec2&, const Vec2&)>& split) {
+template <class CDT>
+FlatTriangulation triangulate_with(const std::vector<std::vector<Vec2>>& loops, double max_edge,
+                                   const std::optional<ApexGrading>& grading, size_t max_vertices,
+                                   const std::function<bool(const Vec2&, const Vec2&)>& split) {
+    using Face_handle = typename CDT::Face_handle;
+    using Vertex_handle = typename CDT::Vertex_handle;
     FlatTriangulation out;
     CDT cdt;
     // Outline points are spaced at most this far apart (long straight pieces, such as a ring's
@@ -118,14 +123,14 @@ FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loop
                     dense.push_back(a + t * dir);
                 }
             }
-            std::vector<CDT::Vertex_handle> vh;
+            std::vector<Vertex_handle> vh;
             for (const Vec2& p : dense) vh.push_back(cdt.insert(Point(p.x(), p.y())));
             for (size_t i = 0; i < vh.size(); ++i) {
                 const auto a = vh[i], b = vh[(i + 1) % vh.size()];
                 if (a != b) cdt.insert_constraint(a, b);
             }
         }
-    } catch (const CDT::Intersection_of_constraints_exception&) {
+    } catch (const typename CDT::Intersection_of_constraints_exception&) {
         out.crossing = true;
         return out;
     }
@@ -178,9 +183,9 @@ FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loop
         make_rings(grading ? grading->per_radius * coarsen : 0.0);
     }
     std::vector<Point> interior;
-    CDT::Face_handle hint;
+    Face_handle hint;
     auto consider = [&](const Point& p, double local_spacing) {
-        const CDT::Face_handle f = cdt.locate(p, hint);
+        const Face_handle f = cdt.locate(p, hint);
         hint = f;
         if (cdt.is_infinite(f) || !f->is_in_domain()) return;
         // Clear of the face's corners and of its constrained edges and its neighbours' (a point
@@ -189,7 +194,7 @@ FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loop
         for (int k = 0; k < 3; ++k)
             if (CGAL::squared_distance(f->vertex(k)->point(), p) <= min_sq) return;
         for (int k = 0; k < 3; ++k)
-            for (const CDT::Face_handle& face : {f, f->neighbor(k)}) {
+            for (const Face_handle& face : {f, f->neighbor(k)}) {
                 if (cdt.is_infinite(face)) continue;
                 for (int e = 0; e < 3; ++e)
                     if (face->is_constrained(e) &&
@@ -216,7 +221,7 @@ FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loop
     for (int pass = 0; split && pass < 4 && cdt.number_of_vertices() < 2 * max_vertices; ++pass) {
         std::vector<Point> mids;
         for (auto e = cdt.finite_edges_begin(); e != cdt.finite_edges_end(); ++e) {
-            const CDT::Face_handle f = e->first, g = f->neighbor(e->second);
+            const Face_handle f = e->first, g = f->neighbor(e->second);
             if (cdt.is_constrained(*e) || !f->is_in_domain() || cdt.is_infinite(g) ||
                 !g->is_in_domain())
                 continue;
@@ -225,7 +230,7 @@ FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loop
             if (!split(vec(a), vec(b))) continue;
             const Point m = CGAL::midpoint(a, b);
             bool clear = true;
-            for (const CDT::Face_handle& face : {f, g})
+            for (const Face_handle& face : {f, g})
                 for (int k = 0; k < 3; ++k)
                     if (face->is_constrained(k) &&
                         CGAL::squared_distance(cdt.segment(face, k), m) <= merge * merge)
@@ -233,11 +238,15 @@ FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loop
             if (clear) mids.push_back(m);
         }
         if (mids.empty()) break;
-        cdt.insert(mids.begin(), mids.end());
+        try {
+            cdt.insert(mids.begin(), mids.end());
+        } catch (const typename CDT::Intersection_of_constraints_exception&) {
+            return {.vertices = {}, .triangles = {}, .crossing = true, .budget_reached = false};
+        }
         mark_domain(cdt);
     }
 
-    std::map<CDT::Vertex_handle, int> index;
+    std::map<Vertex_handle, int> index;
     for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
         if (!f->is_in_domain()) continue;
         std::array<int, 3> t;
@@ -248,6 +257,19 @@ FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loop
         }
         out.triangles.push_back(t);
     }
+    return out;
+}
+
+}  // namespace
+
+FlatTriangulation triangulate_outline(const std::vector<std::vector<Vec2>>& loops, double max_edge,
+                                      const std::optional<ApexGrading>& grading,
+                                      size_t max_vertices,
+                                      const std::function<bool(const Vec2&, const Vec2&)>& split,
+                                      bool may_touch) {
+    FlatTriangulation out = triangulate_with<StrictCDT>(loops, max_edge, grading, max_vertices, split);
+    if (out.crossing && may_touch)
+        out = triangulate_with<TolerantCDT>(loops, max_edge, grading, max_vertices, split);
     return out;
 }
 

@@ -35,10 +35,13 @@ struct ApexGrading {
 /// edges it names are added (the Delaunay edges from the outline to the lattice can be longer
 /// than the spacing).
 /// Outline vertices are kept; vertices are shared between triangles. Never throws: a crossing
-/// outline returns no triangle and `crossing`.
+/// outline returns no triangle and `crossing`. With `may_touch` (the caller knows the outline
+/// does not cross itself), an outline whose loops only touch (an edge through a vertex, which
+/// the strict triangulation refuses as a crossing) is triangulated with its constraints split
+/// where they meet.
 FlatTriangulation triangulate_outline(
     const std::vector<std::vector<Vec2>>& loops, double max_edge,
     const std::optional<ApexGrading>& grading = std::nullopt, size_t max_vertices = 20000,
-    const std::function<bool(const Vec2&, const Vec2&)>& split = {});
+    const std::function<bool(const Vec2&, const Vec2&)>& split = {}, bool may_touch = false);
 
 }  // namespace papercraft

@@ -946,16 +946,16 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
     };
     // The model's outline is the flat outline simplified within model_outline_tolerance: the
     // seams' points are far denser than its triangles need. If that makes it cross itself, the
-    // outline as it is. An outline known to cross itself is not handed to the triangulation
-    // (CGAL's mesher is not safe on crossing or touching constraints).
+    // outline as it is (which does not cross itself, but may touch itself). An outline known to
+    // cross itself is not handed to the triangulation.
     FlatTriangulation tri{.vertices = {}, .triangles = {}, .crossing = true};
     if (!fp.overlaps) {
         std::vector<std::vector<Vec2>> coarse;
         for (const std::vector<Vec2>& loop : fp.loops)
             coarse.push_back(simplify_polyline(loop, options.model_outline_tolerance * L, true));
         tri = triangulate_outline(coarse, edge, grading, 20000, split);
-        if (tri.crossing || tri.triangles.empty())
-            tri = triangulate_outline(fp.loops, edge, grading, 20000, split);
+        if (tri.crossing || tri.triangles.empty())  // the outline itself, which may touch itself
+            tri = triangulate_outline(fp.loops, edge, grading, 20000, split, true);
     }
     if (tri.crossing || tri.triangles.empty()) {
         // No flat triangulation: the part's own faces, projected onto its surface, stand in
