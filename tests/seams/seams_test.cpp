@@ -254,3 +254,71 @@ TEST(Seams, APartPinchedAtABranchPointHasTwoLoops) {
 
 }  // namespace
 }  // namespace papercraft
+
+namespace papercraft {
+namespace {
+
+// A hip roof over the square [−1, 1]² with a ridge of length 2r along x: its front and back
+// faces (trapezoids) meet along the ridge, its two ends (triangles) at the ridge's ends. One
+// face part per roof face, the exact planes as surfaces.
+Segmentation hip_roof(TriMesh& mesh, double r, double h) {
+    mesh.V = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}, {-r, 0, h}, {r, 0, h}};
+    mesh.F = {{0, 1, 5}, {0, 5, 4}, {2, 3, 4}, {2, 4, 5}, {1, 2, 5}, {3, 0, 4}};
+    Segmentation seg;
+    seg.face_part = {0, 0, 1, 1, 2, 3};
+    seg.parts.resize(4);
+    for (int f = 0; f < mesh.num_faces(); ++f) seg.parts[seg.face_part[f]].faces.push_back(f);
+    for (Part& p : seg.parts) {
+        const Face& t = mesh.F[p.faces.front()];
+        const Vec3 n = (mesh.V[t[1]] - mesh.V[t[0]]).cross(mesh.V[t[2]] - mesh.V[t[0]]).normalized();
+        p.conic = Conic::plane(n, mesh.V[t[0]]);
+        p.kind = SurfaceKind::Plane;
+        measure_part(mesh, p);
+    }
+    seg.parts[0].neighbors = {1, 2, 3};
+    seg.parts[1].neighbors = {0, 2, 3};
+    seg.parts[2].neighbors = {0, 1};
+    seg.parts[3].neighbors = {0, 1};
+    return seg;
+}
+
+// The ridge, shorter than min_length, becomes a point: its two junctions merge where all four
+// faces meet, and the graph is still closed loops of seams ending at their branch points.
+TEST(Seams, SeamShorterThanMinLengthIsContractedToAPoint) {
+    TriMesh mesh;
+    const Segmentation seg = hip_roof(mesh, 0.002, 0.5);
+    const MeshTopology topo(mesh);
+    const SeamResult kept = extract_seams(mesh, topo, seg);
+    EXPECT_EQ(kept.contracted, 0);
+    EXPECT_EQ(kept.graph.seams.size(), 9u);  // the ridge, four hips, four eaves
+    EXPECT_EQ(kept.graph.branches.size(), 6u);
+
+    SeamOptions o;
+    o.min_length = 0.005;  // of L = 2: 0.01, above the ridge's 0.004
+    const SeamResult r = extract_seams(mesh, topo, seg, o);
+    EXPECT_EQ(r.contracted, 1);
+    ASSERT_EQ(r.graph.seams.size(), 8u);
+    ASSERT_EQ(r.graph.branches.size(), 5u);
+    EXPECT_EQ(check_seam_graph(r.graph, 4), "");
+    int four = 0;
+    for (const BranchPoint& b : r.graph.branches)
+        if (b.parts == std::vector<int>{0, 1, 2, 3}) {
+            ++four;
+            EXPECT_LT((b.position - Vec3(0, 0, 0.5)).norm(), 0.003);
+        }
+    EXPECT_EQ(four, 1);
+    for (const Seam& s : r.graph.seams) {
+        EXPECT_FALSE(s.part_a == 0 && s.part_b == 1) << "the ridge is still there";
+        if (s.closed) continue;
+        EXPECT_EQ(s.points.front(), r.graph.branches[s.start].position);
+        EXPECT_EQ(s.points.back(), r.graph.branches[s.end].position);
+    }
+    // Both trapezoids keep a loop of three seams: an eave and two hips.
+    for (int p : {0, 1}) {
+        ASSERT_EQ(r.graph.outlines[p].loops.size(), 1u);
+        EXPECT_EQ(r.graph.outlines[p].loops[0].size(), 3u);
+    }
+}
+
+}  // namespace
+}  // namespace papercraft

@@ -459,7 +459,11 @@ RunResult run_pipeline(const PipelineOptions& options) {
     report.metrics["refine_rounds"] = refined.rounds;
     report.metrics["refine_lambda"] = refined.lambda;
 
-    SeamOptions seam_options{.spacing = spacing, .progress = options.progress, .mirror = {}};
+    // Seams under 1 mm on paper are contracted to a point: no tab fits there.
+    SeamOptions seam_options{.spacing = spacing,
+                             .progress = options.progress,
+                             .min_length = std::clamp(1.0 / options.size_mm, 0.0, 0.1),
+                             .mirror = {}};
     if (pre.mirrored)
         seam_options.mirror = SeamOptions::Mirror{.plane = pre.mirrored->plane,
                                                   .vertex = pre.mirrored->mirror_vertex,
@@ -482,6 +486,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
     report.metrics["seam_points_off_intersection"] = seams.pulled_back;
     report.metrics["seams_replaced"] = seams.replaced;
     report.metrics["branch_lenses_removed"] = seams.lenses;
+    report.metrics["seams_contracted"] = seams.contracted;
 
     // With a mirror, the parts of the half (and those across the plane) are developed, and
     // the others get their twins' outlines reflected.

@@ -27,6 +27,7 @@
 #include <Eigen/Sparse>
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -55,6 +56,7 @@ constexpr double kBendingLength = 0.01;
 void SeamOptions::validate() const {
     auto fail = [](const std::string& m) { throw InvalidOptionError(m); };
     if (!(spacing > 0.0 && spacing <= 0.1)) fail("seam spacing must be in (0, 0.1]");
+    if (!(min_length >= 0.0 && min_length <= 0.1)) fail("seam min_length must be in [0, 0.1]");
 }
 
 std::vector<Vec3> SeamGraph::loop_points(int part, int loop) const {
@@ -508,6 +510,86 @@ int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
 
 }  // namespace
 
+// Seams between two parts shorter than `min_length` (no tab fits on them, and nobody glues
+// them) become a point: their two branch points merge at the seam's middle point, and the seam
+// leaves both parts' loops, which then meet at that point only. Only between two junctions of
+// three or more parts that share no part but the seam's two (a third part's loop would pass
+// the merged point twice), and where both loops keep at least two other seams. Seam and branch
+// ids are renumbered. Returns the seams contracted.
+int contract_short_seams(SeamGraph& graph, const Segmentation& seg, double min_length) {
+    const int ns = static_cast<int>(graph.seams.size());
+    const int nb = static_cast<int>(graph.branches.size());
+    std::vector<int> merged_into(nb);
+    for (int b = 0; b < nb; ++b) merged_into[b] = b;
+    auto root = [&](int b) {
+        while (merged_into[b] != b) b = merged_into[b];
+        return b;
+    };
+    auto uses_in_loop = [&](int part, int seam) {
+        for (const std::vector<SeamUse>& loop : graph.outlines[part].loops)
+            for (const SeamUse& u : loop)
+                if (u.seam == seam) return static_cast<int>(loop.size());
+        return 0;
+    };
+    std::vector<bool> gone(ns, false);
+    int contracted = 0;
+    for (int si = 0; si < ns; ++si) {
+        const Seam& sm = graph.seams[si];
+        if (sm.closed || sm.part_b < 0 || sm.points.size() < 2 ||
+            polyline_length(sm.points) >= min_length)
+            continue;
+        const int a = root(sm.start), b = root(sm.end);
+        if (a == b) continue;
+        BranchPoint& A = graph.branches[a];
+        const BranchPoint& B = graph.branches[b];
+        if (A.parts.size() < 3 || B.parts.size() < 3) continue;
+        std::vector<int> common, all;
+        std::set_intersection(A.parts.begin(), A.parts.end(), B.parts.begin(), B.parts.end(),
+                              std::back_inserter(common));
+        if (common.size() != 2) continue;
+        if (uses_in_loop(sm.part_a, si) < 3 || uses_in_loop(sm.part_b, si) < 3) continue;
+        std::set_union(A.parts.begin(), A.parts.end(), B.parts.begin(), B.parts.end(),
+                       std::back_inserter(all));
+        A.position = sm.points[sm.points.size() / 2];
+        A.parts = all;
+        A.residual = largest_distance(seg, A.parts, A.position);
+        merged_into[b] = a;
+        gone[si] = true;
+        // The loops lose the seam now, so that a later one sees their true sizes.
+        for (int part : {sm.part_a, sm.part_b})
+            for (std::vector<SeamUse>& loop : graph.outlines[part].loops)
+                loop.erase(std::remove_if(loop.begin(), loop.end(),
+                                          [&](const SeamUse& u) { return u.seam == si; }),
+                           loop.end());
+        ++contracted;
+    }
+    if (contracted == 0) return 0;
+    std::vector<int> branch_id(nb, -1);
+    std::vector<BranchPoint> branches;
+    for (int b = 0; b < nb; ++b)
+        if (root(b) == b) branch_id[b] = static_cast<int>(branches.size()), branches.push_back(graph.branches[b]);
+    std::vector<int> seam_id(ns, -1);
+    std::vector<Seam> seams;
+    for (int si = 0; si < ns; ++si) {
+        if (gone[si]) continue;
+        Seam sm = std::move(graph.seams[si]);
+        if (!sm.closed) {
+            sm.start = branch_id[root(sm.start)];
+            sm.end = branch_id[root(sm.end)];
+            sm.points.front() = branches[sm.start].position;
+            sm.points.back() = branches[sm.end].position;
+        }
+        seam_id[si] = static_cast<int>(seams.size());
+        seams.push_back(std::move(sm));
+    }
+    for (PartOutline& o : graph.outlines)
+        for (std::vector<SeamUse>& loop : o.loops)
+            for (SeamUse& u : loop) u.seam = seam_id[u.seam];
+    graph.branches = std::move(branches);
+    graph.seams = std::move(seams);
+    return contracted;
+}
+
 // A seam's mesh boundary: the vertices of its run of edges, in part_a's direction (a ring's
 // last vertex repeats its first).
 struct Chain {
@@ -801,6 +883,8 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
 
     // 5. Lenses at branch points (remove_branch_lenses).
     result.lenses = remove_branch_lenses(graph, seg, vertex_parts, h, L, tol);
+    if (options.min_length > 0.0)
+        result.contracted = contract_short_seams(graph, seg, options.min_length * L);
 
     // 6. What each seam's points are: length, distance from its surfaces.
     for (Seam& s : graph.seams) {

@@ -20,6 +20,10 @@ struct SeamOptions {
     /// the print scale so that points are well under a millimetre apart on paper.
     double spacing = 1.0 / 400.0;
     ProgressCallback progress;
+    /// Seams between two parts shorter than this, fraction of L, are contracted to a point
+    /// where two junctions can merge (SeamResult::contracted); 0 keeps them all. [0, 0.1]. The
+    /// pipeline sets 1 mm on paper: no tab fits there, and nobody glues such an edge.
+    double min_length = 0.0;
     /// A mirror symmetry of the mesh and its segmentation (preprocessing): of two seams whose
     /// mesh boundaries are exact mirror images, only the lower-numbered one's curve is solved,
     /// and the other gets its reflection. Seams without such a twin are solved as usual.
@@ -93,6 +97,8 @@ struct SeamResult {
     /// Branch points moved to where two of their seams cross just beside them (the seams'
     /// surfaces meet at a second triple point there); the junction's third seam is extended.
     int lenses = 0;
+    /// Seams shorter than SeamOptions::min_length contracted to a point.
+    int contracted = 0;
     double seconds = 0.0;
 };
 
