@@ -961,7 +961,7 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
         // No flat triangulation: the part's own faces, projected onto its surface, stand in
         // for it in the 3D model so the distance measure still sees the part.
         if (!counted_overlap) {
-            fp.overlap_reason = "its outline could not be triangulated (touching edges)";
+            fp.overlap_reason = "its outline could not be triangulated";
         }
         fp.overlaps = true;
         std::map<int, int> local;
