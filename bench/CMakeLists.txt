@@ -30,13 +30,16 @@ if(TARGET papercraft_test_support)
   papercraft_add_benchmark(bench_segment SOURCES segment_bench.cpp
                            DEPS papercraft::segment papercraft::seams papercraft::io
                                 papercraft::preprocess papercraft_test_support TBB::tbb)
+  # The distance measure and its closest-point tree, on generated capped cylinders.
+  papercraft_add_benchmark(bench_distance SOURCES distance_bench.cpp
+                           DEPS papercraft::report papercraft_test_support TBB::tbb)
   # The layout stage on a real kit (the mesh run up to the layout input) and on a generated one.
   papercraft_add_benchmark(bench_layout SOURCES layout_bench.cpp
                            DEPS papercraft::layout_unfold papercraft::assembly papercraft::segment
                                 papercraft::io papercraft::preprocess papercraft_test_support
                                 TBB::tbb)
 else()
-  message(STATUS "bench_surface, bench_segment, bench_layout skipped: they need PAPERCRAFT_BUILD_TESTS (shape generators)")
+  message(STATUS "bench_surface, bench_segment, bench_layout, bench_distance skipped: they need PAPERCRAFT_BUILD_TESTS (shape generators)")
 endif()
 # Their results go in the hand-written section of docs/benchmarks.md (between the
 # <!-- manual --> and <!-- /manual --> markers), which run_benchmarks.py keeps as it is.
