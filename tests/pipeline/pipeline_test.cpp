@@ -249,13 +249,16 @@ TEST(Pipeline, PartsAreNumberedAcrossComponents) {
 
 TEST(Pipeline, SaysSoWhenThePaperModelMissesTheInput) {
     // The message warns exactly when the input is farther than 2·max_error from the paper
-    // model (metrics.distance_input_to_model.max): not on a fine box; on xcylinder.obj (80
-    // faces), whose cylinder part passes through the input's vertices at a tilt and whose
-    // kit leaves half of the input uncovered; and it says at which parts' faces.
+    // model (metrics.distance_input_to_model.max): not on a fine box; not on xcylinder.obj (80
+    // faces) either, since session 9: a cylinder through its vertices at a tilt, which missed
+    // its faces and left half of it uncovered, is no longer accepted (its kit is its side and
+    // two caps); on teapot.obj, where the seams of one of its cones enclose 14 % of its
+    // faces' area; and it says at which parts' faces.
     PAPERCRAFT_REQUIRE_SHARED_MESHES();
     const fs::path dir = test::temp_dir("pipeline-coverage");
     const fs::path box = write_obj(dir / "box.obj", test::closed_box({1.0, 0.8, 0.6}, 4).mesh);
-    for (const fs::path& input : {box, test::shared_mesh("xcylinder.obj")}) {
+    const fs::path missed = test::shared_mesh("teapot.obj");
+    for (const fs::path& input : {box, test::shared_mesh("xcylinder.obj"), missed}) {
         SCOPED_TRACE(input.string());
         const RunResult r = run_pipeline(options_for(input, dir / input.stem(), 1));
         ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
@@ -263,7 +266,7 @@ TEST(Pipeline, SaysSoWhenThePaperModelMissesTheInput) {
         const bool warned = r.report.message.find("from the input") != std::string::npos;
         EXPECT_EQ(warned, miss > 2 * 0.05)
             << "distance " << miss << ", message: " << r.report.message;
-        EXPECT_EQ(warned, input != box);
+        EXPECT_EQ(warned, input == missed);
         // Where: the parts whose faces are that far are named, the farthest first, and the
         // largest distance over the parts is the input-to-model maximum. The box's exact
         // planes print exactly their faces.

@@ -573,6 +573,18 @@ TEST(HasDevelopment, BandsAndConeCapsDevelopClosedTubesDoNot) {
     EXPECT_FALSE(has_development(frustum.parts[2], frustum.mesh, faces_of(frustum, {2, 3})));
 }
 
+// A cylinder through every vertex of a coarse prism misses its faces: a triangular prism's
+// face centroids lie a third of the radius inside it. A fine prism's chords sag far less.
+TEST(HasDevelopment, SurfacesThroughTheVerticesThatMissTheFacesDoNot) {
+    const Conic c = Conic::cylinder(Vec3::UnitZ(), Vec3::Zero(), 1.0);
+    const test::Shape three =
+        test::cylinder_patch({.radius = 1.0, .length = 2.0, .n_around = 3, .n_along = 1});
+    EXPECT_FALSE(has_development(c, three.mesh, three.all_faces()));
+    const test::Shape many =
+        test::cylinder_patch({.radius = 1.0, .length = 2.0, .n_around = 32, .n_along = 1});
+    EXPECT_TRUE(has_development(c, many.mesh, many.all_faces()));
+}
+
 TEST(HasDevelopment, PatchesFoldedOverTheirSurfaceDoNot) {
     // A thin plate (a box 1 × 1 × 0.02): its top with a few side faces develops on the plane
     // z = const; top and bottom together are within 0.01 of that plane but fold over it.

@@ -353,6 +353,12 @@ constexpr double kMaxFocalFraction = 0.5;
 // other way from the rest (a noisy scan's creases stay far below it; a thin plate's two sides
 // are at one half).
 constexpr double kMaxFoldedFraction = 0.05;
+// A curved surface may pass through every vertex of a coarse mesh and still miss its faces: a
+// tilted cylinder through the corners of a polygonal cylinder's two rims (xcylinder.obj, 20
+// sides: every vertex within 0.064 of it, face centroids up to 0.57 away). Refused when a face
+// centroid lies farther from the surface than twice the largest vertex distance plus this
+// fraction of the patch's bounding-box diagonal (a fine mesh's chords sag far less).
+constexpr double kMaxCentroidGap = 0.05;
 }  // namespace
 
 DevelopmentCheck::DevelopmentCheck(const TriMesh& mesh, std::span<const int> faces)
@@ -450,6 +456,10 @@ bool DevelopmentCheck::operator()(const Conic& conic) const {
         }
     const double reach = std::max(2.0 * max_error, 0.02 * diagonal_);
     if (farthest_halfway > reach) return false;
+    for (int f : faces_)
+        if (std::abs(conic.signed_distance(face_centroid(mesh, f))) >
+            2.0 * max_error + kMaxCentroidGap * diagonal_)
+            return false;
     if (!std::all_of(covered.begin(), covered.end(), [](bool c) { return c; })) return true;
     double total = 0.0;
     for (const auto& [a, b] : boundary()) {

@@ -44,7 +44,10 @@ double surface_cost(const Conic& conic, const TriMesh& mesh, std::span<const int
 /// max(2 × its largest vertex error, 2 % of its bounding-box diagonal). Such a surface fits a
 /// thin closed shape, e.g. an ear, with the axis inside it. Also false when a vertex (not near
 /// the apex) lies halfway or more from the surface towards the axis along the normal: the part
-/// would be the surface's projection of a shape much narrower than its radius, magnified.
+/// would be the surface's projection of a shape much narrower than its radius, magnified. And
+/// false when a face's centroid lies farther from the surface than twice the largest vertex
+/// distance plus 5 % of the patch's bounding-box diagonal: a surface through the vertices of
+/// a coarse mesh that misses its faces (a tilted cylinder through a 20-sided cylinder's rims).
 /// Planes: false when the patch folds over the plane, more than 5 % of its area projected onto
 /// it facing the other way from the rest (both sides of a thin plate), since the projection of
 /// its boundary would not cover it; otherwise true.
