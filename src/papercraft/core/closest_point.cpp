@@ -97,8 +97,8 @@ double TriangleTree::box_distance2(const Node& n, const Vec3& p) {
 
 void TriangleTree::build(int id, const TriMesh& mesh, std::vector<int>& order,
                          const std::vector<Vec3>& centroid, int begin, int end) {
-    Node& node = nodes_[id];
     if (end - begin <= kLeaf) {
+        Node& node = nodes_[id];
         node.lo = node.hi = mesh.V[mesh.F[face_[order[begin]]][0]];
         for (int i = begin; i < end; ++i)
             for (int v : mesh.F[face_[order[i]]]) {

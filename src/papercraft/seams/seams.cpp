@@ -508,8 +508,6 @@ int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
     return moved_count;
 }
 
-}  // namespace
-
 // Seams between two parts shorter than `min_length` (no tab fits on them, and nobody glues
 // them) become a point: their two branch points merge at the seam's middle point, and the seam
 // leaves both parts' loops, which then meet at that point only. Only between two junctions of
@@ -631,6 +629,8 @@ std::vector<Twin> mirror_twins(const std::vector<Chain>& chains, const std::vect
         if (twin[s].seam >= 0 && twin[twin[s].seam].seam != static_cast<int>(s)) twin[s] = {};
     return twin;
 }
+
+}  // namespace
 
 SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Segmentation& seg,
                          const SeamOptions& options) {

@@ -441,7 +441,9 @@ bool DevelopmentCheck::operator()(const Conic& conic) const {
     // depends on the largest error, so the farthest such vertex from the apex is kept.
     double max_error = 0.0, nearest_apex = std::numeric_limits<double>::infinity();
     double farthest_halfway = -1.0;  // from the apex (infinite without one); −1: none
-    for (int f : faces_)
+    double centroid_gap = 0.0;       // the largest distance of a face centroid (kMaxCentroidGap)
+    for (int f : faces_) {
+        centroid_gap = std::max(centroid_gap, std::abs(conic.signed_distance(face_centroid(mesh, f))));
         for (int v : mesh.F[f]) {
             const Vec3& x = mesh.V[v];
             const double s = conic.signed_distance(x);
@@ -454,12 +456,10 @@ bool DevelopmentCheck::operator()(const Conic& conic) const {
             if (-s > kMaxFocalFraction * (r - s * sin_theta) / sin_theta)
                 farthest_halfway = std::max(farthest_halfway, to_apex);
         }
+    }
     const double reach = std::max(2.0 * max_error, 0.02 * diagonal_);
     if (farthest_halfway > reach) return false;
-    for (int f : faces_)
-        if (std::abs(conic.signed_distance(face_centroid(mesh, f))) >
-            2.0 * max_error + kMaxCentroidGap * diagonal_)
-            return false;
+    if (centroid_gap > 2.0 * max_error + kMaxCentroidGap * diagonal_) return false;
     if (!std::all_of(covered.begin(), covered.end(), [](bool c) { return c; })) return true;
     double total = 0.0;
     for (const auto& [a, b] : boundary()) {

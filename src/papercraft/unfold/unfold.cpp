@@ -931,8 +931,6 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
         grading = ApexGrading{.apex = *dev.apex_2d(),
                               .per_radius = k * std::tan(part.conic.half_angle()),
                               .min_radius = options.min_edge * L};
-    // An outline known to cross itself is not handed to the triangulation (CGAL's mesher is
-    // not safe on crossing or touching constraints).
     // Edges near a cone's apex cannot keep their length (the curvature grows without bound
     // there): the rings stop at min_radius and such edges are counted apart.
     auto at_apex = [&](const Vec2& a, const Vec2& b) {
