@@ -1,6 +1,7 @@
 // Benchmarks of the segmentation (paper stages 1 and 2), its kernels and the boundary
 // refinement (stage 3) on a real mesh, single thread, CPU time. The mesh is $PAPERCRAFT_BENCH_MESH, else ../shared/meshes/bunny.obj
-// beside the source tree; λ is $PAPERCRAFT_BENCH_LAMBDA, else the default 5. Run in Release:
+// beside the source tree; λ is $PAPERCRAFT_BENCH_LAMBDA, else the default 5; the rounds per level
+// are $PAPERCRAFT_BENCH_ROUNDS, else the default 10. Run in Release:
 //   build/release/bin/bench_segment --benchmark_repetitions=3
 //   --benchmark_report_aggregates_only=true
 // Counters: parts, RMS vertex error (fraction of L), ranking fits and refits per run.
@@ -13,7 +14,9 @@
 #include "papercraft/core/topology.hpp"
 #include "papercraft/io/read_mesh.hpp"
 #include "papercraft/preprocess/repair.hpp"
+#include "papercraft/preprocess/symmetry.hpp"
 #include "papercraft/seams/refine.hpp"
+#include "papercraft/segment/constrained.hpp"
 #include "papercraft/segment/segmentation.hpp"
 #include "support/test_paths.hpp"
 
@@ -51,6 +54,7 @@ SegmentOptions options() {
     SegmentOptions o;
     o.threads = 1;
     if (const char* e = std::getenv("PAPERCRAFT_BENCH_LAMBDA")) o.lambda = std::atof(e);
+    if (const char* e = std::getenv("PAPERCRAFT_BENCH_ROUNDS")) o.max_rounds = std::atoi(e);
     return o;
 }
 
@@ -71,6 +75,30 @@ void BM_Segment(benchmark::State& state) {
     state.counters["assign_s"] = r.assign_seconds;
     state.counters["fit_s"] = r.fit_seconds;
     state.counters["merge_s"] = r.merge_seconds;
+}
+
+// Stages 1 and 2 as `--symmetry auto` runs them on one half: the plane found, the positive half
+// segmented and mirrored. Side by side with BM_Segment it says what symmetry saves.
+void BM_SegmentMirrored(benchmark::State& state) {
+    const Input& in = input();
+    if (!in.ok) return state.SkipWithError("no mesh: set PAPERCRAFT_BENCH_MESH or ../shared");
+    static const SymmetryResult sym = find_symmetry(in.mesh);
+    if (!sym.found) return state.SkipWithError("the mesh has no symmetry plane");
+    static const MirroredMesh mm = mirror_half(in.mesh, sym.plane);
+    static const MeshTopology topology(mm.mesh);
+    MirrorSegmentation r;
+    for (auto _ : state) {
+        r = segment_mirrored(mm, topology, nullptr, 1, options());
+        benchmark::DoNotOptimize(r);
+    }
+    state.counters["half_faces"] = mm.half_faces;
+    state.counters["parts"] = static_cast<double>(r.result.segmentation.parts.size());
+    state.counters["half_parts"] = r.half_parts;
+    state.counters["crossing_split"] = r.crossing_split;
+    state.counters["rms_L"] = r.result.rms_error / in.L;
+    state.counters["refits"] = static_cast<double>(r.result.refits);
+    state.counters["fit_s"] = r.result.fit_seconds;
+    state.counters["merge_s"] = r.result.merge_seconds;
 }
 
 // One flood redistribution over the stage-1 segments.
@@ -129,6 +157,7 @@ void BM_Refine(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_Segment)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_SegmentMirrored)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Assign)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Refit)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MergeLevel)->Unit(benchmark::kMillisecond)->Iterations(1);
