@@ -54,6 +54,28 @@ TEST(TriangleTree, ClosestPointsAreTheBruteForceOnes) {
     }
 }
 
+TEST(TriangleTree, WithinSaysWhetherTheClosestPointIsThatNear) {
+    const TriMesh m = bumpy(24);
+    const TriangleTree tree(m);
+    int hint = 0, yes = 0;
+    for (int k = 0; k < 400; ++k) {
+        const double t = 0.6180339887 * k;
+        const Vec3 p((t - std::floor(t)) * 6 - 3, std::fmod(0.7548776662 * k, 1.0) * 6 - 3,
+                     std::fmod(0.5698402910 * k, 1.0) * 6 - 3);
+        const double d2 = tree.closest(p).distance2;
+        // At the distance itself (the same squared value), a little under and a little over.
+        EXPECT_TRUE(tree.within(p, d2, hint));
+        EXPECT_FALSE(tree.within(p, 0.99 * d2, hint));
+        EXPECT_TRUE(tree.within(p, 1.01 * d2, hint));
+        // A threshold of 1 (squared): half the points or so are that near.
+        const bool near = tree.within(p, 1.0, hint);
+        EXPECT_EQ(near, d2 <= 1.0);
+        yes += near;
+    }
+    EXPECT_GT(yes, 40);
+    EXPECT_LT(yes, 360);
+}
+
 TEST(TriangleTree, ClosestPointOnATriangleInEveryVoronoiRegion) {
     const Vec3 a(0, 0, 0), b(2, 0, 0), c(0, 2, 0);
     EXPECT_LT((closest_point_on_triangle({-1, -1, 1}, a, b, c) - a).norm(), 1e-15);

@@ -108,6 +108,32 @@ TEST(Metro, MatchesBruteForceOnSmallMeshes) {
     EXPECT_NEAR(d.rms, std::sqrt(brute_sq / n), 1e-12);
 }
 
+TEST(Metro, GroupMaximaMatchBruteForceVerticesIncluded) {
+    // Faces grouped by the side of z = 0.3 their first vertex is on; every sample (vertices
+    // too, with the group of the first face using them) measured by brute force.
+    const TriMesh a = sphere(1.0, 1);
+    TriMesh b = sphere(1.0, 2);
+    for (Vec3& v : b.V) v = Vec3(1.1 * v.x(), 0.9 * v.y(), v.z() + 0.05 * v.x() * v.x());
+    std::vector<int> group(a.F.size());
+    for (size_t f = 0; f < a.F.size(); ++f) group[f] = a.V[a.F[f][0]].z() > 0.3 ? 1 : 0;
+    const MetroOptions options{.samples = 2000};
+    const OneSidedDistance d = one_sided_distance(a, b, options, &group);
+    std::vector<int> face_of;
+    const std::vector<Vec3> samples = sample_surface(a, options.samples, &face_of);
+    std::vector<double> brute(2, 0.0);
+    for (size_t i = 0; i < samples.size(); ++i) {
+        double best = 1e300;
+        for (const Face& t : b.F)
+            best = std::min(best,
+                            point_triangle_distance(samples[i], b.V[t[0]], b.V[t[1]], b.V[t[2]]));
+        brute[group[face_of[i]]] = std::max(brute[group[face_of[i]]], best);
+    }
+    ASSERT_EQ(d.max_by_group.size(), 2u);
+    EXPECT_NEAR(d.max_by_group[0], brute[0], 1e-12);
+    EXPECT_NEAR(d.max_by_group[1], brute[1], 1e-12);
+    EXPECT_NEAR(d.max, std::max(brute[0], brute[1]), 1e-12);
+}
+
 TEST(Metro, RmsIsAnAreaAverageWhereverTheVerticesAre) {
     // The unit square at z = 0, its left tenth finely tessellated (most vertices there), against
     // a large square tilted to z = x: the distance is x / sqrt(2), whose area RMS over the unit

@@ -57,6 +57,11 @@ TriangleTree::TriangleTree(const TriMesh& mesh) {
     face_ = std::move(face);
 }
 
+inline double TriangleTree::box_distance2(const Node& n, const Vec3& p) {
+    const Vec3 d = (n.lo - p).cwiseMax(p - n.hi).cwiseMax(0.0);
+    return d.squaredNorm();
+}
+
 TriangleTree::Hit TriangleTree::closest(const Vec3& p, int& hint) const {
     auto at = [&](int i) { return closest_point_on_triangle(p, tri_[i][0], tri_[i][1], tri_[i][2]); };
     hint = std::clamp(hint, 0, static_cast<int>(tri_.size()) - 1);
@@ -90,10 +95,32 @@ TriangleTree::Hit TriangleTree::closest(const Vec3& p, int& hint) const {
     return {q, face_[hint], best};
 }
 
-double TriangleTree::box_distance2(const Node& n, const Vec3& p) {
-    const Vec3 d = (n.lo - p).cwiseMax(p - n.hi).cwiseMax(0.0);
-    return d.squaredNorm();
+bool TriangleTree::within(const Vec3& p, double distance2, int& hint) const {
+    auto d2 = [&](int i) {
+        return (p - closest_point_on_triangle(p, tri_[i][0], tri_[i][1], tri_[i][2])).squaredNorm();
+    };
+    hint = std::clamp(hint, 0, static_cast<int>(tri_.size()) - 1);
+    if (d2(hint) <= distance2) return true;
+    int stack[64];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+        const Node& n = nodes_[stack[--top]];
+        if (box_distance2(n, p) > distance2) continue;
+        if (n.count > 0) {
+            for (int i = n.first; i < n.first + n.count; ++i)
+                if (d2(i) <= distance2) {
+                    hint = i;
+                    return true;
+                }
+            continue;
+        }
+        stack[top++] = n.first + 1;
+        stack[top++] = n.first;
+    }
+    return false;
 }
+
 
 void TriangleTree::build(int id, const TriMesh& mesh, std::vector<int>& order,
                          const std::vector<Vec3>& centroid, int begin, int end) {

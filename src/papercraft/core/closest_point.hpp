@@ -38,6 +38,10 @@ class TriangleTree {
         int hint = 0;
         return closest(p, hint);
     }
+    /// True if some point of the surface lies within sqrt(distance2) of p (squared distances
+    /// compared, as closest() computes them). Stops at the first triangle found, the hint's
+    /// first (updated to it), so it is much cheaper than closest() when the answer is yes.
+    bool within(const Vec3& p, double distance2, int& hint) const;
 
   private:
     static constexpr int kLeaf = 4;

@@ -53,13 +53,19 @@ double surface_area(const TriMesh& mesh) {
 
 std::vector<Vec3> sample_surface(const TriMesh& mesh, long long target,
                                  std::vector<int>* face_of) {
-    const double total = surface_area(mesh);
+    std::vector<double> area(mesh.F.size());
+    double total = 0.0;
+    for (int f = 0; f < mesh.num_faces(); ++f) total += area[f] = face_area(mesh, f);
     std::vector<int> first_face(mesh.V.size(), -1);
     for (int f = 0; f < mesh.num_faces(); ++f)
         for (int v : mesh.F[f])
             if (first_face[v] < 0) first_face[v] = f;
     std::vector<Vec3> points;
-    if (face_of) face_of->clear();
+    points.reserve(mesh.V.size() + static_cast<size_t>(std::max(0LL, target)) + 1);
+    if (face_of) {
+        face_of->clear();
+        face_of->reserve(points.capacity());
+    }
     for (size_t v = 0; v < mesh.V.size(); ++v)
         if (first_face[v] >= 0) {
             points.push_back(mesh.V[v]);
@@ -71,16 +77,17 @@ std::vector<Vec3> sample_surface(const TriMesh& mesh, long long target,
     double carry = 0.0;
     long long index = 0;
     for (int f = 0; f < mesh.num_faces(); ++f) {
-        const double want = face_area(mesh, f) / total * static_cast<double>(target) + carry;
+        const double want = area[f] / total * static_cast<double>(target) + carry;
         const long long n = static_cast<long long>(std::floor(want));
         carry = want - static_cast<double>(n);
         const Face& t = mesh.F[f];
-        const Vec3 &p0 = mesh.V[t[0]], &p1 = mesh.V[t[1]], &p2 = mesh.V[t[2]];
+        const Vec3 &p0 = mesh.V[t[0]], e1 = mesh.V[t[1]] - p0, e2 = mesh.V[t[2]] - p0;
         for (long long k = 0; k < n; ++k, ++index) {
-            double u = std::fmod(0.5 + a1 * static_cast<double>(index), 1.0);
-            double v = std::fmod(0.5 + a2 * static_cast<double>(index), 1.0);
+            // The fractional part (exact, as fmod's).
+            const double x = 0.5 + a1 * static_cast<double>(index), y = 0.5 + a2 * static_cast<double>(index);
+            double u = x - std::floor(x), v = y - std::floor(y);
             if (u + v > 1.0) u = 1.0 - u, v = 1.0 - v;
-            points.push_back(p0 + u * (p1 - p0) + v * (p2 - p0));
+            points.push_back(p0 + u * e1 + v * e2);
             if (face_of) face_of->push_back(f);
         }
     }

@@ -34,11 +34,18 @@ OneSidedDistance one_sided_distance(const TriMesh& from, const TriMesh& to,
         throw InvalidInputError("distance measure: one group per face expected");
     if (!(surface_area(to) > 0.0) || !(surface_area(from) > 0.0))
         throw InvalidInputError("distance measure: a surface has no face of positive area");
+    int groups = 1;
+    if (face_group)
+        for (int g : *face_group) {
+            if (g < 0) throw InvalidInputError("distance measure: negative face group");
+            groups = std::max(groups, g + 1);
+        }
     const TriangleTree tree(to);
 
     std::vector<int> face_of;
     const std::vector<Vec3> samples =
         sample_surface(from, options.samples, face_group ? &face_of : nullptr);
+    auto group = [&](size_t i) { return face_group ? (*face_group)[face_of[i]] : 0; };
     // sample_surface puts the vertices a face uses first, in order.
     std::vector<bool> used(from.V.size(), false);
     for (const Face& t : from.F)
@@ -46,17 +53,32 @@ OneSidedDistance one_sided_distance(const TriMesh& from, const TriMesh& to,
     const size_t vertices = static_cast<size_t>(std::count(used.begin(), used.end(), true));
     PAPERCRAFT_ASSERT(samples.size() > vertices, "sample_surface gave no area sample");
     // Fixed blocks of consecutive samples (near each other: sample_surface goes face by face),
-    // each query starting from the previous one's closest triangle.
-    std::vector<double> d2(samples.size());
+    // each query starting from the previous one's closest triangle. d2 < 0: not measured.
+    std::vector<double> d2(samples.size(), -1.0);
     constexpr size_t kBlock = 256;
-    tbb::parallel_for(size_t{0}, (samples.size() + kBlock - 1) / kBlock, [&](size_t b) {
-        int hint = 0;
-        for (size_t i = b * kBlock; i < std::min(samples.size(), (b + 1) * kBlock); ++i)
+    auto in_blocks = [&](size_t begin, size_t end, const auto& measure) {
+        tbb::parallel_for(size_t{0}, (end - begin + kBlock - 1) / kBlock, [&](size_t b) {
+            int hint = 0;
+            for (size_t i = begin + b * kBlock; i < std::min(end, begin + (b + 1) * kBlock); ++i)
+                measure(i, hint);
+        });
+    };
+    // The area samples, every one.
+    in_blocks(vertices, samples.size(),
+              [&](size_t i, int& hint) { d2[i] = tree.closest(samples[i], hint).distance2; });
+    // The vertices count in the maximum only (their group's, with groups): one within its
+    // group's largest area-sample distance cannot raise it and is not measured.
+    std::vector<double> area_max2(static_cast<size_t>(groups), 0.0);
+    for (size_t i = vertices; i < samples.size(); ++i)
+        area_max2[group(i)] = std::max(area_max2[group(i)], d2[i]);
+    in_blocks(0, vertices, [&](size_t i, int& hint) {
+        if (!tree.within(samples[i], area_max2[group(i)], hint))
             d2[i] = tree.closest(samples[i], hint).distance2;
     });
     OneSidedDistance out;
     double sum = 0.0, sum2 = 0.0;
     for (size_t i = 0; i < d2.size(); ++i) {
+        if (d2[i] < 0.0) continue;
         const double d = std::sqrt(d2[i]);
         out.max = std::max(out.max, d);
         if (i < vertices) continue;
@@ -64,16 +86,12 @@ OneSidedDistance one_sided_distance(const TriMesh& from, const TriMesh& to,
         sum2 += d2[i];
     }
     if (face_group) {
-        int groups = 0;
-        for (int g : *face_group) {
-            if (g < 0) throw InvalidInputError("distance measure: negative face group");
-            groups = std::max(groups, g + 1);
-        }
         out.max_by_group.assign(static_cast<size_t>(groups), 0.0);
-        for (size_t i = 0; i < d2.size(); ++i) {
-            double& m = out.max_by_group[static_cast<size_t>((*face_group)[face_of[i]])];
-            m = std::max(m, std::sqrt(d2[i]));
-        }
+        for (size_t i = 0; i < d2.size(); ++i)
+            if (d2[i] >= 0.0) {
+                double& m = out.max_by_group[static_cast<size_t>(group(i))];
+                m = std::max(m, std::sqrt(d2[i]));
+            }
     }
     out.vertices = static_cast<long long>(vertices);
     out.samples = static_cast<long long>(samples.size() - vertices);
