@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -151,6 +152,34 @@ double layout_difference(const nlohmann::json& a, const nlohmann::json& b) {
     return a == b ? 0 : -1;
 }
 
+// Largest distance from a vertex of one set of closed polylines (layout.json loops, in mm) to
+// the other's matching loop, both ways; -1 if the loop counts differ. Two drawings of one curve
+// may keep different points of it (Douglas–Peucker picks the farthest of nearly equal ones).
+double loops_distance(const nlohmann::json& a, const nlohmann::json& b) {
+    if (!a.is_array() || !b.is_array() || a.size() != b.size()) return -1;
+    auto point = [](const nlohmann::json& p) { return Vec2(p[0].get<double>(), p[1].get<double>()); };
+    auto one_way = [&](const nlohmann::json& from, const nlohmann::json& to) {
+        double worst = 0;
+        for (const auto& p : from) {
+            double best = std::numeric_limits<double>::infinity();
+            for (size_t k = 0; k < to.size(); ++k) {
+                const Vec2 q0 = point(to[k]), q1 = point(to[(k + 1) % to.size()]), x = point(p);
+                const Vec2 d = q1 - q0;
+                const double t = d.squaredNorm() > 0 ? std::clamp((x - q0).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+                best = std::min(best, (x - (q0 + t * d)).norm());
+            }
+            worst = std::max(worst, best);
+        }
+        return worst;
+    };
+    double worst = 0;
+    for (size_t l = 0; l < a.size(); ++l) {
+        if (a[l].empty() || b[l].empty()) return -1;
+        worst = std::max({worst, one_way(a[l], b[l]), one_way(b[l], a[l])});
+    }
+    return worst;
+}
+
 TEST(Pipeline, AbsoluteSizeDoesNotChangeTheKit) {
     // Everything is relative to L: the shape at 1e-6 and 1e6 times its size gives the same
     // parts and the same printed layout (in mm), up to rounding.
@@ -200,9 +229,11 @@ TEST(Pipeline, AbsoluteSizeDoesNotChangeTheKit) {
             for (size_t i = 0; i < pa.size(); ++i) {
                 EXPECT_EQ(pa[i]["id"], pb[i]["id"]);
                 EXPECT_EQ(pa[i]["rotation_deg"], pb[i]["rotation_deg"]);
-                const double d = layout_difference(pa[i]["outline"], pb[i]["outline"]);
+                // The same curve, within the drawing tolerance (0.001 mm) and the rounding of
+                // the file (0.001 mm).
+                const double d = loops_distance(pa[i]["outline"], pb[i]["outline"]);
                 EXPECT_GE(d, 0.0) << "part " << pa[i]["id"] << ": outline of another shape";
-                EXPECT_LE(d, 1.5e-3) << "part " << pa[i]["id"] << " (mm, written to 0.001)";
+                EXPECT_LE(d, 2.5e-3) << "part " << pa[i]["id"] << " (mm)";
             }
         }
         const double d = layout_difference(la["seams"], lb["seams"]);

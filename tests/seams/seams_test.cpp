@@ -110,8 +110,9 @@ namespace {
 
 // A roof: the plane z = 0 for y ≤ 1 and, beyond y = 1, a plane rising at `degrees` from it
 // (the dihedral angle is 180° − degrees), as a 20 × 20 grid over [0, 2]², split into its two
-// halves. The parts' surfaces are the exact planes, the second lifted by `lift` along z.
-Segmentation roof(TriMesh& mesh, double degrees, double lift) {
+// halves. The parts' surfaces are the exact planes, the first lifted by `lift` along z and
+// tilted by `slope_x` about the line x = 1 (z = lift + slope_x·(x − 1)).
+Segmentation roof(TriMesh& mesh, double degrees, double lift, double slope_x = 0.0) {
     const int nx = 20, ny = 20;
     const double t = std::tan(degrees * M_PI / 180.0);
     for (int j = 0; j <= ny; ++j)
@@ -130,7 +131,7 @@ Segmentation roof(TriMesh& mesh, double degrees, double lift) {
             seg.face_part.push_back(part);
         }
     seg.parts.resize(2);
-    seg.parts[0].conic = Conic::plane(Vec3(0, 0, 1), Vec3(0, 0, lift));
+    seg.parts[0].conic = Conic::plane(Vec3(-slope_x, 0, 1).normalized(), Vec3(1, 0, lift));
     seg.parts[1].conic = Conic::plane(Vec3(0, -t, 1).normalized(), Vec3(0, 1, 0));
     for (int f = 0; f < mesh.num_faces(); ++f) seg.parts[seg.face_part[f]].faces.push_back(f);
     for (int p = 0; p < 2; ++p) {
@@ -188,6 +189,37 @@ TEST(Seams, NearlyFlatBoundaryStaysNearTheMeshBoundary) {
         }
     }
     EXPECT_EQ(between, 1);
+}
+
+// The flat roof with its first plane tilted along the seam: the planes' intersection crosses
+// the mesh boundary at x = 1 and runs off it at 1/17 of the way along, out of reach near the
+// ends. The seam lies on both planes in the middle and runs smoothly between them towards the
+// ends, with no step where it leaves the intersection (points were snapped onto it up to two
+// spacings away, next to points that were not).
+TEST(Seams, SeamLeavingTheIntersectionMakesNoStep) {
+    TriMesh mesh;
+    const double L = 2.0;
+    const Segmentation seg = roof(mesh, 2.0, 0.0, 0.002);
+    const SeamOptions options;
+    const SeamResult r = extract_seams(mesh, MeshTopology(mesh), seg, options);
+    const double h = options.spacing * L;
+    int between = 0, on_both = 0, off = 0;
+    for (const Seam& s : r.graph.seams) {
+        if (s.part_b < 0) continue;
+        ++between;
+        for (size_t k = 0; k < s.points.size(); ++k) {
+            const Vec3& p = s.points[k];
+            const bool on = std::abs(seg.parts[0].conic.signed_distance(p)) < 1e-9 * L &&
+                            std::abs(seg.parts[1].conic.signed_distance(p)) < 1e-9 * L;
+            (on ? on_both : off)++;
+            if (k == 0 || k + 1 == s.points.size()) continue;
+            const double bend = (s.points[k - 1] - 2.0 * p + s.points[k + 1]).norm();
+            EXPECT_LT(bend, 0.25 * h) << "point " << k << " of " << s.points.size();
+        }
+    }
+    EXPECT_EQ(between, 1);
+    EXPECT_GT(on_both, 10);  // the middle is on the intersection
+    EXPECT_GT(off, 10);      // the ends are not
 }
 
 TEST(Seams, APartPinchedAtABranchPointHasTwoLoops) {

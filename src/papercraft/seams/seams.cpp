@@ -314,9 +314,19 @@ std::vector<Vec3> solve_seam_curve(const Conic& a, const Conic& b, const std::ve
     // Finish exactly: Newton on s_a = s_b = 0 in each point's plane, a small step (the bending
     // leaves the curve about h²/R off the intersection; a larger one would go to another branch
     // of the intersection, or across a gap between surfaces that miss each other).
-    const double snap = 2.0 * (spine[1] - spine[0]).norm();
+    const double h = (spine[1] - spine[0]).norm();
+    const double snap = 2.0 * h;
     std::vector<Vec3> out(n);
     for (int k = 0; k < n; ++k) out[k] = position(uv, k);
+    std::vector<Vec3> snapped = out;
+    std::vector<double> moved(n, 0.0);  // how far each point is snapped; −1: it is not
+    constexpr double kSnapSlope = 0.1;
+    // The fixed branch points count as snapped where they lie on both surfaces (within what
+    // the step rule below allows next to a point that is not).
+    for (int k : {0, n - 1})
+        if (!ring && std::max(std::abs(a.signed_distance(spine[k])),
+                              std::abs(b.signed_distance(spine[k]))) > kSnapSlope * h)
+            moved[k] = -1.0;
     for (int k = first; k < first + count; ++k) {
         Eigen::Vector2d q = uv[k];
         bool ok = true;
@@ -333,11 +343,34 @@ std::vector<Vec3> solve_seam_curve(const Conic& a, const Conic& b, const std::ve
             if (step.norm() < tolerance) break;
         }
         const Vec3 x = spine[k] + frame[k] * q;
-        if (ok && (x - anchor[k]).norm() <= reach &&
-            std::abs(a.signed_distance(x)) <= 1e3 * tolerance &&
-            std::abs(b.signed_distance(x)) <= 1e3 * tolerance && (q - uv[k]).norm() <= snap)
-            out[k] = x;
+        const bool lands = ok && (x - anchor[k]).norm() <= reach &&
+                           std::abs(a.signed_distance(x)) <= 1e3 * tolerance &&
+                           std::abs(b.signed_distance(x)) <= 1e3 * tolerance &&
+                           (q - uv[k]).norm() <= snap;
+        snapped[k] = x;
+        moved[k] = lands ? (q - uv[k]).norm() : -1.0;
     }
+    // Where the surfaces meet along part of the seam only (they miss each other elsewhere),
+    // the snapped points next to the others would make a step in the curve, up to `snap`
+    // high: a point is snapped only by at most kSnapSlope·h per point it lies from the nearest
+    // point that is not. Dropping one can only bring others nearer, so it runs to a fixed point.
+    for (bool changed = true; changed;) {
+        changed = false;
+        std::vector<int> gap(n, n);  // points to the nearest point not snapped
+        for (int pass = 0; pass < 2; ++pass)
+            for (int step = 0; step < (ring ? 2 * m : n); ++step) {
+                const int k = pass == 0 ? step % m : (m - 1 - step % m + m) % m;
+                if (!ring && k >= n) continue;
+                const int prev = pass == 0 ? k - 1 : k + 1;
+                if (moved[k] < 0.0) gap[k] = 0;
+                else if (ring) gap[k] = std::min(gap[k], gap[(prev + m) % m] + 1);
+                else if (prev >= 0 && prev < n) gap[k] = std::min(gap[k], gap[prev] + 1);
+            }
+        for (int k = first; k < first + count; ++k)
+            if (moved[k] >= 0.0 && moved[k] > kSnapSlope * h * gap[k]) moved[k] = -1.0, changed = true;
+    }
+    for (int k = first; k < first + count; ++k)
+        if (moved[k] >= 0.0) out[k] = snapped[k];
     if (ring) out[n - 1] = out[0];
     return out;
 }

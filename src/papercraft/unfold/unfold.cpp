@@ -745,7 +745,10 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
             }
             if (cost > best) continue;
             const double length = cut_length(cand);
-            if (cost < best || length < shortest) best = cost, shortest = length, phi0 = cand;
+            // Shorter by a margin: near ties (the generators of a cone are all about as long)
+            // go to the first candidate whatever the rounding, at any absolute size.
+            if (cost < best || length < shortest - 1e-9 * L)
+                best = cost, shortest = length, phi0 = cand;
         }
     }
     const Development dev(part.conic, {.angle_origin = phi0, .mirror = mirror});
