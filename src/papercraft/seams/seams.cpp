@@ -356,15 +356,16 @@ std::vector<Vec3> solve_seam_curve(const Conic& a, const Conic& b, const std::ve
     // point that is not. Dropping one can only bring others nearer, so it runs to a fixed point.
     for (bool changed = true; changed;) {
         changed = false;
-        std::vector<int> gap(n, n);  // points to the nearest point not snapped
-        for (int pass = 0; pass < 2; ++pass)
-            for (int step = 0; step < (ring ? 2 * m : n); ++step) {
-                const int k = pass == 0 ? step % m : (m - 1 - step % m + m) % m;
-                if (!ring && k >= n) continue;
-                const int prev = pass == 0 ? k - 1 : k + 1;
+        // Points to the nearest point not snapped, carried along the curve one way, then the
+        // other (twice round a ring). A ring has m distinct points, an open curve m = n.
+        std::vector<int> gap(m, n);
+        const int sweep = ring ? 2 * m : m;
+        for (int way : {1, -1})
+            for (int t = 0; t < sweep; ++t) {
+                const int k = way > 0 ? t % m : m - 1 - t % m, prev = k - way;
                 if (moved[k] < 0.0) gap[k] = 0;
-                else if (ring) gap[k] = std::min(gap[k], gap[(prev + m) % m] + 1);
-                else if (prev >= 0 && prev < n) gap[k] = std::min(gap[k], gap[prev] + 1);
+                else if (ring || (prev >= 0 && prev < m))
+                    gap[k] = std::min(gap[k], gap[(prev + m) % m] + 1);
             }
         for (int k = first; k < first + count; ++k)
             if (moved[k] >= 0.0 && moved[k] > kSnapSlope * h * gap[k]) moved[k] = -1.0, changed = true;
