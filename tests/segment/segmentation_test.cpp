@@ -2,6 +2,8 @@
 // etc.), the invariants, determinism and thread independence.
 #include "papercraft/segment/segmentation.hpp"
 
+#include "papercraft/segment/constrained.hpp"
+
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -92,6 +94,37 @@ TEST(Segmentation, OpenHalfCylinderIsOneCylinder) {
     const Part& p = r.segmentation.parts[0];
     EXPECT_EQ(p.kind, SurfaceKind::Cylinder);
     EXPECT_NEAR(p.conic.radius(), 1.0, 0.01);
+}
+
+TEST(Segmentation, SplitPartGivesTwoConnectedHalvesOnItsSurface) {
+    // The open half-cylinder is one part, 3 long (32 × 16 grid): split, it becomes two parts
+    // on the same cylinder, grown from two far corners, each about half of it, neighbours.
+    const Shape s = test::half_cylinder(1.0, 3.0, 32, 16);
+    const MeshTopology topo(s.mesh);
+    Segmentation seg = run(s).segmentation;
+    ASSERT_EQ(seg.parts.size(), 1u);
+    const Conic conic = seg.parts[0].conic;
+    ASSERT_TRUE(split_part(s.mesh, topo, seg, 0));
+    ASSERT_EQ(seg.parts.size(), 2u);
+    const std::string problem = check_segmentation(s.mesh, topo, seg, 0.01 * s.size());
+    EXPECT_TRUE(problem.empty()) << problem;
+    const double total = seg.parts[0].area + seg.parts[1].area;
+    EXPECT_NEAR(total, std::numbers::pi * 3.0, 0.02);
+    for (int p = 0; p < 2; ++p) {
+        const Part& part = seg.parts[p];
+        EXPECT_EQ(part.conic.axis, conic.axis);
+        EXPECT_EQ(part.kind, SurfaceKind::Cylinder);
+        EXPECT_NEAR(part.area / total, 0.5, 0.1) << p;
+        EXPECT_EQ(part.neighbors, std::vector<int>{1 - p});
+        EXPECT_LT(part.max_error, 0.01 * s.size());
+    }
+    // Parts stay ordered by smallest face; a part of one face is not split.
+    EXPECT_LT(seg.parts[0].faces.front(), seg.parts[1].faces.front());
+    Segmentation one;
+    one.face_part.assign(s.mesh.F.size(), 0);
+    one.parts.resize(1);
+    one.parts[0].faces = {0};
+    EXPECT_FALSE(split_part(s.mesh, topo, one, 0));
 }
 
 TEST(Segmentation, TargetPartCountStopsMerging) {

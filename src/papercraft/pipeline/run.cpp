@@ -440,13 +440,6 @@ RunResult run_pipeline(const PipelineOptions& options) {
         mesh, topology, seg.segmentation, {.lambda = options.lambda, .progress = options.progress});
     if (pre.mirrored) enforce_symmetry(*pre.mirrored, pre.mirror.part_mirror, refined.segmentation);
     report.timings_s.emplace_back("refine", refined.seconds);
-    report.parts = parts_json(refined.segmentation, L);
-    for (size_t i = 0; i < report.parts.size(); ++i) {
-        if (pre.components)
-            report.parts[i]["component"] =
-                face_component[refined.segmentation.parts[i].faces.front()];
-        if (pre.mirrored) report.parts[i]["mirror"] = pre.mirror.part_mirror[i];
-    }
     auto gap_json = [&](const BoundaryGap& g) {
         return nlohmann::json{{"mean", g.mean / L},
                               {"max", g.max / L},
@@ -468,17 +461,90 @@ RunResult run_pipeline(const PipelineOptions& options) {
         seam_options.mirror = SeamOptions::Mirror{.plane = pre.mirrored->plane,
                                                   .vertex = pre.mirrored->mirror_vertex,
                                                   .part = pre.mirror.part_mirror};
-    SeamResult seams = extract_seams(mesh, topology, refined.segmentation, seam_options);
+    // Seams and unfolding; then a part whose development still overlaps itself is split in two
+    // on its own surface (split_part) and both run again, up to kSplitRounds times (paper:
+    // split until no piece does), keeping the round with the fewest parts over themselves (the
+    // first on ties: a split moves its neighbours' junctions, and their outlines may then
+    // cross). Not with a mirror, whose parts come in pairs.
+    constexpr int kSplitRounds = 3;
+    SeamResult seams;
+    UnfoldResult unfolded;
     std::vector<int> seam_mirror;
+    double seams_s = 0.0, unfold_s = 0.0;
+    int parts_split = 0;
+    struct Round {
+        Segmentation segmentation;
+        SeamResult seams;
+        UnfoldResult unfolded;
+        int parts_split = 0;
+    };
+    std::optional<Round> best;
+    for (int round = 0;; ++round) {
+        seams = extract_seams(mesh, topology, refined.segmentation, seam_options);
+        seams_s += seams.seconds;
+        seam_mirror.clear();
+        if (pre.mirrored) seam_mirror = mirror_seams(seams.graph, pre.mirrored->plane, pre.mirror.part_mirror);
+        // With a mirror, the parts of the half (and those across the plane) are developed, and
+        // the others get their twins' outlines reflected.
+        const bool mirror_parts = pre.mirrored && !seam_mirror.empty();
+        std::vector<bool> primary, develop;
+        if (mirror_parts)
+            for (size_t i = 0; i < refined.segmentation.parts.size(); ++i) {
+                primary.push_back(pre.mirrored->in_half(refined.segmentation.parts[i].faces.front()));
+                develop.push_back(primary.back() || pre.mirror.part_mirror[i] == static_cast<int>(i));
+            }
+        unfolded = unfold(mesh, refined.segmentation, seams.graph,
+                          {.develop = develop, .progress = options.progress});
+        if (mirror_parts)
+            mirror_unfold(unfolded, seams.graph, pre.mirrored->plane, pre.mirror.part_mirror,
+                          seam_mirror, primary);
+        unfold_s += unfolded.seconds;
+        if (pre.mirrored) break;
+        if (unfolded.overlapping_parts == 0) {  // none better: this round, without a copy
+            best.reset();
+            break;
+        }
+        if (!best || unfolded.overlapping_parts < best->unfolded.overlapping_parts)
+            best = Round{refined.segmentation, seams, unfolded, parts_split};
+        if (round == kSplitRounds) break;
+        std::vector<int> over;  // by smallest face, which splitting keeps
+        for (size_t i = 0; i < unfolded.parts.size(); ++i)
+            if (unfolded.parts[i].overlaps)
+                over.push_back(refined.segmentation.parts[i].faces.front());
+        int split = 0;
+        for (int f : over)
+            split += split_part(mesh, topology, refined.segmentation, refined.segmentation.face_part[f]);
+        if (split == 0) break;
+        parts_split += split;
+    }
+    if (best) {
+        refined.segmentation = std::move(best->segmentation);
+        seams = std::move(best->seams);
+        unfolded = std::move(best->unfolded);
+        parts_split = best->parts_split;
+    }
     if (pre.mirrored) {
-        seam_mirror = mirror_seams(seams.graph, pre.mirrored->plane, pre.mirror.part_mirror);
         report.preprocess["symmetry"]["seams_mirrored"] = !seam_mirror.empty();
         if (seam_mirror.empty())
             report.message +=
                 "The seams could not be paired with their mirror images; the two "
                 "halves' outlines are developed independently. ";
     }
-    report.timings_s.emplace_back("seams", seams.seconds);
+    report.parts = parts_json(refined.segmentation, L);
+    for (size_t i = 0; i < report.parts.size(); ++i) {
+        if (pre.components)
+            report.parts[i]["component"] =
+                face_component[refined.segmentation.parts[i].faces.front()];
+        if (pre.mirrored) report.parts[i]["mirror"] = pre.mirror.part_mirror[i];
+    }
+    if (parts_split > 0) {
+        std::map<std::string, int> by_kind = {{"plane", 0}, {"cylinder", 0}, {"cone", 0}};
+        for (const Part& p : refined.segmentation.parts) ++by_kind[to_string(p.kind)];
+        report.metrics["parts"] = refined.segmentation.parts.size();
+        report.metrics["parts_by_surface"] = by_kind;
+    }
+    report.metrics["parts_split"] = parts_split;
+    report.timings_s.emplace_back("seams", seams_s);
     report.seams = seams_json(seams.graph, L);
     report.metrics["seams"] = seams.graph.seams.size();
     report.metrics["branch_points"] = seams.graph.branches.size();
@@ -487,21 +553,6 @@ RunResult run_pipeline(const PipelineOptions& options) {
     report.metrics["seams_replaced"] = seams.replaced;
     report.metrics["branch_lenses_removed"] = seams.lenses;
     report.metrics["seams_contracted"] = seams.contracted;
-
-    // With a mirror, the parts of the half (and those across the plane) are developed, and
-    // the others get their twins' outlines reflected.
-    const bool mirror_parts = pre.mirrored && !seam_mirror.empty();
-    std::vector<bool> primary, develop;
-    if (mirror_parts)
-        for (size_t i = 0; i < refined.segmentation.parts.size(); ++i) {
-            primary.push_back(pre.mirrored->in_half(refined.segmentation.parts[i].faces.front()));
-            develop.push_back(primary.back() || pre.mirror.part_mirror[i] == static_cast<int>(i));
-        }
-    UnfoldResult unfolded = unfold(mesh, refined.segmentation, seams.graph,
-                                   {.develop = develop, .progress = options.progress});
-    if (mirror_parts)
-        mirror_unfold(unfolded, seams.graph, pre.mirrored->plane, pre.mirror.part_mirror,
-                      seam_mirror, primary);
     // The distance measure needs only the input and the paper model: it runs beside the
     // assembly order and the layout (on the other core when there is one). It writes only
     // `distance` and `metric_s`; the report gets them after the layout.
@@ -587,7 +638,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
         const std::vector<double>& by_part = d.a_to_b.max_by_group;
         for (size_t i = 0; i < by_part.size() && i < report.parts.size(); ++i)
             report.parts[i]["distance_to_model_max"] = by_part[i] / L;
-        report.timings_s.emplace_back("unfold", unfolded.seconds);
+        report.timings_s.emplace_back("unfold", unfold_s);
         report.timings_s.emplace_back("metric", metric_s);
     }
     report.timings_s.emplace_back("layout", layout_s);

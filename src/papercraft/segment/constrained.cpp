@@ -18,6 +18,8 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <queue>
+#include <utility>
 
 #include "papercraft/core/error.hpp"
 #include "papercraft/core/geometry.hpp"
@@ -43,6 +45,62 @@ void update_neighbors(const MeshTopology& topology, Segmentation& seg) {
         std::sort(p.neighbors.begin(), p.neighbors.end());
         p.neighbors.erase(std::unique(p.neighbors.begin(), p.neighbors.end()), p.neighbors.end());
     }
+}
+
+bool split_part(const TriMesh& mesh, const MeshTopology& topology, Segmentation& seg, int index) {
+    PAPERCRAFT_ASSERT(index >= 0 && index < static_cast<int>(seg.parts.size()),
+                      "split_part: no such part");
+    const std::vector<int>& faces = seg.parts[index].faces;
+    if (faces.size() < 2) return false;
+    // Distances from `seeds` across edges inside the part (between face centroids, Dijkstra),
+    // each face owned by the nearest seed; returns the farthest face.
+    std::vector<int> owner(mesh.num_faces(), -1);
+    std::vector<double> dist(mesh.num_faces(), 0.0);
+    auto grow = [&](const std::vector<int>& seeds) {
+        for (int f : faces) owner[f] = -1, dist[f] = std::numeric_limits<double>::infinity();
+        using Item = std::pair<double, int>;
+        std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+        for (size_t k = 0; k < seeds.size(); ++k) {
+            owner[seeds[k]] = static_cast<int>(k);
+            dist[seeds[k]] = 0.0;
+            queue.push({0.0, seeds[k]});
+        }
+        int farthest = seeds.front();
+        while (!queue.empty()) {
+            const auto [d, f] = queue.top();
+            queue.pop();
+            if (d > dist[f]) continue;
+            if (d > dist[farthest]) farthest = f;
+            for (int g : topology.neighbors(f)) {
+                if (g < 0 || seg.face_part[g] != index) continue;
+                const double dg = d + (face_centroid(mesh, g) - face_centroid(mesh, f)).norm();
+                if (dg < dist[g]) dist[g] = dg, owner[g] = owner[f], queue.push({dg, g});
+            }
+        }
+        return farthest;
+    };
+    const int a = grow({faces.front()});
+    const int b = grow({a});
+    if (a == b) return false;
+    grow({a, b});
+    Part second;
+    second.conic = seg.parts[index].conic;
+    second.kind = seg.parts[index].kind;
+    std::vector<int> first;
+    for (int f : faces) (owner[f] == 1 ? second.faces : first).push_back(f);  // unreached: first
+    seg.parts[index].faces = std::move(first);
+    seg.parts.push_back(std::move(second));
+    for (Part* p : {&seg.parts[index], &seg.parts.back()}) {
+        p->area = 0.0;
+        for (int f : p->faces) p->area += face_area(mesh, f);
+        measure_part(mesh, *p);
+    }
+    std::sort(seg.parts.begin(), seg.parts.end(),
+              [](const Part& x, const Part& y) { return x.faces.front() < y.faces.front(); });
+    for (size_t p = 0; p < seg.parts.size(); ++p)
+        for (int f : seg.parts[p].faces) seg.face_part[f] = static_cast<int>(p);
+    update_neighbors(topology, seg);
+    return true;
 }
 
 namespace {

@@ -17,6 +17,15 @@ SegmentOptions rescale_options(const SegmentOptions& options, double L_from, dou
 /// Sets every part's `neighbors` from the face adjacency.
 void update_neighbors(const MeshTopology& topology, Segmentation& seg);
 
+/// Splits part `index` into two connected parts on its surface, grown across edges from two of
+/// its faces far apart (the one farthest from its first face, then the one farthest from that,
+/// distances summed between the centroids of faces sharing an edge), each face going to the
+/// nearer (the first on ties). Parts are then numbered by smallest face id again and
+/// neighbours updated. Returns false, changing nothing, for a part of
+/// fewer than two faces. For a part whose development overlaps itself (paper: split until no
+/// piece does).
+bool split_part(const TriMesh& mesh, const MeshTopology& topology, Segmentation& seg, int index);
+
 /// Segments every label's faces separately (their boundaries are fixed cuts), with the bound of
 /// `options` taken relative to the whole mesh's size. Parts are numbered by label, then by
 /// smallest face id. `face_label` #F in [0, num_labels). A target part count is shared among
