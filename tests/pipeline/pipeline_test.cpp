@@ -278,6 +278,22 @@ TEST(Pipeline, PartsAreNumberedAcrossComponents) {
     for (int id : printed) EXPECT_EQ(printed.count(id), 1u) << "part " << id;
 }
 
+TEST(Pipeline, APartOverItselfIsSplitUntilNoPieceIs) {
+    // spot_low_resolution.obj at 80 mm: one of its 24 parts unrolls onto itself (its outline
+    // crosses itself) unless it is split; split once, in two on its own surface, none does.
+    PAPERCRAFT_REQUIRE_SHARED_MESHES();
+    const fs::path dir = test::temp_dir("pipeline-split");
+    const RunResult r =
+        run_pipeline(options_for(test::shared_mesh("spot_low_resolution.obj"), dir / "spot", 1));
+    ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
+    const nlohmann::json& m = r.report.metrics;
+    EXPECT_EQ(m["overlaps_in_parts"].get<int>(), 0);
+    EXPECT_GE(m["parts_split"].get<int>(), 1);
+    EXPECT_EQ(m["parts"].get<size_t>(), r.report.parts.size());
+    EXPECT_EQ(m["parts"].get<int>(), 24 + m["parts_split"].get<int>());
+    for (const auto& part : r.report.parts) EXPECT_FALSE(part["unrolls_onto_itself"].get<bool>());
+}
+
 TEST(Pipeline, SaysSoWhenThePaperModelMissesTheInput) {
     // The message warns exactly when the input is farther than 2·max_error from the paper
     // model (metrics.distance_input_to_model.max): not on a fine box; not on xcylinder.obj (80
