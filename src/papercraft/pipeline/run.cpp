@@ -461,11 +461,11 @@ RunResult run_pipeline(const PipelineOptions& options) {
         seam_options.mirror = SeamOptions::Mirror{.plane = pre.mirrored->plane,
                                                   .vertex = pre.mirrored->mirror_vertex,
                                                   .part = pre.mirror.part_mirror};
-    // Seams and unfolding; then a part whose development still overlaps itself is split in two
-    // on its own surface (split_part) and both run again, up to kSplitRounds times (paper:
-    // split until no piece does), keeping the round with the fewest parts over themselves (the
-    // first on ties: a split moves its neighbours' junctions, and their outlines may then
-    // cross). Not with a mirror, whose parts come in pairs.
+    // Seams and unfolding; then a part whose development still overlaps itself (or runs
+    // clockwise as a whole) is split in two on its own surface (split_part) and both run again,
+    // up to kSplitRounds times (paper: split until no piece does), keeping the round with the
+    // fewest such parts (the first on ties: a split moves its neighbours' junctions, and their
+    // outlines may then cross). Not with a mirror, whose parts come in pairs.
     constexpr int kSplitRounds = 3;
     SeamResult seams;
     UnfoldResult unfolded;
@@ -477,6 +477,13 @@ RunResult run_pipeline(const PipelineOptions& options) {
         SeamResult seams;
         UnfoldResult unfolded;
         int parts_split = 0;
+        size_t bad = 0;  // parts that cannot be printed as they are
+    };
+    // Over itself, or turned inside out as a whole: its outline runs clockwise (a part that
+    // wraps a nearly closed surface, such as a tyre with one small hole, whose only loop is
+    // that hole).
+    auto cannot_print = [](const FlatPart& fp) {
+        return fp.overlaps || (!fp.loops.empty() && fp.area < 0.0);
     };
     std::optional<Round> best;
     for (int round = 0;; ++round) {
@@ -500,17 +507,17 @@ RunResult run_pipeline(const PipelineOptions& options) {
                           seam_mirror, primary);
         unfold_s += unfolded.seconds;
         if (pre.mirrored) break;
-        if (unfolded.overlapping_parts == 0) {  // none better: this round, without a copy
+        std::vector<int> over;  // by smallest face, which splitting keeps
+        for (size_t i = 0; i < unfolded.parts.size(); ++i)
+            if (cannot_print(unfolded.parts[i]))
+                over.push_back(refined.segmentation.parts[i].faces.front());
+        if (over.empty()) {  // none better: this round, without a copy
             best.reset();
             break;
         }
-        if (!best || unfolded.overlapping_parts < best->unfolded.overlapping_parts)
-            best = Round{refined.segmentation, seams, unfolded, parts_split};
+        if (!best || over.size() < best->bad)
+            best = Round{refined.segmentation, seams, unfolded, parts_split, over.size()};
         if (round == kSplitRounds) break;
-        std::vector<int> over;  // by smallest face, which splitting keeps
-        for (size_t i = 0; i < unfolded.parts.size(); ++i)
-            if (unfolded.parts[i].overlaps)
-                over.push_back(refined.segmentation.parts[i].faces.front());
         int split = 0;
         for (int f : over)
             split += split_part(mesh, topology, refined.segmentation, refined.segmentation.face_part[f]);
