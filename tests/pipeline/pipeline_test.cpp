@@ -294,6 +294,30 @@ TEST(Pipeline, APartOverItselfIsSplitUntilNoPieceIs) {
     for (const auto& part : r.report.parts) EXPECT_FALSE(part["unrolls_onto_itself"].get<bool>());
 }
 
+TEST(Pipeline, WithAMirrorPartsOverThemselvesAreSplitInMirrorPairs) {
+    // beetle.obj with --symmetry auto at 80 mm: 3 of its 28 parts unroll onto themselves unless
+    // split; each is split with its mirror image alike, and the kit stays its own mirror image.
+    PAPERCRAFT_REQUIRE_SHARED_MESHES();
+    const fs::path dir = test::temp_dir("pipeline-split-mirror");
+    PipelineOptions o = options_for(test::shared_mesh("beetle.obj"), dir / "beetle", 1);
+    o.symmetry = SymmetryMode::Auto;
+    const RunResult r = run_pipeline(o);
+    ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
+    const nlohmann::json& m = r.report.metrics;
+    ASSERT_FALSE(r.report.preprocess["symmetry"].is_null());
+    EXPECT_EQ(m["overlaps_in_parts"].get<int>(), 0);
+    EXPECT_GE(m["parts_split"].get<int>(), 2);
+    const nlohmann::json& parts = r.report.parts;
+    for (const auto& part : parts) {
+        const int id = part["id"].get<int>(), twin = part["mirror"].get<int>();
+        ASSERT_GE(twin, 0);
+        ASSERT_LT(twin, static_cast<int>(parts.size()));
+        EXPECT_EQ(parts[twin]["mirror"].get<int>(), id);
+        EXPECT_EQ(parts[twin]["faces"], part["faces"]) << "part " << id;
+        EXPECT_EQ(parts[twin]["surface"], part["surface"]) << "part " << id;
+    }
+}
+
 TEST(Pipeline, SaysSoWhenThePaperModelMissesTheInput) {
     // The message warns exactly when the input is farther than 2·max_error from the paper
     // model (metrics.distance_input_to_model.max): not on a fine box; not on xcylinder.obj (80

@@ -465,7 +465,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
     // clockwise as a whole) is split in two on its own surface (split_part) and both run again,
     // up to kSplitRounds times (paper: split until no piece does), keeping the round with the
     // fewest such parts (the first on ties: a split moves its neighbours' junctions, and their
-    // outlines may then cross). Not with a mirror, whose parts come in pairs.
+    // outlines may then cross). With a mirror, a part and its mirror image are split alike.
     constexpr int kSplitRounds = 3;
     SeamResult seams;
     UnfoldResult unfolded;
@@ -476,8 +476,50 @@ RunResult run_pipeline(const PipelineOptions& options) {
         Segmentation segmentation;
         SeamResult seams;
         UnfoldResult unfolded;
+        std::vector<int> seam_mirror, part_mirror;
         int parts_split = 0;
         size_t bad = 0;  // parts that cannot be printed as they are
+    };
+    // Splits the part of face f; with a mirror, its mirror image alike (a part across the
+    // plane at the plane, into two mirror halves). Returns the parts added.
+    std::vector<char> done(mesh.num_faces(), 0);
+    auto split_at = [&](int f) -> int {
+        Segmentation& sg = refined.segmentation;
+        const int i = sg.face_part[f];
+        if (done[f]) return 0;
+        for (int g : sg.parts[i].faces) done[g] = 1;
+        if (!pre.mirrored) return split_part(mesh, topology, sg, i) ? 1 : 0;
+        const MirroredMesh& mm = *pre.mirrored;
+        const int j = pre.mirror.part_mirror[i];
+        if (j == i) {
+            std::vector<int> other;
+            for (int g : sg.parts[i].faces)
+                if (!mm.in_half(g)) other.push_back(g);
+            return split_part(mesh, topology, sg, i, &other) ? 1 : 0;
+        }
+        for (int g : sg.parts[j].faces) done[g] = 1;
+        const std::vector<int> second = split_halves(mesh, topology, sg, i);
+        if (second.empty()) return 0;
+        std::vector<int> twin;
+        for (int g : second) twin.push_back(mm.mirror_face(g));
+        std::sort(twin.begin(), twin.end());
+        if (!split_part(mesh, topology, sg, i, &second)) return 0;
+        return 1 + (split_part(mesh, topology, sg, sg.face_part[twin.front()], &twin) ? 1 : 0);
+    };
+    // The mirror of every part from its faces; false where a part's faces do not all mirror
+    // into one part.
+    auto remirror = [&]() {
+        if (!pre.mirrored) return true;
+        const Segmentation& sg = refined.segmentation;
+        std::vector<int> pm(sg.parts.size());
+        for (size_t i = 0; i < sg.parts.size(); ++i) {
+            pm[i] = sg.face_part[pre.mirrored->mirror_face(sg.parts[i].faces.front())];
+            for (int g : sg.parts[i].faces)
+                if (sg.face_part[pre.mirrored->mirror_face(g)] != pm[i]) return false;
+        }
+        pre.mirror.part_mirror = pm;
+        seam_options.mirror->part = std::move(pm);
+        return true;
     };
     // Over itself, or turned inside out as a whole: its outline runs clockwise (a part that
     // wraps a nearly closed surface, such as a tyre with one small hole, whose only loop is
@@ -506,7 +548,6 @@ RunResult run_pipeline(const PipelineOptions& options) {
             mirror_unfold(unfolded, seams.graph, pre.mirrored->plane, pre.mirror.part_mirror,
                           seam_mirror, primary);
         unfold_s += unfolded.seconds;
-        if (pre.mirrored) break;
         std::vector<int> over;  // by smallest face, which splitting keeps
         for (size_t i = 0; i < unfolded.parts.size(); ++i)
             if (cannot_print(unfolded.parts[i]))
@@ -516,19 +557,24 @@ RunResult run_pipeline(const PipelineOptions& options) {
             break;
         }
         if (!best || over.size() < best->bad)
-            best = Round{refined.segmentation, seams, unfolded, parts_split, over.size()};
+            best = Round{refined.segmentation, seams,       unfolded,   seam_mirror,
+                         pre.mirror.part_mirror, parts_split, over.size()};
         if (round == kSplitRounds) break;
         int split = 0;
+        bool mirrored = true;  // part_mirror follows every split
+        std::fill(done.begin(), done.end(), 0);
         for (int f : over)
-            split += split_part(mesh, topology, refined.segmentation, refined.segmentation.face_part[f]);
-        if (split == 0) break;
+            if (mirrored) split += split_at(f), mirrored = remirror();
+        if (split == 0 || !mirrored) break;
         parts_split += split;
     }
     if (best) {
         refined.segmentation = std::move(best->segmentation);
         seams = std::move(best->seams);
         unfolded = std::move(best->unfolded);
+        seam_mirror = std::move(best->seam_mirror);
         parts_split = best->parts_split;
+        if (pre.mirrored) pre.mirror.part_mirror = std::move(best->part_mirror);
     }
     if (pre.mirrored) {
         report.preprocess["symmetry"]["seams_mirrored"] = !seam_mirror.empty();

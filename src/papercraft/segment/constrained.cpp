@@ -47,11 +47,12 @@ void update_neighbors(const MeshTopology& topology, Segmentation& seg) {
     }
 }
 
-bool split_part(const TriMesh& mesh, const MeshTopology& topology, Segmentation& seg, int index) {
+std::vector<int> split_halves(const TriMesh& mesh, const MeshTopology& topology,
+                              const Segmentation& seg, int index) {
     PAPERCRAFT_ASSERT(index >= 0 && index < static_cast<int>(seg.parts.size()),
-                      "split_part: no such part");
+                      "split_halves: no such part");
     const std::vector<int>& faces = seg.parts[index].faces;
-    if (faces.size() < 2) return false;
+    if (faces.size() < 2) return {};
     // Distances from `seeds` across edges inside the part (between face centroids, Dijkstra),
     // each face owned by the nearest seed; returns the farthest face.
     std::vector<int> owner(mesh.num_faces(), -1);
@@ -81,13 +82,28 @@ bool split_part(const TriMesh& mesh, const MeshTopology& topology, Segmentation&
     };
     const int a = grow({faces.front()});
     const int b = grow({a});
-    if (a == b) return false;
+    if (a == b) return {};
     grow({a, b});
+    std::vector<int> second;
+    for (int f : faces)
+        if (owner[f] == 1) second.push_back(f);  // unreached faces stay in the first half
+    return second;
+}
+
+bool split_part(const TriMesh& mesh, const MeshTopology& topology, Segmentation& seg, int index,
+                const std::vector<int>* given) {
+    const std::vector<int> second_faces =
+        given ? *given : split_halves(mesh, topology, seg, index);
+    std::vector<int> first;
+    for (int f : seg.parts[index].faces)
+        if (!std::binary_search(second_faces.begin(), second_faces.end(), f)) first.push_back(f);
+    if (first.empty() || second_faces.empty() ||
+        first.size() + second_faces.size() != seg.parts[index].faces.size())
+        return false;
     Part second;
     second.conic = seg.parts[index].conic;
     second.kind = seg.parts[index].kind;
-    std::vector<int> first;
-    for (int f : faces) (owner[f] == 1 ? second.faces : first).push_back(f);  // unreached: first
+    second.faces = second_faces;
     seg.parts[index].faces = std::move(first);
     seg.parts.push_back(std::move(second));
     for (Part* p : {&seg.parts[index], &seg.parts.back()}) {

@@ -17,14 +17,19 @@ SegmentOptions rescale_options(const SegmentOptions& options, double L_from, dou
 /// Sets every part's `neighbors` from the face adjacency.
 void update_neighbors(const MeshTopology& topology, Segmentation& seg);
 
-/// Splits part `index` into two connected parts on its surface, grown across edges from two of
-/// its faces far apart (the one farthest from its first face, then the one farthest from that,
-/// distances summed between the centroids of faces sharing an edge), each face going to the
-/// nearer (the first on ties). Parts are then numbered by smallest face id again and
-/// neighbours updated. Returns false, changing nothing, for a part of
-/// fewer than two faces. For a part whose development overlaps itself (paper: split until no
-/// piece does).
-bool split_part(const TriMesh& mesh, const MeshTopology& topology, Segmentation& seg, int index);
+/// The faces of the second of two connected halves of part `index`, grown across edges from
+/// two of its faces far apart (the one farthest from its first face, then the one farthest from
+/// that, distances summed between the centroids of faces sharing an edge), each face going to
+/// the nearer (the first on ties); ascending. Empty for a part that cannot be split so.
+std::vector<int> split_halves(const TriMesh& mesh, const MeshTopology& topology,
+                              const Segmentation& seg, int index);
+
+/// Splits part `index` in two on its surface: `second` (ascending face ids of the part; null:
+/// split_halves()) becomes a new part with the same conic. Parts are then numbered by smallest
+/// face id again and neighbours updated. Returns false, changing nothing, when either side would
+/// be empty. For a part whose development overlaps itself (paper: split until no piece does).
+bool split_part(const TriMesh& mesh, const MeshTopology& topology, Segmentation& seg, int index,
+                const std::vector<int>* second = nullptr);
 
 /// Segments every label's faces separately (their boundaries are fixed cuts), with the bound of
 /// `options` taken relative to the whole mesh's size. Parts are numbered by label, then by
