@@ -411,14 +411,8 @@ RunResult run_pipeline(const PipelineOptions& options) {
     report.timings_s.emplace_back("initial", seg.initial_seconds);
     report.timings_s.emplace_back("iterative", seg.iterative_seconds);
     {
-        std::map<std::string, int> by_kind = {{"plane", 0}, {"cylinder", 0}, {"cone", 0}};
         double max_error = 0.0;
-        for (const Part& p : seg.segmentation.parts) {
-            ++by_kind[to_string(p.kind)];
-            max_error = std::max(max_error, p.max_error);
-        }
-        report.metrics["parts"] = seg.segmentation.parts.size();
-        report.metrics["parts_by_surface"] = by_kind;
+        for (const Part& p : seg.segmentation.parts) max_error = std::max(max_error, p.max_error);
         report.metrics["segmentation_rms_error"] = seg.rms_error / L;
         report.metrics["segmentation_max_error"] = max_error / L;
         report.metrics["initial_segments"] = seg.initial_segments;
@@ -460,7 +454,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
     if (pre.mirrored)
         seam_options.mirror = SeamOptions::Mirror{.plane = pre.mirrored->plane,
                                                   .vertex = pre.mirrored->mirror_vertex,
-                                                  .part = pre.mirror.part_mirror};
+                                                  .part = {}};  // set every round below
     // Seams and unfolding; then a part whose development still overlaps itself (or runs
     // clockwise as a whole) is split in two on its own surface (split_part) and both run again,
     // up to kSplitRounds times (paper: split until no piece does), keeping the round with the
@@ -480,47 +474,6 @@ RunResult run_pipeline(const PipelineOptions& options) {
         int parts_split = 0;
         size_t bad = 0;  // parts that cannot be printed as they are
     };
-    // Splits the part of face f; with a mirror, its mirror image alike (a part across the
-    // plane at the plane, into two mirror halves). Returns the parts added.
-    std::vector<char> done(mesh.num_faces(), 0);
-    auto split_at = [&](int f) -> int {
-        Segmentation& sg = refined.segmentation;
-        const int i = sg.face_part[f];
-        if (done[f]) return 0;
-        for (int g : sg.parts[i].faces) done[g] = 1;
-        if (!pre.mirrored) return split_part(mesh, topology, sg, i) ? 1 : 0;
-        const MirroredMesh& mm = *pre.mirrored;
-        const int j = pre.mirror.part_mirror[i];
-        if (j == i) {
-            std::vector<int> other;
-            for (int g : sg.parts[i].faces)
-                if (!mm.in_half(g)) other.push_back(g);
-            return split_part(mesh, topology, sg, i, &other) ? 1 : 0;
-        }
-        for (int g : sg.parts[j].faces) done[g] = 1;
-        const std::vector<int> second = split_halves(mesh, topology, sg, i);
-        if (second.empty()) return 0;
-        std::vector<int> twin;
-        for (int g : second) twin.push_back(mm.mirror_face(g));
-        std::sort(twin.begin(), twin.end());
-        if (!split_part(mesh, topology, sg, i, &second)) return 0;
-        return 1 + (split_part(mesh, topology, sg, sg.face_part[twin.front()], &twin) ? 1 : 0);
-    };
-    // The mirror of every part from its faces; false where a part's faces do not all mirror
-    // into one part.
-    auto remirror = [&]() {
-        if (!pre.mirrored) return true;
-        const Segmentation& sg = refined.segmentation;
-        std::vector<int> pm(sg.parts.size());
-        for (size_t i = 0; i < sg.parts.size(); ++i) {
-            pm[i] = sg.face_part[pre.mirrored->mirror_face(sg.parts[i].faces.front())];
-            for (int g : sg.parts[i].faces)
-                if (sg.face_part[pre.mirrored->mirror_face(g)] != pm[i]) return false;
-        }
-        pre.mirror.part_mirror = pm;
-        seam_options.mirror->part = std::move(pm);
-        return true;
-    };
     // Over itself, or turned inside out as a whole: its outline runs clockwise (a part that
     // wraps a nearly closed surface, such as a tyre with one small hole, whose only loop is
     // that hole).
@@ -529,6 +482,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
     };
     std::optional<Round> best;
     for (int round = 0;; ++round) {
+        if (pre.mirrored) seam_options.mirror->part = pre.mirror.part_mirror;
         seams = extract_seams(mesh, topology, refined.segmentation, seam_options);
         seams_s += seams.seconds;
         seam_mirror.clear();
@@ -560,13 +514,11 @@ RunResult run_pipeline(const PipelineOptions& options) {
             best = Round{refined.segmentation, seams,       unfolded,   seam_mirror,
                          pre.mirror.part_mirror, parts_split, over.size()};
         if (round == kSplitRounds) break;
-        int split = 0;
-        bool mirrored = true;  // part_mirror follows every split
-        std::fill(done.begin(), done.end(), 0);
-        for (int f : over)
-            if (mirrored) split += split_at(f), mirrored = remirror();
-        if (split == 0 || !mirrored) break;
-        parts_split += split;
+        const std::optional<int> split =
+            split_parts(mesh, topology, refined.segmentation, over,
+                        pre.mirrored ? &*pre.mirrored : nullptr, &pre.mirror.part_mirror);
+        if (!split || *split == 0) break;
+        parts_split += *split;
     }
     if (best) {
         refined.segmentation = std::move(best->segmentation);
@@ -590,13 +542,13 @@ RunResult run_pipeline(const PipelineOptions& options) {
                 face_component[refined.segmentation.parts[i].faces.front()];
         if (pre.mirrored) report.parts[i]["mirror"] = pre.mirror.part_mirror[i];
     }
-    if (parts_split > 0) {
+    {  // the kit's parts (the refinement keeps every part's kind; splits add parts)
         std::map<std::string, int> by_kind = {{"plane", 0}, {"cylinder", 0}, {"cone", 0}};
         for (const Part& p : refined.segmentation.parts) ++by_kind[to_string(p.kind)];
         report.metrics["parts"] = refined.segmentation.parts.size();
         report.metrics["parts_by_surface"] = by_kind;
+        report.metrics["parts_split"] = parts_split;
     }
-    report.metrics["parts_split"] = parts_split;
     report.timings_s.emplace_back("seams", seams_s);
     report.seams = seams_json(seams.graph, L);
     report.metrics["seams"] = seams.graph.seams.size();

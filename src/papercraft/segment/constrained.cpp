@@ -119,6 +119,54 @@ bool split_part(const TriMesh& mesh, const MeshTopology& topology, Segmentation&
     return true;
 }
 
+std::optional<int> split_parts(const TriMesh& mesh, const MeshTopology& topology,
+                               Segmentation& seg, const std::vector<int>& faces,
+                               const MirroredMesh* mirrored, std::vector<int>* part_mirror) {
+    PAPERCRAFT_ASSERT(!mirrored || part_mirror, "split_parts: a mirror needs its table");
+    std::vector<char> done(seg.face_part.size(), 0);
+    auto mark = [&](int part) {
+        for (int g : seg.parts[part].faces) done[g] = 1;
+    };
+    // The mirror of every part from its faces; false where a part's do not all mirror into one.
+    auto remirror = [&] {
+        std::vector<int> pm(seg.parts.size());
+        for (size_t i = 0; i < seg.parts.size(); ++i) {
+            pm[i] = seg.face_part[mirrored->mirror_face(seg.parts[i].faces.front())];
+            for (int g : seg.parts[i].faces)
+                if (seg.face_part[mirrored->mirror_face(g)] != pm[i]) return false;
+        }
+        *part_mirror = std::move(pm);
+        return true;
+    };
+    int added = 0;
+    for (int f : faces) {
+        if (done[f]) continue;
+        const int i = seg.face_part[f];
+        mark(i);
+        if (!mirrored) {
+            added += split_part(mesh, topology, seg, i) ? 1 : 0;
+            continue;
+        }
+        const int j = (*part_mirror)[i];
+        if (j == i) {
+            std::vector<int> other;
+            for (int g : seg.parts[i].faces)
+                if (!mirrored->in_half(g)) other.push_back(g);
+            added += split_part(mesh, topology, seg, i, &other) ? 1 : 0;
+        } else {
+            mark(j);
+            const std::vector<int> second = split_halves(mesh, topology, seg, i);
+            std::vector<int> twin;
+            for (int g : second) twin.push_back(mirrored->mirror_face(g));
+            std::sort(twin.begin(), twin.end());
+            if (!second.empty() && split_part(mesh, topology, seg, i, &second))
+                added += 1 + (split_part(mesh, topology, seg, seg.face_part[twin.front()], &twin) ? 1 : 0);
+        }
+        if (!remirror()) return std::nullopt;
+    }
+    return added;
+}
+
 namespace {
 
 // Orders parts by (label of their first face, smallest face id), rebuilds face_part, neighbors

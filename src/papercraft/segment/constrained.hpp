@@ -3,6 +3,7 @@
 /// cuts between meaningful components, and mirror symmetry (one half segmented, the result
 /// mirrored onto the other).
 
+#include <optional>
 #include <vector>
 
 #include "papercraft/preprocess/symmetry.hpp"
@@ -30,6 +31,17 @@ std::vector<int> split_halves(const TriMesh& mesh, const MeshTopology& topology,
 /// be empty. For a part whose development overlaps itself (paper: split until no piece does).
 bool split_part(const TriMesh& mesh, const MeshTopology& topology, Segmentation& seg, int index,
                 const std::vector<int>* second = nullptr);
+
+/// Splits the part of each of `faces` (one face per part; a part named twice is split once)
+/// with split_part. With `mirrored`, whose segmentation `seg` is, and its table `part_mirror`
+/// (updated): a part and its mirror image are split alike (the twin into the mirror images of
+/// the first one's halves), a part that is its own mirror at the plane into two mirror halves,
+/// and the table is read off the faces again after each. Returns the parts added; nullopt, with
+/// the splits made so far, if a part's faces stop mirroring into one part.
+std::optional<int> split_parts(const TriMesh& mesh, const MeshTopology& topology,
+                               Segmentation& seg, const std::vector<int>& faces,
+                               const MirroredMesh* mirrored = nullptr,
+                               std::vector<int>* part_mirror = nullptr);
 
 /// Segments every label's faces separately (their boundaries are fixed cuts), with the bound of
 /// `options` taken relative to the whole mesh's size. Parts are numbered by label, then by
