@@ -76,22 +76,19 @@ OneSidedDistance one_sided_distance(const TriMesh& from, const TriMesh& to,
             d2[i] = tree.closest(samples[i], hint).distance2;
     });
     OneSidedDistance out;
+    if (face_group) out.max_by_group.assign(static_cast<size_t>(groups), 0.0);
     double sum = 0.0, sum2 = 0.0;
     for (size_t i = 0; i < d2.size(); ++i) {
         if (d2[i] < 0.0) continue;
         const double d = std::sqrt(d2[i]);
         out.max = std::max(out.max, d);
+        if (face_group) {
+            double& m = out.max_by_group[static_cast<size_t>(group(i))];
+            m = std::max(m, d);
+        }
         if (i < vertices) continue;
         sum += d;
         sum2 += d2[i];
-    }
-    if (face_group) {
-        out.max_by_group.assign(static_cast<size_t>(groups), 0.0);
-        for (size_t i = 0; i < d2.size(); ++i)
-            if (d2[i] >= 0.0) {
-                double& m = out.max_by_group[static_cast<size_t>(group(i))];
-                m = std::max(m, std::sqrt(d2[i]));
-            }
     }
     out.vertices = static_cast<long long>(vertices);
     out.samples = static_cast<long long>(samples.size() - vertices);
