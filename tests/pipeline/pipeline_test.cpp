@@ -292,6 +292,21 @@ TEST(Pipeline, APartOverItselfIsSplitUntilNoPieceIs) {
     EXPECT_EQ(m["parts"].get<size_t>(), r.report.parts.size());
     EXPECT_EQ(m["parts"].get<int>(), 24 + m["parts_split"].get<int>());
     for (const auto& part : r.report.parts) EXPECT_FALSE(part["unrolls_onto_itself"].get<bool>());
+    // The segments PLY numbers faces by the kit's parts, the split ones included.
+    std::ifstream ply(dir / "spot" / "spot_low_resolution-segments.ply");
+    std::string line;
+    int vertices = 0;
+    while (std::getline(ply, line) && line != "end_header")
+        std::sscanf(line.c_str(), "element vertex %d", &vertices);
+    for (int v = 0; v < vertices; ++v) std::getline(ply, line);
+    std::vector<int> faces(r.report.parts.size(), 0);
+    for (int n, a, b, c, red, green, blue, part; ply >> n >> a >> b >> c >> red >> green >> blue >> part;) {
+        ASSERT_GE(part, 0);
+        ASSERT_LT(part, static_cast<int>(faces.size()));
+        ++faces[part];
+    }
+    for (const auto& part : r.report.parts)
+        EXPECT_EQ(faces[part["id"].get<int>()], part["faces"].get<int>()) << "part " << part["id"];
 }
 
 TEST(Pipeline, WithAMirrorPartsOverThemselvesAreSplitInMirrorPairs) {

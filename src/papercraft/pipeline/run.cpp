@@ -761,7 +761,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
     if (options.formats.count("ply"))
         add(stem + "-segments.ply", [&](const std::filesystem::path&) {
             out.write_staged(stem + "-segments.ply", [&](std::ostream& os) {
-                write_segments_ply(os, mesh, seg.segmentation.face_part);
+                write_segments_ply(os, mesh, refined.segmentation.face_part);
             });
         });
     std::vector<std::vector<Vec3>> seam_lines;
