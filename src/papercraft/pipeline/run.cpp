@@ -122,6 +122,7 @@ nlohmann::json seams_json(const SeamGraph& graph, double L) {
             {"length_abs", s.length},
             {"max_residual", std::max(s.residual_a, s.residual_b) / L},
             {"points", s.points.size()},
+            {"replaced", s.replaced},
         });
     }
     return seams;
