@@ -75,6 +75,9 @@ Command parse_command_line(int argc, const char* const* argv, std::ostream& out,
     app.add_option("--paper", paper, "Page size: a4, letter, a3 or WxH in mm, e.g. 210x297 (default a4)");
     app.add_option("--margin", margin, "Page margin, a length (default 10mm)");
     app.add_option("--tab-width", tab, "Width of glue tabs, a length (default 6mm)");
+    app.add_flag("--split-large", o.split_large,
+                 "Cut a part too big for the page into pieces that fit (a seam between them) "
+                 "instead of failing with exit 4");
     app.add_option("--instructions", instructions,
                    "Where part and neighbour numbers are printed: front, or back (on the reverse "
                    "of each sheet for duplex printing) (default front)")

@@ -172,7 +172,8 @@ TEST(Cli, RunWritesReportWithDocumentedKeysAndNoTemporaries) {
     const fs::path dir = test::temp_dir("cli-run");
     const fs::path mesh = write_file(dir, "t.obj", kTetraObj);
     const fs::path out = dir / "kit";
-    const CliRun r = run(mesh.string() + " -o " + out.string() + " --quiet --size 15cm --paper letter");
+    const CliRun r = run(mesh.string() + " -o " + out.string() +
+                         " --quiet --size 15cm --paper letter --split-large");
     ASSERT_EQ(r.exit_code, 0) << r.out;
     EXPECT_TRUE(r.out.empty()) << r.out;
     std::ifstream in(out / "report.json");
@@ -186,6 +187,7 @@ TEST(Cli, RunWritesReportWithDocumentedKeysAndNoTemporaries) {
         EXPECT_TRUE(j["input"].contains(key)) << key;
     EXPECT_DOUBLE_EQ(j["options"]["size_mm"].get<double>(), 150.0);
     EXPECT_EQ(j["options"]["paper"]["name"], "letter");
+    EXPECT_EQ(j["options"]["split_large"], true);
     EXPECT_TRUE(j["timings_s"].contains("load"));
     EXPECT_TRUE(j["timings_s"].contains("total"));
     EXPECT_GT(j["peak_memory_mb"].get<double>(), 0.0);

@@ -309,6 +309,47 @@ TEST(Pipeline, APartOverItselfIsSplitUntilNoPieceIs) {
         EXPECT_EQ(faces[part["id"].get<int>()], part["faces"].get<int>()) << "part " << part["id"];
 }
 
+TEST(Pipeline, SplitLargeCutsPartsTooBigForThePageIntoPiecesThatFit) {
+    // A capped cylinder of length 3 printed 300 mm long: its side unrolls to about 314 × 300 mm,
+    // more than an A4 page holds. Without --split-large the run fails (exit 4) saying so; with
+    // it the side is cut on its own cylinder until every piece fits, and the seams between the
+    // pieces print equally long on both.
+    const fs::path dir = test::temp_dir("pipeline-split-large");
+    const fs::path input = write_obj(
+        dir / "long.obj",
+        test::capped_cylinder(0.5, 3.0, {.n_around = 32, .n_along = 6, .n_radial = 3}).mesh);
+    PipelineOptions o = options_for(input, dir / "plain", 1);
+    o.size_mm = 300.0;
+    const RunResult plain = run_pipeline(o);
+    ASSERT_EQ(plain.status, RunStatus::Failed);
+    EXPECT_NE(plain.message.find("not fit"), std::string::npos) << plain.message;
+    EXPECT_NE(plain.message.find("--split-large"), std::string::npos) << plain.message;
+
+    o.output_dir = dir / "split";
+    o.split_large = true;
+    const RunResult r = run_pipeline(o);
+    ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
+    const nlohmann::json& m = r.report.metrics;
+    EXPECT_GE(m["parts_split_to_fit"].get<int>(), 1);
+    EXPECT_GE(m["parts_split"].get<int>(), m["parts_split_to_fit"].get<int>());
+    EXPECT_EQ(m["overlaps"].get<int>(), 0);
+    EXPECT_EQ(m["outside_margins"].get<int>(), 0);
+    EXPECT_EQ(m["seams_without_tab"].get<int>(), 0);
+    EXPECT_NE(r.report.message.find("--split-large"), std::string::npos) << r.report.message;
+    int between_pieces = 0;
+    for (const auto& seam : r.report.seams) {
+        const auto& ends = seam["parts"];
+        if (ends.size() != 2 || ends[0] == ends[1]) continue;
+        const auto& a = r.report.parts[ends[0].get<int>()];
+        const auto& b = r.report.parts[ends[1].get<int>()];
+        if (a["conic"] != b["conic"]) continue;  // the pieces of one part share its surface
+        ++between_pieces;
+        const double la = seam["length_mm"][0].get<double>(), lb = seam["length_mm"][1].get<double>();
+        EXPECT_NEAR(la, lb, 1e-3 * std::max(la, lb)) << "seam " << seam["id"];
+    }
+    EXPECT_GE(between_pieces, 1);
+}
+
 TEST(Pipeline, WithAMirrorPartsOverThemselvesAreSplitInMirrorPairs) {
     // beetle.obj with --symmetry auto at 80 mm: 3 of its 28 parts unroll onto themselves unless
     // split; each is split with its mirror image alike, and the kit stays its own mirror image.

@@ -11,6 +11,7 @@
 #include <map>
 #include <numbers>
 
+#include "papercraft/core/geometry.hpp"
 #include "support/shapes.hpp"
 
 namespace papercraft {
@@ -125,6 +126,38 @@ TEST(Segmentation, SplitPartGivesTwoConnectedHalvesOnItsSurface) {
     one.parts.resize(1);
     one.parts[0].faces = {0};
     EXPECT_FALSE(split_part(s.mesh, topo, one, 0));
+}
+
+TEST(Segmentation, SplitHalvesAlongAValueCutsStraightWhereBothSidesHold) {
+    // The half-cylinder (axis z, angles 0 … π from +x through +y) cut by the faces' height: the
+    // faces above the area-weighted median height, a straight cut into two halves.
+    const Shape s = test::half_cylinder(1.0, 3.0, 32, 16);
+    const MeshTopology topo(s.mesh);
+    Segmentation seg = run(s).segmentation;
+    ASSERT_EQ(seg.parts.size(), 1u);
+    std::vector<double> height(s.mesh.F.size()), across(s.mesh.F.size());
+    for (int f = 0; f < s.mesh.num_faces(); ++f) {
+        height[f] = face_centroid(s.mesh, f).z();
+        across[f] = std::abs(face_centroid(s.mesh, f).x());
+    }
+    const std::vector<int> upper = split_halves(s.mesh, topo, seg, 0, &height);
+    ASSERT_FALSE(upper.empty());
+    double upper_area = 0.0, lowest_upper = 1e9, highest_lower = -1e9;
+    for (int f = 0; f < s.mesh.num_faces(); ++f) {
+        const bool in = std::binary_search(upper.begin(), upper.end(), f);
+        if (in) upper_area += face_area(s.mesh, f), lowest_upper = std::min(lowest_upper, height[f]);
+        else highest_lower = std::max(highest_lower, height[f]);
+    }
+    EXPECT_NEAR(upper_area / seg.parts[0].area, 0.5, 0.05);
+    EXPECT_LE(highest_lower, lowest_upper);  // straight across
+    // By |x| the upper side would be the two ends of the arc, apart: the halves are grown
+    // instead, and both are connected.
+    const std::vector<int> grown = split_halves(s.mesh, topo, seg, 0, &across);
+    ASSERT_FALSE(grown.empty());
+    Segmentation two = seg;
+    ASSERT_TRUE(split_part(s.mesh, topo, two, 0, &grown));
+    const std::string problem = check_segmentation(s.mesh, topo, two, 0.01 * s.size());
+    EXPECT_TRUE(problem.empty()) << problem;
 }
 
 TEST(Segmentation, TargetPartCountStopsMerging) {

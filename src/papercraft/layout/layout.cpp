@@ -442,6 +442,7 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
             double w = best.width(), h = best.height();
             if (w > h) std::swap(w, h);
             too_big_extent.push_back({w, h});
+            res.too_big.push_back(in.parts[i].id);
             too_big.push_back("part " + std::to_string(in.parts[i].id) + " (" + fmt_mm(w) + " × " +
                               fmt_mm(h) + " mm with its tabs)");
         }
@@ -477,6 +478,11 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
               << static_cast<int>(std::ceil(need_h));
         m << ".";
         res.message = m.str();
+        std::sort(res.too_big.begin(), res.too_big.end());
+        res.seconds = clock.seconds();
+        return res;
+    }
+    if (o.fit_test_only) {
         res.seconds = clock.seconds();
         return res;
     }

@@ -117,6 +117,10 @@ struct LayoutOptions {
     /// Orientations tried per part: multiples of 360°/rotations, plus the four orientations of
     /// its tightest bounding box. [1, 72].
     int rotations = 8;
+    /// Stop after the fit test (tabs built, every part tested against the page): the result
+    /// has the status, the message and `too_big`, and no pages. To find the parts to split
+    /// before laying a kit out.
+    bool fit_test_only = false;
     ProgressCallback progress;
 
     /// Throws InvalidOptionError naming the field and its range.
@@ -233,6 +237,9 @@ struct LayoutResult {
     std::vector<SeamEdges> seams;   ///< indexed by seam id
     std::vector<TabIssue> tab_issues;
     LayoutMetrics metrics;
+    /// With PartTooBig: the ids of the parts that fit the page in no orientation, with their
+    /// tabs, ascending.
+    std::vector<int> too_big;
     double seconds = 0.0;
 };
 

@@ -38,6 +38,9 @@ struct PipelineOptions {
     PaperSize paper;          ///< page size
     double margin_mm = 10.0;     ///< page margin, mm, ≥ 0 and < half the shorter page side
     double tab_width_mm = 6.0;   ///< glue tab width, mm, (0, 50]
+    /// A part too big for the page is split on its own surface (a seam between the pieces)
+    /// until every piece fits, instead of the run failing with exit 4.
+    bool split_large = false;
     Instructions instructions = Instructions::Front;  ///< where numbers are printed
     SymmetryMode symmetry = SymmetryMode::Off;        ///< reflection-symmetry preprocessing
     /// --symmetry auto accepts a plane when the Hausdorff distance between the surface and its

@@ -8,6 +8,7 @@
 
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -15,6 +16,7 @@
 #include <optional>
 
 #include "papercraft/assembly/assembly.hpp"
+#include "papercraft/core/closest_point.hpp"
 #include "papercraft/core/error.hpp"
 #include "papercraft/core/geometry.hpp"
 #include "papercraft/core/output_dir.hpp"
@@ -107,6 +109,58 @@ nlohmann::json parts_json(const Segmentation& seg, double L) {
         });
     }
     return parts;
+}
+
+// Where each face of the given parts lies along its part's print: the place on the flat outline
+// (that of the nearest corner of the paper-model triangle nearest the face's centroid)
+// projected on the outline's long direction (that of its smallest bounding rectangle). Halving a
+// part by these (split_halves) cuts its print across its length. Other faces get 0.
+std::vector<double> print_length_positions(const TriMesh& mesh, const Segmentation& seg,
+                                         const PaperModel& model, const std::vector<int>& parts) {
+    std::vector<double> out(mesh.F.size(), 0.0);
+    for (int p : parts) {
+        TriMesh paper;  // the part's paper-model triangles, and their corners' model vertices
+        std::vector<int> corner;
+        for (size_t t = 0; t < model.mesh.F.size(); ++t) {
+            if (model.face_part[t] != p) continue;
+            Face f;
+            for (int i = 0; i < 3; ++i) {
+                f[i] = static_cast<int>(paper.V.size());
+                paper.V.push_back(model.mesh.V[model.mesh.F[t][i]]);
+                corner.push_back(model.mesh.F[t][i]);
+            }
+            paper.F.push_back(f);
+        }
+        if (!(surface_area(paper) > 0.0)) continue;
+        const TriangleTree tree(paper);
+        int hint = 0;
+        std::vector<Vec2> flat;
+        for (int f : seg.parts[p].faces) {
+            const Vec3 c = face_centroid(mesh, f);
+            const TriangleTree::Hit hit = tree.closest(c, hint);
+            int nearest = paper.F[hit.face][0];
+            for (int v : paper.F[hit.face])
+                if ((paper.V[v] - c).squaredNorm() < (paper.V[nearest] - c).squaredNorm()) nearest = v;
+            flat.push_back(model.flat_vertices[corner[nearest]]);
+        }
+        // The long side of the smallest bounding rectangle of those places, over half-degree
+        // steps (a square's is along one of its sides, so it is cut into two rectangles).
+        Vec2 axis(1.0, 0.0);
+        double best_area = std::numeric_limits<double>::infinity();
+        for (int step = 0; step < 180; ++step) {
+            const double a = step * std::numbers::pi / 360.0;
+            const Vec2 u(std::cos(a), std::sin(a)), v(-u.y(), u.x());
+            double ulo = std::numeric_limits<double>::infinity(), uhi = -ulo, vlo = ulo, vhi = -ulo;
+            for (const Vec2& x : flat) {
+                ulo = std::min(ulo, x.dot(u)), uhi = std::max(uhi, x.dot(u));
+                vlo = std::min(vlo, x.dot(v)), vhi = std::max(vhi, x.dot(v));
+            }
+            if ((uhi - ulo) * (vhi - vlo) < best_area)
+                best_area = (uhi - ulo) * (vhi - vlo), axis = uhi - ulo >= vhi - vlo ? u : v;
+        }
+        for (size_t k = 0; k < flat.size(); ++k) out[seg.parts[p].faces[k]] = flat[k].dot(axis);
+    }
+    return out;
 }
 
 // The `seams` list of report.json.
@@ -241,6 +295,7 @@ nlohmann::json options_to_json(const PipelineOptions& o) {
           {"height_mm", o.paper.height_mm}}},
         {"margin_mm", o.margin_mm},
         {"tab_width_mm", o.tab_width_mm},
+        {"split_large", o.split_large},
         {"instructions", o.instructions == Instructions::Front ? "front" : "back"},
         {"symmetry", o.symmetry == SymmetryMode::Auto ? "auto" : "off"},
         {"symmetry_tolerance", o.effective_symmetry_tolerance()},
@@ -456,24 +511,39 @@ RunResult run_pipeline(const PipelineOptions& options) {
         seam_options.mirror = SeamOptions::Mirror{.plane = pre.mirrored->plane,
                                                   .vertex = pre.mirrored->mirror_vertex,
                                                   .part = {}};  // set every round below
+    const LayoutOptions layout_options{.scale_mm_per_unit = options.size_mm / L,
+                                       .size_mm = options.size_mm,
+                                       .paper_name = options.paper.name,
+                                       .page_width_mm = options.paper.width_mm,
+                                       .page_height_mm = options.paper.height_mm,
+                                       .margin_mm = options.margin_mm,
+                                       .tab_width_mm = options.tab_width_mm,
+                                       .instructions = options.instructions == Instructions::Back
+                                                           ? InstructionSide::Back
+                                                           : InstructionSide::Front,
+                                       .progress = options.progress};
     // Seams and unfolding; then a part whose development still overlaps itself (or runs
     // clockwise as a whole) is split in two on its own surface (split_part) and both run again,
     // up to kSplitRounds times (paper: split until no piece does), keeping the round with the
     // fewest such parts (the first on ties: a split moves its neighbours' junctions, and their
     // outlines may then cross). With a mirror, a part and its mirror image are split alike.
-    constexpr int kSplitRounds = 3;
+    // With --split-large, a part too big for the page (the layout's own fit test, tabs
+    // included) is halved along its print the same way, for up to kFitRounds rounds, and a
+    // round where every part fits is preferred to one where some does not.
+    constexpr int kSplitRounds = 3, kFitRounds = 8;
     SeamResult seams;
     UnfoldResult unfolded;
     std::vector<int> seam_mirror;
     double seams_s = 0.0, unfold_s = 0.0;
-    int parts_split = 0;
+    int parts_split = 0, split_to_fit = 0;
     struct Round {
         Segmentation segmentation;
         SeamResult seams;
         UnfoldResult unfolded;
         std::vector<int> seam_mirror, part_mirror;
-        int parts_split = 0;
-        size_t bad = 0;  // parts that cannot be printed as they are
+        int parts_split = 0, split_to_fit = 0;
+        size_t bad = 0;     // parts that cannot be printed as they are
+        bool fits = true;   // every part fits the page
     };
     // Over itself, or turned inside out as a whole: its outline runs clockwise (a part that
     // wraps a nearly closed surface, such as a tyre with one small hole, whose only loop is
@@ -503,23 +573,51 @@ RunResult run_pipeline(const PipelineOptions& options) {
             mirror_unfold(unfolded, seams.graph, pre.mirrored->plane, pre.mirror.part_mirror,
                           seam_mirror, primary);
         unfold_s += unfolded.seconds;
-        std::vector<int> over;  // by smallest face, which splitting keeps
+        std::vector<int> over, too_big;  // parts by smallest face, which splitting keeps
         for (size_t i = 0; i < unfolded.parts.size(); ++i)
             if (cannot_print(unfolded.parts[i]))
                 over.push_back(refined.segmentation.parts[i].faces.front());
-        if (over.empty()) {  // none better: this round, without a copy
+        std::vector<int> too_big_parts;
+        if (options.split_large) {
+            LayoutOptions fit = layout_options;
+            fit.fit_test_only = true;
+            fit.progress = {};
+            for (int id : lay_out(layout_input_from(unfolded, seams.graph), fit).too_big)
+                if (!cannot_print(unfolded.parts[id])) {
+                    too_big.push_back(refined.segmentation.parts[id].faces.front());
+                    too_big_parts.push_back(id);
+                }
+        }
+        const size_t bad = over.size() + too_big.size();
+        if (bad == 0) {  // none better: this round, without a copy
             best.reset();
             break;
         }
-        if (!best || over.size() < best->bad)
-            best = Round{refined.segmentation, seams,       unfolded,   seam_mirror,
-                         pre.mirror.part_mirror, parts_split, over.size()};
-        if (round == kSplitRounds) break;
-        const std::optional<int> split =
-            split_parts(mesh, topology, refined.segmentation, over,
-                        pre.mirrored ? &*pre.mirrored : nullptr, &pre.mirror.part_mirror);
-        if (!split || *split == 0) break;
-        parts_split += *split;
+        const bool fits = too_big.empty();
+        if (!best || fits > best->fits || (fits == best->fits && bad < best->bad))
+            best = Round{refined.segmentation, seams,        unfolded, seam_mirror,
+                         pre.mirror.part_mirror, parts_split, split_to_fit, bad, fits};
+        if (round >= kSplitRounds && (fits || round == kFitRounds)) break;
+        if (round >= kSplitRounds) over.clear();  // only the parts too big are split further
+        // A part too big for the page is halved along the length of its print.
+        const std::vector<double> flat =
+            print_length_positions(mesh, refined.segmentation, unfolded.model, too_big_parts);
+        const MirroredMesh* mirror = pre.mirrored ? &*pre.mirrored : nullptr;
+        std::optional<int> added = 0;
+        for (const auto& [faces, position] :
+             {std::pair{&over, (const std::vector<double>*)nullptr}, std::pair{&too_big, &flat}}) {
+            if (faces->empty()) continue;
+            const std::optional<int> split = split_parts(mesh, topology, refined.segmentation,
+                                                         *faces, mirror, &pre.mirror.part_mirror, position);
+            if (!split) {  // the mirror table is lost: the best round so far stays
+                added.reset();
+                break;
+            }
+            *added += *split;
+            if (faces == &too_big) split_to_fit += static_cast<int>(too_big.size());
+        }
+        if (!added || *added == 0) break;
+        parts_split += *added;
     }
     if (best) {
         refined.segmentation = std::move(best->segmentation);
@@ -527,6 +625,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
         unfolded = std::move(best->unfolded);
         seam_mirror = std::move(best->seam_mirror);
         parts_split = best->parts_split;
+        split_to_fit = best->split_to_fit;
         if (pre.mirrored) pre.mirror.part_mirror = std::move(best->part_mirror);
     }
     if (pre.mirrored) {
@@ -549,6 +648,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
         report.metrics["parts"] = refined.segmentation.parts.size();
         report.metrics["parts_by_surface"] = by_kind;
         report.metrics["parts_split"] = parts_split;
+        report.metrics["parts_split_to_fit"] = split_to_fit;
     }
     report.timings_s.emplace_back("seams", seams_s);
     report.seams = seams_json(seams.graph, L);
@@ -615,18 +715,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
     clock = Stopwatch();
     LayoutInput kit_input = layout_input_from(unfolded, seams.graph);
     for (FlatOutline& p : kit_input.parts) p.step = order.step_of(p.id);
-    const LayoutResult kit =
-        lay_out(kit_input, {.scale_mm_per_unit = options.size_mm / L,
-                            .size_mm = options.size_mm,
-                            .paper_name = options.paper.name,
-                            .page_width_mm = options.paper.width_mm,
-                            .page_height_mm = options.paper.height_mm,
-                            .margin_mm = options.margin_mm,
-                            .tab_width_mm = options.tab_width_mm,
-                            .instructions = options.instructions == Instructions::Back
-                                                ? InstructionSide::Back
-                                                : InstructionSide::Front,
-                            .progress = options.progress});
+    const LayoutResult kit = lay_out(kit_input, layout_options);
     const double layout_s = clock.seconds();
     measuring.wait();
     {
@@ -651,8 +740,17 @@ RunResult run_pipeline(const PipelineOptions& options) {
     if (kit.status != LayoutStatus::Ok) {
         result.status = RunStatus::Failed;
         result.message = kit.message;
+        if (kit.status == LayoutStatus::PartTooBig)
+            result.message += options.split_large
+                                  ? " (--split-large: still too big after " +
+                                        std::to_string(kFitRounds) + " rounds of halving.)"
+                                  : " Or --split-large, to cut such parts into pieces that fit.";
         return result;
     }
+    if (split_to_fit > 0)
+        report.message += std::to_string(split_to_fit) +
+                          " part(s) too big for the page were cut into pieces that fit "
+                          "(--split-large; metrics.parts_split_to_fit). ";
     report.metrics["pages"] = kit.metrics.pages;
     report.metrics["overlaps"] = kit.metrics.overlaps;
     report.metrics["paper_used"] = kit.metrics.paper_used;

@@ -48,7 +48,8 @@ void update_neighbors(const MeshTopology& topology, Segmentation& seg) {
 }
 
 std::vector<int> split_halves(const TriMesh& mesh, const MeshTopology& topology,
-                              const Segmentation& seg, int index) {
+                              const Segmentation& seg, int index,
+                              const std::vector<double>* along) {
     PAPERCRAFT_ASSERT(index >= 0 && index < static_cast<int>(seg.parts.size()),
                       "split_halves: no such part");
     const std::vector<int>& faces = seg.parts[index].faces;
@@ -57,6 +58,42 @@ std::vector<int> split_halves(const TriMesh& mesh, const MeshTopology& topology,
     // each face owned by the nearest seed; returns the farthest face.
     std::vector<int> owner(mesh.num_faces(), -1);
     std::vector<double> dist(mesh.num_faces(), 0.0);
+    if (along) {
+        // The straight cut: above the area-weighted median, if both sides are connected.
+        std::vector<int> order = faces;
+        std::sort(order.begin(), order.end(), [&](int a, int b) {
+            return (*along)[a] < (*along)[b] || ((*along)[a] == (*along)[b] && a < b);
+        });
+        double total = 0.0, below = 0.0;
+        for (int f : order) total += face_area(mesh, f);
+        size_t cut = 0;
+        while (cut + 1 < order.size() && below + face_area(mesh, order[cut]) <= 0.5 * total)
+            below += face_area(mesh, order[cut++]);
+        cut = std::max<size_t>(cut, 1);
+        std::vector<int> second(order.begin() + static_cast<long>(cut), order.end());
+        std::sort(second.begin(), second.end());
+        // Both sides connected: every face reached from the first of its side.
+        auto connected = [&](int side) {
+            std::vector<int> stack;
+            size_t reached = 0, size = 0;
+            for (int f : faces) {
+                const bool in = std::binary_search(second.begin(), second.end(), f) == (side == 1);
+                owner[f] = in ? side : -1;
+                size += in ? 1 : 0;
+                if (in && stack.empty() && reached == 0) stack.push_back(f), owner[f] = 2, reached = 1;
+            }
+            while (!stack.empty()) {
+                const int f = stack.back();
+                stack.pop_back();
+                for (int g : topology.neighbors(f))
+                    if (g >= 0 && seg.face_part[g] == index && owner[g] == side)
+                        owner[g] = 2, ++reached, stack.push_back(g);
+            }
+            return reached == size;
+        };
+        if (!second.empty() && connected(0) && connected(1)) return second;
+    }
+    auto at = [&](int f) { return along ? Vec3((*along)[f], 0.0, 0.0) : face_centroid(mesh, f); };
     auto grow = [&](const std::vector<int>& seeds) {
         for (int f : faces) owner[f] = -1, dist[f] = std::numeric_limits<double>::infinity();
         using Item = std::pair<double, int>;
@@ -74,7 +111,7 @@ std::vector<int> split_halves(const TriMesh& mesh, const MeshTopology& topology,
             if (d > dist[farthest]) farthest = f;
             for (int g : topology.neighbors(f)) {
                 if (g < 0 || seg.face_part[g] != index) continue;
-                const double dg = d + (face_centroid(mesh, g) - face_centroid(mesh, f)).norm();
+                const double dg = d + (at(g) - at(f)).norm();
                 if (dg < dist[g]) dist[g] = dg, owner[g] = owner[f], queue.push({dg, g});
             }
         }
@@ -121,7 +158,8 @@ bool split_part(const TriMesh& mesh, const MeshTopology& topology, Segmentation&
 
 std::optional<int> split_parts(const TriMesh& mesh, const MeshTopology& topology,
                                Segmentation& seg, const std::vector<int>& faces,
-                               const MirroredMesh* mirrored, std::vector<int>* part_mirror) {
+                               const MirroredMesh* mirrored, std::vector<int>* part_mirror,
+                               const std::vector<double>* along) {
     PAPERCRAFT_ASSERT(!mirrored || part_mirror, "split_parts: a mirror needs its table");
     std::vector<char> done(seg.face_part.size(), 0);
     auto mark = [&](int part) {
@@ -144,7 +182,8 @@ std::optional<int> split_parts(const TriMesh& mesh, const MeshTopology& topology
         const int i = seg.face_part[f];
         mark(i);
         if (!mirrored) {
-            added += split_part(mesh, topology, seg, i) ? 1 : 0;
+            const std::vector<int> second = split_halves(mesh, topology, seg, i, along);
+            added += split_part(mesh, topology, seg, i, &second) ? 1 : 0;
             continue;
         }
         const int j = (*part_mirror)[i];
@@ -155,7 +194,7 @@ std::optional<int> split_parts(const TriMesh& mesh, const MeshTopology& topology
             added += split_part(mesh, topology, seg, i, &other) ? 1 : 0;
         } else {
             mark(j);
-            const std::vector<int> second = split_halves(mesh, topology, seg, i);
+            const std::vector<int> second = split_halves(mesh, topology, seg, i, along);
             std::vector<int> twin;
             for (int g : second) twin.push_back(mirrored->mirror_face(g));
             std::sort(twin.begin(), twin.end());

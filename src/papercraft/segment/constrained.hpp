@@ -22,8 +22,12 @@ void update_neighbors(const MeshTopology& topology, Segmentation& seg);
 /// two of its faces far apart (the one farthest from its first face, then the one farthest from
 /// that, distances summed between the centroids of faces sharing an edge), each face going to
 /// the nearer (the first on ties); ascending. Empty for a part that cannot be split so.
+/// With `along` (a value per mesh face, e.g. its place along the length of the part's print):
+/// the faces above the area-weighted median of `along`, when both sides are connected (a
+/// straight cut across the print); otherwise grown as above with |Δalong| for distances.
 std::vector<int> split_halves(const TriMesh& mesh, const MeshTopology& topology,
-                              const Segmentation& seg, int index);
+                              const Segmentation& seg, int index,
+                              const std::vector<double>* along = nullptr);
 
 /// Splits part `index` in two on its surface: `second` (ascending face ids of the part; null:
 /// split_halves()) becomes a new part with the same conic. Parts are then numbered by smallest
@@ -36,12 +40,13 @@ bool split_part(const TriMesh& mesh, const MeshTopology& topology, Segmentation&
 /// with split_part. With `mirrored`, whose segmentation `seg` is, and its table `part_mirror`
 /// (updated): a part and its mirror image are split alike (the twin into the mirror images of
 /// the first one's halves), a part that is its own mirror at the plane into two mirror halves,
-/// and the table is read off the faces again after each. Returns the parts added; nullopt, with
+/// and the table is read off the faces again after each. `along` as in split_halves(). Returns the parts added; nullopt, with
 /// the splits made so far, if a part's faces stop mirroring into one part.
 std::optional<int> split_parts(const TriMesh& mesh, const MeshTopology& topology,
                                Segmentation& seg, const std::vector<int>& faces,
                                const MirroredMesh* mirrored = nullptr,
-                               std::vector<int>* part_mirror = nullptr);
+                               std::vector<int>* part_mirror = nullptr,
+                               const std::vector<double>* along = nullptr);
 
 /// Segments every label's faces separately (their boundaries are fixed cuts), with the bound of
 /// `options` taken relative to the whole mesh's size. Parts are numbered by label, then by
