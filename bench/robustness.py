@@ -7,8 +7,9 @@ docs/robustness.md (between the `sweep` markers) and the raw records to bench/ro
 
 It reuses run_benchmarks.py's mesh lists, CGAL extraction and child runner (timeout, peak RSS),
 and mesh_tools.py to make the hand-made inputs (in build/bench-data/robustness/). For an exit 4
-whose message says "Use --size Nmm or less", the run is repeated with that size (unless
---no-advice) to show that the advice gives a kit. Uses the existing Release build.
+whose message says "Use --size Nmm or less", the run is repeated with that size, and at the
+first size with --split-large when the message offers it (unless --no-advice), to show that
+the advice gives a kit. Uses the existing Release build.
 """
 
 import argparse
@@ -219,7 +220,7 @@ def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--only", help="comma-separated input names")
     ap.add_argument("--no-advice", action="store_true",
-                    help="do not rerun exit-4 meshes with the --size they suggest")
+                    help="do not rerun exit-4 meshes with the --size or --split-large they suggest")
     ap.add_argument("--timeout", type=float, default=600)
     ap.add_argument("--shared-dir", default=os.path.join(os.path.dirname(ROOT), "shared", "meshes"))
     ap.add_argument("--papercraft", default=os.path.join(rb.BUILD_DIR, "bin", "papercraft"))
@@ -251,6 +252,9 @@ def main(argv):
         if runs[0]["exit_code"] == 4 and m and not args.no_advice:
             runs.append(run_one(args.papercraft, path, stem, ["--size", m.group(1) + "mm"],
                                 args.timeout))
+        if (runs[0]["exit_code"] == 4 and "--split-large" in (runs[0]["message"] or "")
+                and not args.no_advice):
+            runs.append(run_one(args.papercraft, path, stem, ["--split-large"], args.timeout))
         rows.append({"id": ident, "path": path, "source": source, "runs": runs})
     elapsed = time.perf_counter() - t0
     commit = rb.sh(["git", "rev-parse", "--short=12", "HEAD"]) or "?"
