@@ -10,6 +10,7 @@
 
 #include "papercraft/core/geometry.hpp"
 #include "papercraft/seams/refine.hpp"
+#include "papercraft/segment/constrained.hpp"
 #include "support/shapes.hpp"
 
 namespace papercraft {
@@ -196,6 +197,39 @@ TEST(Seams, NearlyFlatBoundaryStaysNearTheMeshBoundary) {
 // ends. The seam lies on both planes in the middle and runs smoothly between them towards the
 // ends, with no step where it leaves the intersection (points were snapped onto it up to two
 // spacings away, next to points that were not).
+TEST(Seams, ACachedCurveIsTheCurveSolvedAgain) {
+    // A box with a noisy mesh; its largest face split in two on its plane, as the pipeline's
+    // rounds do. With a cache filled by the first extraction, the second solves only the seams
+    // whose inputs changed (those at the split face), and every seam is the same, bit for bit,
+    // as without the cache.
+    test::Shape shape = test::closed_box(Vec3(1.0, 0.7, 0.4), 10);
+    test::add_noise(shape, {.amplitude = 0.001});
+    Kit k = make(std::move(shape), 0.02);
+    ASSERT_EQ(k.seg.parts.size(), 6u);
+    SeamCurveCache cache;
+    const SeamResult first = extract_seams(k.shape.mesh, k.topo, k.seg, {.cache = &cache});
+    size_t two_part = 0;
+    for (const Seam& s : first.graph.seams) two_part += s.part_b >= 0 ? 1 : 0;
+    ASSERT_GT(two_part, 0u);
+    EXPECT_EQ(cache.size(), two_part);
+    int largest = 0;
+    for (size_t p = 0; p < k.seg.parts.size(); ++p)
+        if (k.seg.parts[p].faces.size() > k.seg.parts[largest].faces.size()) largest = static_cast<int>(p);
+    ASSERT_TRUE(split_part(k.shape.mesh, k.topo, k.seg, largest));
+    const size_t before = cache.size();
+    const SeamResult cached = extract_seams(k.shape.mesh, k.topo, k.seg, {.cache = &cache});
+    const SeamResult plain = extract_seams(k.shape.mesh, k.topo, k.seg);
+    EXPECT_GT(cache.size(), before);  // the seams at the split were solved
+    size_t now_two_part = 0;
+    for (const Seam& s : plain.graph.seams) now_two_part += s.part_b >= 0 ? 1 : 0;
+    EXPECT_LT(cache.size() - before, now_two_part);  // and not all of them
+    ASSERT_EQ(cached.graph.seams.size(), plain.graph.seams.size());
+    for (size_t i = 0; i < plain.graph.seams.size(); ++i) {
+        EXPECT_EQ(cached.graph.seams[i].points, plain.graph.seams[i].points) << "seam " << i;
+        EXPECT_EQ(cached.graph.seams[i].replaced, plain.graph.seams[i].replaced) << "seam " << i;
+    }
+}
+
 TEST(Seams, SeamLeavingTheIntersectionMakesNoStep) {
     TriMesh mesh;
     const double L = 2.0;

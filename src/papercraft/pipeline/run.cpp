@@ -503,10 +503,13 @@ RunResult run_pipeline(const PipelineOptions& options) {
     report.metrics["refine_lambda"] = refined.lambda;
 
     // Seams under 1 mm on paper are contracted to a point: no tab fits there.
+    // Each split round solves again only the seams whose inputs changed.
+    SeamCurveCache seam_cache;
     SeamOptions seam_options{.spacing = spacing,
                              .progress = options.progress,
                              .min_length = std::clamp(1.0 / options.size_mm, 0.0, 0.1),
-                             .mirror = {}};
+                             .mirror = {},
+                             .cache = &seam_cache};
     if (pre.mirrored)
         seam_options.mirror = SeamOptions::Mirror{.plane = pre.mirrored->plane,
                                                   .vertex = pre.mirrored->mirror_vertex,

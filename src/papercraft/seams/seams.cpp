@@ -53,6 +53,23 @@ constexpr double kSeamReach = 1.5;
 constexpr double kBendingLength = 0.01;
 }  // namespace
 
+std::optional<SeamCurveCache::Curve> SeamCurveCache::find(const Key& key) const {
+    const std::lock_guard<std::mutex> hold(lock_);
+    const auto it = curves_.find(key);
+    if (it == curves_.end()) return std::nullopt;
+    return it->second;
+}
+
+void SeamCurveCache::insert(Key key, Curve curve) {
+    const std::lock_guard<std::mutex> hold(lock_);
+    curves_.emplace(std::move(key), std::move(curve));
+}
+
+size_t SeamCurveCache::size() const {
+    const std::lock_guard<std::mutex> hold(lock_);
+    return curves_.size();
+}
+
 void SeamOptions::validate() const {
     auto fail = [](const std::string& m) { throw InvalidOptionError(m); };
     if (!(spacing > 0.0 && spacing <= 0.1)) fail("seam spacing must be in (0, 0.1]");
@@ -867,6 +884,8 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
         // In a ring the last point repeats the first; it moves with it.
         const size_t first = s.closed ? 0 : 1;
         const size_t last = n - 1;  // exclusive: the end is a branch point, or the ring's repeat
+        SeamCurveCache::Key key;  // everything the solve below reads
+        std::optional<SeamCurveCache::Curve> known;
         // A border seam is the mesh border projected onto its one surface (DESIGN §7): its
         // corners are the border's, so it is neither smoothed nor resampled.
         if (!B) {
@@ -876,29 +895,49 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
             // tangent or miss each other there, the curve would otherwise run far from it.
             const double reach = kSeamReach * std::max({seg.parts[s.part_a].max_error,
                                                         seg.parts[s.part_b].max_error, h});
-            // The first spine is the mesh boundary with its staircase of edges smoothed away;
-            // the second is the first solution, smoothed, so that its normal planes are the
-            // seam's own (the boundary's can cross each other within reach of it where it turns
-            // sharply, which would fold the curve). Reach is measured from the mesh boundary.
-            const std::vector<Vec3> spine = resample(smoothed(pts, s.closed, 10), h);
             const double bending = std::pow(kBendingLength * L / h, 2);
-            const std::vector<Vec3> first_pass = solve_seam_curve(
-                A, *B, spine, nearest_on(pts, spine), s.closed, reach, bending, tol);
-            const std::vector<Vec3> spine2 =
-                resample_n(smoothed(first_pass, s.closed, 20), static_cast<int>(spine.size()) - 1);
-            pts = solve_seam_curve(A, *B, spine2, nearest_on(pts, spine2), s.closed, reach, bending,
-                                   tol);
-            // Where the intersection of the two surfaces does not follow the mesh boundary
-            // (it turns back, or loops where the boundary does not), the solved curve can
-            // fold back on itself; the spine, which follows the boundary, replaces it.
-            if (folds(A, *B, pts) && !folds(A, *B, spine)) {
-                pts = spine;
-                s.replaced = true;
+            if (options.cache) {
+                for (const Conic* c : {&A, B})
+                    key.numbers.insert(key.numbers.end(),
+                                       {c->axis.x(), c->axis.y(), c->axis.z(), c->center.x(),
+                                        c->center.y(), c->center.z(), c->offset, c->angle});
+                for (const Vec3& x : {pts.front(), pts.back()})
+                    key.numbers.insert(key.numbers.end(), {x.x(), x.y(), x.z()});
+                key.numbers.insert(key.numbers.end(), {reach, bending, tol, h});
+                key.chain = chains[si].vertices;
+                key.closed = s.closed;
+                known = options.cache->find(key);
+            }
+            if (known) {
+                pts = std::move(known->points);
+                s.replaced = known->replaced;
+            } else {
+                // The first spine is the mesh boundary with its staircase of edges smoothed
+                // away; the second is the first solution, smoothed, so that its normal planes
+                // are the seam's own (the boundary's can cross each other within reach of it
+                // where it turns sharply, which would fold the curve). Reach is measured from
+                // the mesh boundary.
+                const std::vector<Vec3> spine = resample(smoothed(pts, s.closed, 10), h);
+                const std::vector<Vec3> first_pass = solve_seam_curve(
+                    A, *B, spine, nearest_on(pts, spine), s.closed, reach, bending, tol);
+                const std::vector<Vec3> spine2 = resample_n(smoothed(first_pass, s.closed, 20),
+                                                            static_cast<int>(spine.size()) - 1);
+                pts = solve_seam_curve(A, *B, spine2, nearest_on(pts, spine2), s.closed, reach,
+                                       bending, tol);
+                // Where the intersection of the two surfaces does not follow the mesh boundary
+                // (it turns back, or loops where the boundary does not), the solved curve can
+                // fold back on itself; the spine, which follows the boundary, replaces it.
+                if (folds(A, *B, pts) && !folds(A, *B, spine)) {
+                    pts = spine;
+                    s.replaced = true;
+                }
             }
         }
         const size_t m = pts.size();
         if (s.closed) pts[m - 1] = pts[0];
         s.points = std::move(pts);
+        if (options.cache && B && !known)
+            options.cache->insert(std::move(key), {s.points, s.replaced});
         const std::lock_guard<std::mutex> hold(progress_lock);
         if ((++solved & 63) == 0)
             report_progress(options.progress, "seams",

@@ -3,6 +3,8 @@
 /// on both parts' surfaces, the branch points where three or more parts meet, and every part's
 /// outline as closed loops of seams.
 
+#include <map>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,6 +16,32 @@
 #include "papercraft/segment/segmentation.hpp"
 
 namespace papercraft {
+
+/// Seam curves solved by earlier extract_seams() calls on the same mesh, for the pipeline's
+/// rounds (parts split, seams and unfolding run again, most seams unchanged): a seam between
+/// two parts whose solve has exactly the same inputs (both surfaces, the chain of mesh
+/// vertices, its end points, reach, bending and tolerance) gets the curve solved before, so
+/// the result is the same as solving it again. Thread-safe.
+class SeamCurveCache {
+  public:
+    struct Key {
+        std::vector<double> numbers;  ///< surfaces, end points, reach, bending, tolerance
+        std::vector<int> chain;       ///< mesh vertices, in the seam's direction
+        bool closed = false;
+        auto operator<=>(const Key&) const = default;
+    };
+    struct Curve {
+        std::vector<Vec3> points;
+        bool replaced = false;
+    };
+    std::optional<Curve> find(const Key& key) const;
+    void insert(Key key, Curve curve);
+    size_t size() const;
+
+  private:
+    mutable std::mutex lock_;
+    std::map<Key, Curve> curves_;
+};
 
 struct SeamOptions {
     /// Spacing of the resampled seam points, fraction of L, (0, 0.1]. The pipeline sets it from
@@ -33,6 +61,8 @@ struct SeamOptions {
         std::vector<int> part;    ///< the mirror of every part
     };
     std::optional<Mirror> mirror;
+    /// Where solved curves are kept between calls, or null.
+    SeamCurveCache* cache = nullptr;
 
     /// Throws InvalidOptionError.
     void validate() const;
