@@ -14,6 +14,7 @@
 #include "papercraft/core/geometry.hpp"
 #include "papercraft/core/topology.hpp"
 #include "papercraft/seams/refine.hpp"
+#include "papercraft/segment/constrained.hpp"
 #include "papercraft/unfold/triangulate.hpp"
 #include "support/shapes.hpp"
 
@@ -57,6 +58,48 @@ UnfoldResult unfold_as_one_cylinder(const TriMesh& mesh, const Conic& cylinder) 
     seg.parts[0].kind = SurfaceKind::Cylinder;
     measure_part(mesh, seg.parts[0]);
     return unfold(mesh, seg, extract_seams(mesh, topo, seg).graph);
+}
+
+TEST(Unfold, ACachedPartIsThePartDevelopedAgain) {
+    // A noisy box with one face split on its plane between two unfoldings sharing a cache: the
+    // parts whose faces, surface and seams did not change come from the cache, renumbered, and
+    // the whole result is the same as unfolding without it.
+    test::Shape shape = test::closed_box(Vec3(1.0, 0.7, 0.4), 10);
+    test::add_noise(shape, {.amplitude = 0.001});
+    const MeshTopology topo(shape.mesh);
+    Segmentation seg = segment(shape.mesh, topo, {.max_error = 0.02}).segmentation;
+    ASSERT_EQ(seg.parts.size(), 6u);
+    SeamCurveCache curves;
+    UnfoldCache cache;
+    unfold(shape.mesh, seg, extract_seams(shape.mesh, topo, seg, {.cache = &curves}).graph,
+           {.cache = &cache});
+    EXPECT_EQ(cache.size(), 6u);
+    int largest = 0;
+    for (size_t p = 0; p < seg.parts.size(); ++p)
+        if (seg.parts[p].faces.size() > seg.parts[largest].faces.size()) largest = static_cast<int>(p);
+    ASSERT_TRUE(split_part(shape.mesh, topo, seg, largest));
+    const SeamGraph graph = extract_seams(shape.mesh, topo, seg, {.cache = &curves}).graph;
+    const UnfoldResult cached = unfold(shape.mesh, seg, graph, {.cache = &cache});
+    const UnfoldResult plain = unfold(shape.mesh, seg, graph);
+    // The two halves and their four neighbours changed; the face opposite did not.
+    EXPECT_GT(cache.size(), 6u);
+    EXPECT_LT(cache.size(), 6u + 7u);
+    ASSERT_EQ(cached.parts.size(), plain.parts.size());
+    for (size_t p = 0; p < plain.parts.size(); ++p) {
+        const FlatPart &a = cached.parts[p], &b = plain.parts[p];
+        EXPECT_EQ(a.part, b.part);
+        EXPECT_EQ(a.loops, b.loops) << "part " << p;
+        ASSERT_EQ(a.pieces.size(), b.pieces.size()) << "part " << p;
+        for (size_t k = 0; k < a.pieces.size(); ++k) {
+            EXPECT_EQ(a.pieces[k].seam, b.pieces[k].seam) << "part " << p << " piece " << k;
+            EXPECT_EQ(a.pieces[k].begin, b.pieces[k].begin);
+            EXPECT_EQ(a.pieces[k].count, b.pieces[k].count);
+        }
+    }
+    EXPECT_EQ(cached.model.mesh.V, plain.model.mesh.V);
+    EXPECT_EQ(cached.model.mesh.F, plain.model.mesh.F);
+    EXPECT_EQ(cached.model.face_part, plain.model.face_part);
+    EXPECT_EQ(cached.seam_lengths, plain.seam_lengths);
 }
 
 TEST(Unfold, HalfCylinderIsAThreeByPiRectangle) {

@@ -503,8 +503,10 @@ RunResult run_pipeline(const PipelineOptions& options) {
     report.metrics["refine_lambda"] = refined.lambda;
 
     // Seams under 1 mm on paper are contracted to a point: no tab fits there.
-    // Each split round solves again only the seams whose inputs changed.
+    // Each split round solves again only the seams, and develops again only the parts, whose
+    // inputs changed.
     SeamCurveCache seam_cache;
+    UnfoldCache unfold_cache;
     SeamOptions seam_options{.spacing = spacing,
                              .progress = options.progress,
                              .min_length = std::clamp(1.0 / options.size_mm, 0.0, 0.1),
@@ -571,7 +573,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
                 develop.push_back(primary.back() || pre.mirror.part_mirror[i] == static_cast<int>(i));
             }
         unfolded = unfold(mesh, refined.segmentation, seams.graph,
-                          {.develop = develop, .progress = options.progress});
+                          {.develop = develop, .progress = options.progress, .cache = &unfold_cache});
         if (mirror_parts)
             mirror_unfold(unfolded, seams.graph, pre.mirrored->plane, pre.mirror.part_mirror,
                           seam_mirror, primary);

@@ -1003,6 +1003,23 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
 
 }  // namespace
 
+std::optional<UnfoldCache::Entry> UnfoldCache::find(const Key& key) const {
+    const std::lock_guard<std::mutex> hold(lock_);
+    const auto it = entries_.find(key);
+    if (it == entries_.end()) return std::nullopt;
+    return it->second;
+}
+
+void UnfoldCache::insert(Key key, Entry entry) {
+    const std::lock_guard<std::mutex> hold(lock_);
+    entries_.emplace(std::move(key), std::move(entry));
+}
+
+size_t UnfoldCache::size() const {
+    const std::lock_guard<std::mutex> hold(lock_);
+    return entries_.size();
+}
+
 void tally_flat_parts(UnfoldResult& result, const SeamGraph& graph) {
     result.seam_lengths.assign(graph.seams.size(), {0.0, 0.0});
     result.seam_mismatch_max = 0.0;
@@ -1044,9 +1061,47 @@ UnfoldResult unfold(const TriMesh& mesh, const Segmentation& seg, const SeamGrap
     int finished = 0;
     PAPERCRAFT_ASSERT(options.develop.empty() || static_cast<int>(options.develop.size()) == np,
                       "unfold: options.develop needs one flag per part");
+    // Part p from the cache, or developed (and kept there).
+    auto develop = [&](int p) {
+        if (!options.cache) return unfold_part(mesh, seg, graph, options, L, p);
+        const Part& part = seg.parts[p];
+        UnfoldCache::Key key;
+        key.faces = part.faces;
+        key.numbers = {part.conic.axis.x(),   part.conic.axis.y(),   part.conic.axis.z(),
+                       part.conic.center.x(), part.conic.center.y(), part.conic.center.z(),
+                       part.conic.offset,     part.conic.angle,      L,
+                       options.max_edge_change, options.max_edge,   options.min_edge,
+                       options.model_outline_tolerance};
+        key.shape = {static_cast<int>(part.kind)};
+        std::vector<int> seams;
+        for (const std::vector<SeamUse>& loop : graph.outlines[p].loops) {
+            key.shape.push_back(static_cast<int>(loop.size()));
+            for (const SeamUse& use : loop) {
+                const std::vector<Vec3>& pts = graph.seams[use.seam].points;
+                key.shape.push_back(static_cast<int>(pts.size()));
+                key.shape.push_back(use.reversed ? 1 : 0);
+                for (const Vec3& x : pts) key.numbers.insert(key.numbers.end(), {x.x(), x.y(), x.z()});
+                seams.push_back(use.seam);
+            }
+        }
+        if (std::optional<UnfoldCache::Entry> known = options.cache->find(key)) {
+            // This call's numbers: the same uses in the same order.
+            std::map<int, int> seam_now;
+            for (size_t k = 0; k < seams.size(); ++k) seam_now[known->seams[k]] = seams[k];
+            PartUnfolding u{std::move(known->flat), std::move(known->model)};
+            u.flat.part = p;
+            for (FlatSeamPiece& piece : u.flat.pieces)
+                if (piece.seam >= 0) piece.seam = seam_now.at(piece.seam);
+            std::fill(u.model.face_part.begin(), u.model.face_part.end(), p);
+            return u;
+        }
+        PartUnfolding u = unfold_part(mesh, seg, graph, options, L, p);
+        options.cache->insert(std::move(key), {u.flat, u.model, std::move(seams)});
+        return u;
+    };
     tbb::parallel_for(0, np, [&](int p) {
         if (options.develop.empty() || options.develop[p])
-            done[p] = unfold_part(mesh, seg, graph, options, L, p);
+            done[p] = develop(p);
         else
             done[p].flat.part = p;
         const std::lock_guard<std::mutex> hold(progress_lock);

@@ -3,6 +3,9 @@
 /// development map, rings cut open along a generator, and the 3D paper model made by rolling a
 /// triangulation of each flat outline back onto its surface.
 
+#include <map>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +16,8 @@
 #include "papercraft/segment/segmentation.hpp"
 
 namespace papercraft {
+
+class UnfoldCache;
 
 struct UnfoldOptions {
     /// Largest relative length change aimed at between a paper-model edge and its flat twin:
@@ -36,6 +41,8 @@ struct UnfoldOptions {
     /// part id and nothing in the paper model: mirror_unfold() gives them their twins'.
     std::vector<bool> develop;
     ProgressCallback progress;
+    /// Where developed parts are kept between calls, or null.
+    UnfoldCache* cache = nullptr;
 
     /// Throws InvalidOptionError.
     void validate() const;
@@ -78,6 +85,33 @@ struct PaperModel {
     double max_edge_change_off_apex = 0.0;
     /// Flat triangles (2D) with the same indices as mesh.F, for the layout.
     std::vector<Vec2> flat_vertices;
+};
+
+/// Parts developed by earlier unfold() calls on the same mesh, for the pipeline's split rounds
+/// (parts split, seams and unfolding run again, most parts unchanged): a part whose development
+/// has exactly the same inputs (its faces, surface and kind, the points and directions of its
+/// loops' seams, the options' sizes) gets the flat part and paper model made before, with this
+/// call's part and seam numbers: the same result as developing it again. Thread-safe.
+class UnfoldCache {
+  public:
+    struct Key {
+        std::vector<int> faces;
+        std::vector<double> numbers;  ///< surface, sizes, then the loops' seam points
+        std::vector<int> shape;       ///< kind; per loop its seams; per seam points, direction
+        auto operator<=>(const Key&) const = default;
+    };
+    struct Entry {
+        FlatPart flat;
+        PaperModel model;
+        std::vector<int> seams;  ///< the seam of every use in the part's loops, in order
+    };
+    std::optional<Entry> find(const Key& key) const;
+    void insert(Key key, Entry entry);
+    size_t size() const;
+
+  private:
+    mutable std::mutex lock_;
+    std::map<Key, Entry> entries_;
 };
 
 struct UnfoldResult {
