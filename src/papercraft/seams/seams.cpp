@@ -53,23 +53,6 @@ constexpr double kSeamReach = 1.5;
 constexpr double kBendingLength = 0.01;
 }  // namespace
 
-std::optional<SeamCurveCache::Curve> SeamCurveCache::find(const Key& key) const {
-    const std::lock_guard<std::mutex> hold(lock_);
-    const auto it = curves_.find(key);
-    if (it == curves_.end()) return std::nullopt;
-    return it->second;
-}
-
-void SeamCurveCache::insert(Key key, Curve curve) {
-    const std::lock_guard<std::mutex> hold(lock_);
-    curves_.emplace(std::move(key), std::move(curve));
-}
-
-size_t SeamCurveCache::size() const {
-    const std::lock_guard<std::mutex> hold(lock_);
-    return curves_.size();
-}
-
 void SeamOptions::validate() const {
     auto fail = [](const std::string& m) { throw InvalidOptionError(m); };
     if (!(spacing > 0.0 && spacing <= 0.1)) fail("seam spacing must be in (0, 0.1]");
@@ -885,7 +868,7 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
         const size_t first = s.closed ? 0 : 1;
         const size_t last = n - 1;  // exclusive: the end is a branch point, or the ring's repeat
         SeamCurveCache::Key key;  // everything the solve below reads
-        std::optional<SeamCurveCache::Curve> known;
+        std::optional<SeamCurve> known;
         // A border seam is the mesh border projected onto its one surface (DESIGN §7): its
         // corners are the border's, so it is neither smoothed nor resampled.
         if (!B) {

@@ -3,45 +3,37 @@
 /// on both parts' surfaces, the branch points where three or more parts meet, and every part's
 /// outline as closed loops of seams.
 
-#include <map>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "papercraft/core/mesh.hpp"
 #include "papercraft/core/progress.hpp"
+#include "papercraft/core/shared_map.hpp"
 #include "papercraft/core/topology.hpp"
 #include "papercraft/preprocess/symmetry.hpp"
 #include "papercraft/segment/segmentation.hpp"
 
 namespace papercraft {
 
+/// What a seam curve's solve reads (both surfaces, its end points, reach, bending, tolerance
+/// and spacing; the chain of mesh vertices, in the seam's direction; ring or not), and what it
+/// gives.
+struct SeamCurveKey {
+    std::vector<double> numbers;
+    std::vector<int> chain;
+    bool closed = false;
+    auto operator<=>(const SeamCurveKey&) const = default;
+};
+struct SeamCurve {
+    std::vector<Vec3> points;
+    bool replaced = false;
+};
 /// Seam curves solved by earlier extract_seams() calls on the same mesh, for the pipeline's
 /// rounds (parts split, seams and unfolding run again, most seams unchanged): a seam between
-/// two parts whose solve has exactly the same inputs (both surfaces, the chain of mesh
-/// vertices, its end points, reach, bending and tolerance) gets the curve solved before, so
-/// the result is the same as solving it again. Thread-safe.
-class SeamCurveCache {
-  public:
-    struct Key {
-        std::vector<double> numbers;  ///< surfaces, end points, reach, bending, tolerance
-        std::vector<int> chain;       ///< mesh vertices, in the seam's direction
-        bool closed = false;
-        auto operator<=>(const Key&) const = default;
-    };
-    struct Curve {
-        std::vector<Vec3> points;
-        bool replaced = false;
-    };
-    std::optional<Curve> find(const Key& key) const;
-    void insert(Key key, Curve curve);
-    size_t size() const;
-
-  private:
-    mutable std::mutex lock_;
-    std::map<Key, Curve> curves_;
-};
+/// two parts whose solve has exactly the same inputs gets the curve solved before, so the
+/// result is the same as solving it again.
+using SeamCurveCache = SharedMap<SeamCurveKey, SeamCurve>;
 
 struct SeamOptions {
     /// Spacing of the resampled seam points, fraction of L, (0, 0.1]. The pipeline sets it from

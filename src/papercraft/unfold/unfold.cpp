@@ -1003,23 +1003,6 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
 
 }  // namespace
 
-std::optional<UnfoldCache::Entry> UnfoldCache::find(const Key& key) const {
-    const std::lock_guard<std::mutex> hold(lock_);
-    const auto it = entries_.find(key);
-    if (it == entries_.end()) return std::nullopt;
-    return it->second;
-}
-
-void UnfoldCache::insert(Key key, Entry entry) {
-    const std::lock_guard<std::mutex> hold(lock_);
-    entries_.emplace(std::move(key), std::move(entry));
-}
-
-size_t UnfoldCache::size() const {
-    const std::lock_guard<std::mutex> hold(lock_);
-    return entries_.size();
-}
-
 void tally_flat_parts(UnfoldResult& result, const SeamGraph& graph) {
     result.seam_lengths.assign(graph.seams.size(), {0.0, 0.0});
     result.seam_mismatch_max = 0.0;
@@ -1084,7 +1067,7 @@ UnfoldResult unfold(const TriMesh& mesh, const Segmentation& seg, const SeamGrap
                 seams.push_back(use.seam);
             }
         }
-        if (std::optional<UnfoldCache::Entry> known = options.cache->find(key)) {
+        if (std::optional<UnfoldedPart> known = options.cache->find(key)) {
             // This call's numbers: the same uses in the same order.
             std::map<int, int> seam_now;
             for (size_t k = 0; k < seams.size(); ++k) seam_now[known->seams[k]] = seams[k];

@@ -3,50 +3,17 @@
 /// development map, rings cut open along a generator, and the 3D paper model made by rolling a
 /// triangulation of each flat outline back onto its surface.
 
-#include <map>
-#include <mutex>
-#include <optional>
 #include <string>
 #include <vector>
 
 #include "papercraft/core/geometry.hpp"
 #include "papercraft/core/mesh.hpp"
 #include "papercraft/core/progress.hpp"
+#include "papercraft/core/shared_map.hpp"
 #include "papercraft/seams/seams.hpp"
 #include "papercraft/segment/segmentation.hpp"
 
 namespace papercraft {
-
-class UnfoldCache;
-
-struct UnfoldOptions {
-    /// Largest relative length change aimed at between a paper-model edge and its flat twin:
-    /// it sets the triangle size from the surface's curvature (not reached within min_edge of a
-    /// cone's apex, nor on a cylinder of radius below min_edge / sqrt(24·max_edge_change), nor
-    /// where a part would need more than 20000 vertices). Range (0, 0.1].
-    double max_edge_change = 5e-4;
-    /// Largest flat triangle edge, fraction of L (keeps the paper model close to the surface on
-    /// planes too, for the distance measure). Range (0, 1].
-    double max_edge = 0.05;
-    /// Smallest size bound of the triangulation, fraction of L: the finer rings around a cone's
-    /// apex stop at this distance from it, and a cylinder's spacing does not go below it.
-    /// Range (0, max_edge].
-    double min_edge = 0.0001;
-    /// The paper model's outline is the flat outline simplified within this, fraction of L
-    /// (Douglas–Peucker; the flat outline the layout prints is not changed): the seams' points,
-    /// a quarter of a millimetre apart on paper, are far denser than its triangles need.
-    /// Range [0, 0.001]; 0 keeps every point.
-    double model_outline_tolerance = 2e-5;
-    /// The parts to develop (empty: every part). The others get a FlatPart with only their
-    /// part id and nothing in the paper model: mirror_unfold() gives them their twins'.
-    std::vector<bool> develop;
-    ProgressCallback progress;
-    /// Where developed parts are kept between calls, or null.
-    UnfoldCache* cache = nullptr;
-
-    /// Throws InvalidOptionError.
-    void validate() const;
-};
 
 /// A stretch of a flat loop that belongs to one seam (or to the ring cut).
 struct FlatSeamPiece {
@@ -87,31 +54,53 @@ struct PaperModel {
     std::vector<Vec2> flat_vertices;
 };
 
+/// What a part's development reads (its faces; its surface, the options' sizes and its loops'
+/// seam points; its kind, per loop its seams, per seam its points and direction), and what it
+/// gives, with the seam of every use in its loops, in order, to renumber by.
+struct UnfoldKey {
+    std::vector<int> faces;
+    std::vector<double> numbers;
+    std::vector<int> shape;
+    auto operator<=>(const UnfoldKey&) const = default;
+};
+struct UnfoldedPart {
+    FlatPart flat;
+    PaperModel model;
+    std::vector<int> seams;
+};
 /// Parts developed by earlier unfold() calls on the same mesh, for the pipeline's split rounds
 /// (parts split, seams and unfolding run again, most parts unchanged): a part whose development
-/// has exactly the same inputs (its faces, surface and kind, the points and directions of its
-/// loops' seams, the options' sizes) gets the flat part and paper model made before, with this
-/// call's part and seam numbers: the same result as developing it again. Thread-safe.
-class UnfoldCache {
-  public:
-    struct Key {
-        std::vector<int> faces;
-        std::vector<double> numbers;  ///< surface, sizes, then the loops' seam points
-        std::vector<int> shape;       ///< kind; per loop its seams; per seam points, direction
-        auto operator<=>(const Key&) const = default;
-    };
-    struct Entry {
-        FlatPart flat;
-        PaperModel model;
-        std::vector<int> seams;  ///< the seam of every use in the part's loops, in order
-    };
-    std::optional<Entry> find(const Key& key) const;
-    void insert(Key key, Entry entry);
-    size_t size() const;
+/// has exactly the same inputs gets the flat part and paper model made before, with this call's
+/// part and seam numbers: the same result as developing it again.
+using UnfoldCache = SharedMap<UnfoldKey, UnfoldedPart>;
 
-  private:
-    mutable std::mutex lock_;
-    std::map<Key, Entry> entries_;
+struct UnfoldOptions {
+    /// Largest relative length change aimed at between a paper-model edge and its flat twin:
+    /// it sets the triangle size from the surface's curvature (not reached within min_edge of a
+    /// cone's apex, nor on a cylinder of radius below min_edge / sqrt(24·max_edge_change), nor
+    /// where a part would need more than 20000 vertices). Range (0, 0.1].
+    double max_edge_change = 5e-4;
+    /// Largest flat triangle edge, fraction of L (keeps the paper model close to the surface on
+    /// planes too, for the distance measure). Range (0, 1].
+    double max_edge = 0.05;
+    /// Smallest size bound of the triangulation, fraction of L: the finer rings around a cone's
+    /// apex stop at this distance from it, and a cylinder's spacing does not go below it.
+    /// Range (0, max_edge].
+    double min_edge = 0.0001;
+    /// The paper model's outline is the flat outline simplified within this, fraction of L
+    /// (Douglas–Peucker; the flat outline the layout prints is not changed): the seams' points,
+    /// a quarter of a millimetre apart on paper, are far denser than its triangles need.
+    /// Range [0, 0.001]; 0 keeps every point.
+    double model_outline_tolerance = 2e-5;
+    /// The parts to develop (empty: every part). The others get a FlatPart with only their
+    /// part id and nothing in the paper model: mirror_unfold() gives them their twins'.
+    std::vector<bool> develop;
+    ProgressCallback progress;
+    /// Where developed parts are kept between calls, or null.
+    UnfoldCache* cache = nullptr;
+
+    /// Throws InvalidOptionError.
+    void validate() const;
 };
 
 struct UnfoldResult {
