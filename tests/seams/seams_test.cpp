@@ -230,6 +230,41 @@ TEST(Seams, ACachedCurveIsTheCurveSolvedAgain) {
     }
 }
 
+TEST(Seams, TheSeamBetweenTwoPiecesOfOneSurfaceIsStraightOnThePrint) {
+    // The half-cylinder (radius 1, length 3) cut in two along a slanted line of its print: the
+    // faces above the median of z + 0.3·(arc length) go to the second piece, so the mesh
+    // boundary between the pieces is a staircase of grid edges. Their seam lies on their one
+    // cylinder and runs straight on the print: developed, its points are on one line.
+    const test::Shape s = test::half_cylinder(1.0, 3.0, 32, 16);
+    const MeshTopology topo(s.mesh);
+    Segmentation seg = segment(s.mesh, topo, {.max_error = 0.01}).segmentation;
+    ASSERT_EQ(seg.parts.size(), 1u);
+    std::vector<double> along(s.mesh.F.size());
+    for (int f = 0; f < s.mesh.num_faces(); ++f) {
+        const Vec3 c = face_centroid(s.mesh, f);
+        along[f] = c.z() + 0.3 * std::atan2(c.y(), c.x());
+    }
+    const std::vector<int> second = split_halves(s.mesh, topo, seg, 0, &along);
+    ASSERT_TRUE(split_part(s.mesh, topo, seg, 0, &second));
+    const SeamResult r = extract_seams(s.mesh, topo, seg);
+    const Seam* cut = nullptr;
+    for (const Seam& seam : r.graph.seams)
+        if (seam.part_a >= 0 && seam.part_b >= 0 && seam.part_a != seam.part_b) cut = &seam;
+    ASSERT_NE(cut, nullptr);
+    ASSERT_GE(cut->points.size(), 10u);
+    // On the cylinder of radius 1 the print is (angle, z): straight means z linear in angle.
+    auto flat = [](const Vec3& x) { return Vec2(std::atan2(x.y(), x.x()), x.z()); };
+    const Vec2 a = flat(cut->points.front()), b = flat(cut->points.back());
+    const Vec2 d = (b - a).normalized();
+    double off = 0.0;
+    for (const Vec3& x : cut->points) {
+        const Vec2 q = flat(x) - a;
+        off = std::max(off, std::abs(q.x() * d.y() - q.y() * d.x()));
+        EXPECT_NEAR(std::hypot(x.x(), x.y()), 1.0, 1e-9);  // on the cylinder
+    }
+    EXPECT_LT(off, 1e-9);
+}
+
 TEST(Seams, SeamLeavingTheIntersectionMakesNoStep) {
     TriMesh mesh;
     const double L = 2.0;

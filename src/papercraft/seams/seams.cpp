@@ -175,6 +175,14 @@ std::vector<Vec3> nearest_on(const std::vector<Vec3>& chain, const std::vector<V
     return out;
 }
 
+// Largest distance from a point of `x` to the polyline `chain`.
+double farthest_from(const std::vector<Vec3>& chain, const std::vector<Vec3>& x) {
+    double d = 0.0;
+    const std::vector<Vec3> near = nearest_on(chain, x);
+    for (size_t k = 0; k < x.size(); ++k) d = std::max(d, (x[k] - near[k]).norm());
+    return d;
+}
+
 // The seam curve between surfaces a and b along `spine` (a smooth curve near the mesh
 // boundary, resampled at the seam spacing; its first and last points are the fixed branch
 // points unless `ring`, where the last repeats the first). Every point x_k moves only in the
@@ -382,6 +390,21 @@ std::vector<Vec2> developed(const Conic& conic, const std::vector<Vec3>& pts) {
     const double start = Development(conic).angle_of(pts.front());
     return Development(conic, {.angle_origin = start - std::numbers::pi})
         .develop_curve(pts, std::numbers::pi);
+}
+
+// The straight line on `conic`'s print between the ends of `chain` (the curve's development
+// with continuous angles, from the middle of the turn), rolled back onto it at `segments`
+// equal steps: the shortest way between them on the surface.
+std::vector<Vec3> straight_on(const Conic& conic, const std::vector<Vec3>& chain, int segments) {
+    const Development dev(conic,
+                          {.angle_origin = Development(conic).angle_of(chain.front()) - std::numbers::pi});
+    const std::vector<Vec2> flat = dev.develop_curve(chain, std::numbers::pi);
+    std::vector<Vec3> out;
+    for (int k = 0; k <= segments; ++k)
+        out.push_back(dev.roll(flat.front() + (flat.back() - flat.front()) * (double(k) / segments)));
+    out.front() = chain.front();
+    out.back() = chain.back();
+    return out;
 }
 
 // Whether the curve, developed on either surface, crosses itself: it folds back somewhere.
@@ -891,9 +914,23 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
                 key.closed = s.closed;
                 known = options.cache->find(key);
             }
+            // A seam between two pieces of one part (split on its surface) lies on that surface
+            // all along: it is the straight line between its ends on the print, where that
+            // stays within two mesh edges (on average) of the mesh boundary, which is then
+            // straight but for its staircase of edges (else it is solved as any other).
+            std::vector<Vec3> line;
+            if (!known && !s.closed && A.axis == B->axis && A.center == B->center &&
+                A.offset == B->offset && A.angle == B->angle) {
+                const double length = polyline_length(pts);
+                line = straight_on(A, pts, std::max(1, static_cast<int>(std::ceil(length / h))));
+                if (farthest_from(pts, line) > 2.0 * length / static_cast<double>(n - 1))
+                    line.clear();
+            }
             if (known) {
                 pts = std::move(known->points);
                 s.replaced = known->replaced;
+            } else if (!line.empty()) {
+                pts = std::move(line);
             } else {
                 // The first spine is the mesh boundary with its staircase of edges smoothed
                 // away; the second is the first solution, smoothed, so that its normal planes
