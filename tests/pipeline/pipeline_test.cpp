@@ -350,6 +350,26 @@ TEST(Pipeline, SplitLargeCutsPartsTooBigForThePageIntoPiecesThatFit) {
     EXPECT_GE(between_pieces, 1);
 }
 
+TEST(Pipeline, PinHolesUnderAMillimetreAreClosed) {
+    // plate_holes.STL: a thin plate modelled by two planes, with four drilled holes that print
+    // 0.5 mm round at 200 mm. Each hole's rim is a ring seam between the two planes, too short
+    // for a tab; it is closed (the planes' paper covers the holes) and counted, so every seam
+    // left has a tab.
+    PAPERCRAFT_REQUIRE_SHARED_MESHES();
+    const fs::path dir = test::temp_dir("pipeline-pinholes");
+    PipelineOptions o = options_for(test::shared_mesh("plate_holes.STL"), dir / "plate", 1);
+    o.size_mm = 200.0;
+    const RunResult r = run_pipeline(o);
+    ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
+    const nlohmann::json& m = r.report.metrics;
+    EXPECT_GE(m["seams_contracted"].get<int>(), 4);
+    EXPECT_EQ(m["seams_without_tab"].get<int>(), 0);
+    EXPECT_EQ(m["tabs_dropped"].get<int>(), 0);
+    for (const auto& seam : r.report.seams)
+        EXPECT_GE(std::min(seam["length_mm"][0].get<double>(), seam["length_mm"][1].get<double>()), 1.0)
+            << "seam " << seam["id"];
+}
+
 TEST(Pipeline, WithAMirrorPartsOverThemselvesAreSplitInMirrorPairs) {
     // beetle.obj with --symmetry auto at 80 mm: 3 of its 28 parts unroll onto themselves unless
     // split; each is split with its mirror image alike, and the kit stays its own mirror image.

@@ -570,7 +570,9 @@ int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
 // leaves both parts' loops, which then meet at that point only. Only between two junctions of
 // three or more parts that share no part but the seam's two (a third part's loop would pass
 // the merged point twice), and where both loops keep at least two other seams. Seam and branch
-// ids are renumbered. Returns the seams contracted.
+// ids are renumbered. A ring that short between two parts (a pin-hole through a thin plate
+// modelled by two planes) is closed: the loop it makes on each part goes, the part's paper
+// covering the hole, where both parts keep another loop. Returns the seams contracted.
 int contract_short_seams(SeamGraph& graph, const Segmentation& seg, double min_length) {
     const int ns = static_cast<int>(graph.seams.size());
     const int nb = static_cast<int>(graph.branches.size());
@@ -590,9 +592,26 @@ int contract_short_seams(SeamGraph& graph, const Segmentation& seg, double min_l
     int contracted = 0;
     for (int si = 0; si < ns; ++si) {
         const Seam& sm = graph.seams[si];
-        if (sm.closed || sm.part_b < 0 || sm.points.size() < 2 ||
-            polyline_length(sm.points) >= min_length)
+        if (sm.part_b < 0 || sm.points.size() < 2 || polyline_length(sm.points) >= min_length)
             continue;
+        if (sm.closed) {
+            // The loop of each part that is this ring alone, if the part has another.
+            auto ring_loop = [&](int part) {
+                const auto& loops = graph.outlines[part].loops;
+                for (size_t l = 0; l < loops.size() && loops.size() >= 2; ++l)
+                    if (loops[l].size() == 1 && loops[l].front().seam == si) return static_cast<long>(l);
+                return -1L;
+            };
+            const long la = ring_loop(sm.part_a), lb = ring_loop(sm.part_b);
+            if (sm.part_a == sm.part_b || la < 0 || lb < 0) continue;
+            auto& loops_a = graph.outlines[sm.part_a].loops;
+            loops_a.erase(loops_a.begin() + la);
+            auto& loops_b = graph.outlines[sm.part_b].loops;
+            loops_b.erase(loops_b.begin() + lb);
+            gone[si] = true;
+            ++contracted;
+            continue;
+        }
         const int a = root(sm.start), b = root(sm.end);
         if (a == b) continue;
         BranchPoint& A = graph.branches[a];
