@@ -99,4 +99,21 @@ MeshTopology::MeshTopology(const TriMesh& mesh) {
     }
 }
 
+bool MeshTopology::connected(const std::vector<int>& faces) const {
+    if (faces.empty()) return true;
+    // 0: not in the set; 1: in it, not reached yet; 2: reached.
+    std::vector<char> state(neighbor_.size(), 0);
+    for (int f : faces) state[f] = 1;
+    std::vector<int> stack = {faces.front()};
+    state[faces.front()] = 2;
+    size_t reached = 1;
+    while (!stack.empty()) {
+        const int f = stack.back();
+        stack.pop_back();
+        for (int g : neighbor_[f])
+            if (g >= 0 && state[g] == 1) state[g] = 2, ++reached, stack.push_back(g);
+    }
+    return reached == faces.size();
+}
+
 }  // namespace papercraft

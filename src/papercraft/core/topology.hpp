@@ -35,6 +35,10 @@ public:
     const std::vector<int>& face_component() const { return component_; }
     int num_components() const { return num_components_; }
 
+    /// Whether `faces` (distinct face ids) form one edge-connected piece: every one reached
+    /// from the first across edges between two of them. True for none.
+    bool connected(const std::vector<int>& faces) const;
+
 private:
     std::vector<std::array<int, 3>> neighbor_;
     std::vector<int> component_;

@@ -8,7 +8,6 @@
 
 #include <cstdio>
 #include <functional>
-#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -23,6 +22,7 @@
 #include "papercraft/core/resources.hpp"
 #include "papercraft/core/topology.hpp"
 #include "papercraft/layout/from_unfold.hpp"
+#include "papercraft/layout/detail/polygon.hpp"
 #include "papercraft/layout/layout.hpp"
 #include "papercraft/preprocess/components.hpp"
 #include "papercraft/preprocess/symmetry.hpp"
@@ -113,7 +113,7 @@ nlohmann::json parts_json(const Segmentation& seg, double L) {
 
 // Where each face of the given parts lies along its part's print: the place on the flat outline
 // (that of the nearest corner of the paper-model triangle nearest the face's centroid)
-// projected on the outline's long direction (that of its smallest bounding rectangle). Halving a
+// along the outline's long direction (that of its smallest bounding rectangle). Halving a
 // part by these (split_halves) cuts its print across its length. Other faces get 0.
 std::vector<double> print_length_positions(const TriMesh& mesh, const Segmentation& seg,
                                          const PaperModel& model, const std::vector<int>& parts) {
@@ -143,22 +143,19 @@ std::vector<double> print_length_positions(const TriMesh& mesh, const Segmentati
                 if ((paper.V[v] - c).squaredNorm() < (paper.V[nearest] - c).squaredNorm()) nearest = v;
             flat.push_back(model.flat_vertices[corner[nearest]]);
         }
-        // The long side of the smallest bounding rectangle of those places, over half-degree
-        // steps (a square's is along one of its sides, so it is cut into two rectangles).
-        Vec2 axis(1.0, 0.0);
-        double best_area = std::numeric_limits<double>::infinity();
-        for (int step = 0; step < 180; ++step) {
-            const double a = step * std::numbers::pi / 360.0;
-            const Vec2 u(std::cos(a), std::sin(a)), v(-u.y(), u.x());
-            double ulo = std::numeric_limits<double>::infinity(), uhi = -ulo, vlo = ulo, vhi = -ulo;
-            for (const Vec2& x : flat) {
-                ulo = std::min(ulo, x.dot(u)), uhi = std::max(uhi, x.dot(u));
-                vlo = std::min(vlo, x.dot(v)), vhi = std::max(vhi, x.dot(v));
-            }
-            if ((uhi - ulo) * (vhi - vlo) < best_area)
-                best_area = (uhi - ulo) * (vhi - vlo), axis = uhi - ulo >= vhi - vlo ? u : v;
+        // The long side of the smallest bounding rectangle of those places (the layout's: one
+        // of its sides lies along a hull edge; a square's along one of the square's sides, so
+        // it is cut into two rectangles).
+        using namespace layout_detail;
+        const std::vector<double> turns = hull_edge_rotations(convex_hull(flat));
+        const double turn = turns.empty() ? 0.0 : turns.front();
+        Box box;
+        for (const Vec2& x : flat) box.add(rotate(x, turn));
+        const bool wide = box.width() >= box.height();
+        for (size_t k = 0; k < flat.size(); ++k) {
+            const Vec2 x = rotate(flat[k], turn);
+            out[seg.parts[p].faces[k]] = wide ? x.x() : x.y();
         }
-        for (size_t k = 0; k < flat.size(); ++k) out[seg.parts[p].faces[k]] = flat[k].dot(axis);
     }
     return out;
 }
@@ -607,22 +604,19 @@ RunResult run_pipeline(const PipelineOptions& options) {
         // A part too big for the page is halved along the length of its print.
         const std::vector<double> flat =
             print_length_positions(mesh, refined.segmentation, unfolded.model, too_big_parts);
+        // The parts are named by their smallest face, which splitting keeps, so the second call
+        // finds its parts after the first has renumbered them. nullopt: the mirror table is
+        // lost, and the best round so far stays.
         const MirroredMesh* mirror = pre.mirrored ? &*pre.mirrored : nullptr;
-        std::optional<int> added = 0;
-        for (const auto& [faces, position] :
-             {std::pair{&over, (const std::vector<double>*)nullptr}, std::pair{&too_big, &flat}}) {
-            if (faces->empty()) continue;
-            const std::optional<int> split = split_parts(mesh, topology, refined.segmentation,
-                                                         *faces, mirror, &pre.mirror.part_mirror, position);
-            if (!split) {  // the mirror table is lost: the best round so far stays
-                added.reset();
-                break;
-            }
-            *added += *split;
-            if (faces == &too_big) split_to_fit += static_cast<int>(too_big.size());
-        }
-        if (!added || *added == 0) break;
-        parts_split += *added;
+        const std::optional<int> for_print = split_parts(mesh, topology, refined.segmentation, over,
+                                                         mirror, &pre.mirror.part_mirror);
+        const std::optional<int> to_fit =
+            for_print ? split_parts(mesh, topology, refined.segmentation, too_big, mirror,
+                                    &pre.mirror.part_mirror, &flat)
+                      : std::nullopt;
+        if (!to_fit || *for_print + *to_fit == 0) break;
+        parts_split += *for_print + *to_fit;
+        split_to_fit += *to_fit;
     }
     if (best) {
         refined.segmentation = std::move(best->segmentation);

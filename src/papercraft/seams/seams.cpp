@@ -384,20 +384,21 @@ std::vector<Vec3> solve_seam_curve(const Conic& a, const Conic& b, const std::ve
     return out;
 }
 
-// The points developed on `conic`, the first at the middle of the turn (Development::
-// develop_curve: continuous angles, no jump at the cut).
-std::vector<Vec2> developed(const Conic& conic, const std::vector<Vec3>& pts) {
-    const double start = Development(conic).angle_of(pts.front());
-    return Development(conic, {.angle_origin = start - std::numbers::pi})
-        .develop_curve(pts, std::numbers::pi);
+// The development of `conic` cut opposite `x`: a curve from x, developed with continuous
+// angles from ψ = π (Development::develop_curve), has no jump at the cut.
+Development centred_on(const Conic& conic, const Vec3& x) {
+    return Development(conic, {.angle_origin = Development(conic).angle_of(x) - std::numbers::pi});
 }
 
-// The straight line on `conic`'s print between the ends of `chain` (the curve's development
-// with continuous angles, from the middle of the turn), rolled back onto it at `segments`
-// equal steps: the shortest way between them on the surface.
+// The points developed on `conic`, the first at the middle of the turn.
+std::vector<Vec2> developed(const Conic& conic, const std::vector<Vec3>& pts) {
+    return centred_on(conic, pts.front()).develop_curve(pts, std::numbers::pi);
+}
+
+// The straight line on `conic`'s print between the ends of `chain` (developed as above),
+// rolled back onto it at `segments` equal steps: the shortest way between them on the surface.
 std::vector<Vec3> straight_on(const Conic& conic, const std::vector<Vec3>& chain, int segments) {
-    const Development dev(conic,
-                          {.angle_origin = Development(conic).angle_of(chain.front()) - std::numbers::pi});
+    const Development dev = centred_on(conic, chain.front());
     const std::vector<Vec2> flat = dev.develop_curve(chain, std::numbers::pi);
     std::vector<Vec3> out;
     for (int k = 0; k <= segments; ++k)
@@ -430,8 +431,7 @@ std::optional<Crossing> crossing_near(const Conic& surface, const std::vector<Ve
     };
     const size_t ni = window(in), no = window(out);
     if (ni < 3 || no < 3) return std::nullopt;
-    const Development dev(
-        surface, {.angle_origin = Development(surface).angle_of(in[0]) - std::numbers::pi});
+    const Development dev = centred_on(surface, in[0]);
     const std::vector<Vec2> a =
         dev.develop_curve({in.begin(), in.begin() + static_cast<long>(ni)}, std::numbers::pi);
     const std::vector<Vec2> b =
@@ -938,8 +938,7 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
             // stays within two mesh edges (on average) of the mesh boundary, which is then
             // straight but for its staircase of edges (else it is solved as any other).
             std::vector<Vec3> line;
-            if (!known && !s.closed && A.axis == B->axis && A.center == B->center &&
-                A.offset == B->offset && A.angle == B->angle) {
+            if (!known && !s.closed && A == *B) {
                 const double length = polyline_length(pts);
                 line = straight_on(A, pts, std::max(1, static_cast<int>(std::ceil(length / h))));
                 if (farthest_from(pts, line) > 2.0 * length / static_cast<double>(n - 1))

@@ -56,8 +56,6 @@ std::vector<int> split_halves(const TriMesh& mesh, const MeshTopology& topology,
     if (faces.size() < 2) return {};
     // Distances from `seeds` across edges inside the part (between face centroids, Dijkstra),
     // each face owned by the nearest seed; returns the farthest face.
-    std::vector<int> owner(mesh.num_faces(), -1);
-    std::vector<double> dist(mesh.num_faces(), 0.0);
     if (along) {
         // The straight cut: above the area-weighted median, if both sides are connected.
         std::vector<int> order = faces;
@@ -70,29 +68,15 @@ std::vector<int> split_halves(const TriMesh& mesh, const MeshTopology& topology,
         while (cut + 1 < order.size() && below + face_area(mesh, order[cut]) <= 0.5 * total)
             below += face_area(mesh, order[cut++]);
         cut = std::max<size_t>(cut, 1);
+        const std::vector<int> first(order.begin(), order.begin() + static_cast<long>(cut));
         std::vector<int> second(order.begin() + static_cast<long>(cut), order.end());
-        std::sort(second.begin(), second.end());
-        // Both sides connected: every face reached from the first of its side.
-        auto connected = [&](int side) {
-            std::vector<int> stack;
-            size_t reached = 0, size = 0;
-            for (int f : faces) {
-                const bool in = std::binary_search(second.begin(), second.end(), f) == (side == 1);
-                owner[f] = in ? side : -1;
-                size += in ? 1 : 0;
-                if (in && stack.empty() && reached == 0) stack.push_back(f), owner[f] = 2, reached = 1;
-            }
-            while (!stack.empty()) {
-                const int f = stack.back();
-                stack.pop_back();
-                for (int g : topology.neighbors(f))
-                    if (g >= 0 && seg.face_part[g] == index && owner[g] == side)
-                        owner[g] = 2, ++reached, stack.push_back(g);
-            }
-            return reached == size;
-        };
-        if (!second.empty() && connected(0) && connected(1)) return second;
+        if (topology.connected(first) && topology.connected(second)) {
+            std::sort(second.begin(), second.end());
+            return second;
+        }
     }
+    std::vector<int> owner(mesh.num_faces(), -1);
+    std::vector<double> dist(mesh.num_faces(), 0.0);
     auto at = [&](int f) { return along ? Vec3((*along)[f], 0.0, 0.0) : face_centroid(mesh, f); };
     auto grow = [&](const std::vector<int>& seeds) {
         for (int f : faces) owner[f] = -1, dist[f] = std::numeric_limits<double>::infinity();

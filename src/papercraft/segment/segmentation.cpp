@@ -836,22 +836,7 @@ std::string check_segmentation(const TriMesh& mesh, const MeshTopology& topology
                        " but face_part says " + std::to_string(seg.face_part[f]);
             ++seen[f];
         }
-        // Connectivity by a flood inside the part.
-        std::vector<int> stack = {part.faces.front()};
-        std::vector<char> reached(nf, 0);
-        reached[part.faces.front()] = 1;
-        size_t count = 1;
-        while (!stack.empty()) {
-            const int f = stack.back();
-            stack.pop_back();
-            for (int g : topology.neighbors(f))
-                if (g >= 0 && !reached[g] && seg.face_part[g] == static_cast<int>(p)) {
-                    reached[g] = 1;
-                    ++count;
-                    stack.push_back(g);
-                }
-        }
-        if (count != part.faces.size())
+        if (!topology.connected(part.faces))
             return "part " + std::to_string(p) + " is not connected";
         const ErrorStats e = vertex_errors(mesh, part.conic, part.faces);
         if (e.max > bound_abs * (1.0 + 1e-9))

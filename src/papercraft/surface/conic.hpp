@@ -45,6 +45,11 @@ struct Conic {
     double offset = 0;     ///< d, in the units of the mesh
     double angle = 0;      ///< θ in [0, π/2], radians: the angle between N and the axis
 
+    /// The same four values, bit for bit (not the same surface described another way).
+    bool operator==(const Conic& o) const {
+        return axis == o.axis && center == o.center && offset == o.offset && angle == o.angle;
+    }
+
     /// |θ − 0| or |θ − π/2| below this (radians) counts as a plane or a cylinder in kind().
     /// A cone that close to a cylinder deviates from it by less than 1e-6 of the patch length,
     /// invisible on paper; fits snap θ to exactly 0 or π/2 when they choose those kinds.
