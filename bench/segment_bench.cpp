@@ -75,6 +75,9 @@ void BM_Segment(benchmark::State& state) {
     state.counters["assign_s"] = r.assign_seconds;
     state.counters["fit_s"] = r.fit_seconds;
     state.counters["merge_s"] = r.merge_seconds;
+    state.counters["initial_segments"] = r.initial_segments;
+    state.counters["merges"] = r.merges;
+    state.counters["rejected_rounds"] = r.rejected_rounds;
 }
 
 // Stages 1 and 2 as `--symmetry auto` runs them on one half: the plane found, the positive half
@@ -99,6 +102,10 @@ void BM_SegmentMirrored(benchmark::State& state) {
     state.counters["refits"] = static_cast<double>(r.result.refits);
     state.counters["fit_s"] = r.result.fit_seconds;
     state.counters["merge_s"] = r.result.merge_seconds;
+    state.counters["initial_segments"] = r.result.initial_segments;
+    state.counters["merges"] = r.result.merges;
+    state.counters["rejected_rounds"] = r.result.rejected_rounds;
+    state.counters["assign_s"] = r.result.assign_seconds;
 }
 
 // One flood redistribution over the stage-1 segments.

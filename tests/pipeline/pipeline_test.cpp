@@ -350,15 +350,35 @@ TEST(Pipeline, SplitLargeCutsPartsTooBigForThePageIntoPiecesThatFit) {
     EXPECT_GE(between_pieces, 1);
 }
 
-TEST(Pipeline, PinHolesUnderAMillimetreAreClosed) {
-    // plate_holes.STL: a thin plate modelled by two planes, with four drilled holes that print
-    // 0.5 mm round at 200 mm. Each hole's rim is a ring seam between the two planes, too short
-    // for a tab; it is closed (the planes' paper covers the holes) and counted, so every seam
-    // left has a tab.
+TEST(Pipeline, DrilledHolesPrintAtTheirSizeAndPinHolesAreClosed) {
+    // plate_holes.STL: a 203 × 305 × 12.7 plate modelled by two planes, with four holes of
+    // radius 3.378 drilled through it. Each hole's rim is a ring seam between the two planes,
+    // which are parallel: they hold its points along the plate's normal only, so the ring keeps
+    // the size of its spine, the hole's 24-gon smoothed (10 rounds shrink it by 4 %). At 200 mm
+    // the 24-gon's perimeter prints 13.9 mm: each ring is that long on both planes and has a
+    // tab. At 14 mm the same rings print under a millimetre, too short for a tab: they are
+    // closed (the planes' paper covers the holes) and counted, so every seam left has a tab.
     PAPERCRAFT_REQUIRE_SHARED_MESHES();
     const fs::path dir = test::temp_dir("pipeline-pinholes");
-    PipelineOptions o = options_for(test::shared_mesh("plate_holes.STL"), dir / "plate", 1);
-    o.size_mm = 200.0;
+    const double rim = 24 * 2 * 3.378 * std::sin(M_PI / 24);  // model units
+    {
+        PipelineOptions o = options_for(test::shared_mesh("plate_holes.STL"), dir / "plate", 1);
+        o.size_mm = 200.0;
+        const RunResult r = run_pipeline(o);
+        ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
+        const double hole_mm = rim * 200.0 / 304.8;
+        int holes = 0;
+        for (const auto& seam : r.report.seams) {
+            const double a = seam["length_mm"][0].get<double>(), b = seam["length_mm"][1].get<double>();
+            EXPECT_NEAR(a, b, 1e-3 * std::max(a, b)) << "seam " << seam["id"];
+            holes += std::abs(a - hole_mm) < 0.06 * hole_mm;
+        }
+        EXPECT_EQ(holes, 4) << "hole rims print " << hole_mm << " mm";
+        EXPECT_EQ(r.report.metrics["seams_without_tab"].get<int>(), 0);
+        EXPECT_EQ(r.report.metrics["tabs_dropped"].get<int>(), 0);
+    }
+    PipelineOptions o = options_for(test::shared_mesh("plate_holes.STL"), dir / "small", 1);
+    o.size_mm = 14.0;
     const RunResult r = run_pipeline(o);
     ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
     const nlohmann::json& m = r.report.metrics;

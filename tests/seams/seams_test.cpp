@@ -92,6 +92,29 @@ TEST(Seams, CappedCylinderHasTwoCircles) {
     EXPECT_EQ(two, 1);
 }
 
+// xcylinder.obj's mesh: a 20-gon prism. Each rim's chain is 20 long straight edges; along a
+// spine with such edges the seam points' planes stayed parallel along each edge and bunched at
+// its corners, and the solve stopped a quarter of the way from the smoothed (shrunk) chain to
+// the rim circle, its points 0.06·L off the side's cylinder and its two printed edges 22 %
+// apart. The spine is a smooth curve through the smoothed chain, and the rims lie on both
+// surfaces.
+TEST(Seams, ACoarseCappedCylinderStillHasTwoCirclesOnBothSurfaces) {
+    const Kit k = make(test::capped_cylinder(0.5, 2.0, {.n_around = 20, .n_along = 4, .n_radial = 2}));
+    const double L = k.shape.size();
+    ASSERT_EQ(k.seg.parts.size(), 3u);
+    ASSERT_EQ(k.seams.graph.seams.size(), 2u);
+    const Part* side = nullptr;
+    for (const Part& p : k.seg.parts)
+        if (p.kind == SurfaceKind::Cylinder) side = &p;
+    ASSERT_NE(side, nullptr);
+    const double radius = side->conic.radius();
+    for (const Seam& s : k.seams.graph.seams) {
+        EXPECT_TRUE(s.closed);
+        EXPECT_NEAR(s.length, 2 * M_PI * radius, 1e-3 * 2 * M_PI * radius);
+    }
+    expect_on_both_surfaces(k, 1e-6 * L);
+}
+
 TEST(Seams, OpenHalfCylinderHasBorderSeams) {
     const Kit k = make(test::half_cylinder(1.0, 3.0, 32, 16));
     ASSERT_EQ(k.seg.parts.size(), 1u);

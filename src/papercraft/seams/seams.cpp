@@ -118,6 +118,51 @@ std::vector<Vec3> resample(const std::vector<Vec3>& p, double h) {
     return resample_n(p, std::max(1, static_cast<int>(std::ceil(total / h))));
 }
 
+// A smooth curve through the vertices of a polyline (closed: last point = first): centripetal
+// Catmull–Rom pieces between consecutive vertices, each sampled at steps no longer than
+// `step`. The seam solve moves each point in the plane normal to its spine; along a polyline
+// of long straight edges those planes are parallel along each edge and turn at once at its
+// vertices, so points bunch there and spread apart elsewhere as they move away from the
+// spine, and the curve's bending holds them back (a coarse ring's seam stopped a quarter of
+// the way to the intersection). The spline turns its normal planes gradually.
+std::vector<Vec3> spline_through(const std::vector<Vec3>& p, bool ring, double step) {
+    const size_t n = p.size();
+    if (n < 3 || !(step > 0.0)) return p;
+    const size_t m = ring ? n - 1 : n;  // distinct points
+    auto at = [&](long i) -> Vec3 {
+        if (ring) return p[static_cast<size_t>((i % static_cast<long>(m) + static_cast<long>(m)) % static_cast<long>(m))];
+        if (i < 0) return 2.0 * p[0] - p[1];
+        if (i >= static_cast<long>(n)) return 2.0 * p[n - 1] - p[n - 2];
+        return p[static_cast<size_t>(i)];
+    };
+    std::vector<Vec3> out{p.front()};
+    for (size_t i = 0; i + 1 < n; ++i) {
+        const long k = static_cast<long>(i);
+        const Vec3 P1 = at(k), P2 = at(k + 1);
+        const double len = (P2 - P1).norm();
+        // A neighbour on top of its end (its knot interval would vanish) is replaced by the
+        // segment's own continuation.
+        Vec3 P0 = at(k - 1), P3 = at(k + 2);
+        if (!((P1 - P0).norm() > 1e-6 * len)) P0 = 2.0 * P1 - P2;
+        if (!((P3 - P2).norm() > 1e-6 * len)) P3 = 2.0 * P2 - P1;
+        const int pieces = std::clamp(static_cast<int>(std::ceil(len / step)), 1, 1024);
+        // Centripetal knots (Barry–Goldman): t_{j+1} = t_j + |P_{j+1} − P_j|^½.
+        auto knot = [](const Vec3& a, const Vec3& b) { return std::max(std::sqrt((b - a).norm()), 1e-12); };
+        const double t0 = 0.0, t1 = t0 + knot(P0, P1), t2 = t1 + knot(P1, P2), t3 = t2 + knot(P2, P3);
+        for (int j = 1; j < pieces; ++j) {
+            const double t = t1 + (t2 - t1) * j / pieces;
+            const Vec3 A1 = ((t1 - t) * P0 + (t - t0) * P1) / (t1 - t0);
+            const Vec3 A2 = ((t2 - t) * P1 + (t - t1) * P2) / (t2 - t1);
+            const Vec3 A3 = ((t3 - t) * P2 + (t - t2) * P3) / (t3 - t2);
+            const Vec3 B1 = ((t2 - t) * A1 + (t - t0) * A2) / (t2 - t0);
+            const Vec3 B2 = ((t3 - t) * A2 + (t - t1) * A3) / (t3 - t1);
+            out.push_back(((t2 - t) * B1 + (t - t1) * B2) / (t2 - t1));
+        }
+        out.push_back(p[i + 1]);
+    }
+    return out;
+}
+
 // Damped Gauss–Newton on s_i(x) = 0 for the given surfaces, pulled weakly towards `anchor`:
 // minimises Σ s_i(x)² + μ|x − anchor|². Returns x.
 Vec3 solve_on_surfaces(const std::vector<const Conic*>& surfaces, const Vec3& start,
@@ -955,7 +1000,8 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
                 // are the seam's own (the boundary's can cross each other within reach of it
                 // where it turns sharply, which would fold the curve). Reach is measured from
                 // the mesh boundary.
-                const std::vector<Vec3> spine = resample(smoothed(pts, s.closed, 10), h);
+                const std::vector<Vec3> spine =
+                    resample(spline_through(smoothed(pts, s.closed, 10), s.closed, 0.5 * h), h);
                 const std::vector<Vec3> first_pass = solve_seam_curve(
                     A, *B, spine, nearest_on(pts, spine), s.closed, reach, bending, tol);
                 const std::vector<Vec3> spine2 = resample_n(smoothed(first_pass, s.closed, 20),
