@@ -10,6 +10,7 @@
 
 #include "papercraft/core/geometry.hpp"
 #include "papercraft/seams/refine.hpp"
+#include "papercraft/surface/development.hpp"
 #include "papercraft/segment/constrained.hpp"
 #include "support/shapes.hpp"
 
@@ -213,6 +214,60 @@ TEST(Seams, NearlyFlatBoundaryStaysNearTheMeshBoundary) {
         }
     }
     EXPECT_EQ(between, 1);
+}
+
+// A patch of a cylinder (radius 1, axis z) taken by the plane x = 1 that touches the cylinder
+// along its generator at angle 0: the patch spans ±20° round and 0.6 along. Off that line the
+// two surfaces miss each other (the plane runs up to 1/cos 20° − 1 = 6 % of the radius out),
+// and the seam round the patch runs between them. The cylinder prints a curve's angles (R φ,
+// whatever its radius ρ), the plane its y = ρ sin φ: the top and bottom edges print
+// 2·20°·R on the cylinder, 2ρ sin 20° on the plane, equal where ρ ≈ 1.02 R, inside the gap
+// (the seam's sides draw in towards the line where the surfaces touch, as far as reach lets
+// them, which shortens those edges, but not so far that the two prints meet there). The seam
+// is moved across the gap to where both parts print it equally long.
+TEST(Seams, WhereTheSurfacesMissBothPrintsOfTheSeamAreEquallyLong) {
+    const double th = 20.0 * M_PI / 180.0;
+    test::Shape shape = test::cylinder_patch(
+        {.radius = 1.0, .length = 2.0, .angle_begin = -3 * th, .angle_end = 3 * th, .n_around = 60, .n_along = 40});
+    const TriMesh& mesh = shape.mesh;
+    Segmentation seg;
+    for (int f = 0; f < mesh.num_faces(); ++f) {
+        const Vec3 c = face_centroid(mesh, f);
+        const bool patch = std::abs(std::atan2(c.y(), c.x())) < th && std::abs(c.z() - 1.0) < 0.3;
+        seg.face_part.push_back(patch ? 1 : 0);
+    }
+    seg.parts.resize(2);
+    seg.parts[0].conic = Conic::cylinder(Vec3::UnitZ(), Vec3::Zero(), 1.0);
+    seg.parts[0].kind = SurfaceKind::Cylinder;
+    seg.parts[1].conic = Conic::plane(Vec3::UnitX(), Vec3(1, 0, 0));
+    seg.parts[1].kind = SurfaceKind::Plane;
+    for (int f = 0; f < mesh.num_faces(); ++f) seg.parts[seg.face_part[f]].faces.push_back(f);
+    for (int p = 0; p < 2; ++p) {
+        seg.parts[p].neighbors = {1 - p};
+        measure_part(mesh, seg.parts[p]);
+    }
+    const MeshTopology topo(mesh);
+    const SeamResult r = extract_seams(mesh, topo, seg);
+    ASSERT_TRUE(check_seam_graph(r.graph, 2).empty()) << check_seam_graph(r.graph, 2);
+    int rings = 0;
+    for (const Seam& s : r.graph.seams) {
+        if (s.part_b < 0) continue;
+        ++rings;
+        ASSERT_TRUE(s.closed);
+        double off = 0.0;  // how far the seam runs off the plane: it is in the gap
+        for (const Vec3& x : s.points) off = std::max(off, std::abs(seg.parts[1].conic.signed_distance(x)));
+        EXPECT_GT(off, 0.01);
+        double printed[2];
+        for (int side = 0; side < 2; ++side) {
+            const Conic& c = seg.parts[side].conic;
+            const Development dev(c, {.angle_origin = Development(c).angle_of(s.points.front()) - M_PI});
+            const std::vector<Vec2> flat = dev.develop_curve(s.points, M_PI);
+            printed[side] = 0.0;
+            for (size_t k = 1; k < flat.size(); ++k) printed[side] += (flat[k] - flat[k - 1]).norm();
+        }
+        EXPECT_NEAR(printed[0], printed[1], 1e-3 * printed[0]);
+    }
+    EXPECT_EQ(rings, 1);
 }
 
 // The flat roof with its first plane tilted along the seam: the planes' intersection crosses

@@ -453,6 +453,64 @@ std::vector<Vec3> straight_on(const Conic& conic, const std::vector<Vec3>& chain
     return out;
 }
 
+// The length of `pts` developed on `conic` (what its print of them measures).
+double developed_length(const Conic& conic, const std::vector<Vec3>& pts) {
+    const std::vector<Vec2> flat = developed(conic, pts);
+    double s = 0.0;
+    for (size_t k = 1; k < flat.size(); ++k) s += (flat[k] - flat[k - 1]).norm();
+    return s;
+}
+
+// Where surfaces a and b miss each other the seam's points lie between them, and each part
+// prints their projection onto its own surface: of a curve off a cylinder of radius R by d,
+// the cylinder prints a length R/(R + d) of the other's. Where in the gap the curve runs is
+// free (nothing decides it there but the bending and the pull to the spine), so it is moved
+// across the gap to where both prints are equally long: x_k(t) = x_k + t (b_k − a_k), with a_k
+// and b_k the point's projections onto a and b, one t for the whole seam, the smallest |t| ≤ 1
+// at which the two lengths cross (bisection). Points on both surfaces (a_k = b_k) and the fixed
+// branch points do not move. Left as it is where the lengths do not cross (or jump across
+// each other), or already agree within `tolerance` (relative). Returns whether it moved the
+// curve.
+bool equalize_prints(const Conic& a, const Conic& b, std::vector<Vec3>& pts, bool ring,
+                     double tolerance) {
+    const size_t n = pts.size();
+    if (n < 3) return false;
+    const size_t first = ring ? 0 : 1, last = n - 1;  // the moving points: [first, last)
+    std::vector<Vec3> across(n, Vec3::Zero());
+    for (size_t k = first; k < last; ++k) across[k] = b.project(pts[k]) - a.project(pts[k]);
+    auto at = [&](double t) {
+        std::vector<Vec3> x = pts;
+        for (size_t k = first; k < last; ++k) x[k] += t * across[k];
+        if (ring) x[n - 1] = x[0];
+        return x;
+    };
+    auto gap = [&](double t) {
+        const std::vector<Vec3> x = at(t);
+        return developed_length(a, x) - developed_length(b, x);
+    };
+    const double now = gap(0.0);
+    const double scale = std::max(developed_length(a, pts), developed_length(b, pts));
+    if (!(scale > 0.0) || std::abs(now) <= tolerance * scale) return false;
+    for (double step : {0.125, 0.25, 0.5, 1.0})
+        for (double sign : {1.0, -1.0}) {
+            const double t = sign * step;
+            if ((gap(t) > 0.0) == (now > 0.0)) continue;
+            double lo = sign * step / 2.0, hi = t;  // the sign changes between them
+            if (step == 0.125) lo = 0.0;
+            for (int it = 0; it < 40 && std::abs(hi - lo) > 1e-9; ++it) {
+                const double mid = 0.5 * (lo + hi);
+                ((gap(mid) > 0.0) == (now > 0.0) ? lo : hi) = mid;
+            }
+            // A crossing where the lengths jump (a point carried over an axis of its surface,
+            // where its projection jumps) is no crossing.
+            const double t_eq = 0.5 * (lo + hi);
+            if (!(std::abs(gap(t_eq)) <= std::max(tolerance * scale, 1e-9 * scale))) return false;
+            pts = at(t_eq);
+            return true;
+        }
+    return false;
+}
+
 // Whether the curve, developed on either surface, crosses itself: it folds back somewhere.
 bool folds(const Conic& a, const Conic& b, const std::vector<Vec3>& pts) {
     return pts.size() >= 4 && (find_crossing({developed(a, pts)}, false).has_value() ||
@@ -1015,6 +1073,9 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
                     pts = spine;
                     s.replaced = true;
                 }
+                if (s.closed) pts.back() = pts.front();
+                std::vector<Vec3> even = pts;
+                if (equalize_prints(A, *B, even, s.closed, 1e-4) && !folds(A, *B, even)) pts = std::move(even);
             }
         }
         const size_t m = pts.size();
