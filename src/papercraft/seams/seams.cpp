@@ -466,13 +466,15 @@ double developed_length(const Conic& conic, const std::vector<Vec3>& pts) {
 // the cylinder prints a length R/(R + d) of the other's. Where in the gap the curve runs is
 // free (nothing decides it there but the bending and the pull to the spine), so it is moved
 // across the gap to where both prints are equally long: x_k(t) = x_k + t (b_k − a_k), with a_k
-// and b_k the point's projections onto a and b, one t for the whole seam, the smallest |t| ≤ 1
-// at which the two lengths cross (bisection). Points on both surfaces (a_k = b_k) and the fixed
+// and b_k the point's projections onto a and b, one t for the whole seam, the smallest |t| ≤ 2
+// at which the two lengths cross (bisection; past the gap, |t| > 1, one print stays and the
+// other moves on). Points on both surfaces (a_k = b_k) and the fixed
 // branch points do not move. Left as it is where the lengths do not cross (or jump across
 // each other), or already agree within `tolerance` (relative). Returns whether it moved the
 // curve.
 bool equalize_prints(const Conic& a, const Conic& b, std::vector<Vec3>& pts, bool ring,
                      double tolerance) {
+    constexpr double kMostAcross = 2.0;  // gaps (4: 2 % fewer seams over 1 %, Hausdorff +0.6 %)
     const size_t n = pts.size();
     if (n < 3) return false;
     const size_t first = ring ? 0 : 1, last = n - 1;  // the moving points: [first, last)
@@ -491,12 +493,16 @@ bool equalize_prints(const Conic& a, const Conic& b, std::vector<Vec3>& pts, boo
     const double now = gap(0.0);
     const double scale = std::max(developed_length(a, pts), developed_length(b, pts));
     if (!(scale > 0.0) || std::abs(now) <= tolerance * scale) return false;
-    for (double step : {0.125, 0.25, 0.5, 1.0})
-        for (double sign : {1.0, -1.0}) {
-            const double t = sign * step;
-            if ((gap(t) > 0.0) == (now > 0.0)) continue;
-            double lo = sign * step / 2.0, hi = t;  // the sign changes between them
-            if (step == 0.125) lo = 0.0;
+    // The smallest |t| first, both ways, up to kMostAcross gaps.
+    double prev[2] = {0.0, 0.0};
+    for (double step = 0.125; step <= kMostAcross * (1.0 + 1e-9); step *= std::sqrt(2.0))
+        for (int side = 0; side < 2; ++side) {
+            const double t = side == 0 ? step : -step;
+            if ((gap(t) > 0.0) == (now > 0.0)) {
+                prev[side] = t;
+                continue;
+            }
+            double lo = prev[side], hi = t;  // the sign changes between them
             for (int it = 0; it < 40 && std::abs(hi - lo) > 1e-9; ++it) {
                 const double mid = 0.5 * (lo + hi);
                 ((gap(mid) > 0.0) == (now > 0.0) ? lo : hi) = mid;
