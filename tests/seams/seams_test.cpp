@@ -499,5 +499,44 @@ TEST(Seams, SeamShorterThanMinLengthIsContractedToAPoint) {
     }
 }
 
+// The same where the short seam runs from the mesh border to the mesh border: four parts of
+// one plane in a row, the middle two joined by a neck 0.004 long (truck.obj has
+// such seams under a millimetre at 200 mm, with no room for a tab). The neck goes; the two
+// parts meet at one point on the border.
+TEST(Seams, AShortSeamFromBorderToBorderIsContractedToo) {
+    TriMesh mesh;
+    mesh.V = {{-1, 0, 0}, {0, 0, 0}, {0, 2, 0}, {-1, 2, 0}, {1, 0.998, 0},
+              {1, 1.002, 0}, {2, 0, 0}, {2, 2, 0}, {3, 0, 0}, {3, 2, 0}};
+    mesh.F = {{0, 1, 2}, {0, 2, 3}, {1, 4, 5}, {1, 5, 2}, {4, 6, 7}, {4, 7, 5}, {6, 8, 9}, {6, 9, 7}};
+    Segmentation seg;
+    seg.face_part = {0, 0, 1, 1, 2, 2, 3, 3};
+    seg.parts.resize(4);
+    for (int f = 0; f < mesh.num_faces(); ++f) seg.parts[seg.face_part[f]].faces.push_back(f);
+    for (int p = 0; p < 4; ++p) {
+        seg.parts[p].conic = Conic::plane(Vec3::UnitZ(), Vec3::Zero());
+        seg.parts[p].kind = SurfaceKind::Plane;
+        seg.parts[p].neighbors = p == 0 ? std::vector<int>{1} : p == 3 ? std::vector<int>{2} : std::vector<int>{p - 1, p + 1};
+        measure_part(mesh, seg.parts[p]);
+    }
+    const MeshTopology topo(mesh);
+    auto neck = [](const SeamResult& r) {
+        int n = 0;
+        for (const Seam& s : r.graph.seams) n += s.part_a == 1 && s.part_b == 2;
+        return n;
+    };
+    const SeamResult kept = extract_seams(mesh, topo, seg);
+    EXPECT_EQ(kept.contracted, 0);
+    EXPECT_EQ(neck(kept), 1);
+    const SeamResult r = extract_seams(mesh, topo, seg, {.min_length = 0.005});  // of L = 4
+    EXPECT_EQ(r.contracted, 1);
+    EXPECT_EQ(neck(r), 0);
+    EXPECT_EQ(check_seam_graph(r.graph, 4), "");
+    for (const Seam& s : r.graph.seams) {
+        if (s.closed) continue;
+        EXPECT_EQ(s.points.front(), r.graph.branches[s.start].position);
+        EXPECT_EQ(s.points.back(), r.graph.branches[s.end].position);
+    }
+}
+
 }  // namespace
 }  // namespace papercraft

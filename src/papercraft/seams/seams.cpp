@@ -676,9 +676,10 @@ int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
 
 // Seams between two parts shorter than `min_length` (no tab fits on them, and nobody glues
 // them) become a point: their two branch points merge at the seam's middle point, and the seam
-// leaves both parts' loops, which then meet at that point only. Only between two junctions of
-// three or more parts that share no part but the seam's two (a third part's loop would pass
-// the merged point twice), and where both loops keep at least two other seams. Seam and branch
+// leaves both parts' loops, which then meet at that point only. Only between two junctions
+// (of three or more parts, or of two on the mesh border) that share no part but the seam's two
+// (a third part's loop would pass the merged point twice), and where both loops keep at least
+// two other seams. Seam and branch
 // ids are renumbered. A ring that short between two parts (a pin-hole through a thin plate
 // modelled by two planes) is closed: the loop it makes on each part goes, the part's paper
 // covering the hole, where both parts keep another loop. Returns the seams contracted.
@@ -725,7 +726,6 @@ int contract_short_seams(SeamGraph& graph, const Segmentation& seg, double min_l
         if (a == b) continue;
         BranchPoint& A = graph.branches[a];
         const BranchPoint& B = graph.branches[b];
-        if (A.parts.size() < 3 || B.parts.size() < 3) continue;
         std::vector<int> common, all;
         std::set_intersection(A.parts.begin(), A.parts.end(), B.parts.begin(), B.parts.end(),
                               std::back_inserter(common));
