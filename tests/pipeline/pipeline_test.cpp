@@ -503,9 +503,31 @@ TEST(Pipeline, CancelledAtAnyStageLeavesNoFile) {
     }
 }
 
-TEST(Pipeline, SymmetryTriesBothHalvesAndKeepsTheOneWithFewerParts) {
-    // A mirror-symmetric prism: both halves are segmented and mirrored, the report lists each
-    // half's part count, and the kit has the smaller one, every part paired with its mirror.
+TEST(Pipeline, SymmetrySegmentsTheHalfWithFewerStageOneSegments) {
+    // beetle.obj: stage 1 leaves 58 segments on the positive side of the plane found and 47 on
+    // the other; only the second half is segmented (28 parts mirrored, where the first gives
+    // 50), and the report says so.
+    PAPERCRAFT_REQUIRE_SHARED_MESHES();
+    const fs::path dir = test::temp_dir("pipeline-symmetry-half");
+    PipelineOptions o = options_for(test::shared_mesh("beetle.obj"), dir / "beetle", 1);
+    o.symmetry = SymmetryMode::Auto;
+    o.formats = {"obj"};
+    const RunResult r = run_pipeline(o);
+    ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
+    const auto& tried = r.report.preprocess["symmetry"]["halves_tried"];
+    ASSERT_EQ(tried.size(), 2u);
+    const auto& dropped = tried[0]["parts"].is_null() ? tried[0] : tried[1];
+    const auto& kept = tried[0]["parts"].is_null() ? tried[1] : tried[0];
+    ASSERT_TRUE(dropped["parts"].is_null());
+    ASSERT_FALSE(kept["parts"].is_null());
+    EXPECT_LT(kept["initial_segments"].get<int>(), dropped["initial_segments"].get<int>());
+    EXPECT_GE(r.report.metrics["parts"].get<int>(), kept["parts"].get<int>());  // splits may add
+}
+
+TEST(Pipeline, SymmetryTriesBothHalvesOnATieAndKeepsTheOneWithFewerParts) {
+    // A mirror-symmetric prism whose halves tie at stage 1: both halves are segmented and
+    // mirrored, the report lists each half's part count, and the kit has the smaller one,
+    // every part paired with its mirror.
     const fs::path dir = test::temp_dir("pipeline-symmetry");
     const fs::path input =
         write_obj(dir / "prism.obj", test::stadium_prism(1.0, 0.6, 2.5, 0.5).mesh);
@@ -519,6 +541,7 @@ TEST(Pipeline, SymmetryTriesBothHalvesAndKeepsTheOneWithFewerParts) {
     ASSERT_TRUE(sym.is_object()) << report["message"];
     const auto& tried = sym["halves_tried"];
     ASSERT_EQ(tried.size(), 2u);
+    EXPECT_EQ(tried[0]["initial_segments"], tried[1]["initial_segments"]);
     EXPECT_EQ(tried[0]["side"], 1);
     EXPECT_EQ(tried[1]["side"], -1);
     const int fewest = std::min(tried[0]["parts"].get<int>(), tried[1]["parts"].get<int>());

@@ -4,6 +4,7 @@
 
 #include <tbb/global_control.h>
 #include <tbb/info.h>
+#include <tbb/parallel_for.h>
 #include <tbb/task_group.h>
 
 #include <cstdio>
@@ -342,8 +343,11 @@ RunResult run_pipeline(const PipelineOptions& options) {
     auto has_cuts = [](const std::optional<ComponentsResult>& c) {
         return c && c->num_components > 1;
     };
-    // Parts per half tried: {side (+1, −1), parts}.
-    std::vector<std::pair<int, int>> halves_tried;
+    // The halves tried: side (+1, −1), stage-1 segments, parts (−1: not segmented).
+    struct HalfTried {
+        int side, initial_segments, parts;
+    };
+    std::vector<HalfTried> halves_tried;
     if (options.symmetry == SymmetryMode::Auto) {
         const SymmetryResult sym =
             find_symmetry(input_mesh, {.max_hausdorff = options.effective_symmetry_tolerance()});
@@ -352,16 +356,18 @@ RunResult run_pipeline(const PipelineOptions& options) {
         if (sym.found) {
             // Either half can be segmented and mirrored; their segmentations need not need as
             // many parts (beetle: its plain segmentation has 11 parts on one side of the plane
-            // and 22 on the other). Both are segmented; the one with fewer parts is kept (the
-            // first on a tie).
-            // The halves are segmented side by side (each segmentation is the same for any
-            // number of threads; their progress reports are taken one at a time).
+            // and 22 on the other). The half whose stage 1 leaves fewer segments is segmented
+            // (half_initial_segments: that predicts the half with fewer parts); on a tie both
+            // are, side by side, and the one with fewer parts is kept (the first on a tie).
+            // Each segmentation is the same for any number of threads; progress reports are
+            // taken one at a time.
             struct Half {
                 int side = 1;
                 MirroredMesh mm;
                 std::optional<MeshTopology> topology;
                 std::optional<ComponentsResult> comps;
                 MirrorSegmentation ms;
+                int initial_segments = 0;  // stage 1 of the half alone
             };
             std::vector<std::unique_ptr<Half>> halves;
             for (const int side : {1, -1}) {
@@ -379,6 +385,18 @@ RunResult run_pipeline(const PipelineOptions& options) {
                     continue;
                 h->comps = components_of(h->mm.half());
                 halves.push_back(std::move(h));
+            }
+            if (halves.size() == 2) {
+                int initial[2] = {0, 0};
+                tbb::parallel_for(0, 2, [&](int i) {
+                    initial[i] = half_initial_segments(halves[i]->mm, seg_options);
+                });
+                for (int i = 0; i < 2; ++i) halves[i]->initial_segments = initial[i];
+                if (initial[0] != initial[1]) {
+                    const int dropped = initial[0] < initial[1] ? 1 : 0;
+                    halves_tried.push_back({halves[dropped]->side, initial[dropped], -1});
+                    halves.erase(halves.begin() + dropped);
+                }
             }
             std::mutex progress_lock;
             SegmentOptions half_options = seg_options;
@@ -398,7 +416,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
             segmenting.wait();
             for (const auto& h : halves) {
                 const int parts = static_cast<int>(h->ms.result.segmentation.parts.size());
-                halves_tried.emplace_back(h->side, parts);
+                halves_tried.push_back({h->side, h->initial_segments, parts});
                 if (!pre.mirrored ||
                     parts < static_cast<int>(pre.mirror.result.segmentation.parts.size())) {
                     pre.mirrored = std::move(h->mm);
@@ -443,8 +461,10 @@ RunResult run_pipeline(const PipelineOptions& options) {
             {"crossing_whole", pre.mirror.crossing_whole},
             {"crossing_split", pre.mirror.crossing_split}};
         nlohmann::json tried = nlohmann::json::array();
-        for (const auto& [side, parts] : halves_tried)
-            tried.push_back({{"side", side}, {"parts", parts}});
+        for (const HalfTried& h : halves_tried)
+            tried.push_back({{"side", h.side},
+                             {"initial_segments", h.initial_segments},
+                             {"parts", h.parts >= 0 ? nlohmann::json(h.parts) : nlohmann::json(nullptr)}});
         report.preprocess["symmetry"]["halves_tried"] = tried;
     }
     if (pre.components) {

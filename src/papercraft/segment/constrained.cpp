@@ -319,6 +319,27 @@ Conic symmetric_conic(const Conic& conic, const SymmetryPlane& plane) {
     return c;
 }
 
+namespace {
+
+// The options the half of `mm` is segmented with: the bound unchanged in absolute terms
+// (rescaled to the half's own L), the part count asked for halved.
+SegmentOptions half_options(const MirroredMesh& mm, const TriMesh& half, const SegmentOptions& options) {
+    SegmentOptions o = options;
+    if (options.target_parts > 0) o.target_parts = (options.target_parts + 1) / 2;
+    return rescale_options(o, bounding_box(mm.mesh).longest_side(), bounding_box(half).longest_side());
+}
+
+}  // namespace
+
+int half_initial_segments(const MirroredMesh& mm, const SegmentOptions& options) {
+    options.validate();
+    const TriMesh half = mm.half();
+    const MeshTopology half_topo(half);
+    Segmenter segmenter(half, half_topo, half_options(mm, half, options));
+    segmenter.initial();
+    return segmenter.num_parts();
+}
+
 MirrorSegmentation segment_mirrored(const MirroredMesh& mm, const MeshTopology& topology,
                                     const std::vector<int>* half_labels, int num_labels,
                                     const SegmentOptions& options) {
@@ -328,16 +349,13 @@ MirrorSegmentation segment_mirrored(const MirroredMesh& mm, const MeshTopology& 
     const double bound = options.max_error * L;
     const TriMesh half = mm.half();
     const MeshTopology half_topo(half);
-    const double L_half = bounding_box(half).longest_side();
 
-    SegmentOptions o = options;
-    if (options.target_parts > 0) o.target_parts = (options.target_parts + 1) / 2;
     SegmentResult hr;
     if (half_labels) {
         // segment_within rescales by its own L: pass the bound relative to the half.
-        hr = segment_within(half, half_topo, *half_labels, num_labels, rescale_options(o, L, L_half));
+        hr = segment_within(half, half_topo, *half_labels, num_labels, half_options(mm, half, options));
     } else {
-        hr = segment(half, half_topo, rescale_options(o, L, L_half));
+        hr = segment(half, half_topo, half_options(mm, half, options));
     }
 
     MirrorSegmentation out;

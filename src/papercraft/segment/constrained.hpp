@@ -85,6 +85,12 @@ MirrorSegmentation segment_mirrored(const MirroredMesh& mirrored, const MeshTopo
                                     const std::vector<int>* half_labels, int num_labels,
                                     const SegmentOptions& options = {});
 
+/// Stage 1 alone on the half of `mirrored`, with the options segment_mirrored() gives it: the
+/// number of segments it leaves. Fewer predicts the half with fewer parts (beetle 47 against
+/// 58 segments, 28 against 50 parts; spot 40 / 41, 17 / 23; ogre 440 / 441, 67 / 70 half
+/// parts), at a tenth of the cost of segmenting it.
+int half_initial_segments(const MirroredMesh& mirrored, const SegmentOptions& options = {});
+
 /// Restores exact symmetry of the surfaces after a stage that moved them independently
 /// (boundary refinement): the part of a pair that lies in the half keeps its conic and its
 /// mirror gets the reflection; a crossing part gets symmetric_conic(). Errors re-measured.
