@@ -215,6 +215,28 @@ TEST(Layout, CubeNetGetsTwelveTabsAndAllLabels) {
         }
 }
 
+TEST(Layout, ASeamPrintedOnOnePartOnlyGetsNoTabAndNoLabel) {
+    // The unfolding can cut a seam's piece out of one part's outline (crossing removal); the
+    // other part still prints its edge, which has nothing to meet: it gets no tab and no
+    // "→N sK" label that would send the builder looking for sK on part N. The cube net with
+    // seam 0 gone from its second part (a free edge there).
+    LayoutInput in = test::cube_net();
+    const int b = in.seams[0].part_b;
+    for (FlatOutline& p : in.parts)
+        if (p.id == b)
+            for (OutlinePiece& pc : p.pieces)
+                if (pc.seam == 0) pc.seam = -1, pc.neighbor = -1;
+    const LayoutResult L = lay_out(in, options(40.0));
+    ASSERT_EQ(L.status, LayoutStatus::Ok) << L.message;
+    EXPECT_EQ(L.metrics.tabs, 11);
+    EXPECT_EQ(L.metrics.labels_placed, 6 + 22);
+    bool said = false;
+    for (const TabIssue& t : L.tab_issues) said |= t.seam == 0 && t.dropped;
+    EXPECT_TRUE(said);
+    for (const PlacedPart& p : L.parts)
+        for (const Label& l : p.labels) EXPECT_FALSE(l.kind == LabelKind::Seam && l.seam == 0) << l.text;
+}
+
 TEST(Layout, TabsAlternateBetweenPartsWhenBothSidesHaveRoom) {
     const LayoutInput in = test::cube_net();
     const LayoutResult L = lay_out(in, options(40.0));

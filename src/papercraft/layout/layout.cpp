@@ -320,7 +320,7 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         if (A.pieces.empty() || B.pieces.empty()) {
             ++strips_dropped;
             res.tab_issues.push_back(
-                {static_cast<int>(s), -1, true, what + " is printed on one part only: no tab"});
+                {static_cast<int>(s), -1, true, what + " is printed on one part only: no tab, no label"});
             continue;
         }
         auto [ta, sa] = build_side(A);
@@ -599,6 +599,10 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         for (size_t k = 0; k < part.pieces.size(); ++k) {
             const OutlinePiece& pc = part.pieces[k];
             if (pc.neighbor < 0) continue;  // mesh border or free edge: nothing to glue
+            // A seam printed on this part only (the unfolding cut its piece out of the other
+            // part's outline) has no edge to meet: no label sends the builder looking for one.
+            if (pc.seam >= 0 && (sides[pc.seam][0].pieces.empty() || sides[pc.seam][1].pieces.empty()))
+                continue;
             EdgeLabelRequest r;
             for (const Vec2& v : piece_points(sheet, pc)) r.points.push_back(v);
             const std::string arrow = "\u2192";
