@@ -133,6 +133,47 @@ TEST(SymmetricKit, NoMorePartsThanWithoutSymmetry) {
     EXPECT_LE(k.ms.result.segmentation.parts.size(), plain.segmentation.parts.size());
 }
 
+TEST(SymmetricKit, RefiningWithTheMirrorIsRefiningTheWhole) {
+    // The other half's parts held to their twins' reflections, and each pair of mirror-image
+    // terms counted once, twice weighted: the optimum of the whole problem over symmetric kits,
+    // with about half the terms. The whole problem's optimum is symmetric too, so the two agree;
+    // and the other half's surfaces are exact reflections without enforce_symmetry.
+    // The prism with noise (mirror_half makes the mesh exactly symmetric again), so that the
+    // surfaces have somewhere to move.
+    test::Shape s = test::stadium_prism(1.0, 0.6, 2.5, 0.5);
+    test::add_noise(s, {.amplitude = 0.002});
+    const SymmetryResult sym = find_symmetry(s.mesh);
+    ASSERT_TRUE(sym.found) << sym.message;
+    const MirroredMesh mm = mirror_half(s.mesh, sym.plane);
+    const double L = bounding_box(mm.mesh).longest_side();
+    const MeshTopology topo(mm.mesh);
+    const MirrorSegmentation ms = segment_mirrored(mm, topo, nullptr, 1, {.max_error = 0.01});
+    const Segmentation& seg = ms.result.segmentation;
+    RefineMirror mirror{.plane = mm.plane, .twin = {}};
+    int reflected = 0;
+    for (size_t i = 0; i < seg.parts.size(); ++i) {
+        const int j = ms.part_mirror[i];
+        const bool own = j == static_cast<int>(i) || mm.in_half(seg.parts[i].faces.front());
+        mirror.twin.push_back(own ? static_cast<int>(i) : j);
+        reflected += !own;
+    }
+    ASSERT_GT(reflected, 0);
+    const RefineResult whole = refine_boundaries(mm.mesh, topo, seg);
+    const RefineResult tied = refine_boundaries(mm.mesh, topo, seg, {}, &mirror);
+    ASSERT_GT(tied.rounds, 0);
+    EXPECT_EQ(tied.rounds, whole.rounds);
+    EXPECT_GT(whole.rms_after, 1e-6 * L);
+    EXPECT_NEAR(tied.rms_after, whole.rms_after, 1e-3 * whole.rms_after);
+    EXPECT_NEAR(tied.gap_after.mean, whole.gap_after.mean, 1e-2 * whole.gap_after.mean);
+    for (size_t i = 0; i < seg.parts.size(); ++i) {
+        if (mirror.twin[i] == static_cast<int>(i)) continue;
+        const Conic expected = reflect(tied.segmentation.parts[mirror.twin[i]].conic, mm.plane);
+        for (const Vec3& x : {Vec3(0.1, 0.2, 0.3), Vec3(-0.4, 0.5, 0.0), Vec3(0.7, -0.3, 0.2)})
+            EXPECT_NEAR(tied.segmentation.parts[i].conic.signed_distance(x), expected.signed_distance(x),
+                        1e-12 * L);
+    }
+}
+
 TEST(SymmetricKit, SeamsAreMirroredAndStillAGraph) {
     const Kit& k = kit();
     ASSERT_FALSE(k.seam_mirror.empty());

@@ -61,6 +61,39 @@ TEST(Refine, GapResidualJacobianMatchesNumericDerivatives) {
     }
 }
 
+// A side held to its twin's reflection (the twin's blocks, the mirrored vertex, the normal
+// reflected back), and both sides read from one part's blocks (a part and its mirror image).
+TEST(Refine, MirroredGapResidualsJacobiansMatchNumericDerivatives) {
+    const double half_pi = std::numbers::pi / 2;
+    const Vec3 m = Vec3(0.3, -0.5, 0.8).normalized();
+    const Mat3 R = Mat3::Identity() - 2.0 * m * m.transpose();
+    const Vec3 ni(0.2, 0.9, 0.3), nk(0.8, -0.1, 0.5);
+    const Vec3 ei1 = ni.normalized().unitOrthogonal(), ei2 = ni.normalized().cross(ei1);
+    const Vec3 ek1 = nk.normalized().unitOrthogonal(), ek2 = nk.normalized().cross(ek1);
+    double pni[3] = {ni.x(), ni.y(), ni.z()}, pnk[3] = {nk.x(), nk.y(), nk.z()};
+    double ri[4] = {0.05, -0.1, 0.2, 0.7}, rk[4] = {0.02, 0.03, 0.15, half_pi};
+    ceres::NumericDiffOptions nd;
+    nd.ridders_relative_initial_step_size = 1e-4;
+    const std::vector<const ceres::Manifold*>* none = nullptr;
+    const detail::GapSide side_i{Vec3(0.3, -0.2, 0.4), ei1, ei2};
+    const detail::GapSide side_k{Vec3(0.1, 0.25, -0.3), ek1, ek2, R};
+    const detail::GapCost pair(side_i, side_k, 0.7, 0.05 * 0.05, 1e-9);
+    const double* params[4] = {pni, ri, pnk, rk};
+    EXPECT_TRUE(test::probe(ceres::GradientChecker(&pair, none, nd), params));
+    // The residual is the plain one's with the second normal reflected: c = <N_i, R N_k>.
+    const detail::GapSide side_i_reflected{side_i.x, ei1, ei2, R};
+    const detail::GapCost both_reflected(side_i_reflected, {side_k.x, ek1, ek2, Mat3::Identity()},
+                                         0.7, 0.05 * 0.05, 1e-9);
+    double r1[2], r2[2];
+    ASSERT_TRUE(pair.Evaluate(params, r1, nullptr));
+    ASSERT_TRUE(both_reflected.Evaluate(params, r2, nullptr));
+    EXPECT_NEAR(r1[0], r2[0], 1e-12);  // <N_i, R N_k> = <R N_i, N_k>
+    EXPECT_NEAR(r1[1], r2[1], 1e-12);
+    const detail::GapSelfCost self(side_i, {Vec3(0.2, -0.1, 0.45), ei1, ei2, R}, 0.7, 0.05 * 0.05, 1e-9);
+    const double* own[2] = {pni, ri};
+    EXPECT_TRUE(test::probe(ceres::GradientChecker(&self, none, nd), own));
+}
+
 // The shape's ground-truth segmentation, with its surfaces as given.
 Segmentation segmentation_of(const test::Shape& shape, const std::vector<Conic>& surfaces) {
     Segmentation seg;

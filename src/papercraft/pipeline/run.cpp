@@ -503,8 +503,21 @@ RunResult run_pipeline(const PipelineOptions& options) {
 
     // The seam spacing follows the print scale: 0.25 mm on paper.
     const double spacing = std::clamp(0.25 / options.size_mm, 1e-5, 0.1);
+    // With a mirror, the other half's parts are held to their twins' reflections throughout.
+    std::optional<RefineMirror> refine_mirror;
+    if (pre.mirrored) {
+        refine_mirror.emplace(RefineMirror{.plane = pre.mirrored->plane, .twin = {}});
+        for (size_t i = 0; i < seg.segmentation.parts.size(); ++i) {
+            const int j = pre.mirror.part_mirror[i];
+            refine_mirror->twin.push_back(
+                j == static_cast<int>(i) || pre.mirrored->in_half(seg.segmentation.parts[i].faces.front())
+                    ? static_cast<int>(i)
+                    : j);
+        }
+    }
     RefineResult refined = refine_boundaries(
-        mesh, topology, seg.segmentation, {.lambda = options.lambda, .progress = options.progress});
+        mesh, topology, seg.segmentation, {.lambda = options.lambda, .progress = options.progress},
+        refine_mirror ? &*refine_mirror : nullptr);
     if (pre.mirrored) enforce_symmetry(*pre.mirrored, pre.mirror.part_mirror, refined.segmentation);
     report.timings_s.emplace_back("refine", refined.seconds);
     auto gap_json = [&](const BoundaryGap& g) {

@@ -29,10 +29,12 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <numeric>
 
 #include "papercraft/core/error.hpp"
 #include "papercraft/core/geometry.hpp"
 #include "papercraft/core/resources.hpp"
+#include "papercraft/segment/constrained.hpp"
 #include "papercraft/seams/detail/gap_cost.hpp"
 #include "papercraft/surface/detail/fit_cost.hpp"
 #include "papercraft/surface/fit.hpp"
@@ -171,12 +173,38 @@ BoundaryGap boundary_gap(const TriMesh& mesh, const MeshTopology& topology,
 namespace {
 
 RefineResult refine_with(const TriMesh& mesh, const MeshTopology& topology,
-                         const Segmentation& input, const RefineOptions& options) {
+                         const Segmentation& input, const RefineOptions& options,
+                         const RefineMirror* mirror) {
     const Stopwatch clock;
     RefineResult result;
     result.segmentation = input;
     Segmentation& seg = result.segmentation;
     const int np = static_cast<int>(seg.parts.size());
+    // With a mirror: the part whose blocks each part reads (its twin, where it reflects one),
+    // and how often a term stands for itself and its mirror image (the other half's part held
+    // to a twin's reflection gives each term of the half an exact copy there).
+    std::vector<int> owner(np);
+    std::iota(owner.begin(), owner.end(), 0);
+    std::vector<char> across(np, 0);  // a part across the plane: free, so its terms are its own
+    if (mirror) {
+        PAPERCRAFT_ASSERT(static_cast<int>(mirror->twin.size()) == np, "refine: one twin per part");
+        owner = mirror->twin;
+        for (int p = 0; p < np; ++p) {
+            PAPERCRAFT_ASSERT(owner[p] >= 0 && owner[p] < np && owner[owner[p]] == owner[p],
+                              "refine: a twin must be its own");
+        }
+    }
+    const Mat3 reflection =
+        mirror ? Mat3(Mat3::Identity() - 2.0 * mirror->plane.normal * mirror->plane.normal.transpose())
+               : Mat3::Identity();
+    // The mirror image of a part: the part reflecting it, or its twin; itself across the plane.
+    std::vector<int> image(np);
+    std::iota(image.begin(), image.end(), 0);
+    if (mirror) {
+        for (int p = 0; p < np; ++p)
+            if (owner[p] != p) image[p] = owner[p], image[owner[p]] = p;
+        for (int p = 0; p < np; ++p) across[p] = image[p] == p;
+    }
     const double L = std::max(bounding_box(mesh).longest_side(), 1e-300);
 
     result.rms_before = update_errors(mesh, seg);
@@ -247,13 +275,16 @@ RefineResult refine_with(const TriMesh& mesh, const MeshTopology& topology,
         ceres::Problem::Options po;
         po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
         ceres::Problem problem(po);
+        // A term and its mirror image (a copy under the mirror) count as one, twice weighted.
+        auto twice = [] { return new ceres::ScaledLoss(nullptr, 2.0, ceres::TAKE_OWNERSHIP); };
         for (int p = 0; p < np; ++p) {
+            if (owner[p] != p) continue;  // the reflection of its twin's, counted there
             Params& q = params[p];
             const SurfaceKind kind = seg.parts[p].kind;
             problem.AddResidualBlock(new detail::CompressedFitCost(fit_data[p], q.blocks.e1,
                                                                    q.blocks.e2, options.lambda,
                                                                    smoothing[p]),
-                                     nullptr, q.n(), q.rest());
+                                     mirror && !across[p] ? twice() : nullptr, q.n(), q.rest());
             problem.SetManifold(q.n(), &sphere);
             if (kind == SurfaceKind::Plane) {
                 problem.SetManifold(q.rest(), &hold_plane);
@@ -266,18 +297,45 @@ RefineResult refine_with(const TriMesh& mesh, const MeshTopology& topology,
         }
         for (auto [b, e] : pair_ranges) {
             const int i = boundary[b].i, k = boundary[b].k;
+            // With a mirror, of a pair and its mirror image (no part across the plane in either)
+            // one stands for both; a pair that is its own image, or has a part across the plane,
+            // for itself.
+            bool both = false;
+            if (mirror) {
+                const std::pair<int, int> mirrored = std::minmax(image[i], image[k]);
+                const bool own_image = mirrored == std::pair<int, int>(i, k);
+                if (!own_image && !across[i] && !across[k]) {
+                    if (mirrored < std::pair<int, int>(i, k)) continue;
+                    both = true;
+                }
+            }
             const size_t count = e - b;
             const size_t want = static_cast<size_t>(options.max_vertices_per_boundary);
             const double stride = count > want ? static_cast<double>(count) / want : 1.0;
             const double n_used = std::ceil(count / stride);
+            Params& pi = params[owner[i]];
+            Params& pk = params[owner[k]];
             for (double x = 0.0; x < count; x += stride) {
                 const Vec3& u = mesh.V[boundary[b + static_cast<size_t>(x)].vertex];
-                Params& pi = params[i];
-                Params& pk = params[k];
-                auto* cost = new detail::GapCost({(u - pi.g) / L, pi.blocks.e1, pi.blocks.e2},
-                                                 {(u - pk.g) / L, pk.blocks.e1, pk.blocks.e2},
-                                                 std::sqrt(beta / n_used), flat_eps2, kAxisSmoothing);
-                problem.AddResidualBlock(cost, nullptr, pi.n(), pi.rest(), pk.n(), pk.rest());
+                // A part held to its twin's reflection reads the twin's blocks at the mirrored
+                // vertex, its normal reflected back.
+                auto side = [&](int part, const Params& q) {
+                    const bool reflected = owner[part] != part;
+                    const Vec3 at = reflected ? mirror->plane.reflect(u) : u;
+                    return detail::GapSide{(at - q.g) / L, q.blocks.e1, q.blocks.e2,
+                                           reflected ? reflection : Mat3(Mat3::Identity())};
+                };
+                const double weight = std::sqrt(beta / n_used);
+                ceres::LossFunction* loss = both ? twice() : nullptr;
+                if (owner[i] == owner[k]) {
+                    problem.AddResidualBlock(new detail::GapSelfCost(side(i, pi), side(k, pk), weight,
+                                                                     flat_eps2, kAxisSmoothing),
+                                             loss, pi.n(), pi.rest());
+                } else {
+                    problem.AddResidualBlock(new detail::GapCost(side(i, pi), side(k, pk), weight,
+                                                                 flat_eps2, kAxisSmoothing),
+                                             loss, pi.n(), pi.rest(), pk.n(), pk.rest());
+                }
             }
         }
         ceres::Solver::Options so;
@@ -297,6 +355,7 @@ RefineResult refine_with(const TriMesh& mesh, const MeshTopology& topology,
         Segmentation trial = seg;
         bool finite = summary.IsSolutionUsable();
         for (int p = 0; p < np && finite; ++p) {
+            if (owner[p] != p) continue;  // below, from its twin
             finite = params[p].finite();
             if (!finite) break;
             Conic k = params[p].conic();
@@ -307,6 +366,12 @@ RefineResult refine_with(const TriMesh& mesh, const MeshTopology& topology,
             // A surface moved so that the part no longer develops keeps its old place.
             if (develops[p](k) || !develops[p](seg.parts[p].conic)) trial.parts[p].conic = k;
         }
+        if (finite)
+            for (int p = 0; p < np; ++p)
+                if (owner[p] != p) {
+                    trial.parts[p].conic = reflect(trial.parts[owner[p]].conic, mirror->plane);
+                    trial.parts[p].kind = trial.parts[owner[p]].kind;
+                }
         const double rms = finite ? update_errors(mesh, trial) : 0.0;
         if (!finite || rms > options.max_rms_growth * result.rms_before) {
             if (++halvings > kMaxHalvings) break;
@@ -330,9 +395,10 @@ RefineResult refine_with(const TriMesh& mesh, const MeshTopology& topology,
 }  // namespace
 
 RefineResult refine_boundaries(const TriMesh& mesh, const MeshTopology& topology,
-                               const Segmentation& input, const RefineOptions& options) {
+                               const Segmentation& input, const RefineOptions& options,
+                               const RefineMirror* mirror) {
     options.validate();
-    RefineResult result = refine_with(mesh, topology, input, options);
+    RefineResult result = refine_with(mesh, topology, input, options, mirror);
     result.lambda = options.lambda;
     if (result.rounds > 0 || options.lambda == 0.0) return result;
     // Not one round could be kept: the λ-weighted fit term's optimum, even at β ≈ 0, lies too
@@ -341,7 +407,7 @@ RefineResult refine_boundaries(const TriMesh& mesh, const MeshTopology& topology
     // measures, so the first rounds can be kept.
     RefineOptions plain = options;
     plain.lambda = 0.0;
-    RefineResult second = refine_with(mesh, topology, input, plain);
+    RefineResult second = refine_with(mesh, topology, input, plain, mirror);
     second.seconds += result.seconds;
     second.lambda = 0.0;
     return second.rounds > 0 ? second : result;

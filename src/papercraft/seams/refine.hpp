@@ -6,6 +6,7 @@
 #include "papercraft/core/mesh.hpp"
 #include "papercraft/core/progress.hpp"
 #include "papercraft/core/topology.hpp"
+#include "papercraft/preprocess/symmetry.hpp"
 #include "papercraft/segment/segmentation.hpp"
 
 namespace papercraft {
@@ -61,9 +62,22 @@ struct RefineResult {
     double seconds = 0.0;
 };
 
+/// A mirrored segmentation (segment_mirrored): the mesh is its own mirror image in `plane`, and
+/// `twin[p]` is the part whose surface part p is the reflection of, p itself for a part of the
+/// half and for a part across the plane. The refinement then solves for those parts' surfaces
+/// only, each other part held to its twin's reflection all along, and each pair of mirror-image
+/// terms counted once, twice weighted: the same optimum as the whole problem's over symmetric
+/// kits, at about half the cost. Parts across the plane stay free (enforce_symmetry makes them
+/// symmetric afterwards).
+struct RefineMirror {
+    SymmetryPlane plane;
+    std::vector<int> twin;
+};
+
 /// Runs the refinement. Plane parts stay planes and cylinders cylinders; cones keep
 /// θ ∈ (0, π/2). Throws InvalidOptionError.
 RefineResult refine_boundaries(const TriMesh& mesh, const MeshTopology& topology,
-                               const Segmentation& segmentation, const RefineOptions& options = {});
+                               const Segmentation& segmentation, const RefineOptions& options = {},
+                               const RefineMirror* mirror = nullptr);
 
 }  // namespace papercraft

@@ -6,11 +6,13 @@
 // z = (M − u·<u, M>)/ρ (the derivative of <u, M> with respect to w):
 //   ∂c/∂n = −S·(hc·z + <z, n>·q) + C·M   ∂c/∂a = S·(−<z, e1> + <e1, n><z, n>)
 //   ∂c/∂θ = C·<u, M> − S·<n, M>
-// (the same terms as fit_cost.cpp's, with the face normal replaced by the other surface's).
+// (the same terms as fit_cost.cpp's, with the face normal replaced by the other surface's;
+// a side's reflection R enters as c = <R_a N_a, R_b N_b>, so M is R_aᵀ R_b N_b for side a).
 // The residual (ρ_0, ρ_1) = w·(s_i − c·s_k, t·s_k)·σ, σ = (1 − c² + ε_f²)^(−1/2),
 // t = sqrt(1 − c² + 10⁻³⁰), has ∂σ/∂c = c·σ³ and ∂t/∂c = −c/t.
 #include "papercraft/seams/detail/gap_cost.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -81,8 +83,12 @@ bool GapCost::Evaluate(double const* const* parameters, double* residuals,
     const bool jac = jacobians != nullptr;
     const SideTerms a = side_terms(side_[0], parameters[0], parameters[1], eps2_, jac);
     const SideTerms b = side_terms(side_[1], parameters[2], parameters[3], eps2_, jac);
-    const double c = a.N.dot(b.N);
-    const double sin2 = 1.0 - c * c;
+    // The normals as the two parts have them: c = <R_a N_a, R_b N_b>.
+    const Vec3 Ma = side_[0].reflect * a.N, Mb = side_[1].reflect * b.N;
+    const double c = Ma.dot(Mb);
+    // |c| can pass 1 by rounding where the normals agree (a part and its mirror image meeting
+    // square to the plane).
+    const double sin2 = std::max(0.0, 1.0 - c * c);
     const double sigma = 1.0 / std::sqrt(sin2 + flat_eps2_);
     const double t = std::sqrt(sin2 + 1e-30);
     residuals[0] = weight_ * sigma * (a.s - c * b.s);
@@ -94,7 +100,8 @@ bool GapCost::Evaluate(double const* const* parameters, double* residuals,
                           weight_ * (s3 * (a.s - c * b.s) - sigma * b.s)};
     const double d1[3] = {0.0, weight_ * sigma * t,
                           weight_ * (s3 * t * b.s - sigma * (c / t) * b.s)};
-    const std::array<double, 7> dca = dcos(a, side_[0], b.N), dcb = dcos(b, side_[1], a.N);
+    const std::array<double, 7> dca = dcos(a, side_[0], side_[0].reflect.transpose() * Mb),
+                                dcb = dcos(b, side_[1], side_[1].reflect.transpose() * Ma);
     // Block j of side k holds parameters [offset, offset + size) of its 7.
     auto fill = [&](double* J, int size, int offset, const std::array<double, 7>& ds, int s_index,
                     const std::array<double, 7>& dc) {
@@ -108,6 +115,21 @@ bool GapCost::Evaluate(double const* const* parameters, double* residuals,
     fill(jacobians[1], 4, 3, a.ds, 0, dca);
     fill(jacobians[2], 3, 0, b.ds, 1, dcb);
     fill(jacobians[3], 4, 3, b.ds, 1, dcb);
+    return true;
+}
+
+bool GapSelfCost::Evaluate(double const* const* parameters, double* residuals,
+                           double** jacobians) const {
+    double const* both[4] = {parameters[0], parameters[1], parameters[0], parameters[1]};
+    if (!jacobians) return both_.Evaluate(both, residuals, nullptr);
+    double j[4][2 * 4];
+    double* js[4] = {j[0], j[1], j[2], j[3]};
+    if (!both_.Evaluate(both, residuals, js)) return false;
+    for (int b = 0; b < 2; ++b) {
+        if (!jacobians[b]) continue;
+        const int size = b == 0 ? 3 : 4;
+        for (int m = 0; m < 2 * size; ++m) jacobians[b][m] = j[b][m] + j[b + 2][m];
+    }
     return true;
 }
 

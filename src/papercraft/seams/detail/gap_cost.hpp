@@ -14,6 +14,10 @@ namespace papercraft::detail {
 /// w = (x' − c) − <x' − c, n>·n, ρ = sqrt(|w|² + ε²), and N = (w/ρ)·sinθ + n·cosθ).
 struct GapSide {
     Vec3 x, e1, e2;
+    /// Applied to the side's normal: a reflection where the side is a part held to the mirror
+    /// image of the part whose blocks it reads (x is then the reflected vertex, in that part's
+    /// frame).
+    Mat3 reflect = Mat3::Identity();
 };
 
 /// Residuals weight·(s_i − c·s_k, √(1 − c²)·s_k)/√(1 − c² + ε_f²), c = <N_i, N_k>: the distance
@@ -31,6 +35,20 @@ class GapCost final : public ceres::SizedCostFunction<2, 3, 4, 3, 4> {
   private:
     GapSide side_[2];
     double weight_, flat_eps2_, eps2_;
+};
+
+/// GapCost with both sides read from one part's blocks (a part and its own mirror image across
+/// the plane): blocks n (3), (a, b, d, θ) (4), the two sides' derivatives summed.
+class GapSelfCost final : public ceres::SizedCostFunction<2, 3, 4> {
+  public:
+    GapSelfCost(const GapSide& i, const GapSide& k, double weight, double flat_eps2, double eps)
+        : both_(i, k, weight, flat_eps2, eps) {}
+
+    bool Evaluate(double const* const* parameters, double* residuals,
+                  double** jacobians) const override;
+
+  private:
+    GapCost both_;
 };
 
 }  // namespace papercraft::detail
