@@ -522,6 +522,9 @@ TEST(Pipeline, SymmetrySegmentsTheHalfWithFewerStageOneSegments) {
     ASSERT_FALSE(kept["parts"].is_null());
     EXPECT_LT(kept["initial_segments"].get<int>(), dropped["initial_segments"].get<int>());
     EXPECT_GE(r.report.metrics["parts"].get<int>(), kept["parts"].get<int>());  // splits may add
+    // Its seams pair with their mirror images, although two border branch points lie at one
+    // place on the plane (a hole's border crosses it there).
+    EXPECT_TRUE(r.report.preprocess["symmetry"]["seams_mirrored"].get<bool>());
 }
 
 TEST(Pipeline, SymmetryTriesBothHalvesOnATieAndKeepsTheOneWithFewerParts) {

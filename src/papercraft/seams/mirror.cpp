@@ -47,8 +47,10 @@ std::vector<int> mirror_seams(SeamGraph& graph, const SymmetryPlane& plane,
         double best = kInf;
         for (int c = 0; c < nb; ++c) {
             if (graph.branches[c].parts != parts) continue;
+            // On a tie a branch point is its own image: two at one place on the plane (where a
+            // hole's border crosses it, beetle.obj) would otherwise both take the first.
             const double d = (graph.branches[c].position - x).norm();
-            if (d < best) best = d, bm[b] = c;
+            if (d < best || (c == b && d <= best)) best = d, bm[b] = c;
         }
         if (bm[b] < 0) return {};
     }
