@@ -149,14 +149,9 @@ TEST(SymmetricKit, RefiningWithTheMirrorIsRefiningTheWhole) {
     const MeshTopology topo(mm.mesh);
     const MirrorSegmentation ms = segment_mirrored(mm, topo, nullptr, 1, {.max_error = 0.01});
     const Segmentation& seg = ms.result.segmentation;
-    RefineMirror mirror{.plane = mm.plane, .twin = {}};
+    const RefineMirror mirror{.plane = mm.plane, .twin = mirror_sources(mm, ms.part_mirror, seg)};
     int reflected = 0;
-    for (size_t i = 0; i < seg.parts.size(); ++i) {
-        const int j = ms.part_mirror[i];
-        const bool own = j == static_cast<int>(i) || mm.in_half(seg.parts[i].faces.front());
-        mirror.twin.push_back(own ? static_cast<int>(i) : j);
-        reflected += !own;
-    }
+    for (size_t i = 0; i < seg.parts.size(); ++i) reflected += mirror.twin[i] != static_cast<int>(i);
     ASSERT_GT(reflected, 0);
     const RefineResult whole = refine_boundaries(mm.mesh, topo, seg);
     const RefineResult tied = refine_boundaries(mm.mesh, topo, seg, {}, &mirror);

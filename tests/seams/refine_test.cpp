@@ -76,20 +76,20 @@ TEST(Refine, MirroredGapResidualsJacobiansMatchNumericDerivatives) {
     nd.ridders_relative_initial_step_size = 1e-4;
     const std::vector<const ceres::Manifold*>* none = nullptr;
     const detail::GapSide side_i{Vec3(0.3, -0.2, 0.4), ei1, ei2};
-    const detail::GapSide side_k{Vec3(0.1, 0.25, -0.3), ek1, ek2, R};
+    const detail::GapSide side_k{Vec3(0.1, 0.25, -0.3), ek1, ek2, &R};
     const detail::GapCost pair(side_i, side_k, 0.7, 0.05 * 0.05, 1e-9);
     const double* params[4] = {pni, ri, pnk, rk};
     EXPECT_TRUE(test::probe(ceres::GradientChecker(&pair, none, nd), params));
     // The residual is the plain one's with the second normal reflected: c = <N_i, R N_k>.
-    const detail::GapSide side_i_reflected{side_i.x, ei1, ei2, R};
-    const detail::GapCost both_reflected(side_i_reflected, {side_k.x, ek1, ek2, Mat3::Identity()},
+    const detail::GapSide side_i_reflected{side_i.x, ei1, ei2, &R};
+    const detail::GapCost both_reflected(side_i_reflected, {side_k.x, ek1, ek2},
                                          0.7, 0.05 * 0.05, 1e-9);
     double r1[2], r2[2];
     ASSERT_TRUE(pair.Evaluate(params, r1, nullptr));
     ASSERT_TRUE(both_reflected.Evaluate(params, r2, nullptr));
     EXPECT_NEAR(r1[0], r2[0], 1e-12);  // <N_i, R N_k> = <R N_i, N_k>
     EXPECT_NEAR(r1[1], r2[1], 1e-12);
-    const detail::GapSelfCost self(side_i, {Vec3(0.2, -0.1, 0.45), ei1, ei2, R}, 0.7, 0.05 * 0.05, 1e-9);
+    const detail::GapSelfCost self(side_i, {Vec3(0.2, -0.1, 0.45), ei1, ei2, &R}, 0.7, 0.05 * 0.05, 1e-9);
     const double* own[2] = {pni, ri};
     EXPECT_TRUE(test::probe(ceres::GradientChecker(&self, none, nd), own));
 }

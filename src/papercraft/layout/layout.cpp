@@ -307,6 +307,9 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         }
     };
 
+    // A seam the unfolding cut out of one part's outline has no edge to meet on the other:
+    // no tab, and no label (below).
+    auto printed_on_both = [&](int s) { return !sides[s][0].pieces.empty() && !sides[s][1].pieces.empty(); };
     res.seams.resize(in.seams.size());
     for (size_t s = 0; s < in.seams.size(); ++s) {
         SeamEdges& se = res.seams[s];
@@ -317,7 +320,7 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         const std::string what = "seam " + std::to_string(s);
         Side& A = sides[s][0];
         Side& B = sides[s][1];
-        if (A.pieces.empty() || B.pieces.empty()) {
+        if (!printed_on_both(static_cast<int>(s))) {
             ++strips_dropped;
             res.tab_issues.push_back(
                 {static_cast<int>(s), -1, true, what + " is printed on one part only: no tab, no label"});
@@ -599,10 +602,8 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         for (size_t k = 0; k < part.pieces.size(); ++k) {
             const OutlinePiece& pc = part.pieces[k];
             if (pc.neighbor < 0) continue;  // mesh border or free edge: nothing to glue
-            // A seam printed on this part only (the unfolding cut its piece out of the other
-            // part's outline) has no edge to meet: no label sends the builder looking for one.
-            if (pc.seam >= 0 && (sides[pc.seam][0].pieces.empty() || sides[pc.seam][1].pieces.empty()))
-                continue;
+            // No label sends the builder looking for an edge the other part does not print.
+            if (pc.seam >= 0 && !printed_on_both(pc.seam)) continue;
             EdgeLabelRequest r;
             for (const Vec2& v : piece_points(sheet, pc)) r.points.push_back(v);
             const std::string arrow = "\u2192";

@@ -387,14 +387,13 @@ RunResult run_pipeline(const PipelineOptions& options) {
                 halves.push_back(std::move(h));
             }
             if (halves.size() == 2) {
-                int initial[2] = {0, 0};
                 tbb::parallel_for(0, 2, [&](int i) {
-                    initial[i] = half_initial_segments(halves[i]->mm, seg_options);
+                    halves[i]->initial_segments = half_initial_segments(halves[i]->mm, seg_options);
                 });
-                for (int i = 0; i < 2; ++i) halves[i]->initial_segments = initial[i];
-                if (initial[0] != initial[1]) {
-                    const int dropped = initial[0] < initial[1] ? 1 : 0;
-                    halves_tried.push_back({halves[dropped]->side, initial[dropped], -1});
+                const int a = halves[0]->initial_segments, b = halves[1]->initial_segments;
+                if (a != b) {
+                    const int dropped = a < b ? 1 : 0;
+                    halves_tried.push_back({halves[dropped]->side, halves[dropped]->initial_segments, -1});
                     halves.erase(halves.begin() + dropped);
                 }
             }
@@ -505,16 +504,10 @@ RunResult run_pipeline(const PipelineOptions& options) {
     const double spacing = std::clamp(0.25 / options.size_mm, 1e-5, 0.1);
     // With a mirror, the other half's parts are held to their twins' reflections throughout.
     std::optional<RefineMirror> refine_mirror;
-    if (pre.mirrored) {
-        refine_mirror.emplace(RefineMirror{.plane = pre.mirrored->plane, .twin = {}});
-        for (size_t i = 0; i < seg.segmentation.parts.size(); ++i) {
-            const int j = pre.mirror.part_mirror[i];
-            refine_mirror->twin.push_back(
-                j == static_cast<int>(i) || pre.mirrored->in_half(seg.segmentation.parts[i].faces.front())
-                    ? static_cast<int>(i)
-                    : j);
-        }
-    }
+    if (pre.mirrored)
+        refine_mirror = RefineMirror{
+            .plane = pre.mirrored->plane,
+            .twin = mirror_sources(*pre.mirrored, pre.mirror.part_mirror, seg.segmentation)};
     RefineResult refined = refine_boundaries(
         mesh, topology, seg.segmentation, {.lambda = options.lambda, .progress = options.progress},
         refine_mirror ? &*refine_mirror : nullptr);
@@ -597,11 +590,14 @@ RunResult run_pipeline(const PipelineOptions& options) {
         // the others get their twins' outlines reflected.
         const bool mirror_parts = pre.mirrored && !seam_mirror.empty();
         std::vector<bool> primary, develop;
-        if (mirror_parts)
+        if (mirror_parts) {
+            const std::vector<int> source =
+                mirror_sources(*pre.mirrored, pre.mirror.part_mirror, refined.segmentation);
             for (size_t i = 0; i < refined.segmentation.parts.size(); ++i) {
                 primary.push_back(pre.mirrored->in_half(refined.segmentation.parts[i].faces.front()));
-                develop.push_back(primary.back() || pre.mirror.part_mirror[i] == static_cast<int>(i));
+                develop.push_back(source[i] == static_cast<int>(i));
             }
+        }
         unfolded = unfold(mesh, refined.segmentation, seams.graph,
                           {.develop = develop, .progress = options.progress, .cache = &unfold_cache});
         if (mirror_parts)

@@ -323,7 +323,7 @@ RefineResult refine_with(const TriMesh& mesh, const MeshTopology& topology,
                     const bool reflected = owner[part] != part;
                     const Vec3 at = reflected ? mirror->plane.reflect(u) : u;
                     return detail::GapSide{(at - q.g) / L, q.blocks.e1, q.blocks.e2,
-                                           reflected ? reflection : Mat3(Mat3::Identity())};
+                                           reflected ? &reflection : nullptr};
                 };
                 const double weight = std::sqrt(beta / n_used);
                 ceres::LossFunction* loss = both ? twice() : nullptr;

@@ -83,7 +83,9 @@ struct HalfEdge {
     int label;  // part on the other side, −1 on the mesh border
 };
 
-double polyline_length(const std::vector<Vec3>& p) {
+// Length of a 3D polyline, or of a 2D one (a developed curve).
+template <class Point>
+double polyline_length(const std::vector<Point>& p) {
     double s = 0.0;
     for (size_t i = 1; i < p.size(); ++i) s += (p[i] - p[i - 1]).norm();
     return s;
@@ -456,10 +458,7 @@ std::vector<Vec3> straight_on(const Conic& conic, const std::vector<Vec3>& chain
 
 // The length of `pts` developed on `conic` (what its print of them measures).
 double developed_length(const Conic& conic, const std::vector<Vec3>& pts) {
-    const std::vector<Vec2> flat = developed(conic, pts);
-    double s = 0.0;
-    for (size_t k = 1; k < flat.size(); ++k) s += (flat[k] - flat[k - 1]).norm();
-    return s;
+    return polyline_length(developed(conic, pts));
 }
 
 // Where surfaces a and b miss each other the seam's points lie between them, and each part
@@ -491,22 +490,23 @@ bool equalize_prints(const Conic& a, const Conic& b, std::vector<Vec3>& pts, boo
         const std::vector<Vec3> x = at(t);
         return developed_length(a, x) - developed_length(b, x);
     };
-    const double now = gap(0.0);
-    const double scale = std::max(developed_length(a, pts), developed_length(b, pts));
+    const double on_a = developed_length(a, pts), on_b = developed_length(b, pts);
+    const double now = on_a - on_b, scale = std::max(on_a, on_b);
     if (!(scale > 0.0) || std::abs(now) <= tolerance * scale) return false;
+    auto as_now = [&](double t) { return (gap(t) > 0.0) == (now > 0.0); };
     // The smallest |t| first, both ways, up to kMostAcross gaps.
     double prev[2] = {0.0, 0.0};
     for (double step = 0.125; step <= kMostAcross * (1.0 + 1e-9); step *= std::sqrt(2.0))
         for (int side = 0; side < 2; ++side) {
             const double t = side == 0 ? step : -step;
-            if ((gap(t) > 0.0) == (now > 0.0)) {
+            if (as_now(t)) {
                 prev[side] = t;
                 continue;
             }
             double lo = prev[side], hi = t;  // the sign changes between them
             for (int it = 0; it < 40 && std::abs(hi - lo) > 1e-9; ++it) {
                 const double mid = 0.5 * (lo + hi);
-                ((gap(mid) > 0.0) == (now > 0.0) ? lo : hi) = mid;
+                (as_now(mid) ? lo : hi) = mid;
             }
             // A crossing where the lengths jump (a point carried over an axis of its surface,
             // where its projection jumps) is no crossing.
@@ -1080,7 +1080,6 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
                     pts = spine;
                     s.replaced = true;
                 }
-                if (s.closed) pts.back() = pts.front();
                 std::vector<Vec3> even = pts;
                 if (equalize_prints(A, *B, even, s.closed, 1e-4) && !folds(A, *B, even)) pts = std::move(even);
             }

@@ -449,16 +449,28 @@ MirrorSegmentation segment_mirrored(const MirroredMesh& mm, const MeshTopology& 
     return out;
 }
 
+std::vector<int> mirror_sources(const MirroredMesh& mm, const std::vector<int>& part_mirror,
+                                const Segmentation& seg) {
+    std::vector<int> source(seg.parts.size());
+    for (size_t i = 0; i < seg.parts.size(); ++i) {
+        const int j = part_mirror[i];
+        source[i] = j == static_cast<int>(i) || mm.in_half(seg.parts[i].faces.front())
+                        ? static_cast<int>(i)
+                        : j;
+    }
+    return source;
+}
+
 void enforce_symmetry(const MirroredMesh& mm, const std::vector<int>& part_mirror,
                       Segmentation& seg) {
+    const std::vector<int> source = mirror_sources(mm, part_mirror, seg);
     for (size_t i = 0; i < seg.parts.size(); ++i) {
         Part& p = seg.parts[i];
-        const int j = part_mirror[i];
-        if (j == static_cast<int>(i)) {
+        if (part_mirror[i] == static_cast<int>(i)) {
             p.conic = symmetric_conic(p.conic, mm.plane);
-        } else if (mm.in_half(p.faces.front())) {
-            seg.parts[j].conic = reflect(p.conic, mm.plane);
-            seg.parts[j].kind = p.kind;
+        } else if (source[i] != static_cast<int>(i)) {
+            p.conic = reflect(seg.parts[source[i]].conic, mm.plane);
+            p.kind = seg.parts[source[i]].kind;
         }
     }
     for (Part& p : seg.parts) measure_part(mm.mesh, p);

@@ -91,6 +91,11 @@ MirrorSegmentation segment_mirrored(const MirroredMesh& mirrored, const MeshTopo
 /// parts), at a tenth of the cost of segmenting it.
 int half_initial_segments(const MirroredMesh& mirrored, const SegmentOptions& options = {});
 
+/// For every part, the part its surface comes from: itself for a part of the half and for a
+/// part across the plane, its twin (part_mirror) for a part of the other half.
+std::vector<int> mirror_sources(const MirroredMesh& mirrored, const std::vector<int>& part_mirror,
+                                const Segmentation& seg);
+
 /// Restores exact symmetry of the surfaces after a stage that moved them independently
 /// (boundary refinement): the part of a pair that lies in the half keeps its conic and its
 /// mirror gets the reflection; a crossing part gets symmetric_conic(). Errors re-measured.

@@ -84,7 +84,11 @@ bool GapCost::Evaluate(double const* const* parameters, double* residuals,
     const SideTerms a = side_terms(side_[0], parameters[0], parameters[1], eps2_, jac);
     const SideTerms b = side_terms(side_[1], parameters[2], parameters[3], eps2_, jac);
     // The normals as the two parts have them: c = <R_a N_a, R_b N_b>.
-    const Vec3 Ma = side_[0].reflect * a.N, Mb = side_[1].reflect * b.N;
+    auto as_part = [](const GapSide& side, const Vec3& N) -> Vec3 { return side.reflect ? Vec3(*side.reflect * N) : N; };
+    auto back = [](const GapSide& side, const Vec3& M) -> Vec3 {
+        return side.reflect ? Vec3(side.reflect->transpose() * M) : M;
+    };
+    const Vec3 Ma = as_part(side_[0], a.N), Mb = as_part(side_[1], b.N);
     const double c = Ma.dot(Mb);
     // |c| can pass 1 by rounding where the normals agree (a part and its mirror image meeting
     // square to the plane).
@@ -100,8 +104,8 @@ bool GapCost::Evaluate(double const* const* parameters, double* residuals,
                           weight_ * (s3 * (a.s - c * b.s) - sigma * b.s)};
     const double d1[3] = {0.0, weight_ * sigma * t,
                           weight_ * (s3 * t * b.s - sigma * (c / t) * b.s)};
-    const std::array<double, 7> dca = dcos(a, side_[0], side_[0].reflect.transpose() * Mb),
-                                dcb = dcos(b, side_[1], side_[1].reflect.transpose() * Ma);
+    const std::array<double, 7> dca = dcos(a, side_[0], back(side_[0], Mb)),
+                                dcb = dcos(b, side_[1], back(side_[1], Ma));
     // Block j of side k holds parameters [offset, offset + size) of its 7.
     auto fill = [&](double* J, int size, int offset, const std::array<double, 7>& ds, int s_index,
                     const std::array<double, 7>& dc) {

@@ -14,10 +14,10 @@ namespace papercraft::detail {
 /// w = (x' − c) − <x' − c, n>·n, ρ = sqrt(|w|² + ε²), and N = (w/ρ)·sinθ + n·cosθ).
 struct GapSide {
     Vec3 x, e1, e2;
-    /// Applied to the side's normal: a reflection where the side is a part held to the mirror
-    /// image of the part whose blocks it reads (x is then the reflected vertex, in that part's
-    /// frame).
-    Mat3 reflect = Mat3::Identity();
+    /// Applied to the side's normal, if set: a reflection where the side is a part held to the
+    /// mirror image of the part whose blocks it reads (x is then the reflected vertex, in that
+    /// part's frame). It must outlive the cost.
+    const Mat3* reflect = nullptr;
 };
 
 /// Residuals weight·(s_i − c·s_k, √(1 − c²)·s_k)/√(1 − c² + ε_f²), c = <N_i, N_k>: the distance
