@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "papercraft/core/geometry.hpp"
+#include "papercraft/seams/detail/lenses.hpp"
 #include "papercraft/seams/refine.hpp"
 #include "papercraft/surface/development.hpp"
 #include "papercraft/segment/constrained.hpp"
@@ -536,6 +537,93 @@ TEST(Seams, AShortSeamFromBorderToBorderIsContractedToo) {
         EXPECT_EQ(s.points.front(), r.graph.branches[s.start].position);
         EXPECT_EQ(s.points.back(), r.graph.branches[s.end].position);
     }
+}
+
+// Three planes of a box corner, P (z = 0), Q (x = 0) and R (y = 0), whose seams leave a
+// branch point beside the corner and cross on P before they reach their intersection lines:
+// the crossing is on P but 0.0086 off Q and R (no second triple point). Cut off P's outline
+// alone, that loop would leave P's two edges 2.6 % shorter than Q's and R's; the branch point
+// moves to the crossing instead, and the three seams' prints agree within 0.2 %.
+TEST(Seams, TwoSeamsCrossingBesideTheirBranchPointMoveItWhereTheSurfacesMiss) {
+    const double h = 0.005;
+    // Polylines through the corners given, no step longer than h.
+    auto dense = [h](const std::vector<Vec3>& corners) {
+        std::vector<Vec3> out{corners.front()};
+        for (size_t k = 1; k < corners.size(); ++k) {
+            const int n = static_cast<int>(std::ceil((corners[k] - corners[k - 1]).norm() / h));
+            for (int i = 1; i <= n; ++i)
+                out.push_back(corners[k - 1] + (corners[k] - corners[k - 1]) * (double(i) / n));
+        }
+        return out;
+    };
+    Segmentation seg;
+    seg.parts.resize(3);
+    const Vec3 normals[3] = {Vec3::UnitZ(), -Vec3::UnitX(), -Vec3::UnitY()};
+    for (int p = 0; p < 3; ++p) {
+        seg.parts[p].conic = Conic::plane(normals[p], Vec3::Zero());
+        seg.parts[p].kind = SurfaceKind::Plane;
+        seg.parts[p].max_error = 0.04;
+    }
+    const Vec3 b(-0.02, -0.02, 0.0);
+    SeamGraph g;
+    g.branches = {{b, {0, 1, 2}, 0, 0.0},
+                  {Vec3(1, 0, 0), {0, 2}, 1, 0.0},
+                  {Vec3(0, 1, 0), {0, 1}, 2, 0.0},
+                  {Vec3(0, 0, -1), {1, 2}, 3, 0.0}};
+    auto seam = [&](int a, int c, int start, int end, const std::vector<Vec3>& corners) {
+        Seam s;
+        s.part_a = a, s.part_b = c, s.start = start, s.end = end, s.points = dense(corners);
+        g.seams.push_back(s);
+    };
+    // Each part uses its seams with part_a forward, part_b reversed.
+    seam(1, 0, 0, 2, {b, Vec3(0.01, 0.005, 0), Vec3(0, 0.03, 0), Vec3(0, 1, 0)});  // Q–P
+    seam(0, 2, 0, 1, {b, Vec3(0.005, 0.01, 0), Vec3(0.03, 0, 0), Vec3(1, 0, 0)});  // P–R
+    seam(2, 1, 0, 3, {b, Vec3(0, 0, -0.03), Vec3(0, 0, -1)});                      // R–Q
+    seam(0, -1, 1, 2, {Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)});
+    seam(1, -1, 2, 3, {Vec3(0, 1, 0), Vec3(0, 1, -1), Vec3(0, 0, -1)});
+    seam(2, -1, 3, 1, {Vec3(0, 0, -1), Vec3(1, 0, -1), Vec3(1, 0, 0)});
+    auto outline = [](std::vector<SeamUse> loop) {
+        PartOutline o;
+        o.loops.push_back(std::move(loop));
+        return o;
+    };
+    g.outlines = {outline({{1, false}, {3, false}, {0, true}}),
+                  outline({{0, false}, {4, false}, {2, true}}),
+                  outline({{2, false}, {5, false}, {1, true}})};
+    ASSERT_EQ(check_seam_graph(g, 3), "");
+    const std::vector<std::vector<int>> vertex_parts = {{0, 1, 2}, {-1, 0, 2}, {-1, 0, 1}, {-1, 1, 2}};
+
+    auto print = [&](const Seam& s, int part) {
+        const Conic& plane = seg.parts[part].conic;
+        double length = 0.0;
+        for (size_t k = 1; k < s.points.size(); ++k)
+            length += (plane.project(s.points[k]) - plane.project(s.points[k - 1])).norm();
+        return length;
+    };
+    // Before: P's print of each of its two seams less the loop, against the neighbour's.
+    EXPECT_GT(std::abs(print(g.seams[0], 1) - (print(g.seams[0], 0) - 0.0429)), 0.025);
+
+    ASSERT_EQ(detail::remove_branch_lenses(g, seg, vertex_parts, h, 1.0, 1e-13), 1);
+    EXPECT_EQ(check_seam_graph(g, 3), "");
+    const Vec3 crossing(0.06 / 7, 0.06 / 7, 0.0);  // where the two seams' second legs cross
+    EXPECT_LT((g.branches[0].position - crossing).norm(), 1e-9);
+    // P's two seams run from the crossing, 0.0086 off Q and R, to the intersection lines:
+    // their prints still differ by 0.0017 (0.17 %), which moving their inner points across
+    // the gap cannot change (equalize_prints); the third seam's, by symmetry, not at all.
+    for (int si = 0; si < 3; ++si) {
+        const Seam& s = g.seams[si];
+        EXPECT_EQ(s.points.front(), g.branches[0].position) << "seam " << si;
+        const double a = print(s, s.part_a), c = print(s, s.part_b);
+        EXPECT_LT(std::abs(a - c), (si < 2 ? 2e-3 : 1e-9) * std::max(a, c))
+            << "seam " << si << ": " << a << " " << c;
+    }
+    // The two seams no longer cross on P.
+    auto on_p = [](const Seam& s) {
+        std::vector<Vec2> out;
+        for (const Vec3& x : s.points) out.emplace_back(x.x(), x.y());
+        return out;
+    };
+    EXPECT_FALSE(find_crossing({on_p(g.seams[0]), on_p(g.seams[1])}, false).has_value());
 }
 
 }  // namespace

@@ -27,6 +27,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iterator>
 #include <limits>
@@ -34,10 +35,12 @@
 #include <mutex>
 #include <numbers>
 #include <optional>
+#include <set>
 
 #include "papercraft/core/error.hpp"
 #include "papercraft/core/geometry.hpp"
 #include "papercraft/core/resources.hpp"
+#include "papercraft/seams/detail/lenses.hpp"
 #include "papercraft/surface/detail/frame.hpp"
 #include "papercraft/surface/development.hpp"
 
@@ -583,97 +586,152 @@ double largest_distance(const Segmentation& seg, const std::vector<int>& parts, 
     return d;
 }
 
+// Rounds of remove_branch_lenses: moving a branch point and evening out the three seams'
+// prints can make two of them cross again beside it. Session 13, 22 kits, seams whose two
+// printed edges differ by more than 1 %: 339 moving only to triple points, 269 with one
+// round, 254 with 2, 244 with 4 (246 with up to 10 and no comparison of the prints).
+constexpr int kLensRounds = 4;
+
+// How much the two prints of a seam differ in length.
+double print_gap(const Segmentation& seg, const Seam& s) {
+    return std::abs(developed_length(seg.parts[s.part_a].conic, s.points) -
+                    developed_length(seg.parts[s.part_b].conic, s.points));
+}
+
+}  // namespace
+
+namespace detail {
+
 // Lenses at branch points. Where two seams leaving a branch point along one part cross just
-// beside it (their surfaces meet at a second triple point there), that part's outline loops
-// back over itself and the two neighbours' edges are longer than the part's by the loop. The
-// branch point moves to the crossing: both seams end there, and the third seam of the
-// junction, between the two neighbours, is extended to it along their intersection. Only
-// junctions of three parts without the border (`vertex_parts`: the parts, and −1 for the
-// border, round every mesh vertex). Returns the branch points moved.
+// beside it, that part's outline loops back over itself; the unfolding would cut the loop off
+// that part only, and the two neighbours' edges would be longer than the part's by it. The
+// branch point moves to the crossing instead: both seams end there, and the third seam of
+// the junction, between the two neighbours, is extended to it along their intersection; the
+// three seams' prints are then evened out (equalize_prints). Where the surfaces meet at a
+// second triple point there, that is where the junction is. Where they miss each other (the
+// crossing is off some of the three surfaces) the move is kept only if the three seams'
+// prints then differ less in all than with the loop cut off the one part. Only junctions of
+// three parts without the border (`vertex_parts`: the parts, and −1 for the border, round
+// every mesh vertex); each corner once a round, kLensRounds rounds at most. Returns the
+// branch points moved.
 int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
                          const std::vector<std::vector<int>>& vertex_parts, double h, double L,
                          double tol) {
     int moved_count = 0;
-    std::vector<char> moved(graph.branches.size(), 0);
     auto outward = [](const std::vector<Vec3>& pts, bool forward) {
         return forward ? pts : std::vector<Vec3>(pts.rbegin(), pts.rend());
     };
-    for (int p = 0; p < static_cast<int>(seg.parts.size()); ++p) {
-        for (const std::vector<SeamUse>& loop : graph.outlines[p].loops) {
-            for (size_t k = 0; k < loop.size() && loop.size() >= 2; ++k) {
-                const SeamUse u_in = loop[k], u_out = loop[(k + 1) % loop.size()];
-                Seam& s_in = graph.seams[u_in.seam];
-                Seam& s_out = graph.seams[u_out.seam];
-                const int b = branch_after(graph, u_in);
-                if (u_in.seam == u_out.seam || b < 0 || moved[b] || s_in.start == s_in.end ||
-                    s_out.start == s_out.end)
-                    continue;
-                BranchPoint& branch = graph.branches[b];
-                const int q = s_in.part_a == p ? s_in.part_b : s_in.part_a;
-                const int r = s_out.part_a == p ? s_out.part_b : s_out.part_a;
-                // Three parts and no border.
-                if (q < 0 || r < 0 || q == r || vertex_parts[branch.mesh_vertex].size() != 3)
-                    continue;
-                // From b outwards: the loop ends u_in at b and starts u_out there.
-                const bool in_forward = u_in.reversed, out_forward = !u_out.reversed;
-                const std::vector<Vec3> in = outward(s_in.points, in_forward);
-                const std::vector<Vec3> out = outward(s_out.points, out_forward);
-                const double reach =
-                    kSeamReach * std::max({seg.parts[p].max_error, seg.parts[q].max_error,
-                                           seg.parts[r].max_error, h});
-                const std::optional<Crossing> x = crossing_near(seg.parts[p].conic, in, out, reach);
-                // Only a second triple point: the crossing on all three surfaces, within a
-                // quarter of the point spacing (two curves that cross off their surfaces, where
-                // these miss each other, say nothing of where the junction is).
-                if (!x || largest_distance(seg, {p, q, r}, x->point) > 0.25 * h) continue;
-                // The third seam: the one between q and r at b (one end there, not both).
-                int third = -1, thirds = 0;
-                for (size_t t = 0; t < graph.seams.size(); ++t) {
-                    const Seam& c = graph.seams[t];
-                    if (std::minmax(c.part_a, c.part_b) == std::minmax(q, r) &&
-                        (c.start == b || c.end == b)) {
-                        third = static_cast<int>(t);
-                        thirds += c.start == c.end ? 2 : 1;
+    for (int round = 0, before_round = -1; round < kLensRounds && moved_count != before_round;
+         ++round) {
+        before_round = moved_count;
+        std::set<std::pair<int, int>> done;  // (branch point, part) corners seen this round
+        for (int p = 0; p < static_cast<int>(seg.parts.size()); ++p) {
+            for (const std::vector<SeamUse>& loop : graph.outlines[p].loops) {
+                for (size_t k = 0; k < loop.size() && loop.size() >= 2; ++k) {
+                    const SeamUse u_in = loop[k], u_out = loop[(k + 1) % loop.size()];
+                    Seam& s_in = graph.seams[u_in.seam];
+                    Seam& s_out = graph.seams[u_out.seam];
+                    const int b = branch_after(graph, u_in);
+                    if (u_in.seam == u_out.seam || b < 0 || s_in.start == s_in.end ||
+                        s_out.start == s_out.end || !done.insert({b, p}).second)
+                        continue;
+                    BranchPoint& branch = graph.branches[b];
+                    const int q = s_in.part_a == p ? s_in.part_b : s_in.part_a;
+                    const int r = s_out.part_a == p ? s_out.part_b : s_out.part_a;
+                    // Three parts and no border.
+                    if (q < 0 || r < 0 || q == r || vertex_parts[branch.mesh_vertex].size() != 3)
+                        continue;
+                    // From b outwards: the loop ends u_in at b and starts u_out there.
+                    const bool in_forward = u_in.reversed, out_forward = !u_out.reversed;
+                    const std::vector<Vec3> in = outward(s_in.points, in_forward);
+                    const std::vector<Vec3> out = outward(s_out.points, out_forward);
+                    const double reach =
+                        kSeamReach * std::max({seg.parts[p].max_error, seg.parts[q].max_error,
+                                               seg.parts[r].max_error, h});
+                    const Conic& surface = seg.parts[p].conic;
+                    const std::optional<Crossing> x = crossing_near(surface, in, out, reach);
+                    if (!x) continue;
+                    // The third seam: the one between q and r at b (one end there, not both).
+                    int third = -1, thirds = 0;
+                    for (size_t t = 0; t < graph.seams.size(); ++t) {
+                        const Seam& c = graph.seams[t];
+                        if (std::minmax(c.part_a, c.part_b) == std::minmax(q, r) &&
+                            (c.start == b || c.end == b)) {
+                            third = static_cast<int>(t);
+                            thirds += c.start == c.end ? 2 : 1;
+                        }
                     }
+                    if (thirds != 1) continue;
+                    Seam& s3 = graph.seams[third];
+                    // The two seams from the crossing on; the pieces cut off, from b to it.
+                    std::vector<Vec3> cut_in(in.begin(), in.begin() + static_cast<long>(x->i) + 1);
+                    std::vector<Vec3> cut_out(out.begin(),
+                                              out.begin() + static_cast<long>(x->j) + 1);
+                    cut_in.push_back(x->point);
+                    cut_out.push_back(x->point);
+                    // The prints' differences with the loop cut off part p's print alone.
+                    auto cut_gap = [&](const Seam& s, const std::vector<Vec3>& cut) {
+                        const int other = s.part_a == p ? s.part_b : s.part_a;
+                        return std::abs(developed_length(surface, s.points) -
+                                        developed_length(surface, cut) -
+                                        developed_length(seg.parts[other].conic, s.points));
+                    };
+                    const double gap_cut =
+                        cut_gap(s_in, cut_in) + cut_gap(s_out, cut_out) + print_gap(seg, s3);
+                    const std::array<std::vector<Vec3>, 3> was = {s_in.points, s_out.points,
+                                                                  s3.points};
+                    std::vector<Vec3> kept_in{x->point}, kept_out{x->point};
+                    kept_in.insert(kept_in.end(), in.begin() + static_cast<long>(x->i) + 1,
+                                   in.end());
+                    kept_out.insert(kept_out.end(), out.begin() + static_cast<long>(x->j) + 1,
+                                    out.end());
+                    s_in.points = outward(kept_in, in_forward);
+                    s_out.points = outward(kept_out, out_forward);
+                    // The third seam runs on from the crossing to b along the neighbours'
+                    // intersection, started between the two cut-off pieces.
+                    const int segments = std::max(
+                        2, static_cast<int>(std::ceil(
+                               std::max(polyline_length(cut_in), polyline_length(cut_out)) / h)));
+                    const std::vector<Vec3> a = resample_n(cut_in, segments),
+                                            c = resample_n(cut_out, segments);
+                    std::vector<Vec3> spine(a.size());
+                    for (size_t t = 0; t < a.size(); ++t) spine[t] = 0.5 * (a[t] + c[t]);
+                    const std::vector<Vec3> ext = solve_seam_curve(
+                        seg.parts[q].conic, seg.parts[r].conic, spine, spine, false, reach,
+                        std::pow(kBendingLength * L / h, 2), tol);  // from b to the crossing
+                    std::vector<Vec3> joined(ext.rbegin(), ext.rend());  // from the crossing to b
+                    const std::vector<Vec3> rest = outward(s3.points, s3.start == b);
+                    joined.insert(joined.end(), rest.begin() + 1, rest.end());
+                    s3.points = outward(joined, s3.start == b);
+                    for (Seam* m : {&s_in, &s_out, &s3}) {
+                        const Conic& A = seg.parts[m->part_a].conic;
+                        const Conic& B = seg.parts[m->part_b].conic;
+                        std::vector<Vec3> even = m->points;
+                        if (equalize_prints(A, B, even, m->closed, 1e-4) && !folds(A, B, even))
+                            m->points = std::move(even);
+                    }
+                    const bool triple = largest_distance(seg, {p, q, r}, x->point) <= 0.25 * h;
+                    if (!triple && print_gap(seg, s_in) + print_gap(seg, s_out) +
+                                           print_gap(seg, s3) >
+                                       gap_cut) {
+                        s_in.points = was[0];
+                        s_out.points = was[1];
+                        s3.points = was[2];
+                        continue;
+                    }
+                    branch.position = x->point;
+                    branch.residual = largest_distance(seg, branch.parts, x->point);
+                    ++moved_count;
                 }
-                if (thirds != 1) continue;
-                // The two seams from the crossing on; the pieces cut off, from b to it.
-                std::vector<Vec3> cut_in(in.begin(), in.begin() + static_cast<long>(x->i) + 1);
-                std::vector<Vec3> cut_out(out.begin(), out.begin() + static_cast<long>(x->j) + 1);
-                cut_in.push_back(x->point);
-                cut_out.push_back(x->point);
-                std::vector<Vec3> kept_in{x->point}, kept_out{x->point};
-                kept_in.insert(kept_in.end(), in.begin() + static_cast<long>(x->i) + 1, in.end());
-                kept_out.insert(kept_out.end(), out.begin() + static_cast<long>(x->j) + 1,
-                                out.end());
-                s_in.points = outward(kept_in, in_forward);
-                s_out.points = outward(kept_out, out_forward);
-                // The third seam runs on from the crossing to b along the neighbours'
-                // intersection, started between the two cut-off pieces.
-                const int segments = std::max(
-                    2, static_cast<int>(std::ceil(
-                           std::max(polyline_length(cut_in), polyline_length(cut_out)) / h)));
-                const std::vector<Vec3> a = resample_n(cut_in, segments),
-                                        c = resample_n(cut_out, segments);
-                std::vector<Vec3> spine(a.size());
-                for (size_t t = 0; t < a.size(); ++t) spine[t] = 0.5 * (a[t] + c[t]);
-                const std::vector<Vec3> ext = solve_seam_curve(
-                    seg.parts[q].conic, seg.parts[r].conic, spine, spine, false, reach,
-                    std::pow(kBendingLength * L / h, 2), tol);  // from b to the crossing
-                Seam& s3 = graph.seams[third];
-                std::vector<Vec3> joined(ext.rbegin(), ext.rend());  // from the crossing to b
-                const std::vector<Vec3> rest = outward(s3.points, s3.start == b);
-                joined.insert(joined.end(), rest.begin() + 1, rest.end());
-                s3.points = outward(joined, s3.start == b);
-                branch.position = x->point;
-                branch.residual = largest_distance(seg, branch.parts, x->point);
-                moved[b] = 1;
-                ++moved_count;
             }
         }
     }
     return moved_count;
 }
+
+}  // namespace detail
+
+namespace {
 
 // Seams between two parts shorter than `min_length` (no tab fits on them, and nobody glues
 // them) become a point: their two branch points merge at the seam's middle point, and the seam
@@ -1106,7 +1164,7 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
     for (const Seam& s : graph.seams) result.replaced += s.replaced ? 1 : 0;
 
     // 5. Lenses at branch points (remove_branch_lenses).
-    result.lenses = remove_branch_lenses(graph, seg, vertex_parts, h, L, tol);
+    result.lenses = detail::remove_branch_lenses(graph, seg, vertex_parts, h, L, tol);
     if (options.min_length > 0.0)
         result.contracted = contract_short_seams(graph, seg, options.min_length * L);
 
