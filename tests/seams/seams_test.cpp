@@ -9,7 +9,7 @@
 #include <numbers>
 
 #include "papercraft/core/geometry.hpp"
-#include "papercraft/seams/detail/lenses.hpp"
+#include "papercraft/seams/detail/crossings.hpp"
 #include "papercraft/seams/refine.hpp"
 #include "papercraft/surface/development.hpp"
 #include "papercraft/segment/constrained.hpp"
@@ -624,6 +624,30 @@ TEST(Seams, TwoSeamsCrossingBesideTheirBranchPointMoveItWhereTheSurfacesMiss) {
         return out;
     };
     EXPECT_FALSE(find_crossing({on_p(g.seams[0]), on_p(g.seams[1])}, false).has_value());
+}
+
+// A seam between the planes z = 0 and x = 0 that loops over itself on z = 0 just past
+// y = 0.25: the loop is cut out of the curve, which runs through the crossing point; the ends
+// stay, and a loop longer than a tenth of the seam stays too.
+TEST(Seams, ASmallLoopIsCutOutOfASeamThatCrossesItself) {
+    const Conic p = Conic::plane(Vec3::UnitZ(), Vec3::Zero());
+    const Conic q = Conic::plane(-Vec3::UnitX(), Vec3::Zero());
+    const std::vector<Vec3> looped = {Vec3(0, 0, 0),         Vec3(0, 0.1, 0),  Vec3(0, 0.2, 0),
+                                      Vec3(0, 0.3, 0),       Vec3(0.02, 0.25, 0),
+                                      Vec3(-0.02, 0.25, 0), Vec3(0, 0.4, 0),  Vec3(0, 2, 0)};
+    std::vector<Vec3> pts = looped;
+    EXPECT_EQ(detail::cut_small_loops(p, &q, pts), 1);
+    const std::vector<Vec3> expected = {Vec3(0, 0, 0),        Vec3(0, 0.1, 0), Vec3(0, 0.2, 0),
+                                        Vec3(0, 0.25, 0),     Vec3(-0.02, 0.25, 0),
+                                        Vec3(0, 0.4, 0),      Vec3(0, 2, 0)};
+    ASSERT_EQ(pts.size(), expected.size());
+    for (size_t k = 0; k < pts.size(); ++k) EXPECT_LT((pts[k] - expected[k]).norm(), 1e-12) << k;
+    // The same loop (0.124 round) on a seam 0.75 long is more than a tenth of it.
+    std::vector<Vec3> shorter = looped;
+    shorter.back() = Vec3(0, 0.6, 0);
+    const std::vector<Vec3> kept = shorter;
+    EXPECT_EQ(detail::cut_small_loops(p, &q, shorter), 0);
+    EXPECT_EQ(shorter, kept);
 }
 
 }  // namespace

@@ -686,6 +686,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
     report.metrics["seam_points_off_intersection"] = seams.pulled_back;
     report.metrics["seams_replaced"] = seams.replaced;
     report.metrics["branch_lenses_removed"] = seams.lenses;
+    report.metrics["seam_loops_cut"] = seams.loops;
     report.metrics["seams_contracted"] = seams.contracted;
     // The distance measure needs only the input and the paper model: it runs beside the
     // assembly order and the layout (on the other core when there is one). It writes only

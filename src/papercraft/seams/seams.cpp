@@ -20,6 +20,10 @@
 //    equally long (equalize_prints). (The paper's alternating projections and averaging, §5, are the
 //    fixed-point iteration of a problem like this one; they converge slowly on flat boundaries
 //    and, where the intersection runs far from the chain, fold the curve back on itself.)
+// 5. Where two seams leaving a branch point cross beside it on a part, the branch point moves
+//    to the crossing (remove_branch_lenses); short seams are contracted to a point; small
+//    loops where a seam's print crosses itself are cut out of the curve (cut_small_loops). All
+//    three change both parts' prints alike, where the unfolding would cut one outline only.
 #include "papercraft/seams/seams.hpp"
 
 #include <tbb/parallel_for.h>
@@ -40,7 +44,7 @@
 #include "papercraft/core/error.hpp"
 #include "papercraft/core/geometry.hpp"
 #include "papercraft/core/resources.hpp"
-#include "papercraft/seams/detail/lenses.hpp"
+#include "papercraft/seams/detail/crossings.hpp"
 #include "papercraft/surface/detail/frame.hpp"
 #include "papercraft/surface/development.hpp"
 
@@ -527,6 +531,10 @@ bool folds(const Conic& a, const Conic& b, const std::vector<Vec3>& pts) {
                                find_crossing({developed(b, pts)}, false).has_value());
 }
 
+// Longest loop, as a fraction of its seam's length, cut out of a seam that crosses itself on
+// one of its surfaces (cut_small_loops).
+constexpr double kSmallLoop = 0.1;
+
 // Where the two curves leaving branch point b along one part cross, developed on its surface
 // (both start at b). `in` and `out` are the curves' points from b outwards. The crossing
 // nearest b, as (segment of in, segment of out, the 3D point), if any among their first `reach`.
@@ -601,6 +609,40 @@ double print_gap(const Segmentation& seg, const Seam& s) {
 }  // namespace
 
 namespace detail {
+
+// Where a seam's print on either of its surfaces crosses itself (a spike beside a branch point
+// where the curve runs out to it, a fold left by the steps after the solve), the loop between
+// the two crossing edges is cut out of the 3D curve, which runs straight through the crossing
+// point: both parts then print the same curve without it, where the unfolding would cut it out
+// of one part's outline only. Loops of up to kSmallLoop of the seam's length; the ends stay.
+// Returns the loops cut.
+int cut_small_loops(const Conic& a, const Conic* b, std::vector<Vec3>& pts) {
+    int cut = 0;
+    for (int pass = 0; pass < 64 && pts.size() >= 4; ++pass) {
+        bool found = false;
+        for (const Conic* surface : {&a, b}) {
+            if (!surface) continue;
+            const std::vector<Vec2> flat = developed(*surface, pts);
+            const std::optional<PolylineCrossing> c = find_crossing({flat}, false);
+            if (!c) continue;
+            const int i = std::min(c->i, c->j), j = std::max(c->i, c->j);
+            const Vec2 d = flat[i + 1] - flat[i], e = flat[j + 1] - flat[j];
+            const double t = std::clamp(cross2(flat[j] - flat[i], e) / cross2(d, e), 0.0, 1.0);
+            const Vec3 x = pts[i] + t * (pts[i + 1] - pts[i]);
+            std::vector<Vec3> loop = {x};  // from the crossing round to it
+            loop.insert(loop.end(), pts.begin() + i + 1, pts.begin() + j + 1);
+            loop.push_back(x);
+            if (polyline_length(loop) > kSmallLoop * polyline_length(pts)) continue;
+            pts.erase(pts.begin() + i + 1, pts.begin() + j + 1);
+            pts.insert(pts.begin() + i + 1, x);
+            found = true;
+            ++cut;
+            break;
+        }
+        if (!found) break;
+    }
+    return cut;
+}
 
 // Lenses at branch points. Where two seams leaving a branch point along one part cross just
 // beside it, that part's outline loops back over itself; the unfolding would cut the loop off
@@ -1167,8 +1209,14 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
     result.lenses = detail::remove_branch_lenses(graph, seg, vertex_parts, h, L, tol);
     if (options.min_length > 0.0)
         result.contracted = contract_short_seams(graph, seg, options.min_length * L);
+    // 6. Small loops cut out of seams that cross themselves on a surface (cut_small_loops).
+    for (Seam& s : graph.seams)
+        if (!s.closed)
+            result.loops += detail::cut_small_loops(seg.parts[s.part_a].conic,
+                                            s.part_b >= 0 ? &seg.parts[s.part_b].conic : nullptr,
+                                            s.points);
 
-    // 6. What each seam's points are: length, distance from its surfaces.
+    // 7. What each seam's points are: length, distance from its surfaces.
     for (Seam& s : graph.seams) {
         const Conic& A = seg.parts[s.part_a].conic;
         const Conic* B = s.part_b >= 0 ? &seg.parts[s.part_b].conic : nullptr;

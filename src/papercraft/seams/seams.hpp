@@ -116,9 +116,12 @@ struct SeamResult {
         0.0;  ///< largest distance of a seam point from either of its surfaces, absolute
     int pulled_back = 0;  ///< seam points off the exact intersection
     int replaced = 0;     ///< seams whose solved curve folded (Seam::replaced)
-    /// Branch points moved to where two of their seams cross just beside them (the seams'
-    /// surfaces meet at a second triple point there); the junction's third seam is extended.
+    /// Branch points moved to where two of their seams cross just beside them (at a second
+    /// triple point of the surfaces, or where they miss each other and the three seams' prints
+    /// then agree better); the junction's third seam is extended.
     int lenses = 0;
+    /// Small loops cut out of seams whose print crossed itself on one of their surfaces.
+    int loops = 0;
     /// Seams shorter than SeamOptions::min_length contracted to a point.
     int contracted = 0;
     double seconds = 0.0;

@@ -1,5 +1,6 @@
 #pragma once
-/// Stage 4's lens removal at branch points (seams.cpp), for its tests: private to seams/.
+/// Where stage 4's seams cross, on a part's surface, each other beside a branch point or
+/// themselves (seams.cpp), for its tests: private to seams/.
 
 #include <vector>
 
@@ -15,5 +16,11 @@ namespace papercraft::detail {
 int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
                          const std::vector<std::vector<int>>& vertex_parts, double h, double L,
                          double tol);
+
+/// Where the seam's print on surface a or b (null for a border seam) crosses itself, cuts the
+/// loop between the two crossing edges out of the 3D curve, which then runs through the
+/// crossing point; loops of up to a tenth of the seam's length, the end points kept. Returns
+/// the loops cut.
+int cut_small_loops(const Conic& a, const Conic* b, std::vector<Vec3>& pts);
 
 }  // namespace papercraft::detail
