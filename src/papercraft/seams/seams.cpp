@@ -475,10 +475,12 @@ double developed_length(const Conic& conic, const std::vector<Vec3>& pts) {
 // across the gap to where both prints are equally long: x_k(t) = x_k + t (b_k − a_k), with a_k
 // and b_k the point's projections onto a and b, one t for the whole seam, the smallest |t| ≤ 2
 // at which the two lengths cross (bisection; past the gap, |t| > 1, one print stays and the
-// other moves on). Points on both surfaces (a_k = b_k) and the fixed
-// branch points do not move. Left as it is where the lengths do not cross (or jump across
-// each other), or already agree within `tolerance` (relative). Returns whether it moved the
-// curve.
+// other moves on). Points on both surfaces (a_k = b_k) and the fixed branch points do not
+// move. Where the lengths do not cross, the curve goes where they differ least within the gap
+// (|t| ≤ 1) if that halves the difference (session 13, 22 kits: seams over 1 % 242 → 234, over
+// 1 mm 176 → 167; within 2 gaps 228 and 162, but Hausdorff +0.5 %). Left as it is where the
+// lengths jump across each other, or already agree within `tolerance` (relative). Returns
+// whether it moved the curve.
 bool equalize_prints(const Conic& a, const Conic& b, std::vector<Vec3>& pts, bool ring,
                      double tolerance) {
     constexpr double kMostAcross = 2.0;  // gaps (4: 2 % fewer seams over 1 %, Hausdorff +0.6 %)
@@ -503,11 +505,14 @@ bool equalize_prints(const Conic& a, const Conic& b, std::vector<Vec3>& pts, boo
     auto as_now = [&](double t) { return (gap(t) > 0.0) == (now > 0.0); };
     // The smallest |t| first, both ways, up to kMostAcross gaps.
     double prev[2] = {0.0, 0.0};
+    double best_t = 0.0, best = std::abs(now);  // where they differ least within the gap
     for (double step = 0.125; step <= kMostAcross * (1.0 + 1e-9); step *= std::sqrt(2.0))
         for (int side = 0; side < 2; ++side) {
             const double t = side == 0 ? step : -step;
             if (as_now(t)) {
                 prev[side] = t;
+                if (std::abs(t) <= 1.0 + 1e-9 && std::abs(gap(t)) < best)
+                    best = std::abs(gap(t)), best_t = t;
                 continue;
             }
             double lo = prev[side], hi = t;  // the sign changes between them
@@ -522,6 +527,23 @@ bool equalize_prints(const Conic& a, const Conic& b, std::vector<Vec3>& pts, boo
             pts = at(t_eq);
             return true;
         }
+    if (best_t != 0.0 && best < 0.5 * std::abs(now)) {
+        // Golden-section search of |gap| between the best sample's neighbours, within the gap.
+        const double sign = best_t > 0.0 ? 1.0 : -1.0;
+        double lo = std::abs(best_t) / std::sqrt(2.0),
+               hi = std::min(std::abs(best_t) * std::sqrt(2.0), 1.0);
+        const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+        for (int it = 0; it < 30; ++it) {
+            const double c = hi - g * (hi - lo), d = lo + g * (hi - lo);
+            if (std::abs(gap(sign * c)) < std::abs(gap(sign * d)))
+                hi = d;
+            else
+                lo = c;
+        }
+        const double t = sign * 0.5 * (lo + hi);
+        pts = at(std::abs(gap(t)) < best ? t : best_t);
+        return true;
+    }
     return false;
 }
 
