@@ -502,46 +502,53 @@ bool equalize_prints(const Conic& a, const Conic& b, std::vector<Vec3>& pts, boo
     const double on_a = developed_length(a, pts), on_b = developed_length(b, pts);
     const double now = on_a - on_b, scale = std::max(on_a, on_b);
     if (!(scale > 0.0) || std::abs(now) <= tolerance * scale) return false;
-    auto as_now = [&](double t) { return (gap(t) > 0.0) == (now > 0.0); };
+    const double enough = 0.01 * tolerance * scale;  // a crossing found that closely will do
+    auto as_now = [&](double g) { return (g > 0.0) == (now > 0.0); };
     // The smallest |t| first, both ways, up to kMostAcross gaps.
     double prev[2] = {0.0, 0.0};
     double best_t = 0.0, best = std::abs(now);  // where they differ least within the gap
     for (double step = 0.125; step <= kMostAcross * (1.0 + 1e-9); step *= std::sqrt(2.0))
         for (int side = 0; side < 2; ++side) {
             const double t = side == 0 ? step : -step;
-            if (as_now(t)) {
+            const double g = gap(t);
+            if (as_now(g)) {
                 prev[side] = t;
-                if (std::abs(t) <= 1.0 + 1e-9 && std::abs(gap(t)) < best)
-                    best = std::abs(gap(t)), best_t = t;
+                if (std::abs(t) <= 1.0 + 1e-9 && std::abs(g) < best) best = std::abs(g), best_t = t;
                 continue;
             }
-            double lo = prev[side], hi = t;  // the sign changes between them
-            for (int it = 0; it < 40 && std::abs(hi - lo) > 1e-9; ++it) {
-                const double mid = 0.5 * (lo + hi);
-                (as_now(mid) ? lo : hi) = mid;
+            // Bisection between them: the sign changes there. A crossing where the lengths
+            // jump (a point carried over an axis of its surface, where its projection jumps)
+            // is no crossing: the interval shrinks and |gap| stays large.
+            double lo = prev[side], hi = t, mid = t, g_mid = g;
+            for (int it = 0; it < 60 && std::abs(g_mid) > enough; ++it) {
+                if (std::abs(hi - lo) <= 1e-9) return false;
+                mid = 0.5 * (lo + hi);
+                g_mid = gap(mid);
+                (as_now(g_mid) ? lo : hi) = mid;
             }
-            // A crossing where the lengths jump (a point carried over an axis of its surface,
-            // where its projection jumps) is no crossing.
-            const double t_eq = 0.5 * (lo + hi);
-            if (!(std::abs(gap(t_eq)) <= std::max(tolerance * scale, 1e-9 * scale))) return false;
-            pts = at(t_eq);
+            if (std::abs(g_mid) > enough) return false;
+            pts = at(mid);
             return true;
         }
     if (best_t != 0.0 && best < 0.5 * std::abs(now)) {
         // Golden-section search of |gap| between the best sample's neighbours, within the gap.
         const double sign = best_t > 0.0 ? 1.0 : -1.0;
+        auto f = [&](double u) { return std::abs(gap(sign * u)); };
+        const double r = 0.5 * (std::sqrt(5.0) - 1.0);
         double lo = std::abs(best_t) / std::sqrt(2.0),
                hi = std::min(std::abs(best_t) * std::sqrt(2.0), 1.0);
-        const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-        for (int it = 0; it < 30; ++it) {
-            const double c = hi - g * (hi - lo), d = lo + g * (hi - lo);
-            if (std::abs(gap(sign * c)) < std::abs(gap(sign * d)))
-                hi = d;
-            else
-                lo = c;
+        double c = hi - r * (hi - lo), d = lo + r * (hi - lo), fc = f(c), fd = f(d);
+        for (int it = 0; it < 24; ++it) {
+            if (fc < fd) {
+                hi = d, d = c, fd = fc;
+                c = hi - r * (hi - lo), fc = f(c);
+            } else {
+                lo = c, c = d, fc = fd;
+                d = lo + r * (hi - lo), fd = f(d);
+            }
         }
-        const double t = sign * 0.5 * (lo + hi);
-        pts = at(std::abs(gap(t)) < best ? t : best_t);
+        const double u = fc < fd ? c : d;
+        pts = at(std::min(fc, fd) < best ? sign * u : best_t);
         return true;
     }
     return false;
