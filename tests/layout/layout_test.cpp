@@ -660,5 +660,29 @@ TEST(Layout, EmptyInputGivesNoPages) {
     EXPECT_EQ(L.metrics.pages, 0);
 }
 
+TEST(Layout, OrdersNearLargestFirstFillFewerSheets) {
+    // Eight strips as tall as the sheet, 19·w − 4 mm wide for w = 7, 5, 4, 4, 3, 3, 2, 2: three
+    // sheets hold them exactly ({7, 3}, {5, 3, 2}, {4, 4, 2}), but largest first and the
+    // repacks of the last sheet's parts fill four; an order with a few neighbours swapped
+    // fills three.
+    LayoutInput in;
+    const int widths[] = {7, 5, 4, 4, 3, 3, 2, 2};
+    for (int i = 0; i < 8; ++i) {
+        const double w = 19.0 * widths[i] - 4.0, h = 250.0;
+        FlatOutline p;
+        p.id = i;
+        p.loops = {{{0, 0}, {w, 0}, {w, h}, {0, h}}};
+        for (int k = 0; k < 4; ++k) {
+            const int seam = static_cast<int>(in.seams.size());
+            in.seams.push_back({seam, i, -1});
+            p.pieces.push_back({.seam = seam, .loop = 0, .begin = k, .count = 2, .neighbor = -1});
+        }
+        in.parts.push_back(p);
+    }
+    const LayoutResult L = lay_out(in, options(1.0));
+    expect_valid(in, L);
+    EXPECT_EQ(L.metrics.pages, 3);
+}
+
 }  // namespace
 }  // namespace papercraft

@@ -7,7 +7,7 @@ papercraft_add_library(layout
   SOURCES layout.cpp check.cpp text_metrics.cpp
           detail/polygon.cpp detail/tabs.cpp detail/labels.cpp detail/pack.cpp
   DEPS papercraft::core
-  PRIVATE_DEPS PkgConfig::polyclipping)
+  PRIVATE_DEPS PkgConfig::polyclipping TBB::tbb)
 
 # The adapter from the unfolding's and the seam graph's types. A separate target so that the
 # layout builds and tests on its own; the pipeline links it.

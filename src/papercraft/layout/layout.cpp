@@ -18,10 +18,14 @@
 // 6. Metrics, with overlaps re-measured by check_layout().
 #include "papercraft/layout/layout.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <numeric>
+#include <random>
 #include <set>
 #include <sstream>
 
@@ -527,6 +531,33 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
             if (sheets(current) < sheets(best)) best = current;
         }
         if (places.empty() || sheets(best) < sheets(places)) places = std::move(best);
+    }
+    // Then, while that still leaves more sheets than full use, orders near the largest-first
+    // one: each part swapped at random (one in three) with one of the next three, a fixed
+    // seed per try, both rules, a batch of tries at a time in parallel; the packing with the
+    // fewest sheets, the lowest try on ties (the same whatever the threads). Session 13, of
+    // 200 such tries: fandisk 4 sheets → 3 in 7, truck 4 → 3 in 25, the bunnies, igea and
+    // armadillo in none (their largest parts fill their sheets); 32 tries (64 packings) find
+    // fandisk's and truck's, for 0.1–0.5 s more layout (bunny.obj 0.22 → 0.31 s).
+    // `Layout.OrdersNearLargestFirstFillFewerSheets`.
+    constexpr int kShuffleBatch = 16, kShuffleBatches = 2;
+    std::vector<int> by_area(np);
+    std::iota(by_area.begin(), by_area.end(), 0);
+    std::stable_sort(by_area.begin(), by_area.end(),
+                     [&](int a, int b) { return packer.area(a) > packer.area(b); });
+    for (int batch = 0; batch < kShuffleBatches && sheets(places) > full_use; ++batch) {
+        std::vector<std::vector<Placement>> tried(2 * kShuffleBatch);
+        tbb::parallel_for(0, 2 * kShuffleBatch, [&](int k) {
+            const int t = batch * kShuffleBatch + k / 2;
+            std::mt19937 rng(static_cast<unsigned>(1 + t));
+            std::vector<int> order = by_area;
+            for (int i = 0; i + 1 < np; ++i)
+                if (rng() % 3 == 0)
+                    std::swap(order[i], order[std::min(np - 1, i + 1 + static_cast<int>(rng() % 3))]);
+            tried[k] = packer.pack(order, k % 2 == 0 ? PlaceRule::BottomEdge : PlaceRule::Centroid);
+        });
+        for (std::vector<Placement>& c : tried)
+            if (sheets(c) < sheets(places)) places = std::move(c);
     }
     report_progress(o.progress, "layout", 0.8);
 
