@@ -505,29 +505,34 @@ bool equalize_prints(const Conic& a, const Conic& b, std::vector<Vec3>& pts, boo
     const double enough = 0.01 * tolerance * scale;  // a crossing found that closely will do
     auto as_now = [&](double g) { return (g > 0.0) == (now > 0.0); };
     // The smallest |t| first, both ways, up to kMostAcross gaps.
-    double prev[2] = {0.0, 0.0};
+    double prev[2] = {0.0, 0.0}, prev_gap[2] = {now, now};
     double best_t = 0.0, best = std::abs(now);  // where they differ least within the gap
     for (double step = 0.125; step <= kMostAcross * (1.0 + 1e-9); step *= std::sqrt(2.0))
         for (int side = 0; side < 2; ++side) {
             const double t = side == 0 ? step : -step;
             const double g = gap(t);
             if (as_now(g)) {
-                prev[side] = t;
+                prev[side] = t, prev_gap[side] = g;
                 if (std::abs(t) <= 1.0 + 1e-9 && std::abs(g) < best) best = std::abs(g), best_t = t;
                 continue;
             }
-            // Bisection between them: the sign changes there. A crossing where the lengths
-            // jump (a point carried over an axis of its surface, where its projection jumps)
-            // is no crossing: the interval shrinks and |gap| stays large.
-            double lo = prev[side], hi = t, mid = t, g_mid = g;
-            for (int it = 0; it < 60 && std::abs(g_mid) > enough; ++it) {
-                if (std::abs(hi - lo) <= 1e-9) return false;
-                mid = 0.5 * (lo + hi);
-                g_mid = gap(mid);
-                (as_now(g_mid) ? lo : hi) = mid;
+            // The sign changes between them: regula falsi (Illinois: the end kept twice in a
+            // row has its value halved). A crossing where the lengths jump (a point carried
+            // over an axis of its surface, where its projection jumps) is no crossing: the
+            // interval shrinks and |gap| stays large.
+            double a = prev[side], fa = prev_gap[side], b = t, fb = g, c = t, fc = g;
+            for (int it = 0; it < 60 && std::abs(fc) > enough; ++it) {
+                if (std::abs(b - a) <= 1e-9) return false;
+                c = (a * fb - b * fa) / (fb - fa);
+                fc = gap(c);
+                if ((fc > 0.0) != (fb > 0.0))
+                    a = b, fa = fb;
+                else
+                    fa *= 0.5;
+                b = c, fb = fc;
             }
-            if (std::abs(g_mid) > enough) return false;
-            pts = at(mid);
+            if (std::abs(fc) > enough) return false;
+            pts = at(c);
             return true;
         }
     if (best_t != 0.0 && best < 0.5 * std::abs(now)) {
