@@ -725,7 +725,11 @@ int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
                         kSeamReach * std::max({seg.parts[p].max_error, seg.parts[q].max_error,
                                                seg.parts[r].max_error, h});
                     const Conic& surface = seg.parts[p].conic;
-                    const std::optional<Crossing> x = crossing_near(surface, in, out, reach);
+                    // Crossings up to twice the seams' reach from b: session 13, 22 kits,
+                    // seams over 1 mm 166 → 164, without a tab 13 → 11 (the comparison of the
+                    // prints below keeps the moves that do not help out).
+                    const std::optional<Crossing> x =
+                        crossing_near(surface, in, out, 2.0 * reach);
                     if (!x) continue;
                     // The third seam: the one between q and r at b (one end there, not both).
                     int third = -1, thirds = 0;
