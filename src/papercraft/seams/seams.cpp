@@ -474,7 +474,7 @@ double developed_length(const Conic& conic, const std::vector<Vec3>& pts) {
 // free (nothing decides it there but the bending and the pull to the spine), so it is moved
 // across the gap to where both prints are equally long: x_k(t) = x_k + t (b_k − a_k), with a_k
 // and b_k the point's projections onto a and b, one t for the whole seam, the smallest |t| ≤ 2
-// at which the two lengths cross (bisection; past the gap, |t| > 1, one print stays and the
+// at which the two lengths cross (regula falsi; past the gap, |t| > 1, one print stays and the
 // other moves on). Points on both surfaces (a_k = b_k) and the fixed branch points do not
 // move. Where the lengths do not cross, the curve goes where they differ least within the gap
 // (|t| ≤ 1) if that halves the difference (session 13, 22 kits: seams over 1 % 242 → 234, over
