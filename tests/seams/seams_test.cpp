@@ -650,5 +650,82 @@ TEST(Seams, ASmallLoopIsCutOutOfASeamThatCrossesItself) {
     EXPECT_EQ(shorter, kept);
 }
 
+// The same corner at the mesh border: P (z = 0) and Q (x = 0) meet the border at the branch
+// point, and P's seam with Q and P's border seam cross on P beside it. The branch point moves
+// to the crossing, Q's border seam is extended to it on Q, and P's and Q's prints of their
+// seam agree within 0.2 % (2.6 % with the loop cut off P).
+TEST(Seams, TwoSeamsCrossingBesideABranchPointOnTheBorderMoveItToo) {
+    const double h = 0.005;
+    auto dense = [h](const std::vector<Vec3>& corners) {
+        std::vector<Vec3> out{corners.front()};
+        for (size_t k = 1; k < corners.size(); ++k) {
+            const int n = static_cast<int>(std::ceil((corners[k] - corners[k - 1]).norm() / h));
+            for (int i = 1; i <= n; ++i)
+                out.push_back(corners[k - 1] + (corners[k] - corners[k - 1]) * (double(i) / n));
+        }
+        return out;
+    };
+    Segmentation seg;
+    seg.parts.resize(2);
+    seg.parts[0].conic = Conic::plane(Vec3::UnitZ(), Vec3::Zero());
+    seg.parts[1].conic = Conic::plane(-Vec3::UnitX(), Vec3::Zero());
+    for (Part& part : seg.parts) part.kind = SurfaceKind::Plane, part.max_error = 0.04;
+    const Vec3 b(-0.02, -0.02, 0.0);
+    SeamGraph g;
+    g.branches = {{b, {0, 1}, 0, 0.0},
+                  {Vec3(1, 0, 0), {0}, 1, 0.0},
+                  {Vec3(0, 1, 0), {0, 1}, 2, 0.0},
+                  {Vec3(0, 0, -1), {1}, 3, 0.0}};
+    auto seam = [&](int a, int c, int start, int end, const std::vector<Vec3>& corners) {
+        Seam s;
+        s.part_a = a, s.part_b = c, s.start = start, s.end = end, s.points = dense(corners);
+        g.seams.push_back(s);
+    };
+    seam(1, 0, 0, 2, {b, Vec3(0.01, 0.005, 0), Vec3(0, 0.03, 0), Vec3(0, 1, 0)});   // Q–P
+    seam(0, -1, 0, 1, {b, Vec3(0.005, 0.01, 0), Vec3(0.03, 0, 0), Vec3(1, 0, 0)});  // P's border
+    seam(1, -1, 3, 0, {Vec3(0, 0, -1), Vec3(0, 0, -0.03), b});                      // Q's border
+    seam(0, -1, 1, 2, {Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)});
+    seam(1, -1, 2, 3, {Vec3(0, 1, 0), Vec3(0, 1, -1), Vec3(0, 0, -1)});
+    auto outline = [](std::vector<SeamUse> loop) {
+        PartOutline o;
+        o.loops.push_back(std::move(loop));
+        return o;
+    };
+    g.outlines = {outline({{1, false}, {3, false}, {0, true}}),
+                  outline({{0, false}, {4, false}, {2, false}})};
+    ASSERT_EQ(check_seam_graph(g, 2), "");
+    const std::vector<std::vector<int>> vertex_parts = {{-1, 0, 1}, {-1, 0}, {-1, 0, 1}, {-1, 1}};
+    auto print = [&](const Seam& s, int part) {
+        const Conic& plane = seg.parts[part].conic;
+        double length = 0.0;
+        for (size_t k = 1; k < s.points.size(); ++k)
+            length += (plane.project(s.points[k]) - plane.project(s.points[k - 1])).norm();
+        return length;
+    };
+    EXPECT_GT(std::abs(print(g.seams[0], 1) - (print(g.seams[0], 0) - 0.0429)), 0.025);
+
+    ASSERT_EQ(detail::remove_branch_lenses(g, seg, vertex_parts, h, 1.0, 1e-13), 1);
+    EXPECT_EQ(check_seam_graph(g, 2), "");
+    const Vec3 crossing(0.06 / 7, 0.06 / 7, 0.0);
+    EXPECT_LT((g.branches[0].position - crossing).norm(), 1e-9);
+    EXPECT_EQ(g.seams[0].points.front(), g.branches[0].position);
+    EXPECT_EQ(g.seams[1].points.front(), g.branches[0].position);
+    EXPECT_EQ(g.seams[2].points.back(), g.branches[0].position);
+    const double on_p = print(g.seams[0], 0), on_q = print(g.seams[0], 1);
+    EXPECT_LT(std::abs(on_p - on_q), 2e-3 * std::max(on_p, on_q)) << on_p << " " << on_q;
+    // Q's border seam runs on Q between its old end and the crossing.
+    const std::vector<Vec3>& border = g.seams[2].points;
+    const auto old_end = std::find(border.begin(), border.end(), b);
+    ASSERT_NE(old_end, border.end());
+    ASSERT_GT(border.end() - old_end, 2);
+    for (auto x = old_end + 1; x + 1 < border.end(); ++x) EXPECT_LT(std::abs(x->x()), 1e-12);
+    auto on_plane = [](const Seam& s) {
+        std::vector<Vec2> out;
+        for (const Vec3& x : s.points) out.emplace_back(x.x(), x.y());
+        return out;
+    };
+    EXPECT_FALSE(find_crossing({on_plane(g.seams[0]), on_plane(g.seams[1])}, false).has_value());
+}
+
 }  // namespace
 }  // namespace papercraft

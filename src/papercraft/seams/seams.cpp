@@ -636,6 +636,7 @@ constexpr int kLensRounds = 4;
 
 // How much the two prints of a seam differ in length.
 double print_gap(const Segmentation& seg, const Seam& s) {
+    if (s.part_b < 0) return 0.0;  // along the border: printed once
     return std::abs(developed_length(seg.parts[s.part_a].conic, s.points) -
                     developed_length(seg.parts[s.part_b].conic, s.points));
 }
@@ -686,10 +687,10 @@ int cut_small_loops(const Conic& a, const Conic* b, std::vector<Vec3>& pts) {
 // three seams' prints are then evened out (equalize_prints). Where the surfaces meet at a
 // second triple point there, that is where the junction is. Where they miss each other (the
 // crossing is off some of the three surfaces) the move is kept only if the three seams'
-// prints then differ less in all than with the loop cut off the one part. Only junctions of
-// three parts without the border (`vertex_parts`: the parts, and −1 for the border, round
-// every mesh vertex); each corner once a round, kLensRounds rounds at most. Returns the
-// branch points moved.
+// prints then differ less in all than with the loop cut off the one part. Junctions of three
+// parts, or of two and the mesh border, where the neighbour's border seam is the one extended
+// (on its surface); `vertex_parts`: the parts, and −1 for the border, round every mesh vertex.
+// Each corner once a round, kLensRounds rounds at most. Returns the branch points moved.
 int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
                          const std::vector<std::vector<int>>& vertex_parts, double h, double L,
                          double tol) {
@@ -714,16 +715,20 @@ int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
                     BranchPoint& branch = graph.branches[b];
                     const int q = s_in.part_a == p ? s_in.part_b : s_in.part_a;
                     const int r = s_out.part_a == p ? s_out.part_b : s_out.part_a;
-                    // Three parts and no border.
-                    if (q < 0 || r < 0 || q == r || vertex_parts[branch.mesh_vertex].size() != 3)
+                    // Three parts, or two and the border.
+                    if ((q < 0 && r < 0) || q == r ||
+                        vertex_parts[branch.mesh_vertex].size() != 3)
                         continue;
+                    std::vector<int> around = {p};  // the junction's parts
+                    for (int o : {q, r})
+                        if (o >= 0) around.push_back(o);
                     // From b outwards: the loop ends u_in at b and starts u_out there.
                     const bool in_forward = u_in.reversed, out_forward = !u_out.reversed;
                     const std::vector<Vec3> in = outward(s_in.points, in_forward);
                     const std::vector<Vec3> out = outward(s_out.points, out_forward);
-                    const double reach =
-                        kSeamReach * std::max({seg.parts[p].max_error, seg.parts[q].max_error,
-                                               seg.parts[r].max_error, h});
+                    double reach = h;
+                    for (int o : around) reach = std::max(reach, seg.parts[o].max_error);
+                    reach *= kSeamReach;
                     const Conic& surface = seg.parts[p].conic;
                     // Crossings up to twice the seams' reach from b: session 13, 22 kits,
                     // seams over 1 mm 166 → 164, without a tab 13 → 11 (the comparison of the
@@ -752,6 +757,7 @@ int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
                     // The prints' differences with the loop cut off part p's print alone.
                     auto cut_gap = [&](const Seam& s, const std::vector<Vec3>& cut) {
                         const int other = s.part_a == p ? s.part_b : s.part_a;
+                        if (other < 0) return 0.0;  // along the border: printed once
                         return std::abs(developed_length(surface, s.points) -
                                         developed_length(surface, cut) -
                                         developed_length(seg.parts[other].conic, s.points));
@@ -776,21 +782,28 @@ int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
                                             c = resample_n(cut_out, segments);
                     std::vector<Vec3> spine(a.size());
                     for (size_t t = 0; t < a.size(); ++t) spine[t] = 0.5 * (a[t] + c[t]);
-                    const std::vector<Vec3> ext = solve_seam_curve(
-                        seg.parts[q].conic, seg.parts[r].conic, spine, spine, false, reach,
-                        std::pow(kBendingLength * L / h, 2), tol);  // from b to the crossing
+                    // Along the border, the one neighbour's border seam: the spine on its surface.
+                    std::vector<Vec3> ext = spine;  // from b to the crossing
+                    if (q >= 0 && r >= 0)
+                        ext = solve_seam_curve(seg.parts[q].conic, seg.parts[r].conic, spine,
+                                               spine, false, reach,
+                                               std::pow(kBendingLength * L / h, 2), tol);
+                    else
+                        for (size_t t = 1; t + 1 < ext.size(); ++t)
+                            ext[t] = seg.parts[q >= 0 ? q : r].conic.project(ext[t]);
                     std::vector<Vec3> joined(ext.rbegin(), ext.rend());  // from the crossing to b
                     const std::vector<Vec3> rest = outward(s3.points, s3.start == b);
                     joined.insert(joined.end(), rest.begin() + 1, rest.end());
                     s3.points = outward(joined, s3.start == b);
                     for (Seam* m : {&s_in, &s_out, &s3}) {
+                        if (m->part_b < 0) continue;
                         const Conic& A = seg.parts[m->part_a].conic;
                         const Conic& B = seg.parts[m->part_b].conic;
                         std::vector<Vec3> even = m->points;
                         if (equalize_prints(A, B, even, m->closed, 1e-4) && !folds(A, B, even))
                             m->points = std::move(even);
                     }
-                    const bool triple = largest_distance(seg, {p, q, r}, x->point) <= 0.25 * h;
+                    const bool triple = largest_distance(seg, around, x->point) <= 0.25 * h;
                     if (!triple && print_gap(seg, s_in) + print_gap(seg, s_out) +
                                            print_gap(seg, s3) >
                                        gap_cut) {
