@@ -539,6 +539,40 @@ TEST(Seams, AShortSeamFromBorderToBorderIsContractedToo) {
     }
 }
 
+// For the hand-built seam graphs below: a seam's points through the corners given, no step
+// longer than h; the graph's seams added with their parts and ends; a part's outline of one
+// loop; and a seam's print length on a plane (its projection's).
+std::vector<Vec3> dense_polyline(const std::vector<Vec3>& corners, double h) {
+    std::vector<Vec3> out{corners.front()};
+    for (size_t k = 1; k < corners.size(); ++k) {
+        const int n = static_cast<int>(std::ceil((corners[k] - corners[k - 1]).norm() / h));
+        for (int i = 1; i <= n; ++i)
+            out.push_back(corners[k - 1] + (corners[k] - corners[k - 1]) * (double(i) / n));
+    }
+    return out;
+}
+
+void add_seam(SeamGraph& g, int a, int c, int start, int end, const std::vector<Vec3>& corners,
+              double h) {
+    Seam s;
+    s.part_a = a, s.part_b = c, s.start = start, s.end = end;
+    s.points = dense_polyline(corners, h);
+    g.seams.push_back(s);
+}
+
+PartOutline one_loop(std::vector<SeamUse> loop) {
+    PartOutline o;
+    o.loops.push_back(std::move(loop));
+    return o;
+}
+
+double plane_print(const Conic& plane, const Seam& s) {
+    double length = 0.0;
+    for (size_t k = 1; k < s.points.size(); ++k)
+        length += (plane.project(s.points[k]) - plane.project(s.points[k - 1])).norm();
+    return length;
+}
+
 // Three planes of a box corner, P (z = 0), Q (x = 0) and R (y = 0), whose seams leave a
 // branch point beside the corner and cross on P before they reach their intersection lines:
 // the crossing is on P but 0.0086 off Q and R (no second triple point). Cut off P's outline
@@ -546,16 +580,6 @@ TEST(Seams, AShortSeamFromBorderToBorderIsContractedToo) {
 // moves to the crossing instead, and the three seams' prints agree within 0.2 %.
 TEST(Seams, TwoSeamsCrossingBesideTheirBranchPointMoveItWhereTheSurfacesMiss) {
     const double h = 0.005;
-    // Polylines through the corners given, no step longer than h.
-    auto dense = [h](const std::vector<Vec3>& corners) {
-        std::vector<Vec3> out{corners.front()};
-        for (size_t k = 1; k < corners.size(); ++k) {
-            const int n = static_cast<int>(std::ceil((corners[k] - corners[k - 1]).norm() / h));
-            for (int i = 1; i <= n; ++i)
-                out.push_back(corners[k - 1] + (corners[k] - corners[k - 1]) * (double(i) / n));
-        }
-        return out;
-    };
     Segmentation seg;
     seg.parts.resize(3);
     const Vec3 normals[3] = {Vec3::UnitZ(), -Vec3::UnitX(), -Vec3::UnitY()};
@@ -571,9 +595,7 @@ TEST(Seams, TwoSeamsCrossingBesideTheirBranchPointMoveItWhereTheSurfacesMiss) {
                   {Vec3(0, 1, 0), {0, 1}, 2, 0.0},
                   {Vec3(0, 0, -1), {1, 2}, 3, 0.0}};
     auto seam = [&](int a, int c, int start, int end, const std::vector<Vec3>& corners) {
-        Seam s;
-        s.part_a = a, s.part_b = c, s.start = start, s.end = end, s.points = dense(corners);
-        g.seams.push_back(s);
+        add_seam(g, a, c, start, end, corners, h);
     };
     // Each part uses its seams with part_a forward, part_b reversed.
     seam(1, 0, 0, 2, {b, Vec3(0.01, 0.005, 0), Vec3(0, 0.03, 0), Vec3(0, 1, 0)});  // Q–P
@@ -582,24 +604,13 @@ TEST(Seams, TwoSeamsCrossingBesideTheirBranchPointMoveItWhereTheSurfacesMiss) {
     seam(0, -1, 1, 2, {Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)});
     seam(1, -1, 2, 3, {Vec3(0, 1, 0), Vec3(0, 1, -1), Vec3(0, 0, -1)});
     seam(2, -1, 3, 1, {Vec3(0, 0, -1), Vec3(1, 0, -1), Vec3(1, 0, 0)});
-    auto outline = [](std::vector<SeamUse> loop) {
-        PartOutline o;
-        o.loops.push_back(std::move(loop));
-        return o;
-    };
-    g.outlines = {outline({{1, false}, {3, false}, {0, true}}),
-                  outline({{0, false}, {4, false}, {2, true}}),
-                  outline({{2, false}, {5, false}, {1, true}})};
+    g.outlines = {one_loop({{1, false}, {3, false}, {0, true}}),
+                  one_loop({{0, false}, {4, false}, {2, true}}),
+                  one_loop({{2, false}, {5, false}, {1, true}})};
     ASSERT_EQ(check_seam_graph(g, 3), "");
     const std::vector<std::vector<int>> vertex_parts = {{0, 1, 2}, {-1, 0, 2}, {-1, 0, 1}, {-1, 1, 2}};
 
-    auto print = [&](const Seam& s, int part) {
-        const Conic& plane = seg.parts[part].conic;
-        double length = 0.0;
-        for (size_t k = 1; k < s.points.size(); ++k)
-            length += (plane.project(s.points[k]) - plane.project(s.points[k - 1])).norm();
-        return length;
-    };
+    auto print = [&](const Seam& s, int part) { return plane_print(seg.parts[part].conic, s); };
     // Before: P's print of each of its two seams less the loop, against the neighbour's.
     EXPECT_GT(std::abs(print(g.seams[0], 1) - (print(g.seams[0], 0) - 0.0429)), 0.025);
 
@@ -656,15 +667,6 @@ TEST(Seams, ASmallLoopIsCutOutOfASeamThatCrossesItself) {
 // seam agree within 0.2 % (2.6 % with the loop cut off P).
 TEST(Seams, TwoSeamsCrossingBesideABranchPointOnTheBorderMoveItToo) {
     const double h = 0.005;
-    auto dense = [h](const std::vector<Vec3>& corners) {
-        std::vector<Vec3> out{corners.front()};
-        for (size_t k = 1; k < corners.size(); ++k) {
-            const int n = static_cast<int>(std::ceil((corners[k] - corners[k - 1]).norm() / h));
-            for (int i = 1; i <= n; ++i)
-                out.push_back(corners[k - 1] + (corners[k] - corners[k - 1]) * (double(i) / n));
-        }
-        return out;
-    };
     Segmentation seg;
     seg.parts.resize(2);
     seg.parts[0].conic = Conic::plane(Vec3::UnitZ(), Vec3::Zero());
@@ -677,31 +679,18 @@ TEST(Seams, TwoSeamsCrossingBesideABranchPointOnTheBorderMoveItToo) {
                   {Vec3(0, 1, 0), {0, 1}, 2, 0.0},
                   {Vec3(0, 0, -1), {1}, 3, 0.0}};
     auto seam = [&](int a, int c, int start, int end, const std::vector<Vec3>& corners) {
-        Seam s;
-        s.part_a = a, s.part_b = c, s.start = start, s.end = end, s.points = dense(corners);
-        g.seams.push_back(s);
+        add_seam(g, a, c, start, end, corners, h);
     };
     seam(1, 0, 0, 2, {b, Vec3(0.01, 0.005, 0), Vec3(0, 0.03, 0), Vec3(0, 1, 0)});   // Q–P
     seam(0, -1, 0, 1, {b, Vec3(0.005, 0.01, 0), Vec3(0.03, 0, 0), Vec3(1, 0, 0)});  // P's border
     seam(1, -1, 3, 0, {Vec3(0, 0, -1), Vec3(0, 0, -0.03), b});                      // Q's border
     seam(0, -1, 1, 2, {Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)});
     seam(1, -1, 2, 3, {Vec3(0, 1, 0), Vec3(0, 1, -1), Vec3(0, 0, -1)});
-    auto outline = [](std::vector<SeamUse> loop) {
-        PartOutline o;
-        o.loops.push_back(std::move(loop));
-        return o;
-    };
-    g.outlines = {outline({{1, false}, {3, false}, {0, true}}),
-                  outline({{0, false}, {4, false}, {2, false}})};
+    g.outlines = {one_loop({{1, false}, {3, false}, {0, true}}),
+                  one_loop({{0, false}, {4, false}, {2, false}})};
     ASSERT_EQ(check_seam_graph(g, 2), "");
     const std::vector<std::vector<int>> vertex_parts = {{-1, 0, 1}, {-1, 0}, {-1, 0, 1}, {-1, 1}};
-    auto print = [&](const Seam& s, int part) {
-        const Conic& plane = seg.parts[part].conic;
-        double length = 0.0;
-        for (size_t k = 1; k < s.points.size(); ++k)
-            length += (plane.project(s.points[k]) - plane.project(s.points[k - 1])).norm();
-        return length;
-    };
+    auto print = [&](const Seam& s, int part) { return plane_print(seg.parts[part].conic, s); };
     EXPECT_GT(std::abs(print(g.seams[0], 1) - (print(g.seams[0], 0) - 0.0429)), 0.025);
 
     ASSERT_EQ(detail::remove_branch_lenses(g, seg, vertex_parts, h, 1.0, 1e-13), 1);
