@@ -468,6 +468,12 @@ double developed_length(const Conic& conic, const std::vector<Vec3>& pts) {
     return polyline_length(developed(conic, pts));
 }
 
+// Whether the curve, developed on either surface, crosses itself: it folds back somewhere.
+bool folds(const Conic& a, const Conic& b, const std::vector<Vec3>& pts) {
+    return pts.size() >= 4 && (find_crossing({developed(a, pts)}, false).has_value() ||
+                               find_crossing({developed(b, pts)}, false).has_value());
+}
+
 // Where surfaces a and b miss each other the seam's points lie between them, and each part
 // prints their projection onto its own surface: of a curve off a cylinder of radius R by d,
 // the cylinder prints a length R/(R + d) of the other's. Where in the gap the curve runs is
@@ -479,8 +485,8 @@ double developed_length(const Conic& conic, const std::vector<Vec3>& pts) {
 // move. Where the lengths do not cross, the curve goes where they differ least within the gap
 // (|t| ≤ 1) if that halves the difference (session 13, 22 kits: seams over 1 % 242 → 234, over
 // 1 mm 176 → 167; within 2 gaps 228 and 162, but Hausdorff +0.5 %). Left as it is where the
-// lengths jump across each other, or already agree within `tolerance` (relative). Returns
-// whether it moved the curve.
+// lengths jump across each other, already agree within `tolerance` (relative), or where the
+// moved curve would fold (folds). Returns whether it moved the curve.
 bool equalize_prints(const Conic& a, const Conic& b, std::vector<Vec3>& pts, bool ring,
                      double tolerance) {
     constexpr double kMostAcross = 2.0;  // gaps (4: 2 % fewer seams over 1 %, Hausdorff +0.6 %)
@@ -498,6 +504,11 @@ bool equalize_prints(const Conic& a, const Conic& b, std::vector<Vec3>& pts, boo
     auto gap = [&](double t) {
         const std::vector<Vec3> x = at(t);
         return developed_length(a, x) - developed_length(b, x);
+    };
+    auto take = [&](std::vector<Vec3> x) {
+        if (folds(a, b, x)) return false;
+        pts = std::move(x);
+        return true;
     };
     const double on_a = developed_length(a, pts), on_b = developed_length(b, pts);
     const double now = on_a - on_b, scale = std::max(on_a, on_b);
@@ -520,20 +531,19 @@ bool equalize_prints(const Conic& a, const Conic& b, std::vector<Vec3>& pts, boo
             // row has its value halved). A crossing where the lengths jump (a point carried
             // over an axis of its surface, where its projection jumps) is no crossing: the
             // interval shrinks and |gap| stays large.
-            double a = prev[side], fa = prev_gap[side], b = t, fb = g, c = t, fc = g;
-            for (int it = 0; it < 60 && std::abs(fc) > enough; ++it) {
-                if (std::abs(b - a) <= 1e-9) return false;
-                c = (a * fb - b * fa) / (fb - fa);
-                fc = gap(c);
-                if ((fc > 0.0) != (fb > 0.0))
-                    a = b, fa = fb;
+            double t0 = prev[side], g0 = prev_gap[side], t1 = t, g1 = g, tc = t, gc = g;
+            for (int it = 0; it < 60 && std::abs(gc) > enough; ++it) {
+                if (std::abs(t1 - t0) <= 1e-9) return false;
+                tc = (t0 * g1 - t1 * g0) / (g1 - g0);
+                gc = gap(tc);
+                if ((gc > 0.0) != (g1 > 0.0))
+                    t0 = t1, g0 = g1;
                 else
-                    fa *= 0.5;
-                b = c, fb = fc;
+                    g0 *= 0.5;
+                t1 = tc, g1 = gc;
             }
-            if (std::abs(fc) > enough) return false;
-            pts = at(c);
-            return true;
+            if (std::abs(gc) > enough) return false;
+            return take(at(tc));
         }
     if (best_t != 0.0 && best < 0.5 * std::abs(now)) {
         // Golden-section search of |gap| between the best sample's neighbours, within the gap.
@@ -553,16 +563,9 @@ bool equalize_prints(const Conic& a, const Conic& b, std::vector<Vec3>& pts, boo
             }
         }
         const double u = fc < fd ? c : d;
-        pts = at(std::min(fc, fd) < best ? sign * u : best_t);
-        return true;
+        return take(at(std::min(fc, fd) < best ? sign * u : best_t));
     }
     return false;
-}
-
-// Whether the curve, developed on either surface, crosses itself: it folds back somewhere.
-bool folds(const Conic& a, const Conic& b, const std::vector<Vec3>& pts) {
-    return pts.size() >= 4 && (find_crossing({developed(a, pts)}, false).has_value() ||
-                               find_crossing({developed(b, pts)}, false).has_value());
 }
 
 // Longest loop, as a fraction of its seam's length, cut out of a seam that crosses itself on
@@ -641,6 +644,105 @@ double print_gap(const Segmentation& seg, const Seam& s) {
                     developed_length(seg.parts[s.part_b].conic, s.points));
 }
 
+// The corner of part p's outline where use u_in of a seam ends at branch point b and u_out
+// starts (remove_branch_lenses): whether b moved to where the two seams cross beside it.
+bool move_lens(SeamGraph& graph, const Segmentation& seg,
+               const std::vector<std::vector<int>>& vertex_parts, int p, const SeamUse& u_in,
+               const SeamUse& u_out, int b, double h, double L, double tol) {
+    auto outward = [](const std::vector<Vec3>& pts, bool forward) {
+        return forward ? pts : std::vector<Vec3>(pts.rbegin(), pts.rend());
+    };
+    Seam& s_in = graph.seams[u_in.seam];
+    Seam& s_out = graph.seams[u_out.seam];
+    BranchPoint& branch = graph.branches[b];
+    const int q = s_in.part_a == p ? s_in.part_b : s_in.part_a;
+    const int r = s_out.part_a == p ? s_out.part_b : s_out.part_a;
+    // Three parts, or two and the border.
+    if ((q < 0 && r < 0) || q == r || vertex_parts[branch.mesh_vertex].size() != 3) return false;
+    std::vector<int> around = {p};  // the junction's parts
+    for (int o : {q, r})
+        if (o >= 0) around.push_back(o);
+    // From b outwards: the loop ends u_in at b and starts u_out there.
+    const bool in_forward = u_in.reversed, out_forward = !u_out.reversed;
+    const std::vector<Vec3> in = outward(s_in.points, in_forward);
+    const std::vector<Vec3> out = outward(s_out.points, out_forward);
+    double reach = h;
+    for (int o : around) reach = std::max(reach, seg.parts[o].max_error);
+    reach *= kSeamReach;
+    const Conic& surface = seg.parts[p].conic;
+    // Crossings up to twice the seams' reach from b: session 13, 22 kits, seams over 1 mm
+    // 166 → 164, without a tab 13 → 11 (the comparison of the prints below keeps the moves
+    // that do not help out).
+    const std::optional<Crossing> x = crossing_near(surface, in, out, 2.0 * reach);
+    if (!x) return false;
+    // The third seam: the one between q and r at b (one end there, not both).
+    int third = -1, thirds = 0;
+    for (size_t t = 0; t < graph.seams.size(); ++t) {
+        const Seam& c = graph.seams[t];
+        if (std::minmax(c.part_a, c.part_b) == std::minmax(q, r) && (c.start == b || c.end == b)) {
+            third = static_cast<int>(t);
+            thirds += c.start == c.end ? 2 : 1;
+        }
+    }
+    if (thirds != 1) return false;
+    Seam& s3 = graph.seams[third];
+    // The two seams from the crossing on; the pieces cut off, from b to it.
+    std::vector<Vec3> cut_in(in.begin(), in.begin() + static_cast<long>(x->i) + 1);
+    std::vector<Vec3> cut_out(out.begin(), out.begin() + static_cast<long>(x->j) + 1);
+    cut_in.push_back(x->point);
+    cut_out.push_back(x->point);
+    // The prints' differences with the loop cut off part p's print alone.
+    auto cut_gap = [&](const Seam& s, const std::vector<Vec3>& cut) {
+        const int other = s.part_a == p ? s.part_b : s.part_a;
+        if (other < 0) return 0.0;  // along the border: printed once
+        return std::abs(developed_length(surface, s.points) - developed_length(surface, cut) -
+                        developed_length(seg.parts[other].conic, s.points));
+    };
+    const double gap_cut = cut_gap(s_in, cut_in) + cut_gap(s_out, cut_out) + print_gap(seg, s3);
+    const std::array<std::vector<Vec3>, 3> was = {s_in.points, s_out.points, s3.points};
+    std::vector<Vec3> kept_in{x->point}, kept_out{x->point};
+    kept_in.insert(kept_in.end(), in.begin() + static_cast<long>(x->i) + 1, in.end());
+    kept_out.insert(kept_out.end(), out.begin() + static_cast<long>(x->j) + 1, out.end());
+    s_in.points = outward(kept_in, in_forward);
+    s_out.points = outward(kept_out, out_forward);
+    // The third seam runs on from the crossing to b along the neighbours'
+    // intersection, started between the two cut-off pieces.
+    const int segments = std::max(
+        2, static_cast<int>(
+               std::ceil(std::max(polyline_length(cut_in), polyline_length(cut_out)) / h)));
+    const std::vector<Vec3> a = resample_n(cut_in, segments), c = resample_n(cut_out, segments);
+    std::vector<Vec3> spine(a.size());
+    for (size_t t = 0; t < a.size(); ++t) spine[t] = 0.5 * (a[t] + c[t]);
+    // Along the border, the one neighbour's border seam: the spine on its surface.
+    std::vector<Vec3> ext = spine;  // from b to the crossing
+    if (q >= 0 && r >= 0)
+        ext = solve_seam_curve(seg.parts[q].conic, seg.parts[r].conic, spine, spine, false, reach,
+                               std::pow(kBendingLength * L / h, 2), tol);
+    else
+        for (size_t t = 1; t + 1 < ext.size(); ++t)
+            ext[t] = seg.parts[q >= 0 ? q : r].conic.project(ext[t]);
+    std::vector<Vec3> joined(ext.rbegin(), ext.rend());  // from the crossing to b
+    const std::vector<Vec3> rest = outward(s3.points, s3.start == b);
+    joined.insert(joined.end(), rest.begin() + 1, rest.end());
+    s3.points = outward(joined, s3.start == b);
+    for (Seam* m : {&s_in, &s_out, &s3}) {
+        if (m->part_b < 0) continue;  // along the border: printed once
+        const Conic& A = seg.parts[m->part_a].conic;
+        const Conic& B = seg.parts[m->part_b].conic;
+        equalize_prints(A, B, m->points, m->closed, 1e-4);
+    }
+    const bool triple = largest_distance(seg, around, x->point) <= 0.25 * h;
+    if (!triple && print_gap(seg, s_in) + print_gap(seg, s_out) + print_gap(seg, s3) > gap_cut) {
+        s_in.points = was[0];
+        s_out.points = was[1];
+        s3.points = was[2];
+        return false;
+    }
+    branch.position = x->point;
+    branch.residual = largest_distance(seg, branch.parts, x->point);
+    return true;
+}
+
 }  // namespace
 
 namespace detail {
@@ -695,129 +797,23 @@ int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
                          const std::vector<std::vector<int>>& vertex_parts, double h, double L,
                          double tol) {
     int moved_count = 0;
-    auto outward = [](const std::vector<Vec3>& pts, bool forward) {
-        return forward ? pts : std::vector<Vec3>(pts.rbegin(), pts.rend());
-    };
     for (int round = 0, before_round = -1; round < kLensRounds && moved_count != before_round;
          ++round) {
         before_round = moved_count;
         std::set<std::pair<int, int>> done;  // (branch point, part) corners seen this round
-        for (int p = 0; p < static_cast<int>(seg.parts.size()); ++p) {
-            for (const std::vector<SeamUse>& loop : graph.outlines[p].loops) {
+        for (int p = 0; p < static_cast<int>(seg.parts.size()); ++p)
+            for (const std::vector<SeamUse>& loop : graph.outlines[p].loops)
                 for (size_t k = 0; k < loop.size() && loop.size() >= 2; ++k) {
                     const SeamUse u_in = loop[k], u_out = loop[(k + 1) % loop.size()];
-                    Seam& s_in = graph.seams[u_in.seam];
-                    Seam& s_out = graph.seams[u_out.seam];
+                    const Seam& s_in = graph.seams[u_in.seam];
+                    const Seam& s_out = graph.seams[u_out.seam];
                     const int b = branch_after(graph, u_in);
                     if (u_in.seam == u_out.seam || b < 0 || s_in.start == s_in.end ||
                         s_out.start == s_out.end || !done.insert({b, p}).second)
                         continue;
-                    BranchPoint& branch = graph.branches[b];
-                    const int q = s_in.part_a == p ? s_in.part_b : s_in.part_a;
-                    const int r = s_out.part_a == p ? s_out.part_b : s_out.part_a;
-                    // Three parts, or two and the border.
-                    if ((q < 0 && r < 0) || q == r ||
-                        vertex_parts[branch.mesh_vertex].size() != 3)
-                        continue;
-                    std::vector<int> around = {p};  // the junction's parts
-                    for (int o : {q, r})
-                        if (o >= 0) around.push_back(o);
-                    // From b outwards: the loop ends u_in at b and starts u_out there.
-                    const bool in_forward = u_in.reversed, out_forward = !u_out.reversed;
-                    const std::vector<Vec3> in = outward(s_in.points, in_forward);
-                    const std::vector<Vec3> out = outward(s_out.points, out_forward);
-                    double reach = h;
-                    for (int o : around) reach = std::max(reach, seg.parts[o].max_error);
-                    reach *= kSeamReach;
-                    const Conic& surface = seg.parts[p].conic;
-                    // Crossings up to twice the seams' reach from b: session 13, 22 kits,
-                    // seams over 1 mm 166 → 164, without a tab 13 → 11 (the comparison of the
-                    // prints below keeps the moves that do not help out).
-                    const std::optional<Crossing> x =
-                        crossing_near(surface, in, out, 2.0 * reach);
-                    if (!x) continue;
-                    // The third seam: the one between q and r at b (one end there, not both).
-                    int third = -1, thirds = 0;
-                    for (size_t t = 0; t < graph.seams.size(); ++t) {
-                        const Seam& c = graph.seams[t];
-                        if (std::minmax(c.part_a, c.part_b) == std::minmax(q, r) &&
-                            (c.start == b || c.end == b)) {
-                            third = static_cast<int>(t);
-                            thirds += c.start == c.end ? 2 : 1;
-                        }
-                    }
-                    if (thirds != 1) continue;
-                    Seam& s3 = graph.seams[third];
-                    // The two seams from the crossing on; the pieces cut off, from b to it.
-                    std::vector<Vec3> cut_in(in.begin(), in.begin() + static_cast<long>(x->i) + 1);
-                    std::vector<Vec3> cut_out(out.begin(),
-                                              out.begin() + static_cast<long>(x->j) + 1);
-                    cut_in.push_back(x->point);
-                    cut_out.push_back(x->point);
-                    // The prints' differences with the loop cut off part p's print alone.
-                    auto cut_gap = [&](const Seam& s, const std::vector<Vec3>& cut) {
-                        const int other = s.part_a == p ? s.part_b : s.part_a;
-                        if (other < 0) return 0.0;  // along the border: printed once
-                        return std::abs(developed_length(surface, s.points) -
-                                        developed_length(surface, cut) -
-                                        developed_length(seg.parts[other].conic, s.points));
-                    };
-                    const double gap_cut =
-                        cut_gap(s_in, cut_in) + cut_gap(s_out, cut_out) + print_gap(seg, s3);
-                    const std::array<std::vector<Vec3>, 3> was = {s_in.points, s_out.points,
-                                                                  s3.points};
-                    std::vector<Vec3> kept_in{x->point}, kept_out{x->point};
-                    kept_in.insert(kept_in.end(), in.begin() + static_cast<long>(x->i) + 1,
-                                   in.end());
-                    kept_out.insert(kept_out.end(), out.begin() + static_cast<long>(x->j) + 1,
-                                    out.end());
-                    s_in.points = outward(kept_in, in_forward);
-                    s_out.points = outward(kept_out, out_forward);
-                    // The third seam runs on from the crossing to b along the neighbours'
-                    // intersection, started between the two cut-off pieces.
-                    const int segments = std::max(
-                        2, static_cast<int>(std::ceil(
-                               std::max(polyline_length(cut_in), polyline_length(cut_out)) / h)));
-                    const std::vector<Vec3> a = resample_n(cut_in, segments),
-                                            c = resample_n(cut_out, segments);
-                    std::vector<Vec3> spine(a.size());
-                    for (size_t t = 0; t < a.size(); ++t) spine[t] = 0.5 * (a[t] + c[t]);
-                    // Along the border, the one neighbour's border seam: the spine on its surface.
-                    std::vector<Vec3> ext = spine;  // from b to the crossing
-                    if (q >= 0 && r >= 0)
-                        ext = solve_seam_curve(seg.parts[q].conic, seg.parts[r].conic, spine,
-                                               spine, false, reach,
-                                               std::pow(kBendingLength * L / h, 2), tol);
-                    else
-                        for (size_t t = 1; t + 1 < ext.size(); ++t)
-                            ext[t] = seg.parts[q >= 0 ? q : r].conic.project(ext[t]);
-                    std::vector<Vec3> joined(ext.rbegin(), ext.rend());  // from the crossing to b
-                    const std::vector<Vec3> rest = outward(s3.points, s3.start == b);
-                    joined.insert(joined.end(), rest.begin() + 1, rest.end());
-                    s3.points = outward(joined, s3.start == b);
-                    for (Seam* m : {&s_in, &s_out, &s3}) {
-                        if (m->part_b < 0) continue;
-                        const Conic& A = seg.parts[m->part_a].conic;
-                        const Conic& B = seg.parts[m->part_b].conic;
-                        std::vector<Vec3> even = m->points;
-                        if (equalize_prints(A, B, even, m->closed, 1e-4) && !folds(A, B, even))
-                            m->points = std::move(even);
-                    }
-                    const bool triple = largest_distance(seg, around, x->point) <= 0.25 * h;
-                    if (!triple && print_gap(seg, s_in) + print_gap(seg, s_out) +
-                                           print_gap(seg, s3) >
-                                       gap_cut) {
-                        s_in.points = was[0];
-                        s_out.points = was[1];
-                        s3.points = was[2];
-                        continue;
-                    }
-                    branch.position = x->point;
-                    branch.residual = largest_distance(seg, branch.parts, x->point);
-                    ++moved_count;
+                    moved_count +=
+                        move_lens(graph, seg, vertex_parts, p, u_in, u_out, b, h, L, tol) ? 1 : 0;
                 }
-            }
-        }
     }
     return moved_count;
 }
@@ -1231,8 +1227,7 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
                     pts = spine;
                     s.replaced = true;
                 }
-                std::vector<Vec3> even = pts;
-                if (equalize_prints(A, *B, even, s.closed, 1e-4) && !folds(A, *B, even)) pts = std::move(even);
+                equalize_prints(A, *B, pts, s.closed, 1e-4);
             }
         }
         const size_t m = pts.size();
