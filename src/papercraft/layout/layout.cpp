@@ -24,7 +24,6 @@
 #include <cmath>
 #include <map>
 #include <numbers>
-#include <numeric>
 #include <random>
 #include <set>
 #include <sstream>
@@ -541,10 +540,7 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
     // fandisk's and truck's, for 0.1–0.5 s more layout (bunny.obj 0.22 → 0.31 s).
     // `Layout.OrdersNearLargestFirstFillFewerSheets`.
     constexpr int kShuffleBatch = 16, kShuffleBatches = 2;
-    std::vector<int> by_area(np);
-    std::iota(by_area.begin(), by_area.end(), 0);
-    std::stable_sort(by_area.begin(), by_area.end(),
-                     [&](int a, int b) { return packer.area(a) > packer.area(b); });
+    const std::vector<int> by_area = packer.largest_first();
     for (int batch = 0; batch < kShuffleBatches && sheets(places) > full_use; ++batch) {
         std::vector<std::vector<Placement>> tried(2 * kShuffleBatch);
         tbb::parallel_for(0, 2 * kShuffleBatch, [&](int k) {

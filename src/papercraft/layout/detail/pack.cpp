@@ -350,14 +350,20 @@ Packer::~Packer() = default;
 
 double Packer::area(int k) const { return impl_->area.at(k); }
 
+std::vector<int> Packer::largest_first() const {
+    std::vector<int> order(impl_->area.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return impl_->area[a] > impl_->area[b]; });
+    return order;
+}
+
 std::vector<Placement> Packer::pack(const std::vector<int>& first, PlaceRule rule) const {
     const Impl& m = *impl_;
     const size_t n = m.area.size();
     const double res = m.p.resolution_mm;
-    std::vector<size_t> order(n);
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](size_t a, size_t b) { return m.area[a] > m.area[b]; });
+    std::vector<size_t> order;
+    for (int k : largest_first()) order.push_back(static_cast<size_t>(k));
     if (!first.empty()) {
         std::vector<char> early(n, 0);
         std::vector<size_t> front;

@@ -70,6 +70,8 @@ class Packer {
                                 PlaceRule rule = PlaceRule::BottomEdge) const;
     /// Area of item k's shape, mm² (the packing order's key: PackItem::area if given).
     double area(int k) const;
+    /// The items largest area first, ties by index: the order pack() places the rest in.
+    std::vector<int> largest_first() const;
 
   private:
     struct Impl;
