@@ -165,6 +165,7 @@ def run_one(binary, path, stem, extra, timeout_s):
         # Parts whose faces are farther from the paper model than twice the default error bound.
         rec["parts_far"] = sum(1 for p in rep.get("parts", [])
                                if p.get("distance_to_model_max", 0.0) > 2 * 0.05)
+        rec["seams_mismatched"] = m.get("seams_mismatched")
         rec["faces"] = rep["input"]["faces"]
         rec["faces_in_file"] = rep["input"].get("faces_in_file")
         rec["components"] = rep["input"]["components"]
@@ -186,9 +187,9 @@ def fmt(v, digits=2):
 
 def table(rows):
     lines = ["| input | faces | exit | parts | pages | overlaps (layout / in parts) | "
-             "seam mismatch (largest, fraction) | unprinted | parts > 0.1 L off | Hausdorff (L) | "
-             "wall s | message |",
-             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
+             "seam mismatch (largest, fraction) | seams > 0.1 % apart (surfaces apart / cut) | "
+             "unprinted | parts > 0.1 L off | Hausdorff (L) | wall s | message |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
     for row in rows:
         for k, rec in enumerate(row["runs"]):
             name = row["id"] if k == 0 else "↳ " + " ".join(rec["options"])
@@ -197,9 +198,12 @@ def table(rows):
             msg = rec["message"].replace("|", "\\|") if rec["exit_code"] != 0 else ""
             if rec.get("leftovers"):
                 msg += " **left files: %s**" % ", ".join(rec["leftovers"])
-            lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %.1f | %s |" % (
+            sm = rec.get("seams_mismatched")
+            causes = "–" if sm is None else "%d (%d / %d)" % (
+                sm["total"], sm["surfaces_apart"], sm["cut_by_unfolding"])
+            lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %.1f | %s |" % (
                 name, fmt(rec.get("faces")), rec["exit_code"], fmt(rec.get("parts")),
-                fmt(rec.get("pages")), ov, fmt(rec.get("seam_mismatch_max")),
+                fmt(rec.get("pages")), ov, fmt(rec.get("seam_mismatch_max")), causes,
                 fmt(rec.get("unprinted_parts")), fmt(rec.get("parts_far")),
                 fmt(rec.get("hausdorff"), 3), rec["wall_s"], msg))
     return "\n".join(lines)

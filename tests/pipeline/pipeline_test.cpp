@@ -466,12 +466,39 @@ TEST(Pipeline, SeamEdgesMatchOnTheBunny) {
     ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
     std::vector<double> mismatch;
     for (const auto& s : r.report.seams) {
-        if (s["parts"].size() < 2) continue;
+        if (s["parts"].size() < 2 || s["parts"][0] == s["parts"][1]) continue;
         const double a = s["flat_length_abs"][0].get<double>(),
                      b = s["flat_length_abs"][1].get<double>();
         mismatch.push_back(std::abs(a - b) / std::max({a, b, 1e-300}));
     }
     ASSERT_GE(mismatch.size(), 20u);
+    // Every seam more than 0.1 % apart says why: its curve prints differently on the two
+    // surfaces (and each flat edge is that print), or the unfolding cut some of it off one part
+    // (that flat edge is shorter than the curve's print there).
+    const size_t over = static_cast<size_t>(
+        std::count_if(mismatch.begin(), mismatch.end(), [](double m) { return m > 1e-3; }));
+    const auto& counts = r.report.metrics["seams_mismatched"];
+    EXPECT_EQ(counts["total"].get<size_t>(), over);
+    EXPECT_EQ(counts["surfaces_apart"].get<int>() + counts["cut_by_unfolding"].get<int>(),
+              counts["total"].get<int>());
+    int apart = 0, cut = 0;
+    for (const auto& s : r.report.seams) {
+        if (!s.contains("mismatch_cause")) continue;
+        const double flat[2] = {s["flat_length_abs"][0], s["flat_length_abs"][1]};
+        const double print[2] = {s["curve_print_length_abs"][0], s["curve_print_length_abs"][1]};
+        if (s["mismatch_cause"] == "surfaces_apart") {
+            ++apart;
+            for (int k : {0, 1}) EXPECT_NEAR(flat[k], print[k], 5e-4 * print[k]) << s.dump();
+            EXPECT_GT(std::abs(print[0] - print[1]), 5e-4 * std::max(print[0], print[1]));
+        } else {
+            ++cut;
+            EXPECT_EQ(s["mismatch_cause"], "cut_by_unfolding");
+            EXPECT_TRUE(flat[0] < print[0] * (1 - 5e-4) || flat[1] < print[1] * (1 - 5e-4))
+                << s.dump();
+        }
+    }
+    EXPECT_EQ(apart, counts["surfaces_apart"].get<int>());
+    EXPECT_EQ(cut, counts["cut_by_unfolding"].get<int>());
     std::sort(mismatch.begin(), mismatch.end());
     EXPECT_LT(mismatch[mismatch.size() / 2], 0.01);
     EXPECT_LT(mismatch[mismatch.size() * 9 / 10], 0.10);

@@ -180,6 +180,34 @@ nlohmann::json seams_json(const SeamGraph& graph, double L) {
     return seams;
 }
 
+// Why seams between two parts have flat edges more than 0.1 % apart (the kit check's bound):
+// the seam's curve prints differently on the two surfaces (it lies off one or both: they miss
+// each other there), or the unfolding cut a stretch of it off one part's outline where that
+// crossed itself (its flat edge is shorter than its curve's print there by more than half the
+// bound). Every such seam's entry gets the curve's print lengths (`curve_print_length_abs`, on
+// a and b) and its cause.
+nlohmann::json seam_mismatch_causes(const Segmentation& seg, const SeamGraph& graph,
+                                    const UnfoldResult& unfolded, nlohmann::json& seams_out) {
+    constexpr double kBound = 1e-3;
+    int apart = 0, cut = 0;
+    for (size_t i = 0; i < graph.seams.size(); ++i) {
+        const Seam& s = graph.seams[i];
+        const auto [flat_a, flat_b] = unfolded.seam_lengths[i];
+        const double longer = std::max(flat_a, flat_b);
+        if (s.part_b < 0 || s.part_b == s.part_a || s.points.size() < 2 || !(longer > 0.0) ||
+            std::abs(flat_a - flat_b) <= kBound * longer)
+            continue;
+        const double print_a = print_length(seg.parts[s.part_a].conic, s.points);
+        const double print_b = print_length(seg.parts[s.part_b].conic, s.points);
+        const bool was_cut = std::abs(flat_a - print_a) > 0.5 * kBound * print_a ||
+                             std::abs(flat_b - print_b) > 0.5 * kBound * print_b;
+        ++(was_cut ? cut : apart);
+        seams_out[i]["curve_print_length_abs"] = {print_a, print_b};
+        seams_out[i]["mismatch_cause"] = was_cut ? "cut_by_unfolding" : "surfaces_apart";
+    }
+    return {{"total", apart + cut}, {"surfaces_apart", apart}, {"cut_by_unfolding", cut}};
+}
+
 // The assembly order's input: the printed parts (area and centroid on the input mesh) and the
 // seams between two of them.
 AssemblyInput assembly_input(const TriMesh& mesh, const Segmentation& seg, const SeamGraph& graph,
@@ -733,6 +761,8 @@ RunResult run_pipeline(const PipelineOptions& options) {
     for (size_t i = 0; i < report.seams.size(); ++i)
         report.seams[i]["flat_length_abs"] = {unfolded.seam_lengths[i][0],
                                               unfolded.seam_lengths[i][1]};
+    report.metrics["seams_mismatched"] =
+        seam_mismatch_causes(refined.segmentation, seams.graph, unfolded, report.seams);
 
     // The assembly order, printed under every part number.
     const AssemblyOrder order =

@@ -463,11 +463,6 @@ std::vector<Vec3> straight_on(const Conic& conic, const std::vector<Vec3>& chain
     return out;
 }
 
-// The length of `pts` developed on `conic` (what its print of them measures).
-double developed_length(const Conic& conic, const std::vector<Vec3>& pts) {
-    return polyline_length(developed(conic, pts));
-}
-
 // Whether the curve, developed on either surface, crosses itself: it folds back somewhere.
 bool folds(const Conic& a, const Conic& b, const std::vector<Vec3>& pts) {
     return pts.size() >= 4 && (find_crossing({developed(a, pts)}, false).has_value() ||
@@ -503,14 +498,14 @@ bool equalize_prints(const Conic& a, const Conic& b, std::vector<Vec3>& pts, boo
     };
     auto gap = [&](double t) {
         const std::vector<Vec3> x = at(t);
-        return developed_length(a, x) - developed_length(b, x);
+        return print_length(a, x) - print_length(b, x);
     };
     auto take = [&](std::vector<Vec3> x) {
         if (folds(a, b, x)) return false;
         pts = std::move(x);
         return true;
     };
-    const double on_a = developed_length(a, pts), on_b = developed_length(b, pts);
+    const double on_a = print_length(a, pts), on_b = print_length(b, pts);
     const double now = on_a - on_b, scale = std::max(on_a, on_b);
     if (!(scale > 0.0) || std::abs(now) <= tolerance * scale) return false;
     const double enough = 0.01 * tolerance * scale;  // a crossing found that closely will do
@@ -640,8 +635,8 @@ constexpr int kLensRounds = 4;
 // How much the two prints of a seam differ in length.
 double print_gap(const Segmentation& seg, const Seam& s) {
     if (s.part_b < 0) return 0.0;  // along the border: printed once
-    return std::abs(developed_length(seg.parts[s.part_a].conic, s.points) -
-                    developed_length(seg.parts[s.part_b].conic, s.points));
+    return std::abs(print_length(seg.parts[s.part_a].conic, s.points) -
+                    print_length(seg.parts[s.part_b].conic, s.points));
 }
 
 // The corner of part p's outline where use u_in of a seam ends at branch point b and u_out
@@ -695,8 +690,8 @@ bool move_lens(SeamGraph& graph, const Segmentation& seg,
     auto cut_gap = [&](const Seam& s, const std::vector<Vec3>& cut) {
         const int other = s.part_a == p ? s.part_b : s.part_a;
         if (other < 0) return 0.0;  // along the border: printed once
-        return std::abs(developed_length(surface, s.points) - developed_length(surface, cut) -
-                        developed_length(seg.parts[other].conic, s.points));
+        return std::abs(print_length(surface, s.points) - print_length(surface, cut) -
+                        print_length(seg.parts[other].conic, s.points));
     };
     const double gap_cut = cut_gap(s_in, cut_in) + cut_gap(s_out, cut_out) + print_gap(seg, s3);
     const std::array<std::vector<Vec3>, 3> was = {s_in.points, s_out.points, s3.points};
@@ -1295,6 +1290,10 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
     result.seconds = clock.seconds();
     report_progress(options.progress, "seams", 1.0);
     return result;
+}
+
+double print_length(const Conic& conic, const std::vector<Vec3>& pts) {
+    return polyline_length(developed(conic, pts));
 }
 
 std::string check_seam_graph(const SeamGraph& graph, int num_parts) {

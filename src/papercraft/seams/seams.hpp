@@ -132,6 +132,11 @@ struct SeamResult {
 SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topology,
                          const Segmentation& segmentation, const SeamOptions& options = {});
 
+/// The length of a curve's print on `conic`: its points developed with the surface's
+/// development map (the length of a part's flat edge along the seam, where the unfolding keeps
+/// the whole curve). Needs two points or more.
+double print_length(const Conic& conic, const std::vector<Vec3>& pts);
+
 /// Checks the graph's topology: every loop closed, consecutive seams meeting at the same point,
 /// every seam between two parts used once by each. Empty string when it holds.
 std::string check_seam_graph(const SeamGraph& graph, int num_parts);
