@@ -28,8 +28,9 @@ if(TARGET papercraft_test_support)
   papercraft_add_benchmark(bench_surface SOURCES surface_bench.cpp
                            DEPS papercraft::surface papercraft_test_support)
   papercraft_add_benchmark(bench_segment SOURCES segment_bench.cpp
-                           DEPS papercraft::segment papercraft::seams papercraft::io
-                                papercraft::preprocess papercraft_test_support TBB::tbb)
+                           DEPS papercraft::segment papercraft::seams papercraft::unfold
+                                papercraft::report papercraft::io papercraft::preprocess
+                                papercraft_test_support TBB::tbb)
   # The distance measure and its closest-point tree, on generated capped cylinders.
   papercraft_add_benchmark(bench_distance SOURCES distance_bench.cpp
                            DEPS papercraft::report papercraft_test_support TBB::tbb)

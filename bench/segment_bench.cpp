@@ -1,7 +1,9 @@
-// Benchmarks of the segmentation (paper stages 1 and 2), its kernels and the boundary
-// refinement (stage 3) on a real mesh, single thread, CPU time. The mesh is $PAPERCRAFT_BENCH_MESH, else ../shared/meshes/bunny.obj
-// beside the source tree; λ is $PAPERCRAFT_BENCH_LAMBDA, else the default 5; the rounds per level
-// are $PAPERCRAFT_BENCH_ROUNDS, else the default 10. Run in Release:
+// Benchmarks of the segmentation (paper stages 1 and 2), its kernels, the boundary refinement
+// (stage 3), and the unfolding and the distance measure that issue 6 measures against stages 1
+// and 2, on a real mesh, single thread, CPU time. The mesh is $PAPERCRAFT_BENCH_MESH, else
+// ../shared/meshes/bunny.obj beside the source tree; λ is $PAPERCRAFT_BENCH_LAMBDA, else the
+// default 5; the rounds per level are $PAPERCRAFT_BENCH_ROUNDS, else the default 10. Run in
+// Release:
 //   build/release/bin/bench_segment --benchmark_repetitions=3
 //   --benchmark_report_aggregates_only=true
 // Counters: parts, RMS vertex error (fraction of L), ranking fits and refits per run.
@@ -15,9 +17,12 @@
 #include "papercraft/io/read_mesh.hpp"
 #include "papercraft/preprocess/repair.hpp"
 #include "papercraft/preprocess/symmetry.hpp"
+#include "papercraft/report/metro.hpp"
 #include "papercraft/seams/refine.hpp"
+#include "papercraft/seams/seams.hpp"
 #include "papercraft/segment/constrained.hpp"
 #include "papercraft/segment/segmentation.hpp"
+#include "papercraft/unfold/unfold.hpp"
 #include "support/test_paths.hpp"
 
 namespace {
@@ -161,6 +166,59 @@ void BM_Refine(benchmark::State& state) {
     state.counters["gap_after_L"] = r.gap_after.to_intersection_mean / in.L;
 }
 
+// The mesh's segmentation, refined, and its seams as the pipeline makes them at its default
+// 200 mm (made once).
+struct Seamed {
+    Segmentation seg;
+    SeamGraph graph;
+};
+const Seamed& seamed() {
+    static const Seamed s = [] {
+        const Input& in = input();
+        Seamed out;
+        RefineOptions ro;
+        ro.lambda = options().lambda;
+        out.seg = refine_boundaries(in.mesh, in.topology,
+                                    segment(in.mesh, in.topology, options()).segmentation, ro)
+                      .segmentation;
+        constexpr double kSizeMm = 200.0;
+        SeamOptions so;
+        so.spacing = 0.25 / kSizeMm;
+        so.min_length = 1.0 / kSizeMm;
+        out.graph = extract_seams(in.mesh, in.topology, out.seg, so).graph;
+        return out;
+    }();
+    return s;
+}
+
+// Stage 5a, the unfolding and the paper model, as the pipeline runs it (no cache).
+void BM_Unfold(benchmark::State& state) {
+    const Input& in = input();
+    if (!in.ok) return state.SkipWithError("no mesh: set PAPERCRAFT_BENCH_MESH or ../shared");
+    const Seamed& s = seamed();
+    UnfoldResult r;
+    for (auto _ : state) {
+        r = unfold(in.mesh, s.seg, s.graph, {});
+        benchmark::DoNotOptimize(r);
+    }
+    state.counters["parts"] = static_cast<double>(s.seg.parts.size());
+    state.counters["model_faces"] = r.model.mesh.num_faces();
+}
+
+// The distance measure between the mesh and that paper model, as the pipeline runs it.
+void BM_Metric(benchmark::State& state) {
+    const Input& in = input();
+    if (!in.ok) return state.SkipWithError("no mesh: set PAPERCRAFT_BENCH_MESH or ../shared");
+    const Seamed& s = seamed();
+    static const UnfoldResult unfolded = unfold(in.mesh, s.seg, s.graph, {});
+    SurfaceDistance d;
+    for (auto _ : state) {
+        d = metro_distance(in.mesh, unfolded.model.mesh, {}, &s.seg.face_part);
+        benchmark::DoNotOptimize(d);
+    }
+    state.counters["rms_L"] = d.rms / in.L;
+}
+
 }  // namespace
 
 BENCHMARK(BM_Segment)->Unit(benchmark::kMillisecond)->Iterations(1);
@@ -169,3 +227,5 @@ BENCHMARK(BM_Assign)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Refit)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MergeLevel)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Refine)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Unfold)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Metric)->Unit(benchmark::kMillisecond);

@@ -10,6 +10,7 @@
 #include "papercraft/report/metro.hpp"
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <cmath>
@@ -100,8 +101,10 @@ OneSidedDistance one_sided_distance(const TriMesh& from, const TriMesh& to,
 SurfaceDistance metro_distance(const TriMesh& a, const TriMesh& b, const MetroOptions& options,
                                const std::vector<int>* a_face_group) {
     SurfaceDistance d;
-    d.a_to_b = one_sided_distance(a, b, options, a_face_group);
-    d.b_to_a = one_sided_distance(b, a, options);
+    // The two directions side by side: each builds its own tree, serially, which the other's
+    // queries then overlap.
+    tbb::parallel_invoke([&] { d.a_to_b = one_sided_distance(a, b, options, a_face_group); },
+                         [&] { d.b_to_a = one_sided_distance(b, a, options); });
     d.rms = std::max(d.a_to_b.rms, d.b_to_a.rms);
     d.mean = std::max(d.a_to_b.mean, d.b_to_a.mean);
     d.hausdorff = std::max(d.a_to_b.max, d.b_to_a.max);

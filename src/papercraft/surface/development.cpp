@@ -26,12 +26,23 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-/// x wrapped into [0, 2π).
+/// x wrapped into [0, 2π). Within (−2π, 4π), where nearly every call is, without fmod (slow):
+/// fmod leaves |x| < 2π as it is, and x − 2π is exact for x in [2π, 4π) (Sterbenz), so the
+/// result is fmod's to the bit.
 double wrap_angle(double x) {
-    double y = std::fmod(x, kTwoPi);
+    double y = x;
+    if (x >= kTwoPi && x < 2.0 * kTwoPi)
+        y = x - kTwoPi;
+    else if (!(x > -kTwoPi && x < kTwoPi))
+        y = std::fmod(x, kTwoPi);
     if (y < 0.0) y += kTwoPi;
     if (y >= kTwoPi) y = 0.0;
     return y;
+}
+
+/// std::remainder(x, 2π), without the call where |x| ≤ π (it returns x there).
+double remainder_two_pi(double x) {
+    return std::abs(x) <= 0.5 * kTwoPi ? x : std::remainder(x, kTwoPi);
 }
 
 }  // namespace
@@ -154,7 +165,7 @@ Vec3 Development::roll(const Vec2& p) const {
         rho0_ > 0.0 ? (X * X - Y * (2.0 * rho0_ - Y)) / (rho + rho0_) : rho - rho0_;
     // Branch cut of the polar angle opposite the middle of the developed sector.
     const double mid = std::numbers::pi * sin_a_;
-    const double a = rho > 0.0 ? mid + std::remainder(std::atan2(X, Z) - mid, kTwoPi) : 0.0;
+    const double a = rho > 0.0 ? mid + remainder_two_pi(std::atan2(X, Z) - mid) : 0.0;
     const double phi = options_.angle_origin + a / sin_a_;
     const double r = rho * cos_t_;
     const double h = h_ref_ - delta * sin_t_;

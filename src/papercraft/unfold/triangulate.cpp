@@ -8,18 +8,27 @@
 #include <CGAL/Delaunay_mesh_face_base_2.h>
 #include <CGAL/Delaunay_mesh_vertex_base_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
-#include <map>
 #include <numbers>
 #include <queue>
+#include <vector>
 
 namespace papercraft {
 
 namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Vb = CGAL::Delaunay_mesh_vertex_base_2<K>;
-using Fb = CGAL::Delaunay_mesh_face_base_2<K>;
+// A vertex's info: −1 from its creation; 0 once a split pass has seen it; at the end, its
+// number in the result.
+struct VertexInfo {
+    int value = -1;
+};
+using Vb = CGAL::Triangulation_vertex_base_with_info_2<VertexInfo, K,
+                                                       CGAL::Delaunay_mesh_vertex_base_2<K>>;
+// A face's info: its nesting level while mark_domain runs (−1: not reached yet).
+using Fb = CGAL::Triangulation_face_base_with_info_2<int, K, CGAL::Delaunay_mesh_face_base_2<K>>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 // Constraints that cross are refused (an exception), not resolved: a crossing outline is a
 // defect the caller reports. The tolerant one splits constraints where they meet, for an
@@ -38,29 +47,31 @@ namespace {
 template <class CDT>
 void mark_domain(CDT& cdt) {
     using Face_handle = typename CDT::Face_handle;
-    std::map<Face_handle, int> level;
-    for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->set_in_domain(false);
+    for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) {
+        f->set_in_domain(false);
+        f->info() = -1;
+    }
     std::queue<std::pair<Face_handle, int>> border;
     border.push({cdt.infinite_face(), 0});
+    std::vector<Face_handle> q;  // the faces of one level's region still to spread from
     while (!border.empty()) {
         auto [start, lvl] = border.front();
         border.pop();
-        if (level.count(start)) continue;
-        std::queue<Face_handle> q;
-        q.push(start);
-        level[start] = lvl;
+        if (start->info() >= 0) continue;
+        start->info() = lvl;
+        q.assign(1, start);
         while (!q.empty()) {
-            const Face_handle f = q.front();
-            q.pop();
+            const Face_handle f = q.back();
+            q.pop_back();
             f->set_in_domain(lvl % 2 == 1);
             for (int i = 0; i < 3; ++i) {
                 const Face_handle n = f->neighbor(i);
-                if (level.count(n)) continue;
+                if (n->info() >= 0) continue;
                 if (cdt.is_constrained({f, i})) {
                     border.push({n, lvl + 1});
                 } else {
-                    level[n] = lvl;
-                    q.push(n);
+                    n->info() = lvl;
+                    q.push_back(n);
                 }
             }
         }
@@ -217,13 +228,21 @@ FlatTriangulation triangulate_with(const std::vector<std::vector<Vec2>>& loops, 
     mark_domain(cdt);
     // Interior edges that `split` names get their midpoints, unless a midpoint comes within
     // 1e-9 of the extent of a constrained edge of the two faces (it would split a constraint).
+    // After the first pass, only edges with a vertex added by the last one on either face are
+    // looked at: every other edge and its two faces are as the last pass saw them (the faces an
+    // insertion makes all hold the new vertex), so it would be refused again.
     auto vec = [](const Point& p) { return Vec2(p.x(), p.y()); };
+    auto seen_before = [](const Face_handle& face) {
+        for (int k = 0; k < 3; ++k)
+            if (face->vertex(k)->info().value < 0) return false;
+        return true;
+    };
     for (int pass = 0; split && pass < 4 && cdt.number_of_vertices() < 2 * max_vertices; ++pass) {
         std::vector<Point> mids;
         for (auto e = cdt.finite_edges_begin(); e != cdt.finite_edges_end(); ++e) {
             const Face_handle f = e->first, g = f->neighbor(e->second);
             if (cdt.is_constrained(*e) || !f->is_in_domain() || cdt.is_infinite(g) ||
-                !g->is_in_domain())
+                !g->is_in_domain() || (seen_before(f) && seen_before(g)))
                 continue;
             const Point& a = f->vertex(cdt.cw(e->second))->point();
             const Point& b = f->vertex(cdt.ccw(e->second))->point();
@@ -238,6 +257,8 @@ FlatTriangulation triangulate_with(const std::vector<std::vector<Vec2>>& loops, 
             if (clear) mids.push_back(m);
         }
         if (mids.empty()) break;
+        for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v)
+            v->info().value = 0;
         try {
             cdt.insert(mids.begin(), mids.end());
         } catch (const typename CDT::Intersection_of_constraints_exception&) {
@@ -246,14 +267,19 @@ FlatTriangulation triangulate_with(const std::vector<std::vector<Vec2>>& loops, 
         mark_domain(cdt);
     }
 
-    std::map<Vertex_handle, int> index;
+    // Vertices numbered as the faces first use them (a vertex's info: its number, −1 before).
+    for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v)
+        v->info().value = -1;
     for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
         if (!f->is_in_domain()) continue;
         std::array<int, 3> t;
         for (int i = 0; i < 3; ++i) {
-            const auto [it, fresh] = index.emplace(f->vertex(i), static_cast<int>(out.vertices.size()));
-            if (fresh) out.vertices.emplace_back(f->vertex(i)->point().x(), f->vertex(i)->point().y());
-            t[i] = it->second;
+            const Vertex_handle v = f->vertex(i);
+            if (v->info().value < 0) {
+                v->info().value = static_cast<int>(out.vertices.size());
+                out.vertices.emplace_back(v->point().x(), v->point().y());
+            }
+            t[i] = v->info().value;
         }
         out.triangles.push_back(t);
     }

@@ -71,20 +71,31 @@ double largest_gap_middle(std::vector<double> angles) {
     return best_mid;
 }
 
+// x wrapped into [−π, π]. The differences of two angles in (−π, π] (nearly all calls) take no
+// fmod, which is slow: x + π in [2π, 4π) is brought down by 2π exactly (Sterbenz), as fmod
+// does; the result is fmod's to the bit.
 double wrap_pi(double x) {
-    x = std::fmod(x + std::numbers::pi, kTwoPi);
-    if (x < 0) x += kTwoPi;
-    return x - std::numbers::pi;
+    double s = x + std::numbers::pi;
+    if (s >= kTwoPi && s < 2.0 * kTwoPi) {
+        s -= kTwoPi;
+    } else if (!(s >= 0.0 && s < kTwoPi)) {
+        s = std::fmod(s, kTwoPi);
+        if (s < 0) s += kTwoPi;
+    }
+    return s - std::numbers::pi;
 }
 
 // How often a closed loop of angles crosses the generator at angle phi0.
 int crossings(const std::vector<double>& angles, double phi0) {
+    if (angles.empty()) return 0;
     int n = 0;
+    const double first = wrap_pi(angles[0] - phi0);
+    double a = first;
     for (size_t i = 0; i < angles.size(); ++i) {
-        const double a = wrap_pi(angles[i] - phi0);
-        const double b = wrap_pi(angles[(i + 1) % angles.size()] - phi0);
+        const double b = i + 1 < angles.size() ? wrap_pi(angles[i + 1] - phi0) : first;
         if (((a <= 0.0 && b > 0.0) || (a > 0.0 && b <= 0.0)) && std::abs(a - b) < std::numbers::pi)
             ++n;
+        a = b;
     }
     return n;
 }
@@ -980,17 +991,23 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
         out.flat = std::move(fp);
         return out;
     }
+    PAPERCRAFT_ASSERT(out.model.mesh.V.empty(), "a part's model starts empty");
     for (const Vec2& v : tri.vertices) {
         out.model.mesh.V.push_back(dev.roll(v));
         out.model.flat_vertices.push_back(v);
     }
+    const std::vector<Vec3>& rolled = out.model.mesh.V;
     for (const auto& t : tri.triangles) {
         out.model.mesh.F.push_back(t);
         out.model.face_part.push_back(p);
         for (int i = 0; i < 3; ++i) {
+            const int j = t[(i + 1) % 3];
             const Vec2& a = tri.vertices[t[i]];
-            const Vec2& b = tri.vertices[t[(i + 1) % 3]];
-            const double ch = change(a, b);
+            const Vec2& b = tri.vertices[j];
+            // change(a, b), from the vertices rolled once above.
+            const double flat = (a - b).norm();
+            const double ch =
+                flat > 0.0 ? std::abs((rolled[t[i]] - rolled[j]).norm() / flat - 1.0) : 0.0;
             out.model.max_edge_change = std::max(out.model.max_edge_change, ch);
             if (!at_apex(a, b))
                 out.model.max_edge_change_off_apex =
