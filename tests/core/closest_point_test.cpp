@@ -54,6 +54,63 @@ TEST(TriangleTree, ClosestPointsAreTheBruteForceOnes) {
     }
 }
 
+TEST(TriangleTree, TiesGoToTheLowestFaceWhateverTheTree) {
+    // A flat grid, queried right above its vertices and edge midpoints: up to six faces share
+    // the closest point there, at exactly the same distance. The hit is the lowest of them,
+    // with every leaf size (trees of different shapes and visiting orders) and every hint.
+    TriMesh m;
+    constexpr int n = 12;
+    for (int i = 0; i <= n; ++i)
+        for (int j = 0; j <= n; ++j) m.V.emplace_back(0.25 * i, 0.25 * j, 0.0);
+    auto id = [&](int i, int j) { return i * (n + 1) + j; };
+    // Faces listed in a scrambled order, so that the lowest index is not the first in space.
+    std::vector<Face> faces;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+            faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+        }
+    for (size_t k = 0; k < faces.size(); ++k) m.F.push_back(faces[(k * 37) % faces.size()]);
+    std::vector<Vec3> queries;
+    for (int i = 0; i <= n; ++i)
+        for (int j = 0; j <= n; ++j) {
+            queries.emplace_back(0.25 * i, 0.25 * j, 0.1);
+            queries.emplace_back(0.25 * i + 0.125, 0.25 * j, -0.3);
+        }
+    int ties = 0;
+    std::vector<TriangleTree::Hit> first;
+    for (int leaf : {1, 2, 3, 4, 8}) {
+        const TriangleTree tree(m, leaf);
+        int hint = 0;
+        for (size_t k = 0; k < queries.size(); ++k) {
+            const Vec3& p = queries[k];
+            double best = std::numeric_limits<double>::infinity();
+            int lowest = -1, at_best = 0;
+            for (int f = 0; f < m.num_faces(); ++f) {
+                const Face& t = m.F[f];
+                const double d = (p - closest_point_on_triangle(p, m.V[t[0]], m.V[t[1]], m.V[t[2]]))
+                                     .squaredNorm();
+                if (d < best)
+                    best = d, lowest = f, at_best = 1;
+                else if (d == best)
+                    ++at_best;
+            }
+            const TriangleTree::Hit h = tree.closest(p, hint);
+            EXPECT_EQ(h.distance2, best);
+            EXPECT_EQ(h.face, lowest) << "leaf size " << leaf << ", query " << k;
+            EXPECT_EQ(tree.closest(p).face, lowest);
+            if (leaf == 1) {
+                ties += at_best > 1 ? 1 : 0;
+                first.push_back(h);
+            } else {
+                EXPECT_EQ(h.point, first[k].point);
+            }
+        }
+    }
+    EXPECT_GT(ties, static_cast<int>(queries.size()) / 2);
+    EXPECT_THROW(TriangleTree(m, 0), InvalidInputError);
+}
+
 TEST(TriangleTree, WithinSaysWhetherTheClosestPointIsThatNear) {
     const TriMesh m = bumpy(24);
     const TriangleTree tree(m);

@@ -29,7 +29,8 @@ Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, cons
     return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
-TriangleTree::TriangleTree(const TriMesh& mesh) {
+TriangleTree::TriangleTree(const TriMesh& mesh, int leaf_size) : leaf_size_(leaf_size) {
+    if (leaf_size < 1) throw InvalidInputError("closest points: leaf size below 1");
     // The faces of positive area and their centroids; the triangles are copied once, in the
     // tree's order, after the build.
     std::vector<int> order;
@@ -44,7 +45,7 @@ TriangleTree::TriangleTree(const TriMesh& mesh) {
         face_.push_back(f);
     }
     if (order.empty()) throw InvalidInputError("closest points: the mesh has no face of positive area");
-    nodes_.reserve(4 * order.size() / kLeaf + 2);
+    nodes_.reserve(4 * order.size() / leaf_size_ + 2);
     nodes_.emplace_back();
     build(0, mesh, order, centroid, 0, static_cast<int>(order.size()));
     tri_.resize(order.size());
@@ -67,17 +68,18 @@ TriangleTree::Hit TriangleTree::closest(const Vec3& p, int& hint) const {
     hint = std::clamp(hint, 0, static_cast<int>(tri_.size()) - 1);
     Vec3 q = at(hint);
     double best = (p - q).squaredNorm();
+    // Boxes as near as the best so far are visited too: they may hold a tie of lower index.
     int stack[64];
     int top = 0;
     stack[top++] = 0;
     while (top > 0) {
         const Node& n = nodes_[stack[--top]];
-        if (box_distance2(n, p) >= best) continue;
+        if (box_distance2(n, p) > best) continue;
         if (n.count > 0) {
             for (int i = n.first; i < n.first + n.count; ++i) {
                 const Vec3 x = at(i);
                 const double d = (p - x).squaredNorm();
-                if (d < best) best = d, q = x, hint = i;
+                if (d < best || (d == best && face_[i] < face_[hint])) best = d, q = x, hint = i;
             }
             continue;
         }
@@ -85,11 +87,11 @@ TriangleTree::Hit TriangleTree::closest(const Vec3& p, int& hint) const {
         const double dl = box_distance2(nodes_[l], p), dr = box_distance2(nodes_[r], p);
         // Push the farther first so the nearer is visited first.
         if (dl < dr) {
-            if (dr < best) stack[top++] = r;
-            if (dl < best) stack[top++] = l;
+            if (dr <= best) stack[top++] = r;
+            if (dl <= best) stack[top++] = l;
         } else {
-            if (dl < best) stack[top++] = l;
-            if (dr < best) stack[top++] = r;
+            if (dl <= best) stack[top++] = l;
+            if (dr <= best) stack[top++] = r;
         }
     }
     return {q, face_[hint], best};
@@ -124,7 +126,7 @@ bool TriangleTree::within(const Vec3& p, double distance2, int& hint) const {
 
 void TriangleTree::build(int id, const TriMesh& mesh, std::vector<int>& order,
                          const std::vector<Vec3>& centroid, int begin, int end) {
-    if (end - begin <= kLeaf) {
+    if (end - begin <= leaf_size_) {
         Node& node = nodes_[id];
         node.lo = node.hi = mesh.V[mesh.F[face_[order[begin]]][0]];
         for (int i = begin; i < end; ++i)
@@ -136,7 +138,7 @@ void TriangleTree::build(int id, const TriMesh& mesh, std::vector<int>& order,
         node.count = end - begin;
         return;
     }
-    // Median splits keep the depth below log2(n / kLeaf) + 2, far under the query's stack.
+    // Median splits keep the depth below log2(n / leaf_size) + 2, far under the query's stack.
     Vec3 clo = centroid[order[begin]], chi = clo;
     for (int i = begin; i < end; ++i) {
         clo = clo.cwiseMin(centroid[order[i]]);

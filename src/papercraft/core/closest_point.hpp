@@ -14,16 +14,20 @@ namespace papercraft {
 Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 
 /// A bounding-volume hierarchy of a mesh's faces of positive area: boxes split at the median
-/// centroid along their longest side, down to a few triangles. A query visits the nearer child
-/// first and skips a box no nearer than the best distance so far, so the answer is the closest
-/// point over all faces whatever the visiting order (the same bits on every run and thread
-/// count; ties go to the face visited first, which depends only on the tree). It replaced
-/// CGAL's AABB tree: that tree visits children in a fixed order, and points far from the
-/// surface cost it many boxes; this is 3–6× faster on the shared meshes.
+/// centroid along their longest side, down to `leaf_size` triangles. A query visits the nearer
+/// child first and skips a box farther than the best distance so far, so the answer is the
+/// closest point over all faces whatever the visiting order: the least squared distance, and
+/// on a tie (a point closest to a vertex or an edge that several faces share) the face of
+/// lowest index. So a hit does not depend on the tree, the hint, the run or the threads. It
+/// replaced CGAL's AABB tree: that tree visits children in a fixed order, and points far from
+/// the surface cost it many boxes; this is 3–6× faster on the shared meshes.
 class TriangleTree {
   public:
-    /// Throws InvalidInputError if no face has positive area.
-    explicit TriangleTree(const TriMesh& mesh);
+    /// Leaves of up to 2 triangles: bunny.obj's distance measure (a paper model of 66 000
+    /// triangles) 119 → 103 ms on one thread against 4 (session 14, bench_segment BM_Metric).
+    static constexpr int kDefaultLeafSize = 2;
+    /// Throws InvalidInputError if no face has positive area or leaf_size < 1.
+    explicit TriangleTree(const TriMesh& mesh, int leaf_size = kDefaultLeafSize);
 
     struct Hit {
         Vec3 point = Vec3::Zero();  ///< closest point of the surface
@@ -44,7 +48,7 @@ class TriangleTree {
     bool within(const Vec3& p, double distance2, int& hint) const;
 
   private:
-    static constexpr int kLeaf = 4;
+    int leaf_size_ = kDefaultLeafSize;
     struct Node {
         Vec3 lo, hi;
         int first = 0;  // leaf: first triangle; inner: left child (right = first + 1)
