@@ -285,8 +285,9 @@ TEST(Seams, ACachedCurveIsTheCurveSolvedAgain) {
     test::add_noise(shape, {.amplitude = 0.001});
     Kit k = make(std::move(shape), 0.02);
     ASSERT_EQ(k.seg.parts.size(), 6u);
-    SeamCurveCache cache;
-    const SeamResult first = extract_seams(k.shape.mesh, k.topo, k.seg, {.cache = &cache});
+    SeamCache caches;
+    SharedMap<SeamCurveKey, SeamCurve>& cache = caches.curves;
+    const SeamResult first = extract_seams(k.shape.mesh, k.topo, k.seg, {.cache = &caches});
     size_t two_part = 0;
     for (const Seam& s : first.graph.seams) two_part += s.part_b >= 0 ? 1 : 0;
     ASSERT_GT(two_part, 0u);
@@ -296,7 +297,7 @@ TEST(Seams, ACachedCurveIsTheCurveSolvedAgain) {
         if (k.seg.parts[p].faces.size() > k.seg.parts[largest].faces.size()) largest = static_cast<int>(p);
     ASSERT_TRUE(split_part(k.shape.mesh, k.topo, k.seg, largest));
     const size_t before = cache.size();
-    const SeamResult cached = extract_seams(k.shape.mesh, k.topo, k.seg, {.cache = &cache});
+    const SeamResult cached = extract_seams(k.shape.mesh, k.topo, k.seg, {.cache = &caches});
     const SeamResult plain = extract_seams(k.shape.mesh, k.topo, k.seg);
     EXPECT_GT(cache.size(), before);  // the seams at the split were solved
     size_t now_two_part = 0;
@@ -614,7 +615,23 @@ TEST(Seams, TwoSeamsCrossingBesideTheirBranchPointMoveItWhereTheSurfacesMiss) {
     // Before: P's print of each of its two seams less the loop, against the neighbour's.
     EXPECT_GT(std::abs(print(g.seams[0], 1) - (print(g.seams[0], 0) - 0.0429)), 0.025);
 
-    ASSERT_EQ(detail::remove_branch_lenses(g, seg, vertex_parts, h, 1.0, 1e-13), 1);
+    // With a cache (the pipeline's rounds): the move is kept, and the same graph moved again
+    // from the cache comes out bit for bit as it did.
+    const SeamGraph before = g;
+    SharedMap<LensKey, LensMove> cache;
+    ASSERT_EQ(detail::remove_branch_lenses(g, seg, vertex_parts, h, 1.0, 1e-13, &cache), 1);
+    const size_t kept = cache.size();
+    EXPECT_GE(kept, 1u);
+    SeamGraph again = before;
+    ASSERT_EQ(detail::remove_branch_lenses(again, seg, vertex_parts, h, 1.0, 1e-13, &cache), 1);
+    EXPECT_EQ(cache.size(), kept);  // the same corners, the same keys
+    EXPECT_EQ(again.branches[0].position, g.branches[0].position);
+    for (size_t si = 0; si < g.seams.size(); ++si)
+        EXPECT_EQ(again.seams[si].points, g.seams[si].points) << "seam " << si;
+    SeamGraph plain = before;
+    ASSERT_EQ(detail::remove_branch_lenses(plain, seg, vertex_parts, h, 1.0, 1e-13), 1);
+    for (size_t si = 0; si < g.seams.size(); ++si)
+        EXPECT_EQ(plain.seams[si].points, g.seams[si].points) << "seam " << si;
     EXPECT_EQ(check_seam_graph(g, 3), "");
     const Vec3 crossing(0.06 / 7, 0.06 / 7, 0.0);  // where the two seams' second legs cross
     EXPECT_LT((g.branches[0].position - crossing).norm(), 1e-9);

@@ -69,7 +69,7 @@ TEST(Unfold, ACachedPartIsThePartDevelopedAgain) {
     const MeshTopology topo(shape.mesh);
     Segmentation seg = segment(shape.mesh, topo, {.max_error = 0.02}).segmentation;
     ASSERT_EQ(seg.parts.size(), 6u);
-    SeamCurveCache curves;
+    SeamCache curves;
     UnfoldCache cache;
     unfold(shape.mesh, seg, extract_seams(shape.mesh, topo, seg, {.cache = &curves}).graph,
            {.cache = &cache});

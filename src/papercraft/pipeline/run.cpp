@@ -556,7 +556,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
     // Seams under 1 mm on paper are contracted to a point: no tab fits there.
     // Each split round solves again only the seams, and develops again only the parts, whose
     // inputs changed.
-    SeamCurveCache seam_cache;
+    SeamCache seam_cache;
     UnfoldCache unfold_cache;
     SeamOptions seam_options{.spacing = spacing,
                              .progress = options.progress,

@@ -643,7 +643,8 @@ double print_gap(const Segmentation& seg, const Seam& s) {
 // starts (remove_branch_lenses): whether b moved to where the two seams cross beside it.
 bool move_lens(SeamGraph& graph, const Segmentation& seg,
                const std::vector<std::vector<int>>& vertex_parts, int p, const SeamUse& u_in,
-               const SeamUse& u_out, int b, double h, double L, double tol) {
+               const SeamUse& u_out, int b, double h, double L, double tol,
+               SharedMap<LensKey, LensMove>* cache) {
     auto outward = [](const std::vector<Vec3>& pts, bool forward) {
         return forward ? pts : std::vector<Vec3>(pts.rbegin(), pts.rend());
     };
@@ -681,6 +682,39 @@ bool move_lens(SeamGraph& graph, const Segmentation& seg,
     }
     if (thirds != 1) return false;
     Seam& s3 = graph.seams[third];
+    // Everything the move below reads, for the cache.
+    LensKey key;
+    if (cache) {
+        auto add_conic = [&](int part) {
+            if (part < 0) {
+                key.numbers.push_back(-1.0);  // the border
+                return;
+            }
+            const Conic& c = seg.parts[part].conic;
+            key.numbers.insert(key.numbers.end(), {c.axis.x(), c.axis.y(), c.axis.z(), c.center.x(),
+                                                   c.center.y(), c.center.z(), c.offset, c.angle});
+        };
+        for (const Seam* m : {&s_in, &s_out, &s3}) {
+            add_conic(m->part_a);
+            add_conic(m->part_b);
+            key.numbers.push_back(m == &s3 ? (s3.start == b ? 1.0 : 0.0) : 0.5);
+            key.numbers.push_back(static_cast<double>(m->points.size()));
+            for (const Vec3& x : m->points)
+                key.numbers.insert(key.numbers.end(), {x.x(), x.y(), x.z()});
+        }
+        add_conic(p);
+        key.numbers.insert(key.numbers.end(),
+                           {in_forward ? 1.0 : 0.0, out_forward ? 1.0 : 0.0, reach, h, L, tol});
+        if (const std::optional<LensMove> known = cache->find(key)) {
+            if (!known->moved) return false;
+            s_in.points = known->points[0];
+            s_out.points = known->points[1];
+            s3.points = known->points[2];
+            branch.position = known->position;
+            branch.residual = largest_distance(seg, branch.parts, known->position);
+            return true;
+        }
+    }
     // The two seams from the crossing on; the pieces cut off, from b to it.
     std::vector<Vec3> cut_in(in.begin(), in.begin() + static_cast<long>(x->i) + 1);
     std::vector<Vec3> cut_out(out.begin(), out.begin() + static_cast<long>(x->j) + 1);
@@ -731,10 +765,15 @@ bool move_lens(SeamGraph& graph, const Segmentation& seg,
         s_in.points = was[0];
         s_out.points = was[1];
         s3.points = was[2];
+        if (cache) cache->insert(std::move(key), {});
         return false;
     }
     branch.position = x->point;
     branch.residual = largest_distance(seg, branch.parts, x->point);
+    if (cache)
+        cache->insert(std::move(key), {.moved = true,
+                                       .points = {s_in.points, s_out.points, s3.points},
+                                       .position = x->point});
     return true;
 }
 
@@ -790,7 +829,7 @@ int cut_small_loops(const Conic& a, const Conic* b, std::vector<Vec3>& pts) {
 // Each corner once a round, kLensRounds rounds at most. Returns the branch points moved.
 int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
                          const std::vector<std::vector<int>>& vertex_parts, double h, double L,
-                         double tol) {
+                         double tol, SharedMap<LensKey, LensMove>* cache) {
     int moved_count = 0;
     for (int round = 0, before_round = -1; round < kLensRounds && moved_count != before_round;
          ++round) {
@@ -807,7 +846,9 @@ int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
                         s_out.start == s_out.end || !done.insert({b, p}).second)
                         continue;
                     moved_count +=
-                        move_lens(graph, seg, vertex_parts, p, u_in, u_out, b, h, L, tol) ? 1 : 0;
+                        move_lens(graph, seg, vertex_parts, p, u_in, u_out, b, h, L, tol, cache)
+                            ? 1
+                            : 0;
                 }
     }
     return moved_count;
@@ -1161,7 +1202,7 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
         // In a ring the last point repeats the first; it moves with it.
         const size_t first = s.closed ? 0 : 1;
         const size_t last = n - 1;  // exclusive: the end is a branch point, or the ring's repeat
-        SeamCurveCache::Key key;  // everything the solve below reads
+        SeamCurveKey key;           // everything the solve below reads
         std::optional<SeamCurve> known;
         // A border seam is the mesh border projected onto its one surface (DESIGN §7): its
         // corners are the border's, so it is neither smoothed nor resampled.
@@ -1183,7 +1224,7 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
                 key.numbers.insert(key.numbers.end(), {reach, bending, tol, h});
                 key.chain = chains[si].vertices;
                 key.closed = s.closed;
-                known = options.cache->find(key);
+                known = options.cache->curves.find(key);
             }
             // A seam between two pieces of one part (split on its surface) lies on that surface
             // all along: it is the straight line between its ends on the print, where that
@@ -1229,7 +1270,7 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
         if (s.closed) pts[m - 1] = pts[0];
         s.points = std::move(pts);
         if (options.cache && B && !known)
-            options.cache->insert(std::move(key), {s.points, s.replaced});
+            options.cache->curves.insert(std::move(key), {s.points, s.replaced});
         const std::lock_guard<std::mutex> hold(progress_lock);
         if ((++solved & 63) == 0)
             report_progress(options.progress, "seams",
@@ -1247,7 +1288,8 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
     for (const Seam& s : graph.seams) result.replaced += s.replaced ? 1 : 0;
 
     // 5. Lenses at branch points (remove_branch_lenses).
-    result.lenses = detail::remove_branch_lenses(graph, seg, vertex_parts, h, L, tol);
+    result.lenses = detail::remove_branch_lenses(graph, seg, vertex_parts, h, L, tol,
+                                                 options.cache ? &options.cache->lenses : nullptr);
     if (options.min_length > 0.0)
         result.contracted = contract_short_seams(graph, seg, options.min_length * L);
     // 6. Small loops cut out of seams that cross themselves on a surface (cut_small_loops).

@@ -3,6 +3,7 @@
 /// on both parts' surfaces, the branch points where three or more parts meet, and every part's
 /// outline as closed loops of seams.
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,11 +30,26 @@ struct SeamCurve {
     std::vector<Vec3> points;
     bool replaced = false;
 };
-/// Seam curves solved by earlier extract_seams() calls on the same mesh, for the pipeline's
-/// rounds (parts split, seams and unfolding run again, most seams unchanged): a seam between
-/// two parts whose solve has exactly the same inputs gets the curve solved before, so the
-/// result is the same as solving it again.
-using SeamCurveCache = SharedMap<SeamCurveKey, SeamCurve>;
+/// What moving a branch point to where two of its seams cross reads (the three seams' points
+/// and directions, the three surfaces, reach, spacing, tolerance), and what it gives: the three
+/// seams' new points and the branch point's place, or nothing where the move was not made.
+struct LensKey {
+    std::vector<double> numbers;
+    auto operator<=>(const LensKey&) const = default;
+};
+struct LensMove {
+    bool moved = false;
+    std::array<std::vector<Vec3>, 3> points;  ///< the seams in, out and third
+    Vec3 position = Vec3::Zero();
+};
+/// Seam curves solved and lens moves made by earlier extract_seams() calls on the same mesh,
+/// for the pipeline's rounds (parts split, seams and unfolding run again, most seams
+/// unchanged): a solve or a move with exactly the same inputs gets the result computed before,
+/// so the result is the same as computing it again.
+struct SeamCache {
+    SharedMap<SeamCurveKey, SeamCurve> curves;
+    SharedMap<LensKey, LensMove> lenses;
+};
 
 struct SeamOptions {
     /// Spacing of the resampled seam points, fraction of L, (0, 0.1]. The pipeline sets it from
@@ -53,8 +69,8 @@ struct SeamOptions {
         std::vector<int> part;    ///< the mirror of every part
     };
     std::optional<Mirror> mirror;
-    /// Where solved curves are kept between calls, or null.
-    SeamCurveCache* cache = nullptr;
+    /// Where solved curves and lens moves are kept between calls, or null.
+    SeamCache* cache = nullptr;
 
     /// Throws InvalidOptionError.
     void validate() const;

@@ -12,10 +12,11 @@ namespace papercraft::detail {
 /// branch point to the crossing, extends the junction's third seam to it and evens out the
 /// three seams' prints (see seams.cpp). `vertex_parts`: the parts round every mesh vertex (−1
 /// for the border); `h` the point spacing, `L` the model's size, `tol` the solver's tolerance,
-/// all absolute. Returns the branch points moved.
+/// all absolute. With `cache`, a corner whose move has exactly the inputs of one made before
+/// gets its result. Returns the branch points moved.
 int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
                          const std::vector<std::vector<int>>& vertex_parts, double h, double L,
-                         double tol);
+                         double tol, SharedMap<LensKey, LensMove>* cache = nullptr);
 
 /// Where the seam's print on surface a or b (null for a border seam) crosses itself, cuts the
 /// loop between the two crossing edges out of the 3D curve, which then runs through the
