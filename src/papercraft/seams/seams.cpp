@@ -463,6 +463,12 @@ std::vector<Vec3> straight_on(const Conic& conic, const std::vector<Vec3>& chain
     return out;
 }
 
+// A surface's four values (axis, centre, offset, angle) at the end of a cache key.
+void append_numbers(std::vector<double>& key, const Conic& c) {
+    key.insert(key.end(), {c.axis.x(), c.axis.y(), c.axis.z(), c.center.x(), c.center.y(),
+                           c.center.z(), c.offset, c.angle});
+}
+
 // Whether the curve, developed on either surface, crosses itself: it folds back somewhere.
 bool folds(const Conic& a, const Conic& b, const std::vector<Vec3>& pts) {
     return pts.size() >= 4 && (find_crossing({developed(a, pts)}, false).has_value() ||
@@ -685,26 +691,22 @@ bool move_lens(SeamGraph& graph, const Segmentation& seg,
     // Everything the move below reads, for the cache.
     LensKey key;
     if (cache) {
-        auto add_conic = [&](int part) {
-            if (part < 0) {
+        auto add_part = [&](int part) {
+            if (part >= 0)
+                append_numbers(key.numbers, seg.parts[part].conic);
+            else
                 key.numbers.push_back(-1.0);  // the border
-                return;
-            }
-            const Conic& c = seg.parts[part].conic;
-            key.numbers.insert(key.numbers.end(), {c.axis.x(), c.axis.y(), c.axis.z(), c.center.x(),
-                                                   c.center.y(), c.center.z(), c.offset, c.angle});
         };
         for (const Seam* m : {&s_in, &s_out, &s3}) {
-            add_conic(m->part_a);
-            add_conic(m->part_b);
-            key.numbers.push_back(m == &s3 ? (s3.start == b ? 1.0 : 0.0) : 0.5);
+            add_part(m->part_a);
+            add_part(m->part_b);
             key.numbers.push_back(static_cast<double>(m->points.size()));
             for (const Vec3& x : m->points)
                 key.numbers.insert(key.numbers.end(), {x.x(), x.y(), x.z()});
         }
-        add_conic(p);
-        key.numbers.insert(key.numbers.end(),
-                           {in_forward ? 1.0 : 0.0, out_forward ? 1.0 : 0.0, reach, h, L, tol});
+        append_numbers(key.numbers, surface);
+        key.numbers.insert(key.numbers.end(), {in_forward ? 1.0 : 0.0, out_forward ? 1.0 : 0.0,
+                                               s3.start == b ? 1.0 : 0.0, reach, h, L, tol});
         if (const std::optional<LensMove> known = cache->find(key)) {
             if (!known->moved) return false;
             s_in.points = known->points[0];
@@ -1215,10 +1217,7 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
                                                         seg.parts[s.part_b].max_error, h});
             const double bending = std::pow(kBendingLength * L / h, 2);
             if (options.cache) {
-                for (const Conic* c : {&A, B})
-                    key.numbers.insert(key.numbers.end(),
-                                       {c->axis.x(), c->axis.y(), c->axis.z(), c->center.x(),
-                                        c->center.y(), c->center.z(), c->offset, c->angle});
+                for (const Conic* c : {&A, B}) append_numbers(key.numbers, *c);
                 for (const Vec3& x : {pts.front(), pts.back()})
                     key.numbers.insert(key.numbers.end(), {x.x(), x.y(), x.z()});
                 key.numbers.insert(key.numbers.end(), {reach, bending, tol, h});
