@@ -463,6 +463,7 @@ TEST(Layout, JigsawWavySeams) {
     EXPECT_EQ(L.metrics.tabs_dropped, 0);
     EXPECT_GT(L.metrics.tab_pieces, 5 * L.metrics.tabs);  // rows of short trapezoids
     EXPECT_EQ(L.metrics.labels_skipped, 0);
+    EXPECT_EQ(L.metrics.edges_without_label, 0);
 }
 
 TEST(Layout, TinyPartsSkipLabelsAndCountThem) {
@@ -471,6 +472,13 @@ TEST(Layout, TinyPartsSkipLabelsAndCountThem) {
     expect_valid(in, L);
     EXPECT_GT(L.metrics.labels_skipped, 0);
     EXPECT_EQ(L.metrics.labels_placed + L.metrics.labels_skipped, 20 + 60);
+    // Every edge of the net is one piece: the edges without a label are the seam labels
+    // skipped, 60 less those placed.
+    int seam_labels = 0;
+    for (const PlacedPart& p : L.parts)
+        for (const Label& l : p.labels) seam_labels += l.kind == LabelKind::Seam ? 1 : 0;
+    EXPECT_GT(L.metrics.edges_without_label, 0);
+    EXPECT_EQ(L.metrics.edges_without_label, 60 - seam_labels);
 }
 
 TEST(Layout, SameInputSameLayout) {

@@ -571,7 +571,7 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
                          .part_min_mm = o.part_label_min_mm,
                          .gap_mm = o.label_gap_mm,
                          .inset_mm = o.label_inset_mm};
-    int labels_placed = 0, labels_skipped = 0, labels_shrunk = 0;
+    int labels_placed = 0, labels_skipped = 0, labels_shrunk = 0, edges_unlabelled = 0;
     res.parts.resize(np);
     for (int i = 0; i < np; ++i) {
         const FlatOutline& part = in.parts[i];
@@ -712,14 +712,21 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         } else {
             ++labels_skipped;
         }
+        // An edge (a seam, or the ring cut: seam −1) may come in several pieces, one label
+        // request each; it is unlabelled when none of them got its label.
+        std::map<int, bool> edge_labelled;
         for (size_t r = 0; r < requests.size(); ++r) {
-            if (labels.edge_labels[r].size_mm > 0.0) {
-                emit(LabelKind::Seam, part.pieces[request_piece[r]].seam, labels.edge_labels[r]);
+            const int seam = part.pieces[request_piece[r]].seam;
+            const bool placed = labels.edge_labels[r].size_mm > 0.0;
+            edge_labelled[seam] = edge_labelled[seam] || placed;
+            if (placed) {
+                emit(LabelKind::Seam, seam, labels.edge_labels[r]);
                 ++labels_placed;
             } else {
                 ++labels_skipped;
             }
         }
+        for (const auto& [seam, labelled] : edge_labelled) edges_unlabelled += labelled ? 0 : 1;
 
         // Tabs, edges in page coordinates.
         for (size_t k = 0; k < part.pieces.size(); ++k) {
@@ -845,6 +852,7 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
     m.tabs_dropped = strips_dropped;
     m.labels_placed = labels_placed;
     m.labels_skipped = labels_skipped;
+    m.edges_without_label = edges_unlabelled;
     m.labels_shrunk = labels_shrunk;
     const LayoutCheck check = check_layout(res);
     m.overlaps = check.overlaps + check.labels_outside;

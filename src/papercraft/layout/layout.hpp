@@ -219,6 +219,10 @@ struct LayoutMetrics {
     int tabs_dropped = 0;     ///< glued seams that got no tab at all
     int labels_placed = 0;
     int labels_skipped = 0;   ///< part numbers or seam labels that found no room
+    /// Edges to glue (a seam or a ring cut, on one part) none of whose pieces got its label:
+    /// what a builder finds unlabelled (labels_skipped also counts a second piece of an edge
+    /// whose first one is labelled).
+    int edges_without_label = 0;
     int labels_shrunk = 0;    ///< placed below their nominal size or without the seam id
     int outside_margins = 0;  ///< items not inside the printable area (check_layout)
     /// Largest |l_a − l_b| / max(l_a, l_b) of a seam's two printed edges (check_layout).

@@ -817,6 +817,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
     report.metrics["tabs_shortened"] = kit.metrics.tabs_shortened;
     report.metrics["tabs_dropped"] = kit.metrics.tabs_dropped;
     report.metrics["labels_skipped"] = kit.metrics.labels_skipped;
+    report.metrics["edges_without_label"] = kit.metrics.edges_without_label;
     report.metrics["outside_margins"] = kit.metrics.outside_margins;
     report.metrics["seam_print_mismatch_max"] = kit.metrics.seam_print_mismatch_max;
     report.metrics["seams_without_tab"] = kit.metrics.seams_without_tab;

@@ -386,6 +386,7 @@ nlohmann::json layout_to_json(const LayoutResult& L) {
               {"tabs_dropped", m.tabs_dropped},
               {"labels_placed", m.labels_placed},
               {"labels_skipped", m.labels_skipped},
+              {"edges_without_label", m.edges_without_label},
               {"labels_shrunk", m.labels_shrunk}}}};
 }
 
