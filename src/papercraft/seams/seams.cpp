@@ -635,8 +635,11 @@ double largest_distance(const Segmentation& seg, const std::vector<int>& parts, 
 // Rounds of remove_branch_lenses: moving a branch point and evening out the three seams'
 // prints can make two of them cross again beside it. Session 13, 22 kits, seams whose two
 // printed edges differ by more than 1 %: 339 moving only to triple points, 269 with one
-// round, 254 with 2, 244 with 4 (246 with up to 10 and no comparison of the prints).
-constexpr int kLensRounds = 4;
+// round, 254 with 2, 244 with 4 (246 with up to 10 and no comparison of the prints). Session
+// 14, 22 kits, seams over 0.1 % / 1 % / 1 mm: 318 / 225 / 158 with 4 rounds, 315 / 223 / 153
+// with 6, 313 / 223 / 153 with 10, nothing else changed (a corner can creep, each round to a
+// new small crossing beside it); ogre's seam stage 0.50 → 0.60 s.
+constexpr int kLensRounds = 10;
 
 // How much the two prints of a seam differ in length.
 double print_gap(const Segmentation& seg, const Seam& s) {
