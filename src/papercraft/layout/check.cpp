@@ -140,7 +140,7 @@ LayoutCheck check_layout(const LayoutResult& L) {
         const double top = std::max(la, lb);
         const double rel = top > 0.0 ? std::abs(la - lb) / top : 0.0;
         if (rel > out.seam_print_mismatch_max) out.seam_print_mismatch_max = rel;
-        if (rel > 1e-3) {
+        if (rel > kSeamEdgeTolerance) {
             std::ostringstream m;
             m << "seam " << s.id << " is " << la << " mm on part " << s.part_a << " but " << lb
               << " mm on part " << s.part_b;

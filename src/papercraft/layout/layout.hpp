@@ -253,6 +253,11 @@ struct LayoutResult {
 /// naming the part, its size and a `--size` / `--paper` that would work.
 LayoutResult lay_out(const LayoutInput& input, const LayoutOptions& options);
 
+/// The largest relative difference between a seam's two edges that a kit may have (issue 7's
+/// oracle: 0.1 %): check_layout reports a seam printed farther apart, and the pipeline's report
+/// says why (`mismatch_cause`).
+constexpr double kSeamEdgeTolerance = 1e-3;
+
 /// An independent check of a layout with exact polygon tests (Clipper, 1 µm).
 struct LayoutCheck {
     /// Pairs on a page with an intersection of positive area among: two parts, a tab and a

@@ -180,7 +180,7 @@ nlohmann::json seams_json(const SeamGraph& graph, double L) {
     return seams;
 }
 
-// Why seams between two parts have flat edges more than 0.1 % apart (the kit check's bound):
+// Why seams between two parts have flat edges more than kSeamEdgeTolerance apart (0.1 %):
 // the seam's curve prints differently on the two surfaces (it lies off one or both: they miss
 // each other there), or the unfolding cut a stretch of it off one part's outline where that
 // crossed itself (its flat edge is shorter than its curve's print there by more than half the
@@ -188,7 +188,7 @@ nlohmann::json seams_json(const SeamGraph& graph, double L) {
 // a and b) and its cause.
 nlohmann::json seam_mismatch_causes(const Segmentation& seg, const SeamGraph& graph,
                                     const UnfoldResult& unfolded, nlohmann::json& seams_out) {
-    constexpr double kBound = 1e-3;
+    constexpr double kBound = kSeamEdgeTolerance;
     int apart = 0, cut = 0;
     for (size_t i = 0; i < graph.seams.size(); ++i) {
         const Seam& s = graph.seams[i];
