@@ -242,9 +242,9 @@ TEST(Pipeline, AbsoluteSizeDoesNotChangeTheKit) {
     }
 }
 
-TEST(Pipeline, PartsAreNumberedAcrossComponents) {
-    // Three separate closed boxes of different sizes (and a tiny one): each is segmented on its
-    // own and the part ids run 0 … N−1 over all of them, every part printed once.
+// Three separate closed boxes: 1 × 0.6 × 0.4 at the origin, a 0.5 cube at x = 2 (L = 2.5) and
+// a 0.02 cube at y = 2 (0.64 mm at the tests' 80 mm).
+TriMesh three_boxes() {
     TriMesh mesh;
     const std::vector<std::pair<Vec3, Vec3>> boxes = {{{1.0, 0.6, 0.4}, {0, 0, 0}},
                                                       {{0.5, 0.5, 0.5}, {2, 0, 0}},
@@ -255,13 +255,65 @@ TEST(Pipeline, PartsAreNumberedAcrossComponents) {
         for (const Vec3& p : b.mesh.V) mesh.V.push_back(p);
         for (const Face& f : b.mesh.F) mesh.F.push_back({f[0] + base, f[1] + base, f[2] + base});
     }
-    const fs::path dir = test::temp_dir("pipeline-components");
+    return mesh;
+}
+
+TEST(Pipeline, PiecesTooSmallToBuildAreLeftOutAndSaidSo) {
+    // At 80 mm the 0.02 cube prints 0.64 mm across, under the default --min-component (3 mm):
+    // it is left out, counted, and its distance from the paper model measured: its far corner
+    // (0.02, 2.02, 0.02) is 1.42 from the big box's top face y = 0.6 (0.568·L), and that box's
+    // paper is within --max-error (0.05·L) of its faces.
+    const TriMesh mesh = three_boxes();
+    const fs::path dir = test::temp_dir("pipeline-left-out");
     const fs::path input = write_obj(dir / "boxes.obj", mesh);
     const RunResult r = run_pipeline(options_for(input, dir / "out", 1));
     ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
     const auto report = nlohmann::json::parse(read_all(dir / "out" / "report.json"));
     EXPECT_EQ(report["input"]["components"], 3);
+    EXPECT_EQ(report["metrics"]["components_left_out"], 1);
+    const auto& left = report["preprocess"]["left_out"];
+    const int tiny_faces = test::closed_box({0.02, 0.02, 0.02}, 2, {0, 2, 0}).mesh.num_faces();
+    EXPECT_EQ(left["components"], 1);
+    EXPECT_EQ(left["faces"], tiny_faces);
+    EXPECT_NEAR(left["largest_mm"].get<double>(), 0.02 / 2.5 * 80.0, 1e-9);
+    EXPECT_NEAR(left["distance_max"].get<double>(), 1.42 / 2.5, 0.05);
+    EXPECT_NE(report["message"].get<std::string>().find("left out 1 piece(s)"), std::string::npos);
+    int faces = 0;
+    for (const auto& part : report["parts"]) faces += part["faces"].get<int>();
+    EXPECT_EQ(faces, mesh.num_faces() - tiny_faces);  // the parts cover the rest exactly
+    EXPECT_EQ(report["metrics"]["unprinted_parts"], 0);
+    // The paper model's distance from the input counts the piece left out.
+    EXPECT_GE(report["metrics"]["hausdorff"].get<double>(), left["distance_max"].get<double>());
+
+    // --min-component 0 keeps it; so does any bound when every piece is under it (the largest
+    // stays).
+    PipelineOptions keep = options_for(input, dir / "keep", 1);
+    keep.min_component_mm = 0.0;
+    const RunResult k = run_pipeline(keep);
+    ASSERT_EQ(k.status, RunStatus::Ok) << k.message;
+    EXPECT_EQ(k.report.metrics["components_left_out"], 0);
+    EXPECT_FALSE(k.report.preprocess.contains("left_out"));
+    PipelineOptions all = options_for(input, dir / "all", 1);
+    all.min_component_mm = 1000.0;
+    const RunResult a = run_pipeline(all);
+    ASSERT_EQ(a.status, RunStatus::Ok) << a.message;
+    EXPECT_EQ(a.report.metrics["components_left_out"], 2);  // the 1 × 0.6 × 0.4 box stays
+}
+
+TEST(Pipeline, PartsAreNumberedAcrossComponents) {
+    // Three separate closed boxes of different sizes (and a tiny one, kept): each is segmented
+    // on its own and the part ids run 0 … N−1 over all of them, every part printed once.
+    const TriMesh mesh = three_boxes();
+    const fs::path dir = test::temp_dir("pipeline-components");
+    const fs::path input = write_obj(dir / "boxes.obj", mesh);
+    PipelineOptions o = options_for(input, dir / "out", 1);
+    o.min_component_mm = 0.0;
+    const RunResult r = run_pipeline(o);
+    ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
+    const auto report = nlohmann::json::parse(read_all(dir / "out" / "report.json"));
+    EXPECT_EQ(report["input"]["components"], 3);
     EXPECT_EQ(report["input"]["faces"], mesh.num_faces());  // nothing dropped
+    EXPECT_EQ(report["metrics"]["components_left_out"], 0);
     const size_t n = report["parts"].size();
     EXPECT_GE(n, 3u * 2u);  // a closed component is never one part
     int faces = 0;

@@ -38,6 +38,10 @@ struct PipelineOptions {
     PaperSize paper;          ///< page size
     double margin_mm = 10.0;     ///< page margin, mm, ≥ 0 and < half the shorter page side
     double tab_width_mm = 6.0;   ///< glue tab width, mm, (0, 50]
+    /// Connected components of the mesh whose bounding box's longest side prints shorter than
+    /// this, mm, are left out of the kit (counted in the report): nobody builds a paper part
+    /// that small. 0 keeps every component. [0, 1000]. Never all of them: the largest stays.
+    double min_component_mm = 3.0;
     /// A part too big for the page is split on its own surface (a seam between the pieces)
     /// until every piece fits, instead of the run failing with exit 4.
     bool split_large = false;

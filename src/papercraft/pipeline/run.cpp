@@ -260,6 +260,54 @@ nlohmann::json assembly_json(const AssemblyOrder& order) {
     return {{"order", order_ids}, {"pieces", order.pieces}, {"steps", steps}};
 }
 
+// The connected components of a repaired mesh too small to build: those whose bounding box's
+// longest side is under `min_size` (model units), unless that is all of them (the largest
+// then stays, the first on ties).
+struct LeftOut {
+    int components = 0;
+    int faces = 0;
+    double area = 0.0;        // model units²
+    double largest = 0.0;     // longest bounding-box side of a component left out, model units
+    std::vector<int> kept;    // the faces kept, in order (all of them when none is left out)
+};
+
+LeftOut small_components(const RepairedMesh& r, double min_size) {
+    const TriMesh& mesh = r.mesh;
+    const int nc = r.num_components;
+    std::vector<BoundingBox> box(nc);
+    std::vector<bool> seen(nc, false);
+    for (int f = 0; f < mesh.num_faces(); ++f) {
+        BoundingBox& b = box[r.face_component[f]];
+        for (int v : mesh.F[f]) {
+            const Vec3& p = mesh.V[v];
+            if (!seen[r.face_component[f]]) b.min = b.max = p, seen[r.face_component[f]] = true;
+            b.min = b.min.cwiseMin(p);
+            b.max = b.max.cwiseMax(p);
+        }
+    }
+    std::vector<bool> small(nc, false);
+    int largest = 0;
+    for (int c = 0; c < nc; ++c) {
+        small[c] = box[c].longest_side() < min_size;
+        if (box[c].longest_side() > box[largest].longest_side()) largest = c;
+    }
+    if (std::all_of(small.begin(), small.end(), [](bool b) { return b; })) small[largest] = false;
+    LeftOut out;
+    for (int c = 0; c < nc; ++c)
+        if (small[c]) {
+            ++out.components;
+            out.largest = std::max(out.largest, box[c].longest_side());
+        }
+    for (int f = 0; f < mesh.num_faces(); ++f)
+        if (small[r.face_component[f]]) {
+            ++out.faces;
+            out.area += face_area(mesh, f);
+        } else {
+            out.kept.push_back(f);
+        }
+    return out;
+}
+
 std::string paper_display_name(const std::string& name) {
     // (Not "A" + name.substr(1): GCC 12 warns of an overlapping memcpy there, -Wrestrict,
     // a false positive of its inlining.)
@@ -321,6 +369,7 @@ nlohmann::json options_to_json(const PipelineOptions& o) {
           {"height_mm", o.paper.height_mm}}},
         {"margin_mm", o.margin_mm},
         {"tab_width_mm", o.tab_width_mm},
+        {"min_component_mm", o.min_component_mm},
         {"split_large", o.split_large},
         {"instructions", o.instructions == Instructions::Front ? "front" : "back"},
         {"symmetry", o.symmetry == SymmetryMode::Auto ? "auto" : "off"},
@@ -355,9 +404,28 @@ RunResult run_pipeline(const PipelineOptions& options) {
     // distance of the kit is measured against the input.
     const TriMesh& input_mesh = in.repaired.mesh;
     const double L = in.summary.model_size;
+    // Pieces of the mesh too small to build at this size are left out: every stage works on
+    // the rest (`work_mesh`); the distance is still measured against the whole input.
+    const LeftOut left_out = small_components(in.repaired, options.min_component_mm * L / options.size_mm);
+    const TriMesh kept_mesh = left_out.components > 0 ? sub_mesh(input_mesh, left_out.kept) : TriMesh{};
+    const TriMesh& work_mesh = left_out.components > 0 ? kept_mesh : input_mesh;
+    report.metrics["components_left_out"] = left_out.components;
     clock = Stopwatch();
     Preprocessed pre;
     report.preprocess = {{"symmetry", nullptr}, {"components", 1}};
+    if (left_out.components > 0) {
+        report.preprocess["left_out"] = {{"components", left_out.components},
+                                         {"faces", left_out.faces},
+                                         {"area_fraction", left_out.area / surface_area(input_mesh)},
+                                         {"largest_mm", left_out.largest * options.size_mm / L},
+                                         {"min_component_mm", options.min_component_mm}};
+        char buf[160];
+        std::snprintf(buf, sizeof buf,
+                      "left out %d piece(s) of the mesh under %g mm at this size (%d faces; "
+                      "--min-component 0 keeps them). ",
+                      left_out.components, options.min_component_mm, left_out.faces);
+        report.message += buf;
+    }
     const SegmentOptions seg_options{.max_error = options.max_error,
                                      .lambda = options.lambda,
                                      .target_parts = options.parts,
@@ -378,7 +446,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
     std::vector<HalfTried> halves_tried;
     if (options.symmetry == SymmetryMode::Auto) {
         const SymmetryResult sym =
-            find_symmetry(input_mesh, {.max_hausdorff = options.effective_symmetry_tolerance()});
+            find_symmetry(work_mesh, {.max_hausdorff = options.effective_symmetry_tolerance()});
         report.preprocess["symmetry_search"] = symmetry_search_json(sym);
         std::string why = sym.message;
         if (sym.found) {
@@ -403,7 +471,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
                 h->side = side;
                 try {
                     h->mm =
-                        mirror_half(input_mesh, {side * sym.plane.normal, side * sym.plane.offset});
+                        mirror_half(work_mesh, {side * sym.plane.normal, side * sym.plane.offset});
                 } catch (const InvalidInputError&) {
                     continue;  // nothing on this side
                 }
@@ -457,7 +525,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
         }
         report.message += "--symmetry auto: " + why + ". ";
     }
-    const TriMesh& mesh = pre.mirrored ? pre.mirrored->mesh : input_mesh;
+    const TriMesh& mesh = pre.mirrored ? pre.mirrored->mesh : work_mesh;
     const MeshTopology topology(mesh);
     if (!pre.mirrored) pre.components = components_of(mesh);
     if (pre.components)
@@ -721,13 +789,28 @@ RunResult run_pipeline(const PipelineOptions& options) {
     // `distance` and `metric_s`; the report gets them after the layout.
     SurfaceDistance distance;
     double metric_s = 0.0;
+    double left_out_distance = -1.0;  // the faces left out from the paper model, when measured
     tbb::task_group measuring;  // waited for below; on an exception its destructor waits
     measuring.run([&] {
         const Stopwatch metro_clock;
         // Per part of the input, its faces' largest distance from the paper model (the stage
-        // mesh is the input unless it was mirrored).
+        // mesh is the input unless it was mirrored); the faces left out are one more group.
+        const int np = static_cast<int>(refined.segmentation.parts.size());
+        std::vector<int> group;
+        if (!pre.mirrored && left_out.components > 0) {
+            group.assign(input_mesh.F.size(), np);
+            for (size_t k = 0; k < left_out.kept.size(); ++k)
+                group[left_out.kept[k]] = refined.segmentation.face_part[k];
+        }
         distance = metro_distance(input_mesh, unfolded.model.mesh, {},
-                                  pre.mirrored ? nullptr : &refined.segmentation.face_part);
+                                  pre.mirrored           ? nullptr
+                                  : group.empty()        ? &refined.segmentation.face_part
+                                                         : &group);
+        std::vector<double>& by_group = distance.a_to_b.max_by_group;
+        if (!group.empty() && static_cast<int>(by_group.size()) > np) {
+            left_out_distance = by_group[np];
+            by_group.resize(np);
+        }
         metric_s = metro_clock.seconds();
     });
     report.metrics["seam_mismatch_max"] = unfolded.seam_mismatch_max;
@@ -792,6 +875,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
         const std::vector<double>& by_part = d.a_to_b.max_by_group;
         for (size_t i = 0; i < by_part.size() && i < report.parts.size(); ++i)
             report.parts[i]["distance_to_model_max"] = by_part[i] / L;
+        if (left_out_distance >= 0.0) report.preprocess["left_out"]["distance_max"] = left_out_distance / L;
         report.timings_s.emplace_back("unfold", unfold_s);
         report.timings_s.emplace_back("metric", metric_s);
     }
@@ -848,11 +932,19 @@ RunResult run_pipeline(const PipelineOptions& options) {
             std::snprintf(item, sizeof item, "%d (%.3g·L)", part, -d / L);
             named.push_back(item);
         }
-        const std::string where = first_few(named, 5);
+        std::vector<std::string> where;
+        if (!named.empty())
+            where.push_back("at the faces of part(s) " + first_few(named, 5) +
+                            "; parts[].distance_to_model_max");
+        if (left_out_distance > 2.0 * options.max_error * L) {
+            char item[96];
+            std::snprintf(item, sizeof item, "at the %d piece(s) left out, %.3g·L",
+                          left_out.components, left_out_distance / L);
+            where.push_back(item);
+        }
         report.message += std::string("the paper model is up to ") + buf +
                           "·L from the input, more than twice --max-error" +
-                          (where.empty() ? "" : " (at the faces of part(s) " + where +
-                                                    "; parts[].distance_to_model_max)") +
+                          (where.empty() ? "" : " (" + first_few(where, 2) + ")") +
                           ": some of the input is not covered (a mesh too coarse for its parts' "
                           "surfaces, unprinted parts, or seams that cut a part down; "
                           "subdividing the mesh can help). ";
