@@ -58,8 +58,8 @@ Command parse_command_line(int argc, const char* const* argv, std::ostream& out,
 
     Command c;
     PipelineOptions& o = c.options;
-    std::string input, output, size = "200mm", paper = "a4", margin = "10mm", tab = "6mm",
-                min_component = "3mm";
+    std::string input, output, size = "200mm", paper = "a4", margin = "10mm", tab = "6mm";
+    std::string min_component = "3mm";
     std::string instructions = "front", symmetry = "off", components = "off";
     std::string formats = "pdf,svg,obj,ply";
     app.add_option("INPUT", input, "Mesh file to turn into a kit (.obj, .off, .ply, .stl)")

@@ -104,11 +104,12 @@ TEST(Cli, UsageErrorsExitTwo) {
     const fs::path dir = test::temp_dir("cli-usage");
     const fs::path mesh = write_file(dir, "t.obj", kTetraObj);
     for (const std::string args :
-         {std::string(""), std::string("''"), "--no-such-option " + mesh.string(), mesh.string() + " --max-error -1",
-          mesh.string() + " --size 20furlongs", mesh.string() + " --paper a9x",
-          mesh.string() + " --formats pdf,docx", mesh.string() + " --instructions sideways",
-          mesh.string() + " --components -3", mesh.string() + " --threads -1",
-          mesh.string() + " --min-component -1mm", mesh.string() + " --min-component 2m"}) {
+         {std::string(""), std::string("''"), "--no-such-option " + mesh.string(),
+          mesh.string() + " --max-error -1", mesh.string() + " --size 20furlongs",
+          mesh.string() + " --paper a9x", mesh.string() + " --formats pdf,docx",
+          mesh.string() + " --instructions sideways", mesh.string() + " --components -3",
+          mesh.string() + " --threads -1", mesh.string() + " --min-component -1mm",
+          mesh.string() + " --min-component 2m"}) {
         const CliRun r = run(args + " -o " + (dir / "out").string());
         EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.out;
         EXPECT_FALSE(fs::exists(dir / "out" / "report.json")) << args;

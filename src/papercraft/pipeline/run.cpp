@@ -266,9 +266,9 @@ nlohmann::json assembly_json(const AssemblyOrder& order) {
 struct LeftOut {
     int components = 0;
     int faces = 0;
-    double area = 0.0;        // model units²
-    double largest = 0.0;     // longest bounding-box side of a component left out, model units
-    std::vector<int> kept;    // the faces kept, in order (all of them when none is left out)
+    double area = 0.0;      // model units²
+    double largest = 0.0;   // longest bounding-box side of a component left out, model units
+    std::vector<int> kept;  // the faces kept, in order (all of them when none is left out)
 };
 
 LeftOut small_components(const RepairedMesh& r, double min_size) {
@@ -406,19 +406,22 @@ RunResult run_pipeline(const PipelineOptions& options) {
     const double L = in.summary.model_size;
     // Pieces of the mesh too small to build at this size are left out: every stage works on
     // the rest (`work_mesh`); the distance is still measured against the whole input.
-    const LeftOut left_out = small_components(in.repaired, options.min_component_mm * L / options.size_mm);
-    const TriMesh kept_mesh = left_out.components > 0 ? sub_mesh(input_mesh, left_out.kept) : TriMesh{};
+    const LeftOut left_out =
+        small_components(in.repaired, options.min_component_mm * L / options.size_mm);
+    const TriMesh kept_mesh =
+        left_out.components > 0 ? sub_mesh(input_mesh, left_out.kept) : TriMesh{};
     const TriMesh& work_mesh = left_out.components > 0 ? kept_mesh : input_mesh;
     report.metrics["components_left_out"] = left_out.components;
     clock = Stopwatch();
     Preprocessed pre;
     report.preprocess = {{"symmetry", nullptr}, {"components", 1}};
     if (left_out.components > 0) {
-        report.preprocess["left_out"] = {{"components", left_out.components},
-                                         {"faces", left_out.faces},
-                                         {"area_fraction", left_out.area / surface_area(input_mesh)},
-                                         {"largest_mm", left_out.largest * options.size_mm / L},
-                                         {"min_component_mm", options.min_component_mm}};
+        report.preprocess["left_out"] = {
+            {"components", left_out.components},
+            {"faces", left_out.faces},
+            {"area_fraction", left_out.area / surface_area(input_mesh)},
+            {"largest_mm", left_out.largest * options.size_mm / L},
+            {"min_component_mm", options.min_component_mm}};
         char buf[160];
         std::snprintf(buf, sizeof buf,
                       "left out %d piece(s) of the mesh under %g mm at this size (%d faces; "
@@ -803,9 +806,9 @@ RunResult run_pipeline(const PipelineOptions& options) {
                 group[left_out.kept[k]] = refined.segmentation.face_part[k];
         }
         distance = metro_distance(input_mesh, unfolded.model.mesh, {},
-                                  pre.mirrored           ? nullptr
-                                  : group.empty()        ? &refined.segmentation.face_part
-                                                         : &group);
+                                  pre.mirrored    ? nullptr
+                                  : group.empty() ? &refined.segmentation.face_part
+                                                  : &group);
         std::vector<double>& by_group = distance.a_to_b.max_by_group;
         if (!group.empty() && static_cast<int>(by_group.size()) > np) {
             left_out_distance = by_group[np];
@@ -875,7 +878,8 @@ RunResult run_pipeline(const PipelineOptions& options) {
         const std::vector<double>& by_part = d.a_to_b.max_by_group;
         for (size_t i = 0; i < by_part.size() && i < report.parts.size(); ++i)
             report.parts[i]["distance_to_model_max"] = by_part[i] / L;
-        if (left_out_distance >= 0.0) report.preprocess["left_out"]["distance_max"] = left_out_distance / L;
+        if (left_out_distance >= 0.0)
+            report.preprocess["left_out"]["distance_max"] = left_out_distance / L;
         report.timings_s.emplace_back("unfold", unfold_s);
         report.timings_s.emplace_back("metric", metric_s);
     }
