@@ -494,7 +494,9 @@ TEST(Pipeline, SaysSoWhenThePaperModelMissesTheInput) {
         for (const auto& part : r.report.parts) {
             const double d = part["distance_to_model_max"].get<double>();
             if (d > largest) largest = d, farthest = part["id"].get<int>();
-            if (input == box) EXPECT_NEAR(part["paper_area_ratio"].get<double>(), 1.0, 1e-6);
+            if (input == box) {
+                EXPECT_NEAR(part["paper_area_ratio"].get<double>(), 1.0, 1e-6);
+            }
         }
         EXPECT_NEAR(largest, miss, 1e-12);
         EXPECT_EQ(warned, r.report.message.find("at the faces of part(s) " +
