@@ -73,5 +73,31 @@ TEST(SimplifyPolyline, KeepsEveryPointWithinTheTolerance) {
     EXPECT_EQ(simplify_polyline({{0, 0}, {1, 0}}, 10.0, false).size(), 2u);
 }
 
+TEST(Geometry, PaperCoveredOnceAndThePiecesPrinted) {
+    const std::vector<Vec2> outer = {{0, 0}, {4, 0}, {4, 4}, {0, 4}};
+    const std::vector<Vec2> inner_ccw = {{1, 1}, {3, 1}, {3, 3}, {1, 3}};
+    const std::vector<Vec2> inner_cw(inner_ccw.rbegin(), inner_ccw.rend());
+    const std::vector<Vec2> island = {{1.5, 1.5}, {2.5, 1.5}, {2.5, 2.5}, {1.5, 2.5}};
+    const std::vector<Vec2> beside = {{5, 0}, {6, 0}, {6, 1}, {5, 1}};
+    // A square, a square with a hole, an island in the hole, two squares side by side: once.
+    EXPECT_FALSE(paper_not_once({outer}));
+    EXPECT_FALSE(paper_not_once({outer, inner_cw}));
+    EXPECT_FALSE(paper_not_once({outer, inner_cw, island}));
+    EXPECT_FALSE(paper_not_once({outer, beside}));
+    // A square inside another the same way round (twice over), a hole alone (−1).
+    EXPECT_TRUE(paper_not_once({outer, inner_ccw}));
+    EXPECT_TRUE(paper_not_once({inner_cw}));
+
+    EXPECT_EQ(printed_pieces({outer, inner_cw}), (std::vector<std::vector<int>>{{0, 1}}));
+    EXPECT_EQ(printed_pieces({outer, inner_cw, island}),
+              (std::vector<std::vector<int>>{{0, 1}, {2}}));
+    EXPECT_EQ(printed_pieces({outer, beside}), (std::vector<std::vector<int>>{{0}, {1}}));
+    // Twice over: one region, even-odd, as printed (paper_pieces would give two).
+    EXPECT_EQ(paper_pieces({outer, inner_ccw}).size(), 2u);
+    EXPECT_EQ(printed_pieces({outer, inner_ccw}), (std::vector<std::vector<int>>{{0, 1}}));
+    // No loop counter-clockwise: one region too.
+    EXPECT_EQ(printed_pieces({inner_cw}), (std::vector<std::vector<int>>{{0}}));
+}
+
 }  // namespace
 }  // namespace papercraft

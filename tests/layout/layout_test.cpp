@@ -175,6 +175,20 @@ TEST(Layout, OutlineStillOverItselfIsLabelledAsPrinted) {
     EXPECT_EQ(numbers, 1);
 }
 
+TEST(Layout, LoopInsideTheOutlineTheSameWayRoundIsLabelledAsPrinted) {
+    // A counter-clockwise square inside another (a hole whose development turned inside out:
+    // paper twice over, camel.off's part 13): printed and checked even-odd, the inner square
+    // is a hole, and no label may go there (paper_pieces alone would make it a second piece).
+    const LayoutInput in = part_of_quads(
+        {{{0, 0}, {2, 0}, {2, 2}, {0, 2}}, {{0.2, 0.2}, {1.0, 0.2}, {1.0, 1.0}, {0.2, 1.0}}});
+    const LayoutResult L = lay_out(in, options(50.0));
+    EXPECT_EQ(check_layout(L).labels_outside, 0);
+    EXPECT_EQ(L.metrics.overlaps, 0);
+    int numbers = 0;
+    for (const Label& label : L.parts[0].labels) numbers += label.kind == LabelKind::Part ? 1 : 0;
+    EXPECT_EQ(numbers, 1);
+}
+
 TEST(Layout, CubeNetGetsTwelveTabsAndAllLabels) {
     const LayoutInput in = test::cube_net();
     const LayoutResult L = lay_out(in, options(40.0));

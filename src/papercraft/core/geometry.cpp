@@ -250,4 +250,50 @@ std::vector<std::vector<int>> paper_pieces(const std::vector<std::vector<Vec2>>&
     return pieces;
 }
 
+bool paper_not_once(const std::vector<std::vector<Vec2>>& loops, double min_share) {
+    // Up to kProbes edges per loop, spread along it; a loop is wrong when the probes beside more
+    // than half of their length see another winding than 1 (a probe between the two edges of
+    // a spike where the outline runs back along itself sees 0 or 2: a few such edges do not
+    // count). Loops of under min_share of the loops' area, or of next to no area for their
+    // length (a one-face sliver part), are not tested.
+    constexpr size_t kProbes = 64;
+    double all = 0.0;
+    for (const std::vector<Vec2>& l : loops) all += std::abs(signed_area(l));
+    for (const std::vector<Vec2>& l : loops) {
+        const size_t n = l.size();
+        double perimeter = 0.0;
+        for (size_t i = 0; i < n; ++i) perimeter += (l[(i + 1) % n] - l[i]).norm();
+        const double area = std::abs(signed_area(l));
+        if (n < 3 || area <= min_share * all || area <= 1e-6 * perimeter * perimeter) continue;
+        const size_t step = std::max<size_t>(1, n / kProbes);
+        double bad = 0.0, tested = 0.0;
+        for (size_t i = 0; i < n; i += step) {
+            const Vec2 d = l[(i + 1) % n] - l[i];
+            const double len = d.norm();
+            if (len == 0.0) continue;
+            const Vec2 probe = 0.5 * (l[i] + l[(i + 1) % n]) + 1e-4 * Vec2(-d.y(), d.x());
+            tested += len;
+            if (winding_number(loops, probe) != 1) bad += len;
+        }
+        if (bad > 0.5 * tested) return true;
+    }
+    return false;
+}
+
+std::vector<std::vector<int>> printed_pieces(const std::vector<std::vector<Vec2>>& loops) {
+    std::vector<std::vector<int>> groups = paper_pieces(loops);
+    if (groups.empty() ||
+        (groups.size() > 1 && (find_crossing(loops, true) || paper_not_once(loops)))) {
+        groups.assign(1, {});
+        for (size_t l = 0; l < loops.size(); ++l) groups[0].push_back(static_cast<int>(l));
+    }
+    return groups;
+}
+
+double total_signed_area(const std::vector<std::vector<Vec2>>& loops) {
+    double a = 0.0;
+    for (const std::vector<Vec2>& l : loops) a += signed_area(l);
+    return a;
+}
+
 }  // namespace papercraft

@@ -32,6 +32,8 @@ std::vector<Vec3> sample_surface(const TriMesh& mesh, long long target,
 inline double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 /// Signed area of a closed polygon (no repeated last point); positive counter-clockwise.
 double signed_area(const std::vector<Vec2>& polygon);
+/// The sum of the loops' signed areas (the paper's area when they do not cross).
+double total_signed_area(const std::vector<std::vector<Vec2>>& loops);
 /// Winding number of closed loops round x (each counter-clockwise turn +1).
 int winding_number(const std::vector<std::vector<Vec2>>& loops, const Vec2& x);
 /// The separate pieces of paper of closed loops whose outer loops run counter-clockwise and
@@ -39,6 +41,17 @@ int winding_number(const std::vector<std::vector<Vec2>>& loops, const Vec2& x);
 /// it (each with the smallest outer loop round the middle of its first edge). No piece when no
 /// loop runs counter-clockwise.
 std::vector<std::vector<int>> paper_pieces(const std::vector<std::vector<Vec2>>& loops);
+/// Whether loops that do not cross cover some paper other than once: beside a loop, on its
+/// left where it puts paper, all the loops together must wind exactly once (a loop inside
+/// another the same way round is paper twice over; a hole outside every outer loop winds −1).
+/// Probed beside up to 64 edges of each loop; a loop is wrong when over half of the probed
+/// length is; loops of under `min_share` of the loops' area, or of next to no area for their
+/// length, are not tested.
+bool paper_not_once(const std::vector<std::vector<Vec2>>& loops, double min_share = 0.0);
+/// The pieces a part is printed in: paper_pieces(loops), or all the loops as one region
+/// (filled even-odd, as printed) when they cross, none runs counter-clockwise, or paper is
+/// not covered once (paper_not_once). The layout labels each piece; the report counts them.
+std::vector<std::vector<int>> printed_pieces(const std::vector<std::vector<Vec2>>& loops);
 /// Whether segments p1p2 and q1q2 cross at a point inside both (touching and collinear
 /// overlaps are not crossings).
 bool segments_cross(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& q2);

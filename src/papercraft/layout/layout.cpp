@@ -647,15 +647,13 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         }
         // A part printed in pieces (unfold: its paper fell apart where its outline turned
         // inside out) gets its number in every piece, with that piece's edges; the step goes
-        // with the first (largest) piece. An outline that still crosses itself (or has no
-        // loop running counter-clockwise) is one region, filled even-odd, as it is printed.
+        // with the first (largest) piece. An outline that still crosses itself, has no loop
+        // running counter-clockwise, or has a loop the wrong way round (unfold flags it: paper
+        // twice over) is one region, filled even-odd, as it is printed and checked
+        // (printed_pieces).
         PartLabels labels;
         labels.edge_labels.resize(requests.size());
-        std::vector<std::vector<int>> groups = paper_pieces(sheet);
-        if (groups.empty() || (groups.size() > 1 && find_crossing(sheet, true))) {
-            groups.assign(1, {});
-            for (size_t l = 0; l < sheet.size(); ++l) groups[0].push_back(static_cast<int>(l));
-        }
+        const std::vector<std::vector<int>> groups = printed_pieces(sheet);
         for (size_t g = 0; g < groups.size(); ++g) {
             Loops piece_loops;
             for (int l : groups[g]) piece_loops.push_back(sheet[l]);

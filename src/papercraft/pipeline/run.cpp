@@ -833,7 +833,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
     // A part whose paper fell apart where its outline turned inside out prints in pieces.
     std::vector<std::string> in_pieces;
     for (size_t i = 0; i < unfolded.parts.size() && i < report.parts.size(); ++i) {
-        const size_t pieces = paper_pieces(unfolded.parts[i].loops).size();
+        const size_t pieces = printed_pieces(unfolded.parts[i].loops).size();
         report.parts[i]["paper_pieces"] = pieces;
         if (pieces > 1) in_pieces.push_back(std::to_string(unfolded.parts[i].part));
     }
