@@ -257,14 +257,16 @@ bool paper_not_once(const std::vector<std::vector<Vec2>>& loops, double min_shar
     // count). Loops of under min_share of the loops' area, or of next to no area for their
     // length (a one-face sliver part), are not tested.
     constexpr size_t kProbes = 64;
+    std::vector<double> area(loops.size());
     double all = 0.0;
-    for (const std::vector<Vec2>& l : loops) all += std::abs(signed_area(l));
-    for (const std::vector<Vec2>& l : loops) {
+    for (size_t k = 0; k < loops.size(); ++k) all += area[k] = std::abs(signed_area(loops[k]));
+    for (size_t k = 0; k < loops.size(); ++k) {
+        const std::vector<Vec2>& l = loops[k];
         const size_t n = l.size();
         double perimeter = 0.0;
         for (size_t i = 0; i < n; ++i) perimeter += (l[(i + 1) % n] - l[i]).norm();
-        const double area = std::abs(signed_area(l));
-        if (n < 3 || area <= min_share * all || area <= 1e-6 * perimeter * perimeter) continue;
+        if (n < 3 || area[k] <= min_share * all || area[k] <= 1e-6 * perimeter * perimeter)
+            continue;
         const size_t step = std::max<size_t>(1, n / kProbes);
         double bad = 0.0, tested = 0.0;
         for (size_t i = 0; i < n; i += step) {

@@ -9,6 +9,7 @@
 
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -22,8 +23,8 @@
 #include "papercraft/core/output_dir.hpp"
 #include "papercraft/core/resources.hpp"
 #include "papercraft/core/topology.hpp"
-#include "papercraft/layout/from_unfold.hpp"
 #include "papercraft/layout/detail/polygon.hpp"
+#include "papercraft/layout/from_unfold.hpp"
 #include "papercraft/layout/layout.hpp"
 #include "papercraft/preprocess/components.hpp"
 #include "papercraft/preprocess/symmetry.hpp"
@@ -274,29 +275,29 @@ struct LeftOut {
 LeftOut small_components(const RepairedMesh& r, double min_size) {
     const TriMesh& mesh = r.mesh;
     const int nc = r.num_components;
-    std::vector<BoundingBox> box(nc);
-    std::vector<bool> seen(nc, false);
+    // Every component has a face: its box starts empty and grows over its faces' corners.
+    BoundingBox empty;
+    empty.min = Vec3::Constant(std::numeric_limits<double>::infinity());
+    empty.max = -empty.min;
+    std::vector<BoundingBox> box(nc, empty);
     for (int f = 0; f < mesh.num_faces(); ++f) {
         BoundingBox& b = box[r.face_component[f]];
         for (int v : mesh.F[f]) {
-            const Vec3& p = mesh.V[v];
-            if (!seen[r.face_component[f]]) b.min = b.max = p, seen[r.face_component[f]] = true;
-            b.min = b.min.cwiseMin(p);
-            b.max = b.max.cwiseMax(p);
+            b.min = b.min.cwiseMin(mesh.V[v]);
+            b.max = b.max.cwiseMax(mesh.V[v]);
         }
     }
-    std::vector<bool> small(nc, false);
-    int largest = 0;
-    for (int c = 0; c < nc; ++c) {
-        small[c] = box[c].longest_side() < min_size;
-        if (box[c].longest_side() > box[largest].longest_side()) largest = c;
-    }
-    if (std::all_of(small.begin(), small.end(), [](bool b) { return b; })) small[largest] = false;
+    std::vector<double> size(nc);
+    for (int c = 0; c < nc; ++c) size[c] = box[c].longest_side();
+    std::vector<bool> small(nc);
+    for (int c = 0; c < nc; ++c) small[c] = size[c] < min_size;
+    if (std::all_of(small.begin(), small.end(), [](bool b) { return b; }))
+        small[std::max_element(size.begin(), size.end()) - size.begin()] = false;
     LeftOut out;
     for (int c = 0; c < nc; ++c)
         if (small[c]) {
             ++out.components;
-            out.largest = std::max(out.largest, box[c].longest_side());
+            out.largest = std::max(out.largest, size[c]);
         }
     for (int f = 0; f < mesh.num_faces(); ++f)
         if (small[r.face_component[f]]) {

@@ -921,19 +921,18 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
     if (!fp.overlaps) {
         fp.local_crossings_removed = remove_local_crossings(fp);
         fp.overlaps = polygons_self_intersect(fp.loops);
-        if (fp.overlaps) {
-            fp.overlap_reason = "its developed outline crosses itself";
-        } else if (total_signed_area(fp.loops) > 0.0 && paper_not_once(fp.loops, 1e-3)) {
-            // (An outline clockwise as a whole is the pipeline's other case, cannot_print; a
-            // loop of under 0.1 % of the paper, a speck, is printed as it is: even-odd, the
-            // layout labels round it.)
-            fp.overlaps = true;
-            fp.overlap_reason =
-                "a loop of its developed outline turned the wrong way round "
-                "(paper twice over, or a hole outside the paper)";
-        }
+        if (fp.overlaps) fp.overlap_reason = "its developed outline crosses itself";
     }
     fp.area = total_signed_area(fp.loops);
+    // Loops that do not cross but do not cover the paper once. (An outline clockwise as a
+    // whole is the pipeline's other case, cannot_print; a loop of under 0.1 % of the paper, a
+    // speck, is printed as it is: even-odd, the layout labels round it.)
+    if (!fp.overlaps && fp.area > 0.0 && paper_not_once(fp.loops, 1e-3)) {
+        fp.overlaps = true;
+        fp.overlap_reason =
+            "a loop of its developed outline turned the wrong way round "
+            "(paper twice over, or a hole outside the paper)";
+    }
     const bool counted_overlap = fp.overlaps;
 
     // Paper model: triangulate and roll back.
