@@ -202,6 +202,35 @@ TEST(Tabs, StripNarrowsWhereThePartIsInTheWay) {
     EXPECT_NEAR(free.kept(), 1.0, 1e-12);
 }
 
+TEST(Tabs, ShortAndCurvedHingesGetTabsClearOfTheirPart) {
+    // A 0.8 mm hinge: the 55° slants would leave a 0.46 mm tab; it gets a taller, upright one.
+    const Region bar({rect(0, 0, 0.8, 10)});
+    const Strip s = build_strip({{0, 0}, {0.8, 0}}, bar, {.width_mm = 6.0});
+    ASSERT_EQ(s.tabs.size(), 1u);
+    double depth = 0.0;
+    for (const Vec2& p : s.tabs[0].polygon) depth = std::max(depth, -p.y());
+    EXPECT_GT(depth, 1.0);
+    EXPECT_EQ(bar.intersection_area({s.tabs[0].polygon}), 0.0);
+    // A disc 1.1 mm across (a ring seam round a tiny cap): stretches of about 0.9 mm whose
+    // hinges bulge 0.25 mm out of their chords. Every stretch gets a tab, none over the disc.
+    Loop disc;
+    for (int k = 0; k < 40; ++k) {
+        const double t = 2.0 * std::numbers::pi * k / 40;
+        disc.emplace_back(0.55 * std::cos(t), 0.55 * std::sin(t));
+    }
+    std::vector<Vec2> ring(disc.begin(), disc.end());
+    ring.push_back(disc.front());
+    const Region part({disc});
+    const Strip r = build_strip(ring, part, {.width_mm = 6.0});
+    // The greedy split's 0.34 mm last stretch shares its points with the one before.
+    const auto st = split_stretches(ring, 0.25);
+    ASSERT_EQ(st.size(), 4u);
+    for (const auto& [i, j] : st) EXPECT_GT((ring[j] - ring[i]).norm(), 0.55);
+    EXPECT_EQ(r.missing, 0);
+    EXPECT_EQ(static_cast<int>(r.tabs.size()), r.stretches);
+    for (const LocalTab& t : r.tabs) EXPECT_EQ(part.intersection_area({t.polygon}), 0.0);
+}
+
 TEST(Labels, TextWidthsAreDejaVuSans) {
     EXPECT_NEAR(text_width_em("0123456789"), 10 * 1303.0 / 2048, 1e-12);
     EXPECT_NEAR(text_width_em("\u219212 s34"), 8646.0 / 2048, 1e-12);  // Cairo's measure

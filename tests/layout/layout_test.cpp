@@ -563,7 +563,7 @@ LayoutInput folded_part(double turn, double squeeze) {
     const Vec2 inward = Vec2(-chord.y(), chord.x()).normalized() * 25.0;
     const Vec2 a = pts.back() + inward, b = pts.front() + inward;
     pts.push_back(a);
-    pts.push_back(a + (b - a).normalized() * 0.8);
+    pts.push_back(a + (b - a).normalized() * 0.4);  // under the 0.5 mm hinge: no tab
     pts.push_back(b);
     LayoutInput in;
     in.seams = {{0, 0, -1}, {1, 0, -1}, {2, 0, -1}};

@@ -177,10 +177,10 @@ bool prefer_first(const Strip& a, const Strip& b, size_t tabs_a, size_t tabs_b) 
     return true;
 }
 
-std::string fmt_mm(double v) {
+std::string fmt_mm(double v, int digits = 0) {
     std::ostringstream s;
     s.setf(std::ios::fixed);
-    s.precision(0);
+    s.precision(digits);
     s << v;
     return s.str();
 }
@@ -235,7 +235,7 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
     const TabParams tp{.width_mm = o.tab_width_mm,
                        .angle = o.tab_angle,
                        .max_sagitta_mm = o.tab_max_sagitta_mm,
-                       .min_hinge_mm = 1.0};
+                       .min_hinge_mm = 0.5};  // a shorter hinge: a speck, nothing to glue
     struct Side {
         std::vector<std::pair<int, int>> pieces;  // (part index, piece index)
     };
@@ -296,7 +296,8 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
                  total.nominal_area > 0.0
                      ? what + ": no room for a tab on either side (" +
                            std::to_string(total.stretches) + " stretch(es), all blocked)"
-                     : what + ": the edge is too short for a tab (hinges under 1 mm)"});
+                     : what + ": the edge is too short for a tab (hinges under " +
+                           fmt_mm(tp.min_hinge_mm, 1) + " mm)"});
             return;
         }
         ++strips_made;

@@ -24,8 +24,12 @@ double chord_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
 }
 
 struct Candidate {
-    double height, a0, a1, area;
+    double height;  // of the outer edge over the hinge's furthest point out
+    Loop polygon;
+    double area;
 };
+
+constexpr double kUpright = 75.0 * std::numbers::pi / 180.0;  // side angle of short hinges' tabs
 
 }  // namespace
 
@@ -47,6 +51,28 @@ std::vector<std::pair<int, int>> split_stretches(const std::vector<Vec2>& pts, d
         }
         out.emplace_back(i, j);
         i = j;
+    }
+    // The greedy split can leave a short last stretch (too short for a tab): the last two then
+    // split their points half and half by length, where both halves stay within the sagitta.
+    if (out.size() >= 2) {
+        const auto [p0, p1] = out[out.size() - 2];
+        const int p2 = out.back().second;
+        auto chord = [&](int a, int b) { return (pts[b] - pts[a]).norm(); };
+        if (chord(p1, p2) < 0.5 * chord(p0, p1)) {
+            std::vector<double> along(p2 - p0 + 1, 0.0);
+            for (int k = p0 + 1; k <= p2; ++k) along[k - p0] = along[k - p0 - 1] + chord(k - 1, k);
+            int mid = p0 + 1;
+            while (mid + 1 < p2 && along[mid - p0] < 0.5 * along.back()) ++mid;
+            auto within = [&](int a, int b) {
+                for (int k = a + 1; k < b; ++k)
+                    if (chord_distance(pts[k], pts[a], pts[b]) > sagitta) return false;
+                return true;
+            };
+            if (mid < p2 && within(p0, mid) && within(mid, p2)) {
+                out[out.size() - 2].second = mid;
+                out.back() = {mid, p2};
+            }
+        }
     }
     return out;
 }
@@ -71,39 +97,55 @@ Strip build_strip(const std::vector<Vec2>& edge, const Region& blocked, const Ta
         }
         const Vec2 d = (b - a) / len;
         const Vec2 n(d.y(), -d.x());  // outwards: right of the edge direction
+        // The outer edge is measured from the hinge's furthest point out, not from its chord:
+        // a hinge bulging out by its sagitta (a convex curve) would otherwise cut through a low
+        // tab, which would then cross its own part.
+        double bulge = 0.0;
+        for (int m = i + 1; m < j; ++m) bulge = std::max(bulge, (edge[m] - a).dot(n));
 
-        // The candidates, by area, largest first (ties keep the list order: stable sort).
+        // The candidates, by area, largest first (ties keep the list order: stable sort). The
+        // outer edge is `bulge + h` out from the chord, its corners slanting in at a0 and a1.
         auto shape = [&](double h, double a0, double a1) {
-            double e0 = h / std::tan(a0), e1 = h / std::tan(a1);
+            double out = bulge + h;
+            double e0 = out / std::tan(a0), e1 = out / std::tan(a1);
             const double room = 0.8 * len;  // keep the outer edge at least 20 % of the hinge
             if (e0 + e1 > room) {
                 const double f = room / (e0 + e1);
-                h *= f;
+                out *= f;
                 e0 *= f;
                 e1 *= f;
             }
-            return Candidate{h, a0, a1, h * (len - (e0 + e1) / 2.0)};
+            Candidate c{.height = out - bulge, .polygon = {}, .area = 0.0};
+            for (int m = i; m <= j; ++m) c.polygon.push_back(edge[m]);
+            c.polygon.push_back(b - d * e1 + n * out);
+            c.polygon.push_back(a + d * e0 + n * out);
+            c.area = std::abs(signed_area(c.polygon));
+            return c;
         };
         std::vector<Candidate> cands;
         for (double f : heights)
             for (double a0 : angles)
                 for (double a1 : angles) cands.push_back(shape(f * p.width_mm, a0, a1));
+        // A hinge so short that the slants leave it a tab under the smallest nominal height
+        // also gets near-rectangular tabs, taller on the same hinge (with the same slants, a
+        // taller one would contain the blocked one: it is no fallback elsewhere).
+        if (cands.front().height < heights[3] * p.width_mm)
+            for (double f : heights) cands.push_back(shape(f * p.width_mm, kUpright, kUpright));
+        std::erase_if(cands, [](const Candidate& c) { return !(c.height > 0.0); });
         std::stable_sort(cands.begin(), cands.end(),
                          [](const Candidate& x, const Candidate& y) { return x.area > y.area; });
+        if (cands.empty()) {  // a hinge bulging out further than its slants leave room for
+            ++strip.missing;
+            continue;
+        }
         strip.nominal_area += cands.front().area;
 
         bool placed = false;
         for (size_t c = 0; c < cands.size(); ++c) {
-            const Candidate& k = cands[c];
-            LocalTab tab;
-            tab.first = i;
-            tab.last = j;
-            for (int m = i; m <= j; ++m) tab.polygon.push_back(edge[m]);
-            tab.polygon.push_back(b - d * (k.height / std::tan(k.a1)) + n * k.height);
-            tab.polygon.push_back(a + d * (k.height / std::tan(k.a0)) + n * k.height);
-            if (taken.intersection_area({tab.polygon}) > 0.0) continue;
-            tab.reduced = c != 0;
-            strip.area += k.area;
+            if (taken.intersection_area({cands[c].polygon}) > 0.0) continue;
+            LocalTab tab{
+                .first = i, .last = j, .polygon = std::move(cands[c].polygon), .reduced = c != 0};
+            strip.area += cands[c].area;
             if (tab.reduced) ++strip.reduced;
             taken.add({tab.polygon});
             strip.tabs.push_back(std::move(tab));

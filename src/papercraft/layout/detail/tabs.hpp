@@ -15,12 +15,14 @@ struct TabParams {
     double width_mm = 6.0;         ///< nominal trapezoid height
     double angle = 0.96;           ///< nominal angle between base and sides, radians
     double max_sagitta_mm = 0.25;  ///< a hinge stays this close to its chord
-    double min_hinge_mm = 1.0;     ///< shorter stretches get no trapezoid
+    double min_hinge_mm = 0.5;     ///< shorter stretches get no trapezoid
 };
 
 /// Splits a polyline into consecutive stretches [i, j] (point indices, j > i, each one starting
 /// where the previous ended, covering the polyline) whose points all lie within `max_sagitta`
-/// of the chord from point i to point j. Greedy, longest first stretch first.
+/// of the chord from point i to point j. Greedy, longest first stretch first; a last stretch
+/// under half the one before shares their points with it half and half by length (when both
+/// halves stay within the sagitta), so no edge ends in a stub too short for a tab.
 std::vector<std::pair<int, int>> split_stretches(const std::vector<Vec2>& points,
                                                  double max_sagitta);
 
@@ -45,8 +47,10 @@ struct Strip {
 
 /// Builds the strip along `edge` (points in loop direction, the part on their left), each
 /// trapezoid the largest of a fixed list of candidates (height 100/75/50/35 % of the nominal,
-/// side angles nominal/30°/18° at each end) that overlaps neither `blocked` (the part and its
-/// tabs so far) nor the strip's earlier trapezoids.
+/// side angles nominal/30°/18° at each end; on a hinge too short for the slants to leave 35 %,
+/// also 75° sides) that overlaps neither `blocked` (the part and its tabs so far) nor the
+/// strip's earlier trapezoids. Heights count from the hinge's furthest point out, so a hinge
+/// bulging out (a convex curve) does not cut through a low tab.
 Strip build_strip(const std::vector<Vec2>& edge, const Region& blocked, const TabParams& params);
 
 }  // namespace papercraft::layout_detail
