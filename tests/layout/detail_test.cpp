@@ -202,6 +202,21 @@ TEST(Tabs, StripNarrowsWhereThePartIsInTheWay) {
     EXPECT_NEAR(free.kept(), 1.0, 1e-12);
 }
 
+TEST(Tabs, AStretchBlockedAtOneEndGetsATabOnItsOtherHalf) {
+    // A straight 10 mm edge (one stretch, points every 5 mm) with something in the way just
+    // beside its first end: every trapezoid on the whole hinge meets it, the second half's not.
+    Region blocked({rect(0, 0, 10, 10)});
+    blocked.add({rect(-1, -10, 0.3, -0.05)});
+    const Strip s = build_strip({{0, 0}, {5, 0}, {10, 0}}, blocked, {.width_mm = 6.0});
+    EXPECT_EQ(s.stretches, 1);
+    EXPECT_EQ(s.missing, 0);
+    ASSERT_EQ(s.tabs.size(), 1u);
+    EXPECT_EQ(s.tabs[0].first, 1);
+    EXPECT_EQ(s.tabs[0].last, 2);
+    EXPECT_TRUE(s.tabs[0].reduced);
+    EXPECT_EQ(blocked.intersection_area({s.tabs[0].polygon}), 0.0);
+}
+
 TEST(Tabs, ShortAndCurvedHingesGetTabsClearOfTheirPart) {
     // A 0.8 mm hinge: the 55° slants would leave a 0.46 mm tab; it gets a taller, upright one.
     const Region bar({rect(0, 0, 0.8, 10)});

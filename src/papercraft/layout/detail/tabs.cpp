@@ -77,82 +77,109 @@ std::vector<std::pair<int, int>> split_stretches(const std::vector<Vec2>& pts, d
     return out;
 }
 
+namespace {
+
+// The candidate trapezoids on the hinge edge[i..j], largest first (ties keep the list order:
+// stable sort). The outer edge is `bulge + h` out from the chord, its corners slanting in at
+// the side angles, and at least 20 % of the hinge long.
+std::vector<Candidate> candidates(const std::vector<Vec2>& edge, int i, int j, const TabParams& p) {
+    const double steep = std::min(p.angle, std::numbers::pi / 6.0);
+    const double steeper = std::min(p.angle, std::numbers::pi / 10.0);
+    const double heights[] = {1.0, 0.75, 0.5, 0.35};
+    const double angles[] = {p.angle, steep, steeper};
+    const Vec2 a = edge[i], b = edge[j];
+    const double len = (b - a).norm();
+    const Vec2 d = (b - a) / len;
+    const Vec2 n(d.y(), -d.x());  // outwards: right of the edge direction
+    // The outer edge is measured from the hinge's furthest point out, not from its chord: a
+    // hinge bulging out by its sagitta (a convex curve) would otherwise cut through a low tab,
+    // which would then cross its own part.
+    double bulge = 0.0;
+    for (int m = i + 1; m < j; ++m) bulge = std::max(bulge, (edge[m] - a).dot(n));
+    auto shape = [&](double h, double a0, double a1) {
+        double out = bulge + h;
+        double e0 = out / std::tan(a0), e1 = out / std::tan(a1);
+        const double room = 0.8 * len;
+        if (e0 + e1 > room) {
+            const double f = room / (e0 + e1);
+            out *= f;
+            e0 *= f;
+            e1 *= f;
+        }
+        Candidate c{.height = out - bulge, .polygon = {}, .area = 0.0};
+        for (int m = i; m <= j; ++m) c.polygon.push_back(edge[m]);
+        c.polygon.push_back(b - d * e1 + n * out);
+        c.polygon.push_back(a + d * e0 + n * out);
+        c.area = std::abs(signed_area(c.polygon));
+        return c;
+    };
+    std::vector<Candidate> cands;
+    for (double f : heights)
+        for (double a0 : angles)
+            for (double a1 : angles) cands.push_back(shape(f * p.width_mm, a0, a1));
+    // A hinge so short that the slants leave it a tab under the smallest nominal height also
+    // gets near-rectangular tabs, taller on the same hinge (with the same slants, a taller one
+    // would contain the blocked one: it is no fallback elsewhere).
+    if (cands.front().height < heights[3] * p.width_mm)
+        for (double f : heights) cands.push_back(shape(f * p.width_mm, kUpright, kUpright));
+    std::erase_if(cands, [](const Candidate& c) { return !(c.height > 0.0); });
+    std::stable_sort(cands.begin(), cands.end(),
+                     [](const Candidate& x, const Candidate& y) { return x.area > y.area; });
+    return cands;
+}
+
+}  // namespace
+
 Strip build_strip(const std::vector<Vec2>& edge, const Region& blocked, const TabParams& p) {
     Strip strip;
     const std::vector<std::pair<int, int>> stretches = split_stretches(edge, p.max_sagitta_mm);
     strip.stretches = static_cast<int>(stretches.size());
     Region taken = blocked;
+    auto chord = [&](int i, int j) { return (edge[j] - edge[i]).norm(); };
 
-    const double steep = std::min(p.angle, std::numbers::pi / 6.0);
-    const double steeper = std::min(p.angle, std::numbers::pi / 10.0);
-    const double heights[] = {1.0, 0.75, 0.5, 0.35};
-    const double angles[] = {p.angle, steep, steeper};
-
+    // The first candidate on edge[i..j] that overlaps nothing taken. Where none does, the
+    // hinge is halved at its middle point (by length) and each half tried the same way, down
+    // to two halvings: something in the way of a whole stretch's tab (a neighbour's tab, a
+    // spike of the outline) is often beside one end only. Returns the area placed.
+    auto place = [&](auto&& self, int i, int j, int depth, std::vector<Candidate> cands) -> double {
+        const bool whole = depth == 0;
+        for (size_t c = 0; c < cands.size(); ++c) {
+            if (taken.intersection_area({cands[c].polygon}) > 0.0) continue;
+            LocalTab tab{.first = i,
+                         .last = j,
+                         .polygon = std::move(cands[c].polygon),
+                         .reduced = c != 0 || !whole};
+            if (tab.reduced) ++strip.reduced;
+            taken.add({tab.polygon});
+            strip.tabs.push_back(std::move(tab));
+            return cands[c].area;
+        }
+        if (depth >= 2 || j - i < 2) return 0.0;
+        double half = 0.0, along = 0.0;
+        for (int m = i + 1; m <= j; ++m) half += chord(m - 1, m) / 2.0;
+        int mid = i + 1;
+        for (; mid + 1 < j; ++mid) {
+            along += chord(mid - 1, mid);
+            if (along >= half) break;
+        }
+        if (chord(i, mid) < p.min_hinge_mm || chord(mid, j) < p.min_hinge_mm) return 0.0;
+        const double first = self(self, i, mid, depth + 1, candidates(edge, i, mid, p));
+        return first + self(self, mid, j, depth + 1, candidates(edge, mid, j, p));
+    };
     for (const auto& [i, j] : stretches) {
-        const Vec2 a = edge[i], b = edge[j];
-        const double len = (b - a).norm();
-        if (len < p.min_hinge_mm) {
+        if (chord(i, j) < p.min_hinge_mm) {
             ++strip.missing;
             continue;
         }
-        const Vec2 d = (b - a) / len;
-        const Vec2 n(d.y(), -d.x());  // outwards: right of the edge direction
-        // The outer edge is measured from the hinge's furthest point out, not from its chord:
-        // a hinge bulging out by its sagitta (a convex curve) would otherwise cut through a low
-        // tab, which would then cross its own part.
-        double bulge = 0.0;
-        for (int m = i + 1; m < j; ++m) bulge = std::max(bulge, (edge[m] - a).dot(n));
-
-        // The candidates, by area, largest first (ties keep the list order: stable sort). The
-        // outer edge is `bulge + h` out from the chord, its corners slanting in at a0 and a1.
-        auto shape = [&](double h, double a0, double a1) {
-            double out = bulge + h;
-            double e0 = out / std::tan(a0), e1 = out / std::tan(a1);
-            const double room = 0.8 * len;  // keep the outer edge at least 20 % of the hinge
-            if (e0 + e1 > room) {
-                const double f = room / (e0 + e1);
-                out *= f;
-                e0 *= f;
-                e1 *= f;
-            }
-            Candidate c{.height = out - bulge, .polygon = {}, .area = 0.0};
-            for (int m = i; m <= j; ++m) c.polygon.push_back(edge[m]);
-            c.polygon.push_back(b - d * e1 + n * out);
-            c.polygon.push_back(a + d * e0 + n * out);
-            c.area = std::abs(signed_area(c.polygon));
-            return c;
-        };
-        std::vector<Candidate> cands;
-        for (double f : heights)
-            for (double a0 : angles)
-                for (double a1 : angles) cands.push_back(shape(f * p.width_mm, a0, a1));
-        // A hinge so short that the slants leave it a tab under the smallest nominal height
-        // also gets near-rectangular tabs, taller on the same hinge (with the same slants, a
-        // taller one would contain the blocked one: it is no fallback elsewhere).
-        if (cands.front().height < heights[3] * p.width_mm)
-            for (double f : heights) cands.push_back(shape(f * p.width_mm, kUpright, kUpright));
-        std::erase_if(cands, [](const Candidate& c) { return !(c.height > 0.0); });
-        std::stable_sort(cands.begin(), cands.end(),
-                         [](const Candidate& x, const Candidate& y) { return x.area > y.area; });
+        std::vector<Candidate> cands = candidates(edge, i, j, p);
         if (cands.empty()) {  // a hinge bulging out further than its slants leave room for
             ++strip.missing;
             continue;
         }
         strip.nominal_area += cands.front().area;
-
-        bool placed = false;
-        for (size_t c = 0; c < cands.size(); ++c) {
-            if (taken.intersection_area({cands[c].polygon}) > 0.0) continue;
-            LocalTab tab{
-                .first = i, .last = j, .polygon = std::move(cands[c].polygon), .reduced = c != 0};
-            strip.area += cands[c].area;
-            if (tab.reduced) ++strip.reduced;
-            taken.add({tab.polygon});
-            strip.tabs.push_back(std::move(tab));
-            placed = true;
-            break;
-        }
-        if (!placed) ++strip.missing;
+        const double placed = place(place, i, j, 0, std::move(cands));
+        strip.area += placed;
+        if (placed == 0.0) ++strip.missing;
     }
     return strip;
 }

@@ -50,7 +50,8 @@ struct Strip {
 /// side angles nominal/30°/18° at each end; on a hinge too short for the slants to leave 35 %,
 /// also 75° sides) that overlaps neither `blocked` (the part and its tabs so far) nor the
 /// strip's earlier trapezoids. Heights count from the hinge's furthest point out, so a hinge
-/// bulging out (a convex curve) does not cut through a low tab.
+/// bulging out (a convex curve) does not cut through a low tab. A stretch where every candidate
+/// is blocked is halved at its middle point and each half tried alike, down to two halvings.
 Strip build_strip(const std::vector<Vec2>& edge, const Region& blocked, const TabParams& params);
 
 }  // namespace papercraft::layout_detail
