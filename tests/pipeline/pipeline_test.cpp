@@ -342,7 +342,8 @@ TEST(Pipeline, APartOverItselfIsSplitUntilNoPieceIs) {
     EXPECT_EQ(m["overlaps_in_parts"].get<int>(), 0);
     EXPECT_GE(m["parts_split"].get<int>(), 1);
     EXPECT_EQ(m["parts"].get<size_t>(), r.report.parts.size());
-    EXPECT_EQ(m["parts"].get<int>(), 24 + m["parts_split"].get<int>());
+    EXPECT_EQ(m["parts"].get<int>(),
+              24 + m["parts_split"].get<int>() - m["parts_absorbed"].get<int>());
     for (const auto& part : r.report.parts) EXPECT_FALSE(part["unrolls_onto_itself"].get<bool>());
     // The segments PLY numbers faces by the kit's parts, the split ones included.
     std::ifstream ply(dir / "spot" / "spot_low_resolution-segments.ply");

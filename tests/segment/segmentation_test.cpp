@@ -128,6 +128,48 @@ TEST(Segmentation, SplitPartGivesTwoConnectedHalvesOnItsSurface) {
     EXPECT_FALSE(split_part(s.mesh, topo, one, 0));
 }
 
+TEST(Segmentation, AbsorbedPartGoesIntoTheNeighbourSharingMostEdges) {
+    // The closed box's six planes; one face inside a side made a part of its own (as the seams
+    // can squeeze a part to nothing), then merged again: it goes back into its side, whose
+    // plane stays, and the parts are as before.
+    const Shape box = test::closed_box(Vec3(1.0, 1.0, 1.0), 8);
+    const MeshTopology topo(box.mesh);
+    const Segmentation six = run(box).segmentation;
+    ASSERT_EQ(six.parts.size(), 6u);
+    int inner = -1;
+    for (int f : six.parts[2].faces) {
+        bool all = true;
+        for (int g : topo.neighbors(f)) all = all && g >= 0 && six.face_part[g] == 2;
+        if (all && f != six.parts[2].faces.front()) {
+            inner = f;
+            break;
+        }
+    }
+    ASSERT_GE(inner, 0);
+    Segmentation seg = six;
+    const std::vector<int> alone = {inner};
+    ASSERT_TRUE(split_part(box.mesh, topo, seg, 2, &alone));
+    ASSERT_EQ(seg.parts.size(), 7u);
+    const std::optional<int> merged = absorb_parts(box.mesh, topo, seg, {inner});
+    ASSERT_TRUE(merged);
+    EXPECT_EQ(*merged, 1);
+    ASSERT_EQ(seg.parts.size(), 6u);
+    EXPECT_EQ(seg.face_part, six.face_part);
+    for (size_t p = 0; p < 6; ++p) {
+        EXPECT_EQ(seg.parts[p].faces, six.parts[p].faces) << p;
+        EXPECT_EQ(seg.parts[p].neighbors, six.parts[p].neighbors) << p;
+        EXPECT_EQ(seg.parts[p].conic.axis, six.parts[p].conic.axis) << p;
+    }
+    EXPECT_TRUE(check_segmentation(box.mesh, topo, seg, 0.01 * box.size()).empty());
+    // Five sides named at once: each may only go into the one side kept, which would then be
+    // the whole closed box, with no edge to cut along. None is merged.
+    std::vector<int> five;
+    for (size_t p = 1; p < 6; ++p) five.push_back(six.parts[p].faces.front());
+    Segmentation again = six;
+    EXPECT_EQ(absorb_parts(box.mesh, topo, again, five), std::optional<int>(0));
+    EXPECT_EQ(again.face_part, six.face_part);
+}
+
 TEST(Segmentation, SplitHalvesAlongAValueCutsStraightWhereBothSidesHold) {
     // The half-cylinder (axis z, angles 0 … π from +x through +y) cut by the faces' height: the
     // faces above the area-weighted median height, a straight cut into two halves.

@@ -654,23 +654,27 @@ RunResult run_pipeline(const PipelineOptions& options) {
     // clockwise as a whole) is split in two on its own surface (split_part) and both run again,
     // up to kSplitRounds times (paper: split until no piece does), keeping the round with the
     // fewest such parts (the first on ties: a split moves its neighbours' junctions, and their
-    // outlines may then cross). With a mirror, a part and its mirror image are split alike.
+    // outlines may then cross). A part its seams squeeze off the paper is merged into a
+    // neighbour instead (absorb_parts), in the same rounds. With a mirror, a part and its
+    // mirror image are split (or merged) alike.
     // With --split-large, a part too big for the page (the layout's own fit test, tabs
     // included) is halved along its print the same way, for up to kFitRounds rounds, and a
     // round where every part fits is preferred to one where some does not.
-    constexpr int kSplitRounds = 3, kFitRounds = 8;
+    constexpr int kSplitRounds = 3, kFitRounds = 8, kAbsorbRounds = 3;
+    int absorb_rounds = 0;
     SeamResult seams;
     UnfoldResult unfolded;
     std::vector<int> seam_mirror;
     double seams_s = 0.0, unfold_s = 0.0;
-    int parts_split = 0, split_to_fit = 0;
+    int parts_split = 0, split_to_fit = 0, parts_absorbed = 0;
     struct Round {
         Segmentation segmentation;
         SeamResult seams;
         UnfoldResult unfolded;
         std::vector<int> seam_mirror, part_mirror;
-        int parts_split = 0, split_to_fit = 0;
-        size_t bad = 0;     // parts that cannot be printed as they are
+        int parts_split = 0, split_to_fit = 0, parts_absorbed = 0;
+        size_t bad = 0;       // parts that cannot be printed as they are
+        size_t squeezed = 0;  // parts squeezed off the paper
         bool fits = true;   // every part fits the page
     };
     // Over itself, or turned inside out as a whole: its outline runs clockwise (a part that
@@ -704,10 +708,18 @@ RunResult run_pipeline(const PipelineOptions& options) {
             mirror_unfold(unfolded, seams.graph, pre.mirrored->plane, pre.mirror.part_mirror,
                           seam_mirror, primary);
         unfold_s += unfolded.seconds;
-        std::vector<int> over, too_big;  // parts by smallest face, which splitting keeps
-        for (size_t i = 0; i < unfolded.parts.size(); ++i)
-            if (cannot_print(unfolded.parts[i]))
-                over.push_back(refined.segmentation.parts[i].faces.front());
+        // Parts by smallest face, which splitting keeps. A part squeezed off the paper (its
+        // seams leave it under 1 % of its faces' area, or nothing) goes into a neighbour, whose
+        // paper covers it already; one that cannot print otherwise is split.
+        std::vector<int> over, too_big, squeezed;
+        for (size_t i = 0; i < unfolded.parts.size(); ++i) {
+            const FlatPart& fp = unfolded.parts[i];
+            const int face = refined.segmentation.parts[i].faces.front();
+            if (fp.loops.empty() || std::abs(fp.area) < 0.01 * refined.segmentation.parts[i].area)
+                squeezed.push_back(face);
+            else if (cannot_print(fp))
+                over.push_back(face);
+        }
         std::vector<int> too_big_parts;
         if (options.split_large) {
             LayoutOptions fit = layout_options;
@@ -720,14 +732,42 @@ RunResult run_pipeline(const PipelineOptions& options) {
                 }
         }
         const size_t bad = over.size() + too_big.size();
-        if (bad == 0) {  // none better: this round, without a copy
+        if (bad == 0 && squeezed.empty()) {  // none better: this round, without a copy
             best.reset();
             break;
         }
         const bool fits = too_big.empty();
-        if (!best || fits > best->fits || (fits == best->fits && bad < best->bad))
-            best = Round{refined.segmentation, seams,        unfolded, seam_mirror,
-                         pre.mirror.part_mirror, parts_split, split_to_fit, bad, fits};
+        // Squeezed parts print nothing (their neighbours cover them): they only break ties.
+        if (!best || fits > best->fits ||
+            (fits == best->fits &&
+             (bad < best->bad || (bad == best->bad && squeezed.size() < best->squeezed))))
+            best = Round{refined.segmentation,
+                         seams,
+                         unfolded,
+                         seam_mirror,
+                         pre.mirror.part_mirror,
+                         parts_split,
+                         split_to_fit,
+                         parts_absorbed,
+                         bad,
+                         squeezed.size(),
+                         fits};
+        const MirroredMesh* mirror = pre.mirrored ? &*pre.mirrored : nullptr;
+        // Squeezed parts are merged first, in a round of their own (up to kAbsorbRounds, not
+        // counted as split rounds, and after the last split round too): the merges move seams,
+        // and splits are chosen on the outlines that follow. nullopt: the mirror table is lost,
+        // the best round stays.
+        if (!squeezed.empty() && absorb_rounds < kAbsorbRounds) {
+            const std::optional<int> absorbed = absorb_parts(
+                mesh, topology, refined.segmentation, squeezed, mirror, &pre.mirror.part_mirror);
+            if (!absorbed) break;
+            if (*absorbed > 0) {
+                parts_absorbed += *absorbed;
+                ++absorb_rounds;
+                --round;
+                continue;
+            }
+        }
         if (round >= kSplitRounds && (fits || round == kFitRounds)) break;
         if (round >= kSplitRounds) over.clear();  // only the parts too big are split further
         // A part too big for the page is halved along the length of its print.
@@ -736,7 +776,6 @@ RunResult run_pipeline(const PipelineOptions& options) {
         // The parts are named by their smallest face, which splitting keeps, so the second call
         // finds its parts after the first has renumbered them. nullopt: the mirror table is
         // lost, and the best round so far stays.
-        const MirroredMesh* mirror = pre.mirrored ? &*pre.mirrored : nullptr;
         const std::optional<int> for_print = split_parts(mesh, topology, refined.segmentation, over,
                                                          mirror, &pre.mirror.part_mirror);
         const std::optional<int> to_fit =
@@ -754,6 +793,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
         seam_mirror = std::move(best->seam_mirror);
         parts_split = best->parts_split;
         split_to_fit = best->split_to_fit;
+        parts_absorbed = best->parts_absorbed;
         if (pre.mirrored) pre.mirror.part_mirror = std::move(best->part_mirror);
     }
     if (pre.mirrored) {
@@ -777,6 +817,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
         report.metrics["parts_by_surface"] = by_kind;
         report.metrics["parts_split"] = parts_split;
         report.metrics["parts_split_to_fit"] = split_to_fit;
+        report.metrics["parts_absorbed"] = parts_absorbed;
     }
     report.timings_s.emplace_back("seams", seams_s);
     report.seams = seams_json(seams.graph, L);

@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <queue>
 #include <utility>
@@ -140,6 +141,24 @@ bool split_part(const TriMesh& mesh, const MeshTopology& topology, Segmentation&
     return true;
 }
 
+namespace {
+
+// The mirror of every part read off its faces, into `part_mirror`; false, changing nothing,
+// where a part's faces do not all mirror into one part.
+bool mirror_table(const MirroredMesh& mirrored, const Segmentation& seg,
+                  std::vector<int>& part_mirror) {
+    std::vector<int> pm(seg.parts.size());
+    for (size_t i = 0; i < seg.parts.size(); ++i) {
+        pm[i] = seg.face_part[mirrored.mirror_face(seg.parts[i].faces.front())];
+        for (int g : seg.parts[i].faces)
+            if (seg.face_part[mirrored.mirror_face(g)] != pm[i]) return false;
+    }
+    part_mirror = std::move(pm);
+    return true;
+}
+
+}  // namespace
+
 std::optional<int> split_parts(const TriMesh& mesh, const MeshTopology& topology,
                                Segmentation& seg, const std::vector<int>& faces,
                                const MirroredMesh* mirrored, std::vector<int>* part_mirror,
@@ -149,17 +168,7 @@ std::optional<int> split_parts(const TriMesh& mesh, const MeshTopology& topology
     auto mark = [&](int part) {
         for (int g : seg.parts[part].faces) done[g] = 1;
     };
-    // The mirror of every part from its faces; false where a part's do not all mirror into one.
-    auto remirror = [&] {
-        std::vector<int> pm(seg.parts.size());
-        for (size_t i = 0; i < seg.parts.size(); ++i) {
-            pm[i] = seg.face_part[mirrored->mirror_face(seg.parts[i].faces.front())];
-            for (int g : seg.parts[i].faces)
-                if (seg.face_part[mirrored->mirror_face(g)] != pm[i]) return false;
-        }
-        *part_mirror = std::move(pm);
-        return true;
-    };
+    auto remirror = [&] { return mirror_table(*mirrored, seg, *part_mirror); };
     int added = 0;
     for (int f : faces) {
         if (done[f]) continue;
@@ -188,6 +197,83 @@ std::optional<int> split_parts(const TriMesh& mesh, const MeshTopology& topology
         if (!remirror()) return std::nullopt;
     }
     return added;
+}
+
+std::optional<int> absorb_parts(const TriMesh& mesh, const MeshTopology& topology,
+                                Segmentation& seg, const std::vector<int>& faces,
+                                const MirroredMesh* mirrored, std::vector<int>* part_mirror) {
+    PAPERCRAFT_ASSERT(!mirrored || part_mirror, "absorb_parts: a mirror needs its table");
+    const int np = static_cast<int>(seg.parts.size());
+    std::vector<char> going(np, 0);
+    for (int f : faces) going[seg.face_part[f]] = 1;
+    if (mirrored)
+        for (int i = 0; i < np; ++i)
+            if (going[i]) going[(*part_mirror)[i]] = 1;
+    std::vector<int> into(np, -1);
+    auto choose = [&](int i) {  // the kept neighbour sharing the most mesh edges with part i
+        std::map<int, int> shared;
+        for (int f : seg.parts[i].faces)
+            for (int g : topology.neighbors(f))
+                if (g >= 0 && !going[seg.face_part[g]]) ++shared[seg.face_part[g]];
+        int best = -1;
+        for (const auto& [j, n] : shared)
+            if (best < 0 || n > shared[best]) best = j;
+        return best;
+    };
+    // A part must keep an edge to cut along: a seam with another part, or the mesh border.
+    // (The last two parts of a closed component merged would print nothing.)
+    auto open_after = [&](int i, int j) {
+        for (int k : seg.parts[j].neighbors)
+            if (!going[k]) return true;
+        for (int part : {i, j})
+            for (int f : seg.parts[part].faces)
+                for (int g : topology.neighbors(f))
+                    if (g < 0) return true;
+        return false;
+    };
+    for (int i = 0; i < np; ++i) {
+        if (!going[i] || into[i] >= 0) continue;
+        const int j = choose(i);
+        if (j < 0 || !open_after(i, j)) continue;
+        if (!mirrored) {
+            into[i] = j;
+            continue;
+        }
+        const int ti = (*part_mirror)[i], tj = (*part_mirror)[j];
+        if (ti == i && tj != j) continue;  // on the plane: only into a part on the plane
+        into[i] = j;
+        into[ti] = tj;
+    }
+    int merged = 0;
+    for (int i = 0; i < np; ++i)
+        if (into[i] >= 0) {
+            for (int f : seg.parts[i].faces) seg.face_part[f] = into[i];
+            ++merged;
+        }
+    if (merged == 0) return 0;
+    std::vector<Part> kept;
+    for (int i = 0; i < np; ++i) {
+        if (into[i] >= 0) continue;
+        Part p = std::move(seg.parts[i]);
+        p.faces.clear();
+        kept.push_back(std::move(p));
+        into[i] = -2 - static_cast<int>(kept.size() - 1);  // its index in `kept`, encoded
+    }
+    for (int f = 0; f < static_cast<int>(seg.face_part.size()); ++f)
+        kept[-2 - into[seg.face_part[f]]].faces.push_back(f);
+    for (Part& p : kept) {
+        p.area = 0.0;
+        for (int f : p.faces) p.area += face_area(mesh, f);
+        measure_part(mesh, p);
+    }
+    std::sort(kept.begin(), kept.end(),
+              [](const Part& x, const Part& y) { return x.faces.front() < y.faces.front(); });
+    seg.parts = std::move(kept);
+    for (size_t p = 0; p < seg.parts.size(); ++p)
+        for (int f : seg.parts[p].faces) seg.face_part[f] = static_cast<int>(p);
+    update_neighbors(topology, seg);
+    if (mirrored && !mirror_table(*mirrored, seg, *part_mirror)) return std::nullopt;
+    return merged;
 }
 
 namespace {
