@@ -661,6 +661,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
     // included) is halved along its print the same way, for up to kFitRounds rounds, and a
     // round where every part fits is preferred to one where some does not.
     constexpr int kSplitRounds = 3, kFitRounds = 8, kAbsorbRounds = 3;
+    const double surface = surface_area(mesh);
     int absorb_rounds = 0;
     SeamResult seams;
     UnfoldResult unfolded;
@@ -708,14 +709,18 @@ RunResult run_pipeline(const PipelineOptions& options) {
             mirror_unfold(unfolded, seams.graph, pre.mirrored->plane, pre.mirror.part_mirror,
                           seam_mirror, primary);
         unfold_s += unfolded.seconds;
-        // Parts by smallest face, which splitting keeps. A part squeezed off the paper (its
-        // seams leave it under 1 % of its faces' area, or nothing) goes into a neighbour, whose
-        // paper covers it already; one that cannot print otherwise is split.
+        // Parts by smallest face, which splitting keeps. A small part (under 1 % of the
+        // surface) squeezed off the paper (its seams leave it under 1 % of its faces' area, or
+        // nothing) goes into a neighbour, whose paper covers it already; one that cannot print
+        // otherwise is split. (A large part with that little paper is one turned inside out
+        // round a nearly closed surface, whose only loop is a small hole: it is split.)
         std::vector<int> over, too_big, squeezed;
         for (size_t i = 0; i < unfolded.parts.size(); ++i) {
             const FlatPart& fp = unfolded.parts[i];
-            const int face = refined.segmentation.parts[i].faces.front();
-            if (fp.loops.empty() || std::abs(fp.area) < 0.01 * refined.segmentation.parts[i].area)
+            const Part& part = refined.segmentation.parts[i];
+            const int face = part.faces.front();
+            if ((fp.loops.empty() || std::abs(fp.area) < 0.01 * part.area) &&
+                part.area < 0.01 * surface)
                 squeezed.push_back(face);
             else if (cannot_print(fp))
                 over.push_back(face);
