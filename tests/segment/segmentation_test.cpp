@@ -150,7 +150,11 @@ TEST(Segmentation, AbsorbedPartGoesIntoTheNeighbourSharingMostEdges) {
     const std::vector<int> alone = {inner};
     ASSERT_TRUE(split_part(box.mesh, topo, seg, 2, &alone));
     ASSERT_EQ(seg.parts.size(), 7u);
-    const std::optional<int> merged = absorb_parts(box.mesh, topo, seg, {inner});
+    // Within a bound no surface keeps (negative), it stays.
+    Segmentation kept = seg;
+    EXPECT_EQ(absorb_parts(box.mesh, topo, kept, {inner}, -1.0), std::optional<int>(0));
+    EXPECT_EQ(kept.parts.size(), 7u);
+    const std::optional<int> merged = absorb_parts(box.mesh, topo, seg, {inner}, 0.01);
     ASSERT_TRUE(merged);
     EXPECT_EQ(*merged, 1);
     ASSERT_EQ(seg.parts.size(), 6u);
@@ -166,7 +170,7 @@ TEST(Segmentation, AbsorbedPartGoesIntoTheNeighbourSharingMostEdges) {
     std::vector<int> five;
     for (size_t p = 1; p < 6; ++p) five.push_back(six.parts[p].faces.front());
     Segmentation again = six;
-    EXPECT_EQ(absorb_parts(box.mesh, topo, again, five), std::optional<int>(0));
+    EXPECT_EQ(absorb_parts(box.mesh, topo, again, five, 1.0), std::optional<int>(0));
     EXPECT_EQ(again.face_part, six.face_part);
 }
 

@@ -763,8 +763,9 @@ RunResult run_pipeline(const PipelineOptions& options) {
         // and splits are chosen on the outlines that follow. nullopt: the mirror table is lost,
         // the best round stays.
         if (!squeezed.empty() && absorb_rounds < kAbsorbRounds) {
-            const std::optional<int> absorbed = absorb_parts(
-                mesh, topology, refined.segmentation, squeezed, mirror, &pre.mirror.part_mirror);
+            const std::optional<int> absorbed =
+                absorb_parts(mesh, topology, refined.segmentation, squeezed, options.max_error * L,
+                             mirror, &pre.mirror.part_mirror);
             if (!absorbed) break;
             if (*absorbed > 0) {
                 parts_absorbed += *absorbed;

@@ -200,7 +200,7 @@ std::optional<int> split_parts(const TriMesh& mesh, const MeshTopology& topology
 }
 
 std::optional<int> absorb_parts(const TriMesh& mesh, const MeshTopology& topology,
-                                Segmentation& seg, const std::vector<int>& faces,
+                                Segmentation& seg, const std::vector<int>& faces, double bound,
                                 const MirroredMesh* mirrored, std::vector<int>* part_mirror) {
     PAPERCRAFT_ASSERT(!mirrored || part_mirror, "absorb_parts: a mirror needs its table");
     const int np = static_cast<int>(seg.parts.size());
@@ -210,14 +210,27 @@ std::optional<int> absorb_parts(const TriMesh& mesh, const MeshTopology& topolog
         for (int i = 0; i < np; ++i)
             if (going[i]) going[(*part_mirror)[i]] = 1;
     std::vector<int> into(np, -1);
-    auto choose = [&](int i) {  // the kept neighbour sharing the most mesh edges with part i
+    // The kept neighbour whose surface passes nearest part i's vertices (largest distance),
+    // within `bound`, the one sharing more mesh edges with it on ties: its paper is the one
+    // covering part i.
+    auto choose = [&](int i) {
         std::map<int, int> shared;
         for (int f : seg.parts[i].faces)
             for (int g : topology.neighbors(f))
                 if (g >= 0 && !going[seg.face_part[g]]) ++shared[seg.face_part[g]];
         int best = -1;
-        for (const auto& [j, n] : shared)
-            if (best < 0 || n > shared[best]) best = j;
+        double best_far = 0.0;
+        for (const auto& [j, n] : shared) {
+            double far = 0.0;
+            for (int f : seg.parts[i].faces)
+                for (int v : mesh.F[f])
+                    far = std::max(far, std::abs(seg.parts[j].conic.signed_distance(mesh.V[v])));
+            if (far > bound) continue;
+            if (best < 0 || far < best_far || (far == best_far && n > shared[best])) {
+                best = j;
+                best_far = far;
+            }
+        }
         return best;
     };
     // A part must keep an edge to cut along: a seam with another part, or the mesh border.

@@ -48,16 +48,18 @@ std::optional<int> split_parts(const TriMesh& mesh, const MeshTopology& topology
                                std::vector<int>* part_mirror = nullptr,
                                const std::vector<double>* along = nullptr);
 
-/// Merges the part of each of `faces` (one face per part) into the neighbour it shares the most
-/// mesh edges with, which keeps its surface; neighbours being merged themselves are passed
-/// over, and a part with no other neighbour stays. For parts the seams squeeze off the paper:
+/// Merges the part of each of `faces` (one face per part) into the neighbour whose surface
+/// passes nearest its vertices, at most `bound` (absolute: the segmentation's own bound) from
+/// every one (then the one sharing more mesh edges with it), which keeps its surface;
+/// neighbours being merged themselves are passed over, and a part with no such neighbour
+/// stays. For parts the seams squeeze off the paper:
 /// splitting cannot print them, and their neighbours' paper already covers them. With
 /// `mirrored` and its table `part_mirror` (updated): the twin goes into the neighbour's twin,
 /// and a part that is its own mirror image only into a neighbour that is too. Parts are then
 /// numbered by smallest face id again. Returns the parts merged; nullopt, with the merges made,
 /// if a part's faces stop mirroring into one part.
 std::optional<int> absorb_parts(const TriMesh& mesh, const MeshTopology& topology,
-                                Segmentation& seg, const std::vector<int>& faces,
+                                Segmentation& seg, const std::vector<int>& faces, double bound,
                                 const MirroredMesh* mirrored = nullptr,
                                 std::vector<int>* part_mirror = nullptr);
 
