@@ -341,6 +341,22 @@ TEST(Layout, RingCutGetsOneTabOnOneCopy) {
     }
 }
 
+TEST(Layout, RimTabsGoOnTheCurvedEdgeTheyCanFollow) {
+    // The cylinder's rims print straight on its side and round on its caps. A tab folds onto
+    // its partner's paper: one long trapezoid on the side could not lie flat on a cap, the row
+    // of short ones on the cap's round edge can. Both rims' tabs go on the caps.
+    const LayoutInput in = test::cut_cylinder(1.0, 1.5, 48);
+    const LayoutResult L = lay_out(in, options(15.0));
+    expect_valid(in, L);
+    for (const SeamEdges& s : L.seams) {
+        EXPECT_EQ(s.tab_part, s.id + 1) << "seam " << s.id;
+        int n = 0;
+        for (const Tab& t : L.parts[s.id + 1].tabs) n += t.seam == s.id;
+        EXPECT_GT(n, 8) << "seam " << s.id;
+    }
+    for (const Tab& t : L.parts[0].tabs) EXPECT_LT(t.seam, 0);  // the side: its cut's only
+}
+
 TEST(Layout, SeamSplitByTheRingCutIsOneSeam) {
     // The cut crosses the bottom ring: seam 0 is two pieces on the cylinder, one on its cap.
     LayoutInput in = test::cut_cylinder(1.0, 1.5, 48);

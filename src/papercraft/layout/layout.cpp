@@ -3,9 +3,11 @@
 // Order of work, all deterministic:
 // 1. Every part is scaled to millimetres (y up, in its own frame).
 // 2. Tabs: glued seams in id order, then ring cuts in part order. For each, the strip is built
-//    on both candidate edges against that part's outline and its tabs so far; the edge keeping
-//    more of its nominal tab area wins, ties going to the part with fewer tabs so far, then to
-//    part_a. A strip that loses trapezoids is counted (shortened / dropped), never silent.
+//    on both candidate edges against that part's outline and its tabs so far; the edge printed
+//    much more curved wins (the tab folds onto its partner's paper), unless it keeps a quarter
+//    less of its tab; else the edge keeping more of its nominal tab area, ties going to the
+//    part with fewer tabs so far, then to part_a. A strip that loses trapezoids is counted
+//    (shortened / dropped), never silent.
 // 3. The fit test: a part whose shape (outline + tabs) fits the printable area in none of its
 //    orientations (nor at any half-degree) fails the stage with a message saying which --size
 //    or --paper would do.
@@ -169,9 +171,18 @@ void check_input(const LayoutInput& in) {
         if (in.seams[s].id != static_cast<int>(s)) bad("seam ids must equal their index");
 }
 
-// Which copy wins: the one keeping more of its tab, then the one of the part with fewer tabs.
+// Which copy wins. A tab folds onto its partner's paper: along an edge printed straight whose
+// partner is printed curved (a cylinder's rim against its disc), one long trapezoid could not
+// lie on the partner, the row of short ones on the curved edge can. So the side whose edge is
+// much more curved (twice the stretches, and two more) wins unless it keeps a quarter less of
+// its tab; then the one keeping more of its tab, then the one of the part with fewer tabs.
 bool prefer_first(const Strip& a, const Strip& b, size_t tabs_a, size_t tabs_b) {
     const double ka = a.kept(), kb = b.kept();
+    auto curvier = [](const Strip& x, const Strip& y) {
+        return x.stretches >= 2 * y.stretches && x.stretches >= y.stretches + 2;
+    };
+    if (curvier(a, b) && ka > 0.0 && ka >= kb - 0.25) return true;
+    if (curvier(b, a) && kb > 0.0 && kb >= ka - 0.25) return false;
     if (std::abs(ka - kb) > 0.02) return ka > kb;
     if (tabs_a != tabs_b) return tabs_a < tabs_b;
     return true;
