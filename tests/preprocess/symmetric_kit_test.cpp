@@ -169,6 +169,44 @@ TEST(SymmetricKit, RefiningWithTheMirrorIsRefiningTheWhole) {
     }
 }
 
+TEST(SymmetricKit, AMirroredPairSqueezedOffThePaperIsMergedAlike) {
+    // One face inside a part off the plane made a part of its own, and its mirror face alike
+    // (as the seams can squeeze a pair of mirrored parts to nothing): merged, the first goes
+    // back into its part and its twin into the twin, and the mirror table is as before.
+    const Kit& k = kit();
+    const MeshTopology topo(k.mm.mesh);
+    const Segmentation& seg0 = k.refined.segmentation;
+    int face = -1;
+    for (size_t i = 0; i < seg0.parts.size() && face < 0; ++i) {
+        if (k.ms.part_mirror[i] == static_cast<int>(i)) continue;
+        for (int f : seg0.parts[i].faces) {
+            bool inner = f != seg0.parts[i].faces.front();
+            for (int g : topo.neighbors(f))
+                inner = inner && g >= 0 && seg0.face_part[g] == static_cast<int>(i);
+            if (inner) {
+                face = f;
+                break;
+            }
+        }
+    }
+    ASSERT_GE(face, 0);
+    const int twin_face = k.mm.mirror_face(face);
+    Segmentation seg = seg0;
+    const std::vector<int> one = {face}, other = {twin_face};
+    ASSERT_TRUE(split_part(k.mm.mesh, topo, seg, seg.face_part[face], &one));
+    ASSERT_TRUE(split_part(k.mm.mesh, topo, seg, seg.face_part[twin_face], &other));
+    ASSERT_EQ(seg.parts.size(), seg0.parts.size() + 2);
+    std::vector<int> pm(seg.parts.size());
+    for (size_t i = 0; i < seg.parts.size(); ++i)
+        pm[i] = seg.face_part[k.mm.mirror_face(seg.parts[i].faces.front())];
+    const std::optional<int> merged =
+        absorb_parts(k.mm.mesh, topo, seg, {face}, 0.01 * k.L, &k.mm, &pm);
+    ASSERT_TRUE(merged);
+    EXPECT_EQ(*merged, 2);
+    EXPECT_EQ(seg.face_part, seg0.face_part);
+    EXPECT_EQ(pm, k.ms.part_mirror);
+}
+
 TEST(SymmetricKit, SeamsAreMirroredAndStillAGraph) {
     const Kit& k = kit();
     ASSERT_FALSE(k.seam_mirror.empty());
