@@ -654,9 +654,9 @@ RunResult run_pipeline(const PipelineOptions& options) {
     // clockwise as a whole) is split in two on its own surface (split_part) and both run again,
     // up to kSplitRounds times (paper: split until no piece does), keeping the round with the
     // fewest such parts (the first on ties: a split moves its neighbours' junctions, and their
-    // outlines may then cross). A part its seams squeeze off the paper is merged into a
-    // neighbour instead (absorb_parts), in the same rounds. With a mirror, a part and its
-    // mirror image are split (or merged) alike.
+    // outlines may then cross). A small part its seams squeeze off the paper is merged into a
+    // neighbour instead (absorb_parts), in rounds of their own before the splits. With a
+    // mirror, a part and its mirror image are split (or merged) alike.
     // With --split-large, a part too big for the page (the layout's own fit test, tabs
     // included) is halved along its print the same way, for up to kFitRounds rounds, and a
     // round where every part fits is preferred to one where some does not.
@@ -676,7 +676,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
         int parts_split = 0, split_to_fit = 0, parts_absorbed = 0;
         size_t bad = 0;       // parts that cannot be printed as they are
         size_t squeezed = 0;  // parts squeezed off the paper
-        bool fits = true;   // every part fits the page
+        bool fits = true;     // every part fits the page
     };
     // Over itself, or turned inside out as a whole: its outline runs clockwise (a part that
     // wraps a nearly closed surface, such as a tyre with one small hole, whose only loop is
