@@ -183,6 +183,31 @@ TEST(Tabs, StretchesOfACircleStayWithinTheSagitta) {
     EXPECT_EQ(split_stretches(line, 0.25).size(), 1u);
 }
 
+TEST(Tabs, AStraightEdgeGluedToACurveGetsAsManyTrapezoidsAsTheCurve) {
+    // A circle of radius 5 mm, printed as a hole's rim (11 stretches within 0.25 mm), glued to
+    // a straight edge as long: hinges no longer than the edge over the circle's stretches.
+    std::vector<Vec2> circle;
+    for (int k = 0; k <= 120; ++k) {
+        const double t = 2.0 * std::numbers::pi * k / 120;
+        circle.emplace_back(5.0 * std::cos(t), 5.0 * std::sin(t));
+    }
+    const size_t curve = split_stretches(circle, 0.25).size();
+    EXPECT_GE(curve, 10u);
+    const double length = 2.0 * std::numbers::pi * 5.0;
+    const double hinge = longest_hinge_onto({circle}, length, 0.25);
+    EXPECT_NEAR(hinge, length / curve, 1e-12);
+    std::vector<Vec2> line;
+    for (int k = 0; k <= 60; ++k) line.emplace_back(length * k / 60, 0.0);
+    EXPECT_EQ(split_stretches(line, 0.25).size(), 1u);
+    const auto st = split_stretches(line, 0.25, hinge);
+    EXPECT_GE(st.size(), curve);
+    for (const auto& [i, j] : st) EXPECT_LE((line[j] - line[i]).norm(), hinge + 1e-12);
+    const Strip s = build_strip(line, Region({rect(0, 0, length, 10)}), {.width_mm = 6.0}, hinge);
+    EXPECT_EQ(s.tabs.size(), st.size());
+    // A straight partner sets no bound worth the name: one stretch, the whole length.
+    EXPECT_NEAR(longest_hinge_onto({line}, length, 0.25), length, 1e-12);
+}
+
 TEST(Tabs, StripNarrowsWhereThePartIsInTheWay) {
     // The part above the edge (0,0)→(20,0) and something else 4 mm below it: the nominal 6 mm
     // tab does not fit, a narrower one does.

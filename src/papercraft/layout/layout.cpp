@@ -24,11 +24,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <random>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "papercraft/core/error.hpp"
 #include "papercraft/core/geometry.hpp"
@@ -176,13 +178,14 @@ void check_input(const LayoutInput& in) {
 // lie on the partner, the row of short ones on the curved edge can. So the side whose edge is
 // much more curved (twice the stretches, and two more) wins unless it keeps a quarter less of
 // its tab; then the one keeping more of its tab, then the one of the part with fewer tabs.
+bool much_more_curved(const Strip& x, const Strip& y) {
+    return x.stretches >= 2 * y.stretches && x.stretches >= y.stretches + 2;
+}
+
 bool prefer_first(const Strip& a, const Strip& b, size_t tabs_a, size_t tabs_b) {
     const double ka = a.kept(), kb = b.kept();
-    auto curvier = [](const Strip& x, const Strip& y) {
-        return x.stretches >= 2 * y.stretches && x.stretches >= y.stretches + 2;
-    };
-    if (curvier(a, b) && ka > 0.0 && ka >= kb - 0.25) return true;
-    if (curvier(b, a) && kb > 0.0 && kb >= ka - 0.25) return false;
+    if (much_more_curved(a, b) && ka > 0.0 && ka >= kb - 0.25) return true;
+    if (much_more_curved(b, a) && kb > 0.0 && kb >= ka - 0.25) return false;
     if (std::abs(ka - kb) > 0.02) return ka > kb;
     if (tabs_a != tabs_b) return tabs_a < tabs_b;
     return true;
@@ -262,15 +265,29 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         }
     int strips_made = 0, strips_shortened = 0, strips_dropped = 0, trapezoids = 0;
     std::vector<StripRecord> strip_records;
-    auto build_side = [&](const Side& side) {
+    // With `other` (the seam's other side), no hinge is longer than the other side's edge
+    // allows a tab folding onto it (longest_hinge_onto).
+    auto build_side = [&](const Side& side, const Side* other = nullptr) {
         std::vector<Strip> strips;
         Strip total;
+        double max_hinge = std::numeric_limits<double>::infinity();
+        if (other) {
+            std::vector<std::vector<Vec2>> partner;
+            for (const auto& [oi, ok] : other->pieces)
+                partner.push_back(piece_points(work[oi].loops, in.parts[oi].pieces[ok]));
+            double length = 0.0;
+            for (const auto& [pi, k] : side.pieces) {
+                const std::vector<Vec2> pts = piece_points(work[pi].loops, in.parts[pi].pieces[k]);
+                for (size_t m = 1; m < pts.size(); ++m) length += (pts[m] - pts[m - 1]).norm();
+            }
+            max_hinge = longest_hinge_onto(partner, length, tp.max_sagitta_mm);
+        }
         // The pieces of one side are all on one part (two pieces when a ring cut splits it);
         // each piece's strip also keeps clear of the strips of the side's earlier pieces.
         Region blocked = work[side.pieces.front().first].blocked;
         for (const auto& [pi, k] : side.pieces) {
-            Strip s =
-                build_strip(piece_points(work[pi].loops, in.parts[pi].pieces[k]), blocked, tp);
+            Strip s = build_strip(piece_points(work[pi].loops, in.parts[pi].pieces[k]), blocked, tp,
+                                  max_hinge);
             for (const LocalTab& t : s.tabs) blocked.add({t.polygon});
             total.nominal_area += s.nominal_area;
             total.area += s.area;
@@ -345,10 +362,21 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         auto [tb, sb] = build_side(B);
         const size_t na = work[A.pieces.front().first].tabs.size();
         const size_t nb = work[B.pieces.front().first].tabs.size();
+        // Where the winning edge prints much straighter than its partner (no room on the
+        // curved one: a hole's rim), its strip is made again with hinges no longer than the
+        // partner's stretches, so each trapezoid can lie on the partner's paper; kept unless
+        // that leaves no tab at all.
+        auto follow = [&](const Side& side, const Side& other, Strip& total,
+                          std::vector<Strip>& strips) {
+            auto [t, st] = build_side(side, &other);
+            if (t.area > 0.0) std::tie(total, strips) = std::tie(t, st);
+        };
         if (prefer_first(ta, tb, na, nb)) {
+            if (much_more_curved(tb, ta)) follow(A, B, ta, sa);
             commit(static_cast<int>(s), A, sa, ta, what);
             if (ta.area > 0.0) se.tab_part = se.part_a;
         } else {
+            if (much_more_curved(ta, tb)) follow(B, A, tb, sb);
             commit(static_cast<int>(s), B, sb, tb, what);
             if (tb.area > 0.0) se.tab_part = se.part_b;
         }

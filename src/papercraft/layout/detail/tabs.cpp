@@ -33,13 +33,14 @@ constexpr double kUpright = 75.0 * std::numbers::pi / 180.0;  // side angle of s
 
 }  // namespace
 
-std::vector<std::pair<int, int>> split_stretches(const std::vector<Vec2>& pts, double sagitta) {
+std::vector<std::pair<int, int>> split_stretches(const std::vector<Vec2>& pts, double sagitta,
+                                                 double max_chord) {
     std::vector<std::pair<int, int>> out;
     const int n = static_cast<int>(pts.size());
     int i = 0;
     while (i < n - 1) {
         int j = i + 1;
-        while (j + 1 < n) {
+        while (j + 1 < n && (pts[j + 1] - pts[i]).norm() <= max_chord) {
             bool ok = true;
             for (int k = i + 1; k <= j; ++k)
                 if (chord_distance(pts[k], pts[i], pts[j + 1]) > sagitta) {
@@ -75,6 +76,15 @@ std::vector<std::pair<int, int>> split_stretches(const std::vector<Vec2>& pts, d
         }
     }
     return out;
+}
+
+double longest_hinge_onto(const std::vector<std::vector<Vec2>>& partner, double length,
+                          double max_sagitta) {
+    size_t stretches = 0;
+    for (const std::vector<Vec2>& pts : partner)
+        stretches += split_stretches(pts, max_sagitta).size();
+    return stretches > 0 ? length / static_cast<double>(stretches)
+                         : std::numeric_limits<double>::infinity();
 }
 
 namespace {
@@ -130,9 +140,11 @@ std::vector<Candidate> candidates(const std::vector<Vec2>& edge, int i, int j, c
 
 }  // namespace
 
-Strip build_strip(const std::vector<Vec2>& edge, const Region& blocked, const TabParams& p) {
+Strip build_strip(const std::vector<Vec2>& edge, const Region& blocked, const TabParams& p,
+                  double max_hinge) {
     Strip strip;
-    const std::vector<std::pair<int, int>> stretches = split_stretches(edge, p.max_sagitta_mm);
+    const std::vector<std::pair<int, int>> stretches =
+        split_stretches(edge, p.max_sagitta_mm, max_hinge);
     strip.stretches = static_cast<int>(stretches.size());
     Region taken = blocked;
     auto chord = [&](int i, int j) { return (edge[j] - edge[i]).norm(); };

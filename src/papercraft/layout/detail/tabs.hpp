@@ -4,6 +4,7 @@
 /// part or the part's other tabs. Coordinates: millimetres, y up, the part on the left of the
 /// edge's direction (outer loops counter-clockwise, holes clockwise).
 
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -22,9 +23,18 @@ struct TabParams {
 /// where the previous ended, covering the polyline) whose points all lie within `max_sagitta`
 /// of the chord from point i to point j. Greedy, longest first stretch first; a last stretch
 /// under half the one before shares their points with it half and half by length (when both
-/// halves stay within the sagitta), so no edge ends in a stub too short for a tab.
-std::vector<std::pair<int, int>> split_stretches(const std::vector<Vec2>& points,
-                                                 double max_sagitta);
+/// halves stay within the sagitta), so no edge ends in a stub too short for a tab. No stretch's
+/// chord is longer than `max_chord`.
+std::vector<std::pair<int, int>> split_stretches(
+    const std::vector<Vec2>& points, double max_sagitta,
+    double max_chord = std::numeric_limits<double>::infinity());
+
+/// The longest hinge for the tabs of an edge `length` long folding onto `partner` (the seam's
+/// edge as printed on the other part, in one or more pieces): `length` over the partner's count
+/// of stretches (split_stretches), so that a straight edge glued to a curved one gets as many
+/// trapezoids as the curve would.
+double longest_hinge_onto(const std::vector<std::vector<Vec2>>& partner, double length,
+                          double max_sagitta);
 
 /// One trapezoid in the part's frame.
 struct LocalTab {
@@ -52,6 +62,8 @@ struct Strip {
 /// strip's earlier trapezoids. Heights count from the hinge's furthest point out, so a hinge
 /// bulging out (a convex curve) does not cut through a low tab. A stretch where every candidate
 /// is blocked is halved at its middle point and each half tried alike, down to two halvings.
-Strip build_strip(const std::vector<Vec2>& edge, const Region& blocked, const TabParams& params);
+/// No hinge is longer than `max_hinge` (see longest_hinge_onto()).
+Strip build_strip(const std::vector<Vec2>& edge, const Region& blocked, const TabParams& params,
+                  double max_hinge = std::numeric_limits<double>::infinity());
 
 }  // namespace papercraft::layout_detail
