@@ -265,29 +265,30 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         }
     int strips_made = 0, strips_shortened = 0, strips_dropped = 0, trapezoids = 0;
     std::vector<StripRecord> strip_records;
+    auto side_points = [&](const Side& side) {
+        std::vector<std::vector<Vec2>> pts;
+        for (const auto& [pi, k] : side.pieces)
+            pts.push_back(piece_points(work[pi].loops, in.parts[pi].pieces[k]));
+        return pts;
+    };
     // With `other` (the seam's other side), no hinge is longer than the other side's edge
     // allows a tab folding onto it (longest_hinge_onto).
     auto build_side = [&](const Side& side, const Side* other = nullptr) {
         std::vector<Strip> strips;
         Strip total;
+        const std::vector<std::vector<Vec2>> edges = side_points(side);
         double max_hinge = std::numeric_limits<double>::infinity();
         if (other) {
-            std::vector<std::vector<Vec2>> partner;
-            for (const auto& [oi, ok] : other->pieces)
-                partner.push_back(piece_points(work[oi].loops, in.parts[oi].pieces[ok]));
             double length = 0.0;
-            for (const auto& [pi, k] : side.pieces) {
-                const std::vector<Vec2> pts = piece_points(work[pi].loops, in.parts[pi].pieces[k]);
-                for (size_t m = 1; m < pts.size(); ++m) length += (pts[m] - pts[m - 1]).norm();
-            }
-            max_hinge = longest_hinge_onto(partner, length, tp.max_sagitta_mm);
+            for (const std::vector<Vec2>& e : edges)
+                for (size_t m = 1; m < e.size(); ++m) length += (e[m] - e[m - 1]).norm();
+            max_hinge = longest_hinge_onto(side_points(*other), length, tp.max_sagitta_mm);
         }
         // The pieces of one side are all on one part (two pieces when a ring cut splits it);
         // each piece's strip also keeps clear of the strips of the side's earlier pieces.
         Region blocked = work[side.pieces.front().first].blocked;
-        for (const auto& [pi, k] : side.pieces) {
-            Strip s = build_strip(piece_points(work[pi].loops, in.parts[pi].pieces[k]), blocked, tp,
-                                  max_hinge);
+        for (const std::vector<Vec2>& e : edges) {
+            Strip s = build_strip(e, blocked, tp, max_hinge);
             for (const LocalTab& t : s.tabs) blocked.add({t.polygon});
             total.nominal_area += s.nominal_area;
             total.area += s.area;

@@ -685,7 +685,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
         return fp.overlaps || (!fp.loops.empty() && fp.area < 0.0);
     };
     std::optional<Round> best;
-    for (int round = 0;; ++round) {
+    for (int round = 0;;) {  // a round of merges does not count: `round` counts splits
         if (pre.mirrored) seam_options.mirror->part = pre.mirror.part_mirror;
         seams = extract_seams(mesh, topology, refined.segmentation, seam_options);
         seams_s += seams.seconds;
@@ -770,7 +770,6 @@ RunResult run_pipeline(const PipelineOptions& options) {
             if (*absorbed > 0) {
                 parts_absorbed += *absorbed;
                 ++absorb_rounds;
-                --round;
                 continue;
             }
         }
@@ -791,6 +790,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
         if (!to_fit || *for_print + *to_fit == 0) break;
         parts_split += *for_print + *to_fit;
         split_to_fit += *to_fit;
+        ++round;
     }
     if (best) {
         refined.segmentation = std::move(best->segmentation);

@@ -112,36 +112,23 @@ std::vector<int> split_halves(const TriMesh& mesh, const MeshTopology& topology,
     return second;
 }
 
-bool split_part(const TriMesh& mesh, const MeshTopology& topology, Segmentation& seg, int index,
-                const std::vector<int>* given) {
-    const std::vector<int> second_faces =
-        given ? *given : split_halves(mesh, topology, seg, index);
-    std::vector<int> first;
-    for (int f : seg.parts[index].faces)
-        if (!std::binary_search(second_faces.begin(), second_faces.end(), f)) first.push_back(f);
-    if (first.empty() || second_faces.empty() ||
-        first.size() + second_faces.size() != seg.parts[index].faces.size())
-        return false;
-    Part second;
-    second.conic = seg.parts[index].conic;
-    second.kind = seg.parts[index].kind;
-    second.faces = second_faces;
-    seg.parts[index].faces = std::move(first);
-    seg.parts.push_back(std::move(second));
-    for (Part* p : {&seg.parts[index], &seg.parts.back()}) {
-        p->area = 0.0;
-        for (int f : p->faces) p->area += face_area(mesh, f);
-        measure_part(mesh, *p);
-    }
+namespace {
+
+// A part's area and errors after its faces changed.
+void remeasure(const TriMesh& mesh, Part& part) {
+    part.area = 0.0;
+    for (int f : part.faces) part.area += face_area(mesh, f);
+    measure_part(mesh, part);
+}
+
+// Parts ordered by smallest face id again, face_part and neighbours read off them.
+void renumber(const MeshTopology& topology, Segmentation& seg) {
     std::sort(seg.parts.begin(), seg.parts.end(),
               [](const Part& x, const Part& y) { return x.faces.front() < y.faces.front(); });
     for (size_t p = 0; p < seg.parts.size(); ++p)
         for (int f : seg.parts[p].faces) seg.face_part[f] = static_cast<int>(p);
     update_neighbors(topology, seg);
-    return true;
 }
-
-namespace {
 
 // The mirror of every part read off its faces, into `part_mirror`; false, changing nothing,
 // where a part's faces do not all mirror into one part.
@@ -158,6 +145,27 @@ bool mirror_table(const MirroredMesh& mirrored, const Segmentation& seg,
 }
 
 }  // namespace
+
+bool split_part(const TriMesh& mesh, const MeshTopology& topology, Segmentation& seg, int index,
+                const std::vector<int>* given) {
+    const std::vector<int> second_faces = given ? *given : split_halves(mesh, topology, seg, index);
+    std::vector<int> first;
+    for (int f : seg.parts[index].faces)
+        if (!std::binary_search(second_faces.begin(), second_faces.end(), f)) first.push_back(f);
+    if (first.empty() || second_faces.empty() ||
+        first.size() + second_faces.size() != seg.parts[index].faces.size())
+        return false;
+    Part second;
+    second.conic = seg.parts[index].conic;
+    second.kind = seg.parts[index].kind;
+    second.faces = second_faces;
+    seg.parts[index].faces = std::move(first);
+    seg.parts.push_back(std::move(second));
+    remeasure(mesh, seg.parts[index]);
+    remeasure(mesh, seg.parts.back());
+    renumber(topology, seg);
+    return true;
+}
 
 std::optional<int> split_parts(const TriMesh& mesh, const MeshTopology& topology,
                                Segmentation& seg, const std::vector<int>& faces,
@@ -257,34 +265,25 @@ std::optional<int> absorb_parts(const TriMesh& mesh, const MeshTopology& topolog
         into[i] = j;
         into[ti] = tj;
     }
-    int merged = 0;
-    for (int i = 0; i < np; ++i)
-        if (into[i] >= 0) {
-            for (int f : seg.parts[i].faces) seg.face_part[f] = into[i];
-            ++merged;
-        }
+    const int merged = static_cast<int>(np - std::count(into.begin(), into.end(), -1));
     if (merged == 0) return 0;
+    // The parts kept, each with the faces of the parts merged into it (ascending: every face
+    // is visited in order).
+    std::vector<int> kept_index(np, -1);
     std::vector<Part> kept;
-    for (int i = 0; i < np; ++i) {
-        if (into[i] >= 0) continue;
-        Part p = std::move(seg.parts[i]);
-        p.faces.clear();
-        kept.push_back(std::move(p));
-        into[i] = -2 - static_cast<int>(kept.size() - 1);  // its index in `kept`, encoded
+    for (int i = 0; i < np; ++i)
+        if (into[i] < 0) {
+            kept_index[i] = static_cast<int>(kept.size());
+            kept.push_back(std::move(seg.parts[i]));
+            kept.back().faces.clear();
+        }
+    for (int f = 0; f < static_cast<int>(seg.face_part.size()); ++f) {
+        const int i = seg.face_part[f];
+        kept[kept_index[into[i] >= 0 ? into[i] : i]].faces.push_back(f);
     }
-    for (int f = 0; f < static_cast<int>(seg.face_part.size()); ++f)
-        kept[-2 - into[seg.face_part[f]]].faces.push_back(f);
-    for (Part& p : kept) {
-        p.area = 0.0;
-        for (int f : p.faces) p.area += face_area(mesh, f);
-        measure_part(mesh, p);
-    }
-    std::sort(kept.begin(), kept.end(),
-              [](const Part& x, const Part& y) { return x.faces.front() < y.faces.front(); });
+    for (Part& p : kept) remeasure(mesh, p);
     seg.parts = std::move(kept);
-    for (size_t p = 0; p < seg.parts.size(); ++p)
-        for (int f : seg.parts[p].faces) seg.face_part[f] = static_cast<int>(p);
-    update_neighbors(topology, seg);
+    renumber(topology, seg);
     if (mirrored && !mirror_table(*mirrored, seg, *part_mirror)) return std::nullopt;
     return merged;
 }

@@ -23,33 +23,51 @@ double chord_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
     return std::abs(ab.x() * (p - a).y() - ab.y() * (p - a).x()) / len;
 }
 
+// A trapezoid on the hinge edge[i..j]: the hinge points, then its outer corners far (beside
+// point j) and near (beside point i). Its polygon is made only to be tested.
 struct Candidate {
     double height;  // of the outer edge over the hinge's furthest point out
-    Loop polygon;
+    Vec2 far, near;
     double area;
 };
 
+Loop polygon(const std::vector<Vec2>& edge, int i, int j, const Candidate& c) {
+    Loop poly(edge.begin() + i, edge.begin() + j + 1);
+    poly.push_back(c.far);
+    poly.push_back(c.near);
+    return poly;
+}
+
 constexpr double kUpright = 75.0 * std::numbers::pi / 180.0;  // side angle of short hinges' tabs
+
+// The point of pts(a..b) (b ≥ a + 2) halving its length: the first past the half, at most b − 1.
+int middle_point(const std::vector<Vec2>& pts, int a, int b) {
+    double half = 0.0;
+    for (int k = a + 1; k <= b; ++k) half += (pts[k] - pts[k - 1]).norm() / 2.0;
+    double along = 0.0;
+    int mid = a + 1;
+    for (; mid + 1 < b; ++mid) {
+        along += (pts[mid] - pts[mid - 1]).norm();
+        if (along >= half) break;
+    }
+    return mid;
+}
 
 }  // namespace
 
 std::vector<std::pair<int, int>> split_stretches(const std::vector<Vec2>& pts, double sagitta,
                                                  double max_chord) {
+    auto within = [&](int a, int b) {  // pts(a..b) within the sagitta of their chord
+        for (int k = a + 1; k < b; ++k)
+            if (chord_distance(pts[k], pts[a], pts[b]) > sagitta) return false;
+        return true;
+    };
     std::vector<std::pair<int, int>> out;
     const int n = static_cast<int>(pts.size());
     int i = 0;
     while (i < n - 1) {
         int j = i + 1;
-        while (j + 1 < n && (pts[j + 1] - pts[i]).norm() <= max_chord) {
-            bool ok = true;
-            for (int k = i + 1; k <= j; ++k)
-                if (chord_distance(pts[k], pts[i], pts[j + 1]) > sagitta) {
-                    ok = false;
-                    break;
-                }
-            if (!ok) break;
-            ++j;
-        }
+        while (j + 1 < n && (pts[j + 1] - pts[i]).norm() <= max_chord && within(i, j + 1)) ++j;
         out.emplace_back(i, j);
         i = j;
     }
@@ -58,18 +76,9 @@ std::vector<std::pair<int, int>> split_stretches(const std::vector<Vec2>& pts, d
     if (out.size() >= 2) {
         const auto [p0, p1] = out[out.size() - 2];
         const int p2 = out.back().second;
-        auto chord = [&](int a, int b) { return (pts[b] - pts[a]).norm(); };
-        if (chord(p1, p2) < 0.5 * chord(p0, p1)) {
-            std::vector<double> along(p2 - p0 + 1, 0.0);
-            for (int k = p0 + 1; k <= p2; ++k) along[k - p0] = along[k - p0 - 1] + chord(k - 1, k);
-            int mid = p0 + 1;
-            while (mid + 1 < p2 && along[mid - p0] < 0.5 * along.back()) ++mid;
-            auto within = [&](int a, int b) {
-                for (int k = a + 1; k < b; ++k)
-                    if (chord_distance(pts[k], pts[a], pts[b]) > sagitta) return false;
-                return true;
-            };
-            if (mid < p2 && within(p0, mid) && within(mid, p2)) {
+        if ((pts[p2] - pts[p1]).norm() < 0.5 * (pts[p1] - pts[p0]).norm()) {
+            const int mid = middle_point(pts, p0, p2);
+            if (within(p0, mid) && within(mid, p2)) {
                 out[out.size() - 2].second = mid;
                 out.back() = {mid, p2};
             }
@@ -106,6 +115,10 @@ std::vector<Candidate> candidates(const std::vector<Vec2>& edge, int i, int j, c
     // which would then cross its own part.
     double bulge = 0.0;
     for (int m = i + 1; m < j; ++m) bulge = std::max(bulge, (edge[m] - a).dot(n));
+    // A polygon's signed area is its hinge's (closed by the chord) plus its trapezoid's on the
+    // chord: the hinge's is the same for every candidate.
+    const double hinge_area =
+        signed_area(std::vector<Vec2>(edge.begin() + i, edge.begin() + j + 1));
     auto shape = [&](double h, double a0, double a1) {
         double out = bulge + h;
         double e0 = out / std::tan(a0), e1 = out / std::tan(a1);
@@ -116,12 +129,11 @@ std::vector<Candidate> candidates(const std::vector<Vec2>& edge, int i, int j, c
             e0 *= f;
             e1 *= f;
         }
-        Candidate c{.height = out - bulge, .polygon = {}, .area = 0.0};
-        for (int m = i; m <= j; ++m) c.polygon.push_back(edge[m]);
-        c.polygon.push_back(b - d * e1 + n * out);
-        c.polygon.push_back(a + d * e0 + n * out);
-        c.area = std::abs(signed_area(c.polygon));
-        return c;
+        const Vec2 far = b - d * e1 + n * out, near = a + d * e0 + n * out;
+        return Candidate{.height = out - bulge,
+                         .far = far,
+                         .near = near,
+                         .area = std::abs(hinge_area + signed_area({a, b, far, near}))};
     };
     std::vector<Candidate> cands;
     for (double f : heights)
@@ -153,27 +165,21 @@ Strip build_strip(const std::vector<Vec2>& edge, const Region& blocked, const Ta
     // hinge is halved at its middle point (by length) and each half tried the same way, down
     // to two halvings: something in the way of a whole stretch's tab (a neighbour's tab, a
     // spike of the outline) is often beside one end only. Returns the area placed.
-    auto place = [&](auto&& self, int i, int j, int depth, std::vector<Candidate> cands) -> double {
+    auto place = [&](auto&& self, int i, int j, int depth,
+                     const std::vector<Candidate>& cands) -> double {
         const bool whole = depth == 0;
         for (size_t c = 0; c < cands.size(); ++c) {
-            if (taken.intersection_area({cands[c].polygon}) > 0.0) continue;
-            LocalTab tab{.first = i,
-                         .last = j,
-                         .polygon = std::move(cands[c].polygon),
-                         .reduced = c != 0 || !whole};
+            Loop poly = polygon(edge, i, j, cands[c]);
+            if (taken.intersection_area({poly}) > 0.0) continue;
+            LocalTab tab{
+                .first = i, .last = j, .polygon = std::move(poly), .reduced = c != 0 || !whole};
             if (tab.reduced) ++strip.reduced;
             taken.add({tab.polygon});
             strip.tabs.push_back(std::move(tab));
             return cands[c].area;
         }
         if (depth >= 2 || j - i < 2) return 0.0;
-        double half = 0.0, along = 0.0;
-        for (int m = i + 1; m <= j; ++m) half += chord(m - 1, m) / 2.0;
-        int mid = i + 1;
-        for (; mid + 1 < j; ++mid) {
-            along += chord(mid - 1, mid);
-            if (along >= half) break;
-        }
+        const int mid = middle_point(edge, i, j);
         if (chord(i, mid) < p.min_hinge_mm || chord(mid, j) < p.min_hinge_mm) return 0.0;
         const double first = self(self, i, mid, depth + 1, candidates(edge, i, mid, p));
         return first + self(self, mid, j, depth + 1, candidates(edge, mid, j, p));
@@ -183,13 +189,13 @@ Strip build_strip(const std::vector<Vec2>& edge, const Region& blocked, const Ta
             ++strip.missing;
             continue;
         }
-        std::vector<Candidate> cands = candidates(edge, i, j, p);
+        const std::vector<Candidate> cands = candidates(edge, i, j, p);
         if (cands.empty()) {  // a hinge bulging out further than its slants leave room for
             ++strip.missing;
             continue;
         }
         strip.nominal_area += cands.front().area;
-        const double placed = place(place, i, j, 0, std::move(cands));
+        const double placed = place(place, i, j, 0, cands);
         strip.area += placed;
         if (placed == 0.0) ++strip.missing;
     }
