@@ -543,5 +543,84 @@ TEST(Pack, PackerRepacksLikePack) {
         EXPECT_EQ(packer.area(static_cast<int>(k)), region_area(items[k].shape));
 }
 
+// The placed shapes of `items` on one page: pairwise disjoint, inside the printable area.
+void expect_disjoint_inside(const std::vector<PackItem>& items, const std::vector<Placement>& pl,
+                            const PackParams& p) {
+    std::vector<Loops> placed;
+    for (size_t k = 0; k < items.size(); ++k) {
+        Loops a;
+        for (const Loop& l : items[k].shape) {
+            a.emplace_back();
+            for (const Vec2& v : l)
+                a.back().push_back(rotate(v, pl[k].rotation) + pl[k].translation);
+        }
+        const Box b = bounds(a);
+        EXPECT_GE(b.x0, p.margin_mm - 1e-9);
+        EXPECT_GE(b.y0, p.margin_mm - 1e-9);
+        EXPECT_LE(b.x1, p.page_width_mm - p.margin_mm + 1e-9);
+        EXPECT_LE(b.y1, p.page_height_mm - p.margin_mm + 1e-9);
+        placed.push_back(std::move(a));
+    }
+    for (size_t a = 0; a < items.size(); ++a)
+        for (size_t c = a + 1; c < items.size(); ++c)
+            if (pl[a].page == pl[c].page) {
+                EXPECT_EQ(intersection_area(placed[a], placed[c]), 0.0);
+            }
+}
+
+int sheets_of(const std::vector<Placement>& pl) {
+    int n = 0;
+    for (const Placement& x : pl) n = std::max(n, x.page + 1);
+    return n;
+}
+
+TEST(Pack, SheetSearchGathersItemsOntoFewerSheets) {
+    // Four 38 mm squares, one per sheet to start with; an 80 × 80 printable area holds them all.
+    std::vector<PackItem> items;
+    for (int k = 0; k < 4; ++k) items.push_back({{rect(0, 0, 38, 38)}, {0.0}});
+    const PackParams p = small_page();
+    const Packer packer(items, p);
+    std::vector<Placement> spread(items.size());
+    for (int k = 0; k < 4; ++k) spread = *packer.refill(spread, k, {k}, PlaceRule::BottomEdge);
+    ASSERT_EQ(sheets_of(spread), 4);
+    const SheetSearch a = fewer_sheets(packer, spread, {.min_sheets = 1});
+    EXPECT_EQ(sheets_of(a.placements), 1);
+    EXPECT_GT(a.tries, 0);
+    EXPECT_LT(a.tries, 3000);  // it stops at min_sheets
+    expect_disjoint_inside(items, a.placements, p);
+    // The same seed, the same search.
+    const SheetSearch b = fewer_sheets(packer, spread, {.min_sheets = 1});
+    for (size_t k = 0; k < items.size(); ++k) {
+        EXPECT_EQ(a.placements[k].page, b.placements[k].page);
+        EXPECT_EQ(a.placements[k].translation, b.placements[k].translation);
+    }
+    // A fifth square: one sheet would need more than max_fill of it, so no search is made.
+    items.push_back({{rect(0, 0, 38, 38)}, {0.0}});
+    const Packer five(items, p);
+    const std::vector<Placement> packed = five.pack();
+    ASSERT_EQ(sheets_of(packed), 2);
+    const SheetSearch c = fewer_sheets(five, packed, {.min_sheets = 1});
+    EXPECT_EQ(c.tries, 0);
+    EXPECT_EQ(sheets_of(c.placements), 2);
+}
+
+TEST(Pack, SheetSearchTurnsItemsTheWaysPackDoesNotTry) {
+    // A 50 × 80 block leaves a 30 mm wide slot; a 70 × 20 bar fits it only standing up, a
+    // rotation that pack() does not try (packing_rotations 1) and the search does.
+    std::vector<PackItem> items;
+    items.push_back({{rect(0, 0, 50, 80)}, {0.0}});
+    items.push_back({{rect(0, 0, 70, 20)}, {0.0, std::numbers::pi / 2}, -1.0, 1});
+    const PackParams p = small_page();
+    const Packer packer(items, p);
+    const std::vector<Placement> packed = packer.pack();
+    ASSERT_EQ(sheets_of(packed), 2);
+    EXPECT_EQ(packed[1].rotation, 0.0);
+    // The two fill 84 % of one sheet: over the default max_fill, so let it be 1.
+    const SheetSearch s = fewer_sheets(packer, packed, {.min_sheets = 1, .max_fill = 1.0});
+    EXPECT_EQ(sheets_of(s.placements), 1);
+    EXPECT_NEAR(s.placements[1].rotation, std::numbers::pi / 2, 1e-12);
+    expect_disjoint_inside(items, s.placements, p);
+}
+
 }  // namespace
 }  // namespace papercraft::layout_detail

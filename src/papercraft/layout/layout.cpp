@@ -12,7 +12,8 @@
 //    orientations (nor at any half-degree) fails the stage with a message saying which --size
 //    or --paper would do.
 // 4. Packing of the shapes (detail/pack): tabs are packed with their part, so they cannot
-//    meet another part; the raster keeps `gap_mm` between shapes.
+//    meet another part; the raster keeps `gap_mm` between shapes. First fit decreasing with
+//    repacks and orders near it, then a local search between sheets for one sheet fewer.
 // 5. Labels are placed per part in page orientation (the part number horizontal, seam labels
 //    readable), then everything is turned into page coordinates (y down). The tabs are tested
 //    again there, as check_layout tests them; one that overlaps there (a detail finer than the
@@ -23,6 +24,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -68,6 +70,9 @@ void LayoutOptions::validate() const {
     if (!(pack_resolution_mm >= 0.1 && pack_resolution_mm <= 5.0))
         fail("pack_resolution_mm must be in [0.1, 5]");
     if (!(rotations >= 1 && rotations <= 72)) fail("rotations must be in [1, 72]");
+    if (!(search_rotations >= 1 && search_rotations <= 72))
+        fail("search_rotations must be in [1, 72]");
+    if (sheet_search_tries < 0) fail("sheet_search_tries must be >= 0");
     if (!(legend_mm >= 0.0 && legend_mm <= 30.0)) fail("legend_mm must be in [0, 30]");
     if (!(page_height_mm - 2.0 * margin_mm - legend_mm > 0.0))
         fail("no room left on the page for parts (margins and legend)");
@@ -433,13 +438,15 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
             return a < 0 ? a + kTwoPi : a;
         };
         for (double& a : rots) a = norm_angle(a);
+        auto among = [](const std::vector<double>& angles, double a) {
+            return std::any_of(angles.begin(), angles.end(), [&](double b) {
+                const double d = std::abs(a - b);
+                return std::min(d, kTwoPi - d) < 1e-6;
+            });
+        };
         std::vector<double> uniq;
         for (double a : rots)
-            if (std::none_of(uniq.begin(), uniq.end(), [&](double b) {
-                    const double d = std::abs(a - b);
-                    return std::min(d, kTwoPi - d) < 1e-6;
-                }))
-                uniq.push_back(a);
+            if (!among(uniq, a)) uniq.push_back(a);
         const bool fits = std::any_of(uniq.begin(), uniq.end(),
                                       [&](double a) { return fits_page(items[i].shape, a, pp); });
         if (!fits) {
@@ -459,6 +466,10 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
             }
         }
         items[i].rotations = uniq;
+        items[i].packing_rotations = static_cast<int>(uniq.size());
+        for (int r = 0; r < o.search_rotations; ++r)
+            if (!among(uniq, kTwoPi * r / o.search_rotations))
+                items[i].rotations.push_back(kTwoPi * r / o.search_rotations);
         if (std::none_of(uniq.begin(), uniq.end(),
                          [&](double a) { return fits_page(items[i].shape, a, pp); })) {
             // What would fit: the outline scales with --size, the tabs do not.
@@ -595,6 +606,25 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         });
         for (std::vector<Placement>& c : tried)
             if (sheets(c) < sheets(places)) places = std::move(c);
+    }
+    // Then, while that still leaves more sheets than full use, a local search that moves parts
+    // between sheets (fewer_sheets), with the search rotations too: two chains side by side,
+    // seeds 1 and 2; the packing with the fewest sheets, then the highest score, the first chain
+    // on ties (the same whatever the threads).
+    if (sheets(places) > full_use && o.sheet_search_tries > 0) {
+        std::array<SheetSearch, 2> chains;
+        tbb::parallel_for(0, 2, [&](int c) {
+            chains[c] = fewer_sheets(packer, places,
+                                     {.min_sheets = full_use,
+                                      .max_tries = o.sheet_search_tries,
+                                      .seed = static_cast<unsigned>(c + 1)});
+        });
+        const SheetSearch* best_chain = &chains[0];
+        if (sheets(chains[1].placements) < sheets(chains[0].placements) ||
+            (sheets(chains[1].placements) == sheets(chains[0].placements) &&
+             chains[1].score > chains[0].score))
+            best_chain = &chains[1];
+        if (sheets(best_chain->placements) < sheets(places)) places = best_chain->placements;
     }
     report_progress(o.progress, "layout", 0.8);
 

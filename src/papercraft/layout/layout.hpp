@@ -117,6 +117,11 @@ struct LayoutOptions {
     /// Orientations tried per part: multiples of 360°/rotations, plus the four orientations of
     /// its tightest bounding box. [1, 72].
     int rotations = 8;
+    /// Orientations the search for fewer sheets tries besides (multiples of 360°/this), [1, 72].
+    int search_rotations = 32;
+    /// Tries of each of the two chains of the search for fewer sheets (detail/pack
+    /// fewer_sheets); 0 turns it off. ≥ 0.
+    int sheet_search_tries = 3000;
     /// Stop after the fit test (tabs built, every part tested against the page): the result
     /// has the status, the message and `too_big`, and no pages. To find the parts to split
     /// before laying a kit out.

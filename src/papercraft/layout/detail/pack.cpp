@@ -28,6 +28,7 @@
 #include <cstdint>
 #include <limits>
 #include <numeric>
+#include <random>
 
 #include "papercraft/core/error.hpp"
 
@@ -47,6 +48,7 @@ struct Raster {
     double centroid_row = 0.0;  // mean row of the marked cells
     Box box;  // the rotated shape's exact bounds
     double rotation = 0.0;
+    bool packing = true;  // among the rotations pack() tries
 };
 
 class PageGrid {
@@ -80,7 +82,12 @@ class PageGrid {
     }
     void set(int y, int lo, int hi) {
         uint64_t* row = &bits_[static_cast<size_t>(y) * words_];
-        for (int c = lo; c <= hi; ++c) row[c >> 6] |= uint64_t(1) << (c & 63);
+        for (int w = lo >> 6; w <= (hi >> 6); ++w) {
+            uint64_t v = ~uint64_t(0);
+            if (w == (lo >> 6)) v &= ~uint64_t(0) << (lo & 63);
+            if (w == (hi >> 6) && (hi & 63) != 63) v &= (uint64_t(1) << ((hi & 63) + 1)) - 1;
+            row[w] |= v;
+        }
     }
     // The longest run of free cells in row y (as of the last update(y)).
     int longest_free(int y) const { return longest_free_[y]; }
@@ -320,6 +327,15 @@ struct Packer::Impl {
     int cols = 0, rows = 0;     // page grid
     std::vector<double> area;
     std::vector<std::vector<Raster>> rasters;  // per item, its fitting rotations in order
+
+    Page empty_page() const;
+    // Item k's best position on `page` by `rule` over its packing rotations (`all`: all its
+    // rotations): false if none is free.
+    bool try_page(const Page& page, size_t k, PlaceRule rule, bool all, Spot& best,
+                  int& best_r) const;
+    // Marks item k's raster `ri` at `spot` taken on `page` (number `page_index`) and says so in
+    // `pl`.
+    void put(Page& page, int page_index, size_t k, int ri, Spot spot, Placement& pl) const;
 };
 
 Packer::Packer(const std::vector<PackItem>& items, const PackParams& p)
@@ -339,16 +355,37 @@ Packer::Packer(const std::vector<PackItem>& items, const PackParams& p)
     for (size_t k = 0; k < items.size(); ++k) {
         m.area[k] = items[k].area >= 0.0 ? items[k].area : region_area(items[k].shape);
         const Loops coarse = simplify(items[k].shape, slack);
-        for (double rot : items[k].rotations)
-            if (fits_page(items[k].shape, rot, p))
-                m.rasters[k].push_back(rasterize(items[k].shape, coarse, slack, rot, p, m.pad));
-        PAPERCRAFT_ASSERT(!m.rasters[k].empty(), "pack: an item fits no page");
+        const std::vector<double>& rots = items[k].rotations;
+        const size_t packing = items[k].packing_rotations < 0
+                                   ? rots.size()
+                                   : static_cast<size_t>(items[k].packing_rotations);
+        bool fits = false;
+        for (size_t q = 0; q < rots.size(); ++q)
+            if (fits_page(items[k].shape, rots[q], p)) {
+                m.rasters[k].push_back(rasterize(items[k].shape, coarse, slack, rots[q], p, m.pad));
+                m.rasters[k].back().packing = q < packing;
+                fits |= q < packing;
+            }
+        PAPERCRAFT_ASSERT(fits, "pack: an item fits no page");
     }
 }
 
 Packer::~Packer() = default;
 
 double Packer::area(int k) const { return impl_->area.at(k); }
+
+double Packer::raster_area() const {
+    const Impl& m = *impl_;
+    double cells = 0.0;
+    for (const std::vector<Raster>& rs : m.rasters) {
+        long fewest = rs.front().cells;
+        for (const Raster& r : rs) fewest = std::min(fewest, r.cells);
+        cells += static_cast<double>(fewest);
+    }
+    return cells * m.p.resolution_mm * m.p.resolution_mm;
+}
+
+double Packer::printable_area() const { return impl_->pw * impl_->ph; }
 
 std::vector<int> Packer::largest_first() const {
     std::vector<int> order(impl_->area.size());
@@ -358,10 +395,65 @@ std::vector<int> Packer::largest_first() const {
     return order;
 }
 
+Page Packer::Impl::empty_page() const {
+    return {PageGrid(cols, rows), static_cast<long>(cols) * rows};
+}
+
+bool Packer::Impl::try_page(const Page& page, size_t k, PlaceRule rule, bool all, Spot& best,
+                            int& best_r) const {
+    const std::vector<Raster>& rs = rasters[k];
+    const double res = p.resolution_mm;
+    // Each rotation's highest free position (y up: its largest row offset j), then the one
+    // whose bottom row j (BottomEdge) or centroid row j + centroid_row (Centroid) is highest,
+    // leftmost on ties. The search of a rotation starts no lower than the row that could still
+    // beat the best so far.
+    const bool by_centroid = rule == PlaceRule::Centroid;
+    best = {};
+    best_r = -1;
+    double best_height = 0.0;
+    for (size_t ri = 0; ri < rs.size(); ++ri) {
+        const Raster& r = rs[ri];
+        if ((!all && !r.packing) || r.cells > page.free_cells) continue;
+        const int imax = static_cast<int>(std::floor((pw - r.box.width()) / res + 1e-9));
+        const int jmax = static_cast<int>(std::floor((ph - r.box.height()) / res + 1e-9));
+        if (imax < 0 || jmax < 0) continue;
+        const double lift = by_centroid ? r.centroid_row : 0.0;
+        const int min_j = best.found() ? static_cast<int>(std::floor(best_height - lift)) : 0;
+        const bool same_row_only = best.found() && !by_centroid;
+        const Spot s = search(page.grid, r, imax, jmax, min_j, same_row_only ? best.i : imax + 1);
+        if (!s.found()) continue;
+        const double height = s.j + lift;
+        if (!best.found() || height > best_height || (height == best_height && s.i < best.i)) {
+            best = s;
+            best_r = static_cast<int>(ri);
+            best_height = height;
+        }
+    }
+    return best.found();
+}
+
+void Packer::Impl::put(Page& page, int page_index, size_t k, int ri, Spot spot,
+                       Placement& pl) const {
+    const Raster& r = rasters[k][ri];
+    for (int v = 0; v < r.height; ++v) {
+        for (const Run& run : r.rows[v]) {
+            page.grid.set(spot.j + v, spot.i + run.a, spot.i + run.b);
+            page.free_cells -= run.b - run.a + 1;
+        }
+        if (!r.rows[v].empty()) page.grid.update(spot.j + v);
+    }
+    const double res = p.resolution_mm;
+    pl.page = page_index;
+    pl.rotation = r.rotation;
+    pl.translation = Vec2(p.margin_mm + spot.i * res - r.box.x0, y0 + spot.j * res - r.box.y0);
+    pl.shape = ri;
+    pl.cell_i = spot.i;
+    pl.cell_j = spot.j;
+}
+
 std::vector<Placement> Packer::pack(const std::vector<int>& first, PlaceRule rule) const {
     const Impl& m = *impl_;
     const size_t n = m.area.size();
-    const double res = m.p.resolution_mm;
     std::vector<size_t> order;
     for (int k : largest_first()) order.push_back(static_cast<size_t>(k));
     if (!first.empty()) {
@@ -381,69 +473,155 @@ std::vector<Placement> Packer::pack(const std::vector<int>& first, PlaceRule rul
     std::vector<Placement> out(n);
     std::vector<Page> pages;
     for (size_t k : order) {
-        const std::vector<Raster>& rasters = m.rasters[k];
-        // Each rotation's highest free position (y up: its largest row offset j), then the one
-        // whose bottom row j (BottomEdge) or centroid row j + centroid_row (Centroid) is
-        // highest, leftmost on ties. The search of a rotation starts no lower than the row that
-        // could still beat the best so far.
-        const bool by_centroid = rule == PlaceRule::Centroid;
-        auto try_page = [&](const Page& page, Spot& best, int& best_r) {
-            best = {};
-            best_r = -1;
-            double best_height = 0.0;
-            for (size_t ri = 0; ri < rasters.size(); ++ri) {
-                const Raster& r = rasters[ri];
-                if (r.cells > page.free_cells) continue;
-                const int imax = static_cast<int>(std::floor((m.pw - r.box.width()) / res + 1e-9));
-                const int jmax = static_cast<int>(std::floor((m.ph - r.box.height()) / res + 1e-9));
-                if (imax < 0 || jmax < 0) continue;
-                const double lift = by_centroid ? r.centroid_row : 0.0;
-                const int min_j =
-                    best.found() ? static_cast<int>(std::floor(best_height - lift)) : 0;
-                const bool same_row_only = best.found() && !by_centroid;
-                const Spot s = search(page.grid, r, imax, jmax, min_j,
-                                      same_row_only ? best.i : imax + 1);
-                if (!s.found()) continue;
-                const double height = s.j + lift;
-                if (!best.found() || height > best_height ||
-                    (height == best_height && s.i < best.i)) {
-                    best = s;
-                    best_r = static_cast<int>(ri);
-                    best_height = height;
-                }
-            }
-            return best.found();
-        };
-
         Spot spot;
         int ri = -1;
         int page_index = -1;
         for (size_t pg = 0; pg < pages.size(); ++pg)
-            if (try_page(pages[pg], spot, ri)) {
+            if (m.try_page(pages[pg], k, rule, false, spot, ri)) {
                 page_index = static_cast<int>(pg);
                 break;
             }
         if (page_index < 0) {
-            pages.push_back({PageGrid(m.cols, m.rows), static_cast<long>(m.cols) * m.rows});
+            pages.push_back(m.empty_page());
             page_index = static_cast<int>(pages.size()) - 1;
-            const bool ok = try_page(pages.back(), spot, ri);
+            const bool ok = m.try_page(pages.back(), k, rule, false, spot, ri);
             PAPERCRAFT_ASSERT(ok, "pack: an item does not fit an empty page");
         }
-        Page& page = pages[page_index];
-        const Raster& r = rasters[ri];
-        for (int v = 0; v < r.height; ++v) {
-            for (const Run& run : r.rows[v]) {
-                page.grid.set(spot.j + v, spot.i + run.a, spot.i + run.b);
-                page.free_cells -= run.b - run.a + 1;
-            }
-            if (!r.rows[v].empty()) page.grid.update(spot.j + v);
-        }
-        Placement& pl = out[k];
-        pl.page = page_index;
-        pl.rotation = r.rotation;
-        pl.translation =
-            Vec2(m.p.margin_mm + spot.i * res - r.box.x0, m.y0 + spot.j * res - r.box.y0);
+        m.put(pages[page_index], page_index, k, ri, spot, out[k]);
     }
+    return out;
+}
+
+std::optional<std::vector<Placement>> Packer::refill(const std::vector<Placement>& placements,
+                                                     int page, const std::vector<int>& add,
+                                                     PlaceRule rule,
+                                                     std::vector<int>* spilled) const {
+    const Impl& m = *impl_;
+    PAPERCRAFT_ASSERT(placements.size() == m.area.size(), "refill: one placement per item");
+    std::vector<char> moving(placements.size(), 0);
+    for (int k : add) moving.at(k) = 1;
+    std::vector<Placement> out = placements;
+    Page grid = m.empty_page();
+    for (size_t k = 0; k < placements.size(); ++k)
+        if (placements[k].page == page && !moving[k]) {
+            const Placement& pl = placements[k];
+            PAPERCRAFT_ASSERT(pl.shape >= 0, "refill: a placement not made by this packer");
+            m.put(grid, page, k, pl.shape, {pl.cell_i, pl.cell_j}, out[k]);
+        }
+    for (int k : add) {
+        Spot spot;
+        int ri = -1;
+        if (m.try_page(grid, static_cast<size_t>(k), rule, true, spot, ri)) {
+            m.put(grid, page, static_cast<size_t>(k), ri, spot, out[k]);
+        } else if (spilled) {
+            spilled->push_back(k);
+            out[k].page = -1;
+        } else {
+            return std::nullopt;
+        }
+    }
+    return out;
+}
+
+SheetSearch fewer_sheets(const Packer& packer, std::vector<Placement> placements,
+                         const SheetSearchParams& params) {
+    const int n = static_cast<int>(placements.size());
+    auto count = [](const std::vector<Placement>& pl) {
+        int s = 0;
+        for (const Placement& x : pl) s = std::max(s, x.page + 1);
+        return s;
+    };
+    auto fills = [&](const std::vector<Placement>& pl) {
+        std::vector<double> fill(count(pl), 0.0);
+        for (int k = 0; k < n; ++k) fill[pl[k].page] += packer.area(k);
+        return fill;
+    };
+    auto score = [&](const std::vector<Placement>& pl) {
+        double s = 0.0;
+        for (double f : fills(pl)) s += f * f;
+        return s;
+    };
+    auto on = [&](const std::vector<Placement>& pl, int page) {
+        std::vector<int> items;
+        for (int k = 0; k < n; ++k)
+            if (pl[k].page == page) items.push_back(k);
+        return items;
+    };
+    auto by_area = [&](std::vector<int>& items) {
+        std::stable_sort(items.begin(), items.end(),
+                         [&](int a, int b) { return packer.area(a) > packer.area(b); });
+    };
+    auto take = [](std::vector<int>& from, size_t pick) {
+        const int k = from[pick];
+        from.erase(from.begin() + static_cast<std::ptrdiff_t>(pick));
+        return k;
+    };
+    SheetSearch out;
+    out.score = score(placements);
+    // A sheet fewer would need the rasters to fill more of the sheets than the search reaches.
+    const int start = count(placements);
+    if (start < 2 ||
+        packer.raster_area() > params.max_fill * (start - 1) * packer.printable_area()) {
+        out.placements = std::move(placements);
+        return out;
+    }
+    std::mt19937 rng(params.seed);
+    for (int since = 0; out.tries < params.max_tries && since < params.patience; ++out.tries) {
+        const int sheets = count(placements);
+        if (sheets <= params.min_sheets || sheets < 2) break;
+        ++since;
+        // From sheet `from` (the emptiest one half the time) to sheet `to`: one or two items,
+        // with some of `to`'s lifted and placed again with them, the largest first half the
+        // time, else with neighbours swapped now and then, or all shuffled. What finds no room
+        // on `to` goes back to `from`.
+        const std::vector<double> fill = fills(placements);
+        const int emptiest =
+            static_cast<int>(std::min_element(fill.begin(), fill.end()) - fill.begin());
+        const int from = rng() % 2 ? emptiest : static_cast<int>(rng() % sheets);
+        int to = static_cast<int>(rng() % (sheets - 1));
+        if (to >= from) ++to;
+        std::vector<int> there = on(placements, from), here = on(placements, to);
+        std::vector<int> add;
+        const int moving =
+            std::min(static_cast<int>(there.size()), 1 + static_cast<int>(rng() % 2));
+        for (int q = 0; q < moving; ++q) add.push_back(take(there, rng() % there.size()));
+        const int lift = static_cast<int>(rng() % (std::min(here.size(), params.max_lift) + 1));
+        for (int q = 0; q < lift; ++q) add.push_back(take(here, rng() % here.size()));
+        by_area(add);
+        const unsigned order = rng() % 4;
+        if (order == 1)
+            for (size_t q = 0; q + 1 < add.size(); ++q)
+                if (rng() % 3 == 0) std::swap(add[q], add[q + 1]);
+        if (order == 2)
+            for (size_t q = add.size(); q > 1; --q) std::swap(add[q - 1], add[rng() % q]);
+        const PlaceRule rule = rng() % 2 ? PlaceRule::Centroid : PlaceRule::BottomEdge;
+        std::vector<Placement> trial = placements;
+        for (int k : add) trial[k].page = -1;
+        std::vector<int> spilled;
+        std::optional<std::vector<Placement>> r = packer.refill(trial, to, add, rule, &spilled);
+        if (spilled.size() == add.size()) continue;
+        if (!spilled.empty()) {
+            by_area(spilled);
+            std::optional<std::vector<Placement>> back = packer.refill(*r, from, spilled, rule);
+            if (!back) {  // the whole of `from` again
+                spilled.insert(spilled.end(), there.begin(), there.end());
+                by_area(spilled);
+                back = packer.refill(*r, from, spilled, rule);
+            }
+            if (!back) continue;
+            r = std::move(back);
+        }
+        // A sheet left empty: the later ones move up.
+        if (on(*r, from).empty())
+            for (Placement& x : *r)
+                if (x.page > from) --x.page;
+        const double s = score(*r);
+        if (s < out.score) continue;
+        if (s > out.score) since = 0;
+        placements = std::move(*r);
+        out.score = s;
+    }
+    out.placements = std::move(placements);
     return out;
 }
 

@@ -5,6 +5,7 @@
 /// origin at the page's bottom-left corner.
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "papercraft/layout/detail/polygon.hpp"
@@ -38,6 +39,8 @@ struct PackItem {
     std::vector<double> rotations;  ///< counter-clockwise, radians; tried in this order
     /// The shape's area, mm², which orders the packing; < 0: region_area(shape) is used.
     double area = -1.0;
+    /// pack() tries the first this many rotations (< 0: all); Packer::refill, all of them.
+    int packing_rotations = -1;
 };
 
 /// Where an item went: its points p go to rotate(p, rotation) + translation on page `page`.
@@ -45,6 +48,10 @@ struct Placement {
     int page = -1;
     double rotation = 0.0;
     Vec2 translation = Vec2::Zero();
+    /// The packer's own record of it (which of the item's rotations, at which raster cell), so
+    /// a sheet can be rebuilt by Packer::refill.
+    int shape = -1;
+    int cell_i = 0, cell_j = 0;
 };
 
 /// Places every item. Precondition: each item fits an empty page in one of its rotations
@@ -68,6 +75,20 @@ class Packer {
     /// the rest largest area first (ties by index), each where `rule` puts it.
     std::vector<Placement> pack(const std::vector<int>& first = {},
                                 PlaceRule rule = PlaceRule::BottomEdge) const;
+    /// Sheet `page` of `placements` (this packer's) made again: its items not in `add` stay
+    /// where they are, then the items of `add` (from any sheet, or from this one, to be placed
+    /// again) are placed on it in that order, each where `rule` puts it. nullopt when one of
+    /// them finds no room; else the placements with the items of `add` on `page`.
+    /// With `spilled`, an item of `add` that finds no room is appended to it (its page −1)
+    /// instead.
+    std::optional<std::vector<Placement>> refill(const std::vector<Placement>& placements, int page,
+                                                 const std::vector<int>& add, PlaceRule rule,
+                                                 std::vector<int>* spilled = nullptr) const;
+    /// The area the items' rasters take (each in its rotation with the fewest cells), mm²:
+    /// the shapes grown by half the gap, and a little more.
+    double raster_area() const;
+    /// Width × height of the area the items are packed in on a sheet, mm².
+    double printable_area() const;
     /// Area of item k's shape, mm² (the packing order's key: PackItem::area if given).
     double area(int k) const;
     /// The items largest area first, ties by index: the order pack() places the rest in.
@@ -77,6 +98,33 @@ class Packer {
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };
+
+struct SheetSearchParams {
+    int min_sheets = 1;  ///< stop there (the shapes' area at full use)
+    int max_tries = 3000;
+    int patience = 500;   ///< stop after this many tries in a row without a better score
+    size_t max_lift = 8;  ///< items of the receiving sheet placed again, at most
+    /// No search when a sheet fewer would need the items' rasters (Packer::raster_area) to
+    /// cover more than this fraction of those sheets' printable area.
+    double max_fill = 0.75;
+    unsigned seed = 1;
+};
+
+struct SheetSearch {
+    std::vector<Placement> placements;
+    double score = 0.0;  ///< Σ (shapes' area on a sheet)², mm⁴
+    int tries = 0;
+};
+
+/// A local search for fewer sheets than `placements` (made by `packer`) use. Each try moves
+/// one or two items from one sheet (the emptiest, half the time) to another, with up to
+/// `max_lift` of that sheet's items lifted and placed again with them (largest first, mostly;
+/// one rule or the other); what finds no room there goes back to the sheet the items came from.
+/// A try is kept when the sum of the squares of the sheets' shape areas does not drop: full
+/// sheets fill up and the emptiest empties (an empty sheet is dropped, the later ones move up).
+/// Deterministic for a seed.
+SheetSearch fewer_sheets(const Packer& packer, std::vector<Placement> placements,
+                         const SheetSearchParams& params);
 
 /// True if `shape` rotated by `rotation` fits in the printable area (its bounding box does).
 bool fits_page(const Loops& shape, double rotation, const PackParams& params);
