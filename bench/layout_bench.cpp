@@ -122,13 +122,16 @@ const Kit& kit(int which) {
 
 const char* kNoMesh = "no mesh: set PAPERCRAFT_BENCH_MESH or put ../shared beside the source";
 
-// The whole stage, as the pipeline calls it.
+// The whole stage, as the pipeline calls it; the second argument 0 turns the search for fewer
+// sheets off (its two chains run one after the other here, on one thread).
 void BM_LayOut(benchmark::State& state) {
     const Kit& k = kit(static_cast<int>(state.range(0)));
     if (!k.ok) return state.SkipWithError(kNoMesh);
+    LayoutOptions options = k.options;
+    if (state.range(1) == 0) options.sheet_search_tries = 0;
     LayoutResult r;
     for (auto _ : state) {
-        r = lay_out(k.input, k.options);
+        r = lay_out(k.input, options);
         benchmark::DoNotOptimize(r);
     }
     state.counters["parts"] = static_cast<double>(k.input.parts.size());
@@ -235,7 +238,8 @@ void BM_WholeOutlineTests(benchmark::State& state) {
 }  // namespace
 
 // Argument 0: the mesh kit; 1: the jigsaw.
-BENCHMARK(BM_LayOut)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LayOut)->Args({0, 1})->Args({0, 0})->Args({1, 1})->Args({1, 0})->Unit(
+    benchmark::kMillisecond);
 BENCHMARK(BM_CheckLayout)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Pack)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Repack)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);

@@ -105,8 +105,10 @@ struct SheetSearchParams {
     int patience = 500;   ///< stop after this many tries in a row without a better score
     size_t max_lift = 8;  ///< items of the receiving sheet placed again, at most
     /// No search when a sheet fewer would need the items' rasters (Packer::raster_area) to
-    /// cover more than this fraction of those sheets' printable area.
-    double max_fill = 0.75;
+    /// cover more than this fraction of those sheets' printable area. Measured on the 20 shared
+    /// and 140 libcgal-demo kits (session 17): the search saved a sheet needing up to 0.720
+    /// (bunny.obj at 200 mm), and none of the nine needing 0.727–0.750.
+    double max_fill = 0.73;
     unsigned seed = 1;
 };
 
