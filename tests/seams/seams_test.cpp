@@ -271,6 +271,61 @@ TEST(Seams, WhereTheSurfacesMissBothPrintsOfTheSeamAreEquallyLong) {
     EXPECT_EQ(rings, 1);
 }
 
+TEST(Seams, ARingWhoseSurfacesMeetFarInsideItFollowsTheMeshBoundary) {
+    // A tube of radius 1 cut at half its length, each half given a cone that passes through
+    // its far rim and narrows to the cut: the cones meet in a circle of radius 1/6 round the
+    // axis, well within the seam's reach of the mesh boundary (the parts' own error is large).
+    // A ring solved onto that circle would print a sixth of the boundary's length on both
+    // parts, which then print almost nothing; under half of it, the ring is the boundary
+    // smoothed (the spine), evened out between the two prints.
+    test::Shape shape =
+        test::cylinder_patch({.radius = 1.0, .length = 2.0, .n_around = 48, .n_along = 16});
+    const TriMesh& mesh = shape.mesh;
+    Segmentation seg;
+    for (int f = 0; f < mesh.num_faces(); ++f)
+        seg.face_part.push_back(face_centroid(mesh, f).z() < 1.0 ? 0 : 1);
+    seg.parts.resize(2);
+    const double delta = 0.2, alpha = std::atan(1.0 / (1.0 + delta));
+    seg.parts[0].conic = Conic::cone(-Vec3::UnitZ(), Vec3(0, 0, 1.0 + delta), alpha);
+    seg.parts[1].conic = Conic::cone(Vec3::UnitZ(), Vec3(0, 0, 1.0 - delta), alpha);
+    for (int p = 0; p < 2; ++p) seg.parts[p].kind = SurfaceKind::Cone;
+    for (int f = 0; f < mesh.num_faces(); ++f) seg.parts[seg.face_part[f]].faces.push_back(f);
+    for (int p = 0; p < 2; ++p) {
+        seg.parts[p].neighbors = {1 - p};
+        measure_part(mesh, seg.parts[p]);
+    }
+    const MeshTopology topo(mesh);
+    const SeamResult r = extract_seams(mesh, topo, seg);
+    ASSERT_TRUE(check_seam_graph(r.graph, 2).empty()) << check_seam_graph(r.graph, 2);
+    int rings = 0;
+    for (const Seam& s : r.graph.seams) {
+        if (s.part_b < 0) continue;
+        ++rings;
+        ASSERT_TRUE(s.closed);
+        EXPECT_TRUE(s.replaced);
+        double length = 0.0, nearest = 1.0;
+        for (size_t k = 1; k < s.points.size(); ++k) {
+            length += (s.points[k] - s.points[k - 1]).norm();
+            nearest = std::min(nearest, Vec2(s.points[k].x(), s.points[k].y()).norm());
+        }
+        EXPECT_GT(length, 0.9 * 2 * std::numbers::pi);
+        EXPECT_GT(nearest, 0.9);  // along the mesh boundary, not the cones' circle
+        double printed[2];
+        for (int side = 0; side < 2; ++side) {
+            const Conic& c = seg.parts[side].conic;
+            const Development dev(
+                c, {.angle_origin = Development(c).angle_of(s.points.front()) - M_PI});
+            const std::vector<Vec2> flat = dev.develop_curve(s.points, M_PI);
+            printed[side] = 0.0;
+            for (size_t k = 1; k < flat.size(); ++k)
+                printed[side] += (flat[k] - flat[k - 1]).norm();
+        }
+        EXPECT_NEAR(printed[0], printed[1], 1e-3 * printed[0]);
+    }
+    EXPECT_EQ(rings, 1);
+    EXPECT_GE(r.replaced, 1);
+}
+
 // The flat roof with its first plane tilted along the seam: the planes' intersection crosses
 // the mesh boundary at x = 1 and runs off it at 1/17 of the way along, out of reach near the
 // ends. The seam lies on both planes in the middle and runs smoothly between them towards the

@@ -54,6 +54,11 @@ namespace {
 // How far a seam point may move from its mesh vertex, in units of the larger of its two parts'
 // largest vertex errors (the distance a boundary vertex can be from either surface).
 constexpr double kSeamReach = 1.5;
+// A ring between two parts solved to under this fraction of the mesh boundary's length is
+// replaced by the boundary, smoothed. Session 17: libcgal-demo's bones.off, whose small bones'
+// two surfaces met in 0–1 mm rings, seams without a tab 12 → 2; armadillo's ring between
+// parts 6 and 9 printed 4.4 and 6.7 mm long, now 18.9 mm on both.
+constexpr double kMinRingFraction = 0.5;
 // The length, as a fraction of L, below which a seam does not bend away from the intersection
 // of its surfaces: where they cross only here and there (a flat boundary), it runs smoothly
 // past instead of spiking out to each crossing. A circle of radius R is followed within
@@ -1262,6 +1267,14 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
                 // (it turns back, or loops where the boundary does not), the solved curve can
                 // fold back on itself; the spine, which follows the boundary, replaces it.
                 if (folds(A, *B, pts) && !folds(A, *B, spine)) {
+                    pts = spine;
+                    s.replaced = true;
+                } else if (s.closed &&
+                           polyline_length(pts) < kMinRingFraction * polyline_length(spine) &&
+                           !folds(A, *B, spine)) {
+                    // A ring solved onto a circle where the surfaces meet far inside the mesh
+                    // boundary (small parts, whose error and so reach are large beside them)
+                    // would print next to nothing on both parts: the spine replaces it too.
                     pts = spine;
                     s.replaced = true;
                 }
