@@ -415,6 +415,7 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
     const double pw = o.page_width_mm - 2 * o.margin_mm;
     const double ph = o.page_height_mm - 2 * o.margin_mm - o.legend_mm;
     std::vector<PackItem> items(np);
+    std::vector<std::vector<double>> search_turns(np);  // tried by the search between sheets only
     std::vector<std::string> too_big;
     double best_shrink = 1.0;  // smallest factor of --size making every too-big part fit
     std::vector<std::array<double, 2>> too_big_extent;
@@ -466,10 +467,9 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
             }
         }
         items[i].rotations = uniq;
-        items[i].packing_rotations = static_cast<int>(uniq.size());
         for (int r = 0; r < o.search_rotations; ++r)
             if (!among(uniq, kTwoPi * r / o.search_rotations))
-                items[i].rotations.push_back(kTwoPi * r / o.search_rotations);
+                search_turns[i].push_back(kTwoPi * r / o.search_rotations);
         if (std::none_of(uniq.begin(), uniq.end(),
                          [&](double a) { return fits_page(items[i].shape, a, pp); })) {
             // What would fit: the outline scales with --size, the tabs do not.
@@ -608,16 +608,26 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
             if (sheets(c) < sheets(places)) places = std::move(c);
     }
     // Then, while that still leaves more sheets than full use, a local search that moves parts
-    // between sheets (fewer_sheets), with the search rotations too: two chains side by side,
-    // seeds 1 and 2; the packing with the fewest sheets, then the highest score, the first chain
-    // on ties (the same whatever the threads).
-    if (sheets(places) > full_use && o.sheet_search_tries > 0) {
+    // between sheets (fewer_sheets), where a sheet fewer is within its reach, with the search
+    // rotations too (a second Packer: the first one's rasters again, the same placements, and
+    // the others after them): two chains side by side, seeds 1 and 2; the packing with the
+    // fewest sheets, then the highest score, the first chain on ties (the same whatever the
+    // threads).
+    const SheetSearchParams search{.min_sheets = full_use, .max_tries = o.sheet_search_tries};
+    if (sheets(places) > full_use && o.sheet_search_tries > 0 &&
+        sheet_search_may_help(packer, sheets(places), search)) {
+        std::vector<PackItem> turned = items;
+        for (int i = 0; i < np; ++i) {
+            turned[i].packing_rotations = static_cast<int>(turned[i].rotations.size());
+            turned[i].rotations.insert(turned[i].rotations.end(), search_turns[i].begin(),
+                                       search_turns[i].end());
+        }
+        const Packer searching(turned, pp);
         std::array<SheetSearch, 2> chains;
         tbb::parallel_for(0, 2, [&](int c) {
-            chains[c] = fewer_sheets(packer, places,
-                                     {.min_sheets = full_use,
-                                      .max_tries = o.sheet_search_tries,
-                                      .seed = static_cast<unsigned>(c + 1)});
+            SheetSearchParams chain = search;
+            chain.seed = static_cast<unsigned>(c + 1);
+            chains[c] = fewer_sheets(searching, places, chain);
         });
         const SheetSearch* best_chain = &chains[0];
         if (sheets(chains[1].placements) < sheets(chains[0].placements) ||

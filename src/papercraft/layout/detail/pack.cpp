@@ -21,6 +21,10 @@
 // past that page run (no position in between can be free for that run). A row offset is skipped
 // whole when some raster row is wider than the longest free run of the page row under it (kept
 // per page row), which is what makes a nearly full page fail fast.
+//
+// A placement keeps its rotation's index and its cell offset, so `refill` rebuilds one sheet's
+// grid from the placements that stay and searches it for the items to place again;
+// `fewer_sheets` is a local search made of such refills, two sheets at a time.
 #include "papercraft/layout/detail/pack.hpp"
 
 #include <algorithm>
@@ -59,15 +63,18 @@ class PageGrid {
           bits_(static_cast<size_t>(rows) * words_, 0),
           longest_free_(rows, cols) {}
 
+    // The bits of word w that lie in the columns [lo, hi].
+    static uint64_t span(int w, int lo, int hi) {
+        uint64_t v = ~uint64_t(0);
+        if (w == (lo >> 6)) v &= ~uint64_t(0) << (lo & 63);
+        if (w == (hi >> 6) && (hi & 63) != 63) v &= (uint64_t(1) << ((hi & 63) + 1)) - 1;
+        return v;
+    }
     // First set bit in [lo, hi] of row y, or −1.
     int first_set(int y, int lo, int hi) const {
         const uint64_t* row = &bits_[static_cast<size_t>(y) * words_];
-        for (int w = lo >> 6; w <= (hi >> 6); ++w) {
-            uint64_t v = row[w];
-            if (w == (lo >> 6)) v &= ~uint64_t(0) << (lo & 63);
-            if (w == (hi >> 6) && (hi & 63) != 63) v &= (uint64_t(1) << ((hi & 63) + 1)) - 1;
-            if (v) return w * 64 + __builtin_ctzll(v);
-        }
+        for (int w = lo >> 6; w <= (hi >> 6); ++w)
+            if (const uint64_t v = row[w] & span(w, lo, hi)) return w * 64 + __builtin_ctzll(v);
         return -1;
     }
     // First clear bit at or after c in row y (cols_ if none).
@@ -82,12 +89,7 @@ class PageGrid {
     }
     void set(int y, int lo, int hi) {
         uint64_t* row = &bits_[static_cast<size_t>(y) * words_];
-        for (int w = lo >> 6; w <= (hi >> 6); ++w) {
-            uint64_t v = ~uint64_t(0);
-            if (w == (lo >> 6)) v &= ~uint64_t(0) << (lo & 63);
-            if (w == (hi >> 6) && (hi & 63) != 63) v &= (uint64_t(1) << ((hi & 63) + 1)) - 1;
-            row[w] |= v;
-        }
+        for (int w = lo >> 6; w <= (hi >> 6); ++w) row[w] |= span(w, lo, hi);
     }
     // The longest run of free cells in row y (as of the last update(y)).
     int longest_free(int y) const { return longest_free_[y]; }
@@ -378,8 +380,9 @@ double Packer::raster_area() const {
     const Impl& m = *impl_;
     double cells = 0.0;
     for (const std::vector<Raster>& rs : m.rasters) {
-        long fewest = rs.front().cells;
-        for (const Raster& r : rs) fewest = std::min(fewest, r.cells);
+        long fewest = std::numeric_limits<long>::max();
+        for (const Raster& r : rs)
+            if (r.packing) fewest = std::min(fewest, r.cells);
         cells += static_cast<double>(fewest);
     }
     return cells * m.p.resolution_mm * m.p.resolution_mm;
@@ -523,6 +526,11 @@ std::optional<std::vector<Placement>> Packer::refill(const std::vector<Placement
     return out;
 }
 
+bool sheet_search_may_help(const Packer& packer, int sheets, const SheetSearchParams& params) {
+    return sheets >= 2 &&
+           packer.raster_area() <= params.max_fill * (sheets - 1) * packer.printable_area();
+}
+
 SheetSearch fewer_sheets(const Packer& packer, std::vector<Placement> placements,
                          const SheetSearchParams& params) {
     const int n = static_cast<int>(placements.size());
@@ -558,10 +566,7 @@ SheetSearch fewer_sheets(const Packer& packer, std::vector<Placement> placements
     };
     SheetSearch out;
     out.score = score(placements);
-    // A sheet fewer would need the rasters to fill more of the sheets than the search reaches.
-    const int start = count(placements);
-    if (start < 2 ||
-        packer.raster_area() > params.max_fill * (start - 1) * packer.printable_area()) {
+    if (!sheet_search_may_help(packer, count(placements), params)) {
         out.placements = std::move(placements);
         return out;
     }

@@ -1,8 +1,9 @@
 #pragma once
 /// Packing of true shapes onto pages: first-fit decreasing over pages, bottom-left-style
 /// placement on a conservative raster (a cell is occupied when the shape grown by half the gap
-/// could touch it), several rotations per shape. Deterministic. Coordinates: millimetres, y up,
-/// origin at the page's bottom-left corner.
+/// could touch it), several rotations per shape; then a local search between the sheets for
+/// fewer of them. Deterministic. Coordinates: millimetres, y up, origin at the page's
+/// bottom-left corner.
 
 #include <memory>
 #include <optional>
@@ -84,8 +85,8 @@ class Packer {
     std::optional<std::vector<Placement>> refill(const std::vector<Placement>& placements, int page,
                                                  const std::vector<int>& add, PlaceRule rule,
                                                  std::vector<int>* spilled = nullptr) const;
-    /// The area the items' rasters take (each in its rotation with the fewest cells), mm²:
-    /// the shapes grown by half the gap, and a little more.
+    /// The area the items' rasters take (each in its packing rotation with the fewest cells),
+    /// mm²: the shapes grown by half the gap, and a little more.
     double raster_area() const;
     /// Width × height of the area the items are packed in on a sheet, mm².
     double printable_area() const;
@@ -118,10 +119,16 @@ struct SheetSearch {
     int tries = 0;
 };
 
-/// A local search for fewer sheets than `placements` (made by `packer`) use. Each try moves
+/// False when a sheet fewer than `sheets` would need the items' rasters to cover more than
+/// params.max_fill of those sheets (or there is one sheet): fewer_sheets() does not search then.
+bool sheet_search_may_help(const Packer& packer, int sheets, const SheetSearchParams& params);
+
+/// A local search for fewer sheets than `placements` (made by `packer`, or by one with the same
+/// items and more rotations after theirs) use. Each try moves
 /// one or two items from one sheet (the emptiest, half the time) to another, with up to
-/// `max_lift` of that sheet's items lifted and placed again with them (largest first, mostly;
-/// one rule or the other); what finds no room there goes back to the sheet the items came from.
+/// `max_lift` of that sheet's items lifted and placed again with them (largest first half the
+/// time; one rule or the other); what finds no room there goes back to the sheet the items came
+/// from.
 /// A try is kept when the sum of the squares of the sheets' shape areas does not drop: full
 /// sheets fill up and the emptiest empties (an empty sheet is dropped, the later ones move up).
 /// Deterministic for a seed.
