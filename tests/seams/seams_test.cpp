@@ -217,6 +217,34 @@ TEST(Seams, NearlyFlatBoundaryStaysNearTheMeshBoundary) {
     EXPECT_EQ(between, 1);
 }
 
+// Two parts of `mesh` (face_part 0 or 1 per face) on the given surfaces, neighbours of each
+// other, measured.
+Segmentation two_parts(const TriMesh& mesh, std::vector<int> face_part, const Conic& a,
+                       const Conic& b) {
+    Segmentation seg;
+    seg.face_part = std::move(face_part);
+    seg.parts.resize(2);
+    seg.parts[0].conic = a;
+    seg.parts[1].conic = b;
+    for (int f = 0; f < mesh.num_faces(); ++f) seg.parts[seg.face_part[f]].faces.push_back(f);
+    for (int p = 0; p < 2; ++p) {
+        seg.parts[p].kind = seg.parts[p].conic.kind();
+        seg.parts[p].neighbors = {1 - p};
+        measure_part(mesh, seg.parts[p]);
+    }
+    return seg;
+}
+
+// The length of the print of a closed curve on `surface` (developed from its first point).
+double printed_length(const Conic& surface, const std::vector<Vec3>& curve) {
+    const Development dev(surface,
+                          {.angle_origin = Development(surface).angle_of(curve.front()) - M_PI});
+    const std::vector<Vec2> flat = dev.develop_curve(curve, M_PI);
+    double length = 0.0;
+    for (size_t k = 1; k < flat.size(); ++k) length += (flat[k] - flat[k - 1]).norm();
+    return length;
+}
+
 // A patch of a cylinder (radius 1, axis z) taken by the plane x = 1 that touches the cylinder
 // along its generator at angle 0: the patch spans ±20° round and 0.6 along. Off that line the
 // two surfaces miss each other (the plane runs up to 1/cos 20° − 1 = 6 % of the radius out),
@@ -231,22 +259,15 @@ TEST(Seams, WhereTheSurfacesMissBothPrintsOfTheSeamAreEquallyLong) {
     test::Shape shape = test::cylinder_patch(
         {.radius = 1.0, .length = 2.0, .angle_begin = -3 * th, .angle_end = 3 * th, .n_around = 60, .n_along = 40});
     const TriMesh& mesh = shape.mesh;
-    Segmentation seg;
+    std::vector<int> face_part;
     for (int f = 0; f < mesh.num_faces(); ++f) {
         const Vec3 c = face_centroid(mesh, f);
         const bool patch = std::abs(std::atan2(c.y(), c.x())) < th && std::abs(c.z() - 1.0) < 0.3;
-        seg.face_part.push_back(patch ? 1 : 0);
+        face_part.push_back(patch ? 1 : 0);
     }
-    seg.parts.resize(2);
-    seg.parts[0].conic = Conic::cylinder(Vec3::UnitZ(), Vec3::Zero(), 1.0);
-    seg.parts[0].kind = SurfaceKind::Cylinder;
-    seg.parts[1].conic = Conic::plane(Vec3::UnitX(), Vec3(1, 0, 0));
-    seg.parts[1].kind = SurfaceKind::Plane;
-    for (int f = 0; f < mesh.num_faces(); ++f) seg.parts[seg.face_part[f]].faces.push_back(f);
-    for (int p = 0; p < 2; ++p) {
-        seg.parts[p].neighbors = {1 - p};
-        measure_part(mesh, seg.parts[p]);
-    }
+    const Segmentation seg =
+        two_parts(mesh, std::move(face_part), Conic::cylinder(Vec3::UnitZ(), Vec3::Zero(), 1.0),
+                  Conic::plane(Vec3::UnitX(), Vec3(1, 0, 0)));
     const MeshTopology topo(mesh);
     const SeamResult r = extract_seams(mesh, topo, seg);
     ASSERT_TRUE(check_seam_graph(r.graph, 2).empty()) << check_seam_graph(r.graph, 2);
@@ -258,15 +279,8 @@ TEST(Seams, WhereTheSurfacesMissBothPrintsOfTheSeamAreEquallyLong) {
         double off = 0.0;  // how far the seam runs off the plane: it is in the gap
         for (const Vec3& x : s.points) off = std::max(off, std::abs(seg.parts[1].conic.signed_distance(x)));
         EXPECT_GT(off, 0.01);
-        double printed[2];
-        for (int side = 0; side < 2; ++side) {
-            const Conic& c = seg.parts[side].conic;
-            const Development dev(c, {.angle_origin = Development(c).angle_of(s.points.front()) - M_PI});
-            const std::vector<Vec2> flat = dev.develop_curve(s.points, M_PI);
-            printed[side] = 0.0;
-            for (size_t k = 1; k < flat.size(); ++k) printed[side] += (flat[k] - flat[k - 1]).norm();
-        }
-        EXPECT_NEAR(printed[0], printed[1], 1e-3 * printed[0]);
+        const double printed = printed_length(seg.parts[0].conic, s.points);
+        EXPECT_NEAR(printed_length(seg.parts[1].conic, s.points), printed, 1e-3 * printed);
     }
     EXPECT_EQ(rings, 1);
 }
@@ -281,19 +295,13 @@ TEST(Seams, ARingWhoseSurfacesMeetFarInsideItFollowsTheMeshBoundary) {
     test::Shape shape =
         test::cylinder_patch({.radius = 1.0, .length = 2.0, .n_around = 48, .n_along = 16});
     const TriMesh& mesh = shape.mesh;
-    Segmentation seg;
+    std::vector<int> face_part;
     for (int f = 0; f < mesh.num_faces(); ++f)
-        seg.face_part.push_back(face_centroid(mesh, f).z() < 1.0 ? 0 : 1);
-    seg.parts.resize(2);
+        face_part.push_back(face_centroid(mesh, f).z() < 1.0 ? 0 : 1);
     const double delta = 0.2, alpha = std::atan(1.0 / (1.0 + delta));
-    seg.parts[0].conic = Conic::cone(-Vec3::UnitZ(), Vec3(0, 0, 1.0 + delta), alpha);
-    seg.parts[1].conic = Conic::cone(Vec3::UnitZ(), Vec3(0, 0, 1.0 - delta), alpha);
-    for (int p = 0; p < 2; ++p) seg.parts[p].kind = SurfaceKind::Cone;
-    for (int f = 0; f < mesh.num_faces(); ++f) seg.parts[seg.face_part[f]].faces.push_back(f);
-    for (int p = 0; p < 2; ++p) {
-        seg.parts[p].neighbors = {1 - p};
-        measure_part(mesh, seg.parts[p]);
-    }
+    const Segmentation seg = two_parts(mesh, std::move(face_part),
+                                       Conic::cone(-Vec3::UnitZ(), Vec3(0, 0, 1.0 + delta), alpha),
+                                       Conic::cone(Vec3::UnitZ(), Vec3(0, 0, 1.0 - delta), alpha));
     const MeshTopology topo(mesh);
     const SeamResult r = extract_seams(mesh, topo, seg);
     ASSERT_TRUE(check_seam_graph(r.graph, 2).empty()) << check_seam_graph(r.graph, 2);
@@ -310,17 +318,8 @@ TEST(Seams, ARingWhoseSurfacesMeetFarInsideItFollowsTheMeshBoundary) {
         }
         EXPECT_GT(length, 0.9 * 2 * std::numbers::pi);
         EXPECT_GT(nearest, 0.9);  // along the mesh boundary, not the cones' circle
-        double printed[2];
-        for (int side = 0; side < 2; ++side) {
-            const Conic& c = seg.parts[side].conic;
-            const Development dev(
-                c, {.angle_origin = Development(c).angle_of(s.points.front()) - M_PI});
-            const std::vector<Vec2> flat = dev.develop_curve(s.points, M_PI);
-            printed[side] = 0.0;
-            for (size_t k = 1; k < flat.size(); ++k)
-                printed[side] += (flat[k] - flat[k - 1]).norm();
-        }
-        EXPECT_NEAR(printed[0], printed[1], 1e-3 * printed[0]);
+        const double printed = printed_length(seg.parts[0].conic, s.points);
+        EXPECT_NEAR(printed_length(seg.parts[1].conic, s.points), printed, 1e-3 * printed);
     }
     EXPECT_EQ(rings, 1);
     EXPECT_GE(r.replaced, 1);
