@@ -235,6 +235,15 @@ Segmentation two_parts(const TriMesh& mesh, std::vector<int> face_part, const Co
     return seg;
 }
 
+// The seams of `seg` on `mesh`, their graph checked.
+SeamResult seams_of(const TriMesh& mesh, const Segmentation& seg) {
+    const MeshTopology topo(mesh);
+    SeamResult r = extract_seams(mesh, topo, seg);
+    EXPECT_TRUE(check_seam_graph(r.graph, static_cast<int>(seg.parts.size())).empty())
+        << check_seam_graph(r.graph, static_cast<int>(seg.parts.size()));
+    return r;
+}
+
 // The length of the print of a closed curve on `surface` (developed from its first point).
 double printed_length(const Conic& surface, const std::vector<Vec3>& curve) {
     const Development dev(surface,
@@ -268,9 +277,7 @@ TEST(Seams, WhereTheSurfacesMissBothPrintsOfTheSeamAreEquallyLong) {
     const Segmentation seg =
         two_parts(mesh, std::move(face_part), Conic::cylinder(Vec3::UnitZ(), Vec3::Zero(), 1.0),
                   Conic::plane(Vec3::UnitX(), Vec3(1, 0, 0)));
-    const MeshTopology topo(mesh);
-    const SeamResult r = extract_seams(mesh, topo, seg);
-    ASSERT_TRUE(check_seam_graph(r.graph, 2).empty()) << check_seam_graph(r.graph, 2);
+    const SeamResult r = seams_of(mesh, seg);
     int rings = 0;
     for (const Seam& s : r.graph.seams) {
         if (s.part_b < 0) continue;
@@ -302,9 +309,7 @@ TEST(Seams, ARingWhoseSurfacesMeetFarInsideItFollowsTheMeshBoundary) {
     const Segmentation seg = two_parts(mesh, std::move(face_part),
                                        Conic::cone(-Vec3::UnitZ(), Vec3(0, 0, 1.0 + delta), alpha),
                                        Conic::cone(Vec3::UnitZ(), Vec3(0, 0, 1.0 - delta), alpha));
-    const MeshTopology topo(mesh);
-    const SeamResult r = extract_seams(mesh, topo, seg);
-    ASSERT_TRUE(check_seam_graph(r.graph, 2).empty()) << check_seam_graph(r.graph, 2);
+    const SeamResult r = seams_of(mesh, seg);
     int rings = 0;
     for (const Seam& s : r.graph.seams) {
         if (s.part_b < 0) continue;
