@@ -594,6 +594,19 @@ TEST(Pack, SheetSearchGathersItemsOntoFewerSheets) {
         EXPECT_EQ(a.placements[k].page, b.placements[k].page);
         EXPECT_EQ(a.placements[k].translation, b.placements[k].translation);
     }
+    // Its progress report may stop it: it is called before the first try.
+    struct Stop {};
+    int reports = 0;
+    EXPECT_THROW(fewer_sheets(packer, spread,
+                              {.min_sheets = 1,
+                               .progress =
+                                   [&](double fraction) {
+                                       EXPECT_EQ(fraction, 0.0);
+                                       ++reports;
+                                       throw Stop{};
+                                   }}),
+                 Stop);
+    EXPECT_EQ(reports, 1);
     // A fifth square: one sheet would need more than max_fill of it, so no search is made.
     items.push_back({{rect(0, 0, 38, 38)}, {0.0}});
     const Packer five(items, p);

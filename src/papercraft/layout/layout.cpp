@@ -28,6 +28,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <numbers>
 #include <random>
 #include <set>
@@ -623,10 +624,20 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
                                        search_turns[i].end());
         }
         const Packer searching(turned, pp);
+        // Progress from both chains, one report at a time and never backwards; a cancel thrown
+        // by either ends the search (parallel_for passes the exception on).
+        std::mutex progress_lock;
+        double shown = 0.0;
         std::array<SheetSearch, 2> chains;
         tbb::parallel_for(0, 2, [&](int c) {
             SheetSearchParams chain = search;
             chain.seed = static_cast<unsigned>(c + 1);
+            if (o.progress)
+                chain.progress = [&](double fraction) {
+                    const std::lock_guard<std::mutex> hold(progress_lock);
+                    shown = std::max(shown, fraction);
+                    report_progress(o.progress, "layout", 0.4 + 0.4 * shown);
+                };
             chains[c] = fewer_sheets(searching, places, chain);
         });
         const SheetSearch* best_chain = &chains[0];

@@ -575,6 +575,8 @@ SheetSearch fewer_sheets(const Packer& packer, std::vector<Placement> placements
         const int sheets = count(placements);
         if (sheets <= params.min_sheets || sheets < 2) break;
         ++since;
+        if (params.progress && out.tries % 64 == 0)
+            params.progress(static_cast<double>(out.tries) / params.max_tries);
         // From sheet `from` (the emptiest one half the time) to sheet `to`: one or two items,
         // with some of `to`'s lifted and placed again with them, the largest first half the
         // time, else with neighbours swapped now and then, or all shuffled. What finds no room

@@ -5,6 +5,7 @@
 /// fewer of them. Deterministic. Coordinates: millimetres, y up, origin at the page's
 /// bottom-left corner.
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -111,6 +112,9 @@ struct SheetSearchParams {
     /// (bunny.obj at 200 mm), and none of the nine needing 0.727–0.750.
     double max_fill = 0.73;
     unsigned seed = 1;
+    /// Called every 64 tries with the fraction of max_tries done; it may throw to stop the
+    /// search (the layout's progress report, which throws CancelledError when asked to stop).
+    std::function<void(double)> progress;
 };
 
 struct SheetSearch {
