@@ -114,7 +114,7 @@ struct SheetSearchParams {
     unsigned seed = 1;
     /// Called every 64 tries with the fraction of max_tries done; it may throw to stop the
     /// search (the layout's progress report, which throws CancelledError when asked to stop).
-    std::function<void(double)> progress;
+    std::function<void(double)> progress = {};
 };
 
 struct SheetSearch {
