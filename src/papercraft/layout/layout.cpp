@@ -554,11 +554,6 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
     // rule (the highest bottom edge, then the highest centroid: neither packs tighter on every
     // mesh), keeping the packing with the fewest sheets (the first on ties). A fixed sequence:
     // deterministic.
-    auto sheets = [](const std::vector<Placement>& pl) {
-        int n = 0;
-        for (const Placement& x : pl) n = std::max(n, x.page + 1);
-        return n;
-    };
     // Every shape is rasterised once, in all its rotations; the repacks reuse the rasters.
     const Packer packer(items, pp);
     double shapes_area = 0.0;
@@ -566,12 +561,12 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
     const int full_use = std::max(1, static_cast<int>(std::ceil(shapes_area / (pw * ph) - 1e-9)));
     std::vector<Placement> places;
     for (const PlaceRule rule : {PlaceRule::BottomEdge, PlaceRule::Centroid}) {
-        if (!places.empty() && sheets(places) <= full_use) break;
+        if (!places.empty() && sheets_used(places) <= full_use) break;
         std::vector<Placement> best = packer.pack({}, rule);
         std::vector<Placement> current = best;
         std::vector<int> first;
-        for (int round = 0; round < 3 && sheets(best) > full_use; ++round) {
-            const int last = sheets(current) - 1;
+        for (int round = 0; round < 3 && sheets_used(best) > full_use; ++round) {
+            const int last = sheets_used(current) - 1;
             std::vector<int> moved;
             for (int i = 0; i < np; ++i)
                 if (current[i].page == last &&
@@ -580,9 +575,9 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
             if (moved.empty()) break;
             first.insert(first.end(), moved.begin(), moved.end());
             current = packer.pack(first, rule);
-            if (sheets(current) < sheets(best)) best = current;
+            if (sheets_used(current) < sheets_used(best)) best = current;
         }
-        if (places.empty() || sheets(best) < sheets(places)) places = std::move(best);
+        if (places.empty() || sheets_used(best) < sheets_used(places)) places = std::move(best);
     }
     // Then, while that still leaves more sheets than full use, orders near the largest-first
     // one: each part swapped at random (one in three) with one of the next three, a fixed
@@ -594,7 +589,7 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
     // `Layout.OrdersNearLargestFirstFillFewerSheets`.
     constexpr int kShuffleBatch = 16, kShuffleBatches = 2;
     const std::vector<int> by_area = packer.largest_first();
-    for (int batch = 0; batch < kShuffleBatches && sheets(places) > full_use; ++batch) {
+    for (int batch = 0; batch < kShuffleBatches && sheets_used(places) > full_use; ++batch) {
         std::vector<std::vector<Placement>> tried(2 * kShuffleBatch);
         tbb::parallel_for(0, 2 * kShuffleBatch, [&](int k) {
             const int t = batch * kShuffleBatch + k / 2;
@@ -606,7 +601,7 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
             tried[k] = packer.pack(order, k % 2 == 0 ? PlaceRule::BottomEdge : PlaceRule::Centroid);
         });
         for (std::vector<Placement>& c : tried)
-            if (sheets(c) < sheets(places)) places = std::move(c);
+            if (sheets_used(c) < sheets_used(places)) places = std::move(c);
     }
     // Then, while that still leaves more sheets than full use, a local search that moves parts
     // between sheets (fewer_sheets), where a sheet fewer is within its reach, with the search
@@ -615,8 +610,7 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
     // fewest sheets, then the highest score, the first chain on ties (the same whatever the
     // threads).
     const SheetSearchParams search{.min_sheets = full_use, .max_tries = o.sheet_search_tries};
-    if (sheets(places) > full_use && o.sheet_search_tries > 0 &&
-        sheet_search_may_help(packer, sheets(places), search)) {
+    if (o.sheet_search_tries > 0 && sheet_search_may_help(packer, sheets_used(places), search)) {
         std::vector<PackItem> turned = items;
         for (int i = 0; i < np; ++i) {
             turned[i].packing_rotations = static_cast<int>(turned[i].rotations.size());
@@ -641,11 +635,12 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
             chains[c] = fewer_sheets(searching, places, chain);
         });
         const SheetSearch* best_chain = &chains[0];
-        if (sheets(chains[1].placements) < sheets(chains[0].placements) ||
-            (sheets(chains[1].placements) == sheets(chains[0].placements) &&
+        if (sheets_used(chains[1].placements) < sheets_used(chains[0].placements) ||
+            (sheets_used(chains[1].placements) == sheets_used(chains[0].placements) &&
              chains[1].score > chains[0].score))
             best_chain = &chains[1];
-        if (sheets(best_chain->placements) < sheets(places)) places = best_chain->placements;
+        if (sheets_used(best_chain->placements) < sheets_used(places))
+            places = best_chain->placements;
     }
     report_progress(o.progress, "layout", 0.8);
 

@@ -1263,18 +1263,15 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
                                                             static_cast<int>(spine.size()) - 1);
                 pts = solve_seam_curve(A, *B, spine2, nearest_on(pts, spine2), s.closed, reach,
                                        bending, tol);
-                // Where the intersection of the two surfaces does not follow the mesh boundary
-                // (it turns back, or loops where the boundary does not), the solved curve can
-                // fold back on itself; the spine, which follows the boundary, replaces it.
-                if (folds(A, *B, pts) && !folds(A, *B, spine)) {
-                    pts = spine;
-                    s.replaced = true;
-                } else if (s.closed &&
-                           polyline_length(pts) < kMinRingFraction * polyline_length(spine) &&
-                           !folds(A, *B, spine)) {
-                    // A ring solved onto a circle where the surfaces meet far inside the mesh
-                    // boundary (small parts, whose error and so reach are large beside them)
-                    // would print next to nothing on both parts: the spine replaces it too.
+                // Where the intersection of the two surfaces does not follow the mesh boundary,
+                // the spine, which does, replaces the solved curve: where it turns back or loops
+                // where the boundary does not (the curve folds back on itself), and where a
+                // ring is solved onto a circle the surfaces meet in far inside the boundary
+                // (small parts, whose error and so reach are large beside them: it would print
+                // next to nothing on both parts).
+                const bool shrunk =
+                    s.closed && polyline_length(pts) < kMinRingFraction * polyline_length(spine);
+                if ((shrunk || folds(A, *B, pts)) && !folds(A, *B, spine)) {
                     pts = spine;
                     s.replaced = true;
                 }

@@ -526,21 +526,22 @@ std::optional<std::vector<Placement>> Packer::refill(const std::vector<Placement
     return out;
 }
 
+int sheets_used(const std::vector<Placement>& placements) {
+    int sheets = 0;
+    for (const Placement& x : placements) sheets = std::max(sheets, x.page + 1);
+    return sheets;
+}
+
 bool sheet_search_may_help(const Packer& packer, int sheets, const SheetSearchParams& params) {
-    return sheets >= 2 &&
+    return sheets > std::max(params.min_sheets, 1) &&
            packer.raster_area() <= params.max_fill * (sheets - 1) * packer.printable_area();
 }
 
 SheetSearch fewer_sheets(const Packer& packer, std::vector<Placement> placements,
                          const SheetSearchParams& params) {
     const int n = static_cast<int>(placements.size());
-    auto count = [](const std::vector<Placement>& pl) {
-        int s = 0;
-        for (const Placement& x : pl) s = std::max(s, x.page + 1);
-        return s;
-    };
     auto fills = [&](const std::vector<Placement>& pl) {
-        std::vector<double> fill(count(pl), 0.0);
+        std::vector<double> fill(sheets_used(pl), 0.0);
         for (int k = 0; k < n; ++k) fill[pl[k].page] += packer.area(k);
         return fill;
     };
@@ -566,13 +567,11 @@ SheetSearch fewer_sheets(const Packer& packer, std::vector<Placement> placements
     };
     SheetSearch out;
     out.score = score(placements);
-    if (!sheet_search_may_help(packer, count(placements), params)) {
-        out.placements = std::move(placements);
-        return out;
-    }
+    const bool search = sheet_search_may_help(packer, sheets_used(placements), params);
     std::mt19937 rng(params.seed);
-    for (int since = 0; out.tries < params.max_tries && since < params.patience; ++out.tries) {
-        const int sheets = count(placements);
+    for (int since = 0; search && out.tries < params.max_tries && since < params.patience;
+         ++out.tries) {
+        const int sheets = sheets_used(placements);
         if (sheets <= params.min_sheets || sheets < 2) break;
         ++since;
         if (params.progress && out.tries % 64 == 0)
@@ -602,10 +601,9 @@ SheetSearch fewer_sheets(const Packer& packer, std::vector<Placement> placements
         if (order == 2)
             for (size_t q = add.size(); q > 1; --q) std::swap(add[q - 1], add[rng() % q]);
         const PlaceRule rule = rng() % 2 ? PlaceRule::Centroid : PlaceRule::BottomEdge;
-        std::vector<Placement> trial = placements;
-        for (int k : add) trial[k].page = -1;
         std::vector<int> spilled;
-        std::optional<std::vector<Placement>> r = packer.refill(trial, to, add, rule, &spilled);
+        std::optional<std::vector<Placement>> r =
+            packer.refill(placements, to, add, rule, &spilled);
         if (spilled.size() == add.size()) continue;
         if (!spilled.empty()) {
             by_area(spilled);

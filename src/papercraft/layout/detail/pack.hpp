@@ -123,8 +123,12 @@ struct SheetSearch {
     int tries = 0;
 };
 
-/// False when a sheet fewer than `sheets` would need the items' rasters to cover more than
-/// params.max_fill of those sheets (or there is one sheet): fewer_sheets() does not search then.
+/// The number of sheets `placements` use (the highest page, plus one).
+int sheets_used(const std::vector<Placement>& placements);
+
+/// Whether a sheet fewer than `sheets` is within the search's reach: more than
+/// params.min_sheets, and the items' rasters would cover at most params.max_fill of the
+/// sheets left. fewer_sheets() searches only if it is.
 bool sheet_search_may_help(const Packer& packer, int sheets, const SheetSearchParams& params);
 
 /// A local search for fewer sheets than `placements` (made by `packer`, or by one with the same
@@ -135,6 +139,8 @@ bool sheet_search_may_help(const Packer& packer, int sheets, const SheetSearchPa
 /// from.
 /// A try is kept when the sum of the squares of the sheets' shape areas does not drop: full
 /// sheets fill up and the emptiest empties (an empty sheet is dropped, the later ones move up).
+/// No search where a sheet fewer is out of reach (sheet_search_may_help); else it stops at
+/// params.min_sheets, after max_tries, or after `patience` tries without a higher score.
 /// Deterministic for a seed.
 SheetSearch fewer_sheets(const Packer& packer, std::vector<Placement> placements,
                          const SheetSearchParams& params);
