@@ -244,6 +244,14 @@ SeamResult seams_of(const TriMesh& mesh, const Segmentation& seg) {
     return r;
 }
 
+// The seams of `r` between two parts (not along the mesh border).
+std::vector<const Seam*> between_parts(const SeamResult& r) {
+    std::vector<const Seam*> out;
+    for (const Seam& s : r.graph.seams)
+        if (s.part_b >= 0) out.push_back(&s);
+    return out;
+}
+
 // The length of the print of a closed curve on `surface` (developed from its first point).
 double printed_length(const Conic& surface, const std::vector<Vec3>& curve) {
     const Development dev(surface,
@@ -278,18 +286,16 @@ TEST(Seams, WhereTheSurfacesMissBothPrintsOfTheSeamAreEquallyLong) {
         two_parts(mesh, std::move(face_part), Conic::cylinder(Vec3::UnitZ(), Vec3::Zero(), 1.0),
                   Conic::plane(Vec3::UnitX(), Vec3(1, 0, 0)));
     const SeamResult r = seams_of(mesh, seg);
-    int rings = 0;
-    for (const Seam& s : r.graph.seams) {
-        if (s.part_b < 0) continue;
-        ++rings;
-        ASSERT_TRUE(s.closed);
-        double off = 0.0;  // how far the seam runs off the plane: it is in the gap
-        for (const Vec3& x : s.points) off = std::max(off, std::abs(seg.parts[1].conic.signed_distance(x)));
-        EXPECT_GT(off, 0.01);
-        const double printed = printed_length(seg.parts[0].conic, s.points);
-        EXPECT_NEAR(printed_length(seg.parts[1].conic, s.points), printed, 1e-3 * printed);
-    }
-    EXPECT_EQ(rings, 1);
+    const std::vector<const Seam*> glued = between_parts(r);
+    ASSERT_EQ(glued.size(), 1u);
+    const Seam& s = *glued.front();
+    ASSERT_TRUE(s.closed);
+    double off = 0.0;  // how far the seam runs off the plane: it is in the gap
+    for (const Vec3& x : s.points)
+        off = std::max(off, std::abs(seg.parts[1].conic.signed_distance(x)));
+    EXPECT_GT(off, 0.01);
+    const double printed = printed_length(seg.parts[0].conic, s.points);
+    EXPECT_NEAR(printed_length(seg.parts[1].conic, s.points), printed, 1e-3 * printed);
 }
 
 TEST(Seams, ARingWhoseSurfacesMeetFarInsideItFollowsTheMeshBoundary) {
@@ -310,23 +316,20 @@ TEST(Seams, ARingWhoseSurfacesMeetFarInsideItFollowsTheMeshBoundary) {
                                        Conic::cone(-Vec3::UnitZ(), Vec3(0, 0, 1.0 + delta), alpha),
                                        Conic::cone(Vec3::UnitZ(), Vec3(0, 0, 1.0 - delta), alpha));
     const SeamResult r = seams_of(mesh, seg);
-    int rings = 0;
-    for (const Seam& s : r.graph.seams) {
-        if (s.part_b < 0) continue;
-        ++rings;
-        ASSERT_TRUE(s.closed);
-        EXPECT_TRUE(s.replaced);
-        double length = 0.0, nearest = 1.0;
-        for (size_t k = 1; k < s.points.size(); ++k) {
-            length += (s.points[k] - s.points[k - 1]).norm();
-            nearest = std::min(nearest, Vec2(s.points[k].x(), s.points[k].y()).norm());
-        }
-        EXPECT_GT(length, 0.9 * 2 * std::numbers::pi);
-        EXPECT_GT(nearest, 0.9);  // along the mesh boundary, not the cones' circle
-        const double printed = printed_length(seg.parts[0].conic, s.points);
-        EXPECT_NEAR(printed_length(seg.parts[1].conic, s.points), printed, 1e-3 * printed);
+    const std::vector<const Seam*> glued = between_parts(r);
+    ASSERT_EQ(glued.size(), 1u);
+    const Seam& s = *glued.front();
+    ASSERT_TRUE(s.closed);
+    EXPECT_TRUE(s.replaced);
+    double length = 0.0, nearest = 1.0;
+    for (size_t k = 1; k < s.points.size(); ++k) {
+        length += (s.points[k] - s.points[k - 1]).norm();
+        nearest = std::min(nearest, Vec2(s.points[k].x(), s.points[k].y()).norm());
     }
-    EXPECT_EQ(rings, 1);
+    EXPECT_GT(length, 0.9 * 2 * std::numbers::pi);
+    EXPECT_GT(nearest, 0.9);  // along the mesh boundary, not the cones' circle
+    const double printed = printed_length(seg.parts[0].conic, s.points);
+    EXPECT_NEAR(printed_length(seg.parts[1].conic, s.points), printed, 1e-3 * printed);
     EXPECT_GE(r.replaced, 1);
 }
 
