@@ -7,9 +7,11 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "papercraft/core/geometry.hpp"
 #include "papercraft/seams/detail/crossings.hpp"
+#include "papercraft/seams/detail/reshape.hpp"
 #include "papercraft/seams/refine.hpp"
 #include "papercraft/surface/development.hpp"
 #include "papercraft/segment/constrained.hpp"
@@ -563,6 +565,99 @@ TEST(Seams, SeamShorterThanMinLengthIsContractedToAPoint) {
     }
 }
 
+// After the ridge's contraction the four hips end at a point on none of the four planes
+// exactly: each hip's curve prints a little differently on its two faces (the planes meet
+// along the old hips, not the moved ones). Each face then prints its own edge, on its own
+// plane, from the same ends, and both faces print every hip equally long.
+TEST(Seams, PrintsThatStillDifferAreReshapedOnTheirOwnSurfaces) {
+    TriMesh mesh;
+    const Segmentation seg = hip_roof(mesh, 0.002, 0.5);
+    const MeshTopology topo(mesh);
+    SeamOptions o;
+    o.min_length = 0.005;
+    const SeamResult r = extract_seams(mesh, topo, seg, o);
+    ASSERT_EQ(r.contracted, 1);
+    EXPECT_GE(r.reshaped, 1);
+    int reshaped = 0;
+    for (const Seam& s : r.graph.seams) {
+        if (s.part_b < 0) continue;
+        const Conic &a = seg.parts[s.part_a].conic, &b = seg.parts[s.part_b].conic;
+        const double on_a = print_length(a, s.printed_by(s.part_a));
+        const double on_b = print_length(b, s.printed_by(s.part_b));
+        EXPECT_NEAR(on_a, on_b, 1e-4 * on_a);
+        if (s.prints[0].empty() && s.prints[1].empty()) continue;
+        ++reshaped;
+        // Without the reshaped prints the two would differ.
+        const double shared_a = print_length(a, s.points), shared_b = print_length(b, s.points);
+        EXPECT_GT(std::abs(shared_a - shared_b), 1e-4 * shared_a);
+        for (int side = 0; side < 2; ++side) {
+            const std::vector<Vec3>& print = s.prints[side];
+            if (print.empty()) continue;
+            ASSERT_EQ(print.size(), s.points.size());
+            EXPECT_EQ(print.front(), s.points.front());
+            EXPECT_EQ(print.back(), s.points.back());
+            const Conic& own = side == 0 ? a : b;  // the ends are the branch points, on none
+            for (size_t k = 1; k + 1 < print.size(); ++k)
+                EXPECT_LT(std::abs(own.signed_distance(print[k])), 1e-12);
+        }
+    }
+    EXPECT_EQ(reshaped, r.reshaped);
+    EXPECT_LT(r.reshaped_max_move, 0.01);
+}
+
+// A half circle on the plane z = 0 between (−1, 0, 0) and (1, 0, 0) (print π) reshaped to a
+// given length: the offsets from the diameter scaled, the ends kept, every point on the plane.
+// It cannot get shorter than the diameter.
+TEST(Seams, AReshapedPrintHasTheLengthAskedOnItsSurface) {
+    const Conic plane = Conic::plane(Vec3::UnitZ(), Vec3::Zero());
+    std::vector<Vec3> arc;
+    for (int k = 0; k <= 200; ++k) {
+        const double t = M_PI * (1.0 - k / 200.0);
+        arc.emplace_back(std::cos(t), std::sin(t), 0.0);
+    }
+    for (const double target : {2.5, 4.0}) {
+        const std::optional<std::vector<Vec3>> r = detail::reshaped_print(plane, arc, false, target);
+        ASSERT_TRUE(r.has_value()) << target;
+        EXPECT_NEAR(print_length(plane, *r), target, 1e-6 * target);
+        EXPECT_EQ(r->front(), arc.front());
+        EXPECT_EQ(r->back(), arc.back());
+        for (size_t k = 0; k < arc.size(); ++k) {
+            EXPECT_LT(std::abs((*r)[k].z()), 1e-12);
+            EXPECT_NEAR((*r)[k].x(), arc[k].x(), 1e-12);  // offsets from the diameter scaled
+            EXPECT_GT((*r)[k].y() * (target > M_PI ? 1.0 : -1.0),
+                      arc[k].y() * (target > M_PI ? 1.0 : -1.0) - 1e-12);
+        }
+    }
+    EXPECT_FALSE(detail::reshaped_print(plane, arc, false, 1.9).has_value());
+
+    // A ring closed on the print is scaled about its centroid: the unit circle to radius 1/2.
+    std::vector<Vec3> ring;
+    for (int k = 0; k <= 120; ++k)
+        ring.emplace_back(std::cos(2 * M_PI * k / 120), std::sin(2 * M_PI * k / 120), 0.0);
+    ring.back() = ring.front();
+    const double circle = print_length(plane, ring);
+    const std::optional<std::vector<Vec3>> half = detail::reshaped_print(plane, ring, true, 0.5 * circle);
+    ASSERT_TRUE(half.has_value());
+    EXPECT_EQ(half->front(), half->back());
+    for (const Vec3& x : *half) EXPECT_NEAR(x.norm(), 0.5, 1e-9);
+
+    // On a cone the reshaped curve lies on the cone and prints the length asked.
+    const Conic cone = Conic::cone(-Vec3::UnitZ(), Vec3(0, 0, 2), M_PI / 6);  // opens down
+    std::vector<Vec3> wave;
+    for (int k = 0; k <= 200; ++k) {
+        const double phi = 1.5 * k / 200.0, h = 0.8 + 0.2 * std::sin(3.0 * phi);
+        const double radius = (2.0 - h) * std::tan(M_PI / 6);
+        wave.emplace_back(radius * std::cos(phi), radius * std::sin(phi), h);
+    }
+    const double printed = print_length(cone, wave);
+    for (const double f : {0.97, 1.05}) {
+        const std::optional<std::vector<Vec3>> r = detail::reshaped_print(cone, wave, false, f * printed);
+        ASSERT_TRUE(r.has_value()) << f;
+        EXPECT_NEAR(print_length(cone, *r), f * printed, 1e-6 * printed);
+        for (const Vec3& x : *r) EXPECT_LT(std::abs(cone.signed_distance(x)), 1e-9);
+    }
+}
+
 // The same where the short seam runs from the mesh border to the mesh border: four parts of
 // one plane in a row, the middle two joined by a neck 0.004 long (truck.obj has
 // such seams under a millimetre at 200 mm, with no room for a tab). The neck goes; the two
@@ -732,9 +827,9 @@ TEST(Seams, ASmallLoopIsCutOutOfASeamThatCrossesItself) {
                                         Vec3(0, 0.4, 0),      Vec3(0, 2, 0)};
     ASSERT_EQ(pts.size(), expected.size());
     for (size_t k = 0; k < pts.size(); ++k) EXPECT_LT((pts[k] - expected[k]).norm(), 1e-12) << k;
-    // The same loop (0.124 round) on a seam 0.75 long is more than a tenth of it.
-    std::vector<Vec3> shorter = looped;
-    shorter.back() = Vec3(0, 0.6, 0);
+    // The same loop (0.124 round) on a seam 0.37 long is more than 0.3 of it.
+    std::vector<Vec3> shorter(looped.begin() + 2, looped.end() - 1);
+    shorter.front() = Vec3(0, 0.18, 0);
     const std::vector<Vec3> kept = shorter;
     EXPECT_EQ(detail::cut_small_loops(p, &q, shorter), 0);
     EXPECT_EQ(shorter, kept);

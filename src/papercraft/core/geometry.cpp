@@ -100,8 +100,11 @@ bool segments_cross(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& 
     return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
 }
 
-std::optional<PolylineCrossing> find_crossing(const std::vector<std::vector<Vec2>>& lines,
-                                              bool closed) {
+namespace {
+
+// find_crossing's sweep; `within`: crossings between edges of one line count too.
+std::optional<PolylineCrossing> sweep_crossing(const std::vector<std::vector<Vec2>>& lines,
+                                               bool closed, bool within) {
     struct Seg {
         Vec2 a, b;
         int line, index, n;
@@ -129,6 +132,7 @@ std::optional<PolylineCrossing> find_crossing(const std::vector<std::vector<Vec2
         for (int j : active) {
             const Seg& t = segs[j];
             if (s.line == t.line) {
+                if (!within) continue;
                 const int d = std::abs(s.index - t.index);
                 if (d <= 1 || (closed && d == s.n - 1)) continue;  // adjacent edges share a point
             }
@@ -142,6 +146,17 @@ std::optional<PolylineCrossing> find_crossing(const std::vector<std::vector<Vec2
         active.push_back(i);
     }
     return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<PolylineCrossing> find_crossing(const std::vector<std::vector<Vec2>>& lines,
+                                              bool closed) {
+    return sweep_crossing(lines, closed, true);
+}
+
+bool polylines_cross(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
+    return sweep_crossing({a, b}, false, false).has_value();
 }
 
 namespace {

@@ -65,6 +65,9 @@ struct PolylineCrossing {
 /// O(n log n + pairs of edges overlapping in x).
 std::optional<PolylineCrossing> find_crossing(const std::vector<std::vector<Vec2>>& lines,
                                               bool closed);
+/// Whether an edge of open polyline `a` crosses one of open polyline `b` (find_crossing's
+/// sweep, crossings within either line not counted).
+bool polylines_cross(const std::vector<Vec2>& a, const std::vector<Vec2>& b);
 
 /// Douglas–Peucker: the points of `line` to keep so that every dropped point is within
 /// `tolerance` of the kept chain. An open line keeps both end points. A closed line (last

@@ -177,6 +177,11 @@ nlohmann::json seams_json(const SeamGraph& graph, double L) {
             {"points", s.points.size()},
             {"replaced", s.replaced},
         });
+        // The parts whose print of the seam was reshaped to even out the two (Seam::prints).
+        nlohmann::json reshaped = nlohmann::json::array();
+        for (int side = 0; side < 2; ++side)
+            if (!s.prints[side].empty()) reshaped.push_back(side == 0 ? s.part_a : s.part_b);
+        if (!reshaped.empty()) seams.back()["print_reshaped_on"] = reshaped;
     }
     return seams;
 }
@@ -198,8 +203,8 @@ nlohmann::json seam_mismatch_causes(const Segmentation& seg, const SeamGraph& gr
         if (s.part_b < 0 || s.part_b == s.part_a || s.points.size() < 2 || !(longer > 0.0) ||
             std::abs(flat_a - flat_b) <= kBound * longer)
             continue;
-        const double print_a = print_length(seg.parts[s.part_a].conic, s.points);
-        const double print_b = print_length(seg.parts[s.part_b].conic, s.points);
+        const double print_a = print_length(seg.parts[s.part_a].conic, s.printed_by(s.part_a));
+        const double print_b = print_length(seg.parts[s.part_b].conic, s.printed_by(s.part_b));
         const bool was_cut = std::abs(flat_a - print_a) > 0.5 * kBound * print_a ||
                              std::abs(flat_b - print_b) > 0.5 * kBound * print_b;
         ++(was_cut ? cut : apart);
@@ -835,6 +840,8 @@ RunResult run_pipeline(const PipelineOptions& options) {
     report.metrics["branch_lenses_removed"] = seams.lenses;
     report.metrics["seam_loops_cut"] = seams.loops;
     report.metrics["seams_contracted"] = seams.contracted;
+    report.metrics["seams_prints_reshaped"] = seams.reshaped;
+    report.metrics["seam_reshape_max"] = seams.reshaped_max_move / L;
     // The distance measure needs only the input and the paper model: it runs beside the
     // assembly order and the layout (on the other core when there is one). It writes only
     // `distance` and `metric_s`; the report gets them after the layout.

@@ -100,21 +100,29 @@ std::vector<int> mirror_seams(SeamGraph& graph, const SymmetryPlane& plane,
         const Seam& a = graph.seams[s];
         Seam& c = graph.seams[t];
         const bool reverse = mirror_reverses(graph, part_mirror, sm, s);
-        std::vector<Vec3> r(a.points.size());
-        for (size_t k = 0; k < r.size(); ++k) r[k] = plane.reflect(a.points[k]);
-        if (reverse) std::reverse(r.begin(), r.end());
-        c.points = std::move(r);
+        auto reflected = [&](const std::vector<Vec3>& pts) {
+            std::vector<Vec3> r(pts.size());
+            for (size_t k = 0; k < r.size(); ++k) r[k] = plane.reflect(pts[k]);
+            if (reverse) std::reverse(r.begin(), r.end());
+            return r;
+        };
+        c.points = reflected(a.points);
         c.length = a.length;
         c.pulled_back = a.pulled_back;
         c.replaced = a.replaced;
         const bool same_a = c.part_a == mapped(part_mirror, a.part_a);
         c.residual_a = same_a ? a.residual_a : a.residual_b;
         c.residual_b = same_a ? a.residual_b : a.residual_a;
+        c.prints[0] = reflected(a.prints[same_a ? 0 : 1]);
+        c.prints[1] = reflected(a.prints[same_a ? 1 : 0]);
     }
     for (Seam& s : graph.seams) {
         if (s.closed || s.points.size() < 2) continue;
-        s.points.front() = graph.branches[s.start].position;
-        s.points.back() = graph.branches[s.end].position;
+        for (std::vector<Vec3>* pts : {&s.points, &s.prints[0], &s.prints[1]}) {
+            if (pts->empty()) continue;
+            pts->front() = graph.branches[s.start].position;
+            pts->back() = graph.branches[s.end].position;
+        }
     }
     return sm;
 }

@@ -24,6 +24,8 @@
 //    to the crossing (remove_branch_lenses); short seams are contracted to a point; small
 //    loops where a seam's print crosses itself are cut out of the curve (cut_small_loops). All
 //    three change both parts' prints alike, where the unfolding would cut one outline only.
+// 6. Where the curve still prints to different lengths on the two surfaces, each part prints
+//    its own edge instead, reshaped on its own surface to one length (even_out_prints).
 #include "papercraft/seams/seams.hpp"
 
 #include <tbb/parallel_for.h>
@@ -45,6 +47,7 @@
 #include "papercraft/core/geometry.hpp"
 #include "papercraft/core/resources.hpp"
 #include "papercraft/seams/detail/crossings.hpp"
+#include "papercraft/seams/detail/reshape.hpp"
 #include "papercraft/surface/detail/frame.hpp"
 #include "papercraft/surface/development.hpp"
 
@@ -64,27 +67,15 @@ constexpr double kMinRingFraction = 0.5;
 // past instead of spiking out to each crossing. A circle of radius R is followed within
 // about kBendingLength⁴ / R³.
 constexpr double kBendingLength = 0.01;
+// A seam's two prints differing by up to this fraction of the longer are left as they are
+// (equalize_prints, even_out_prints): a tenth of the kit's bound on its edges.
+constexpr double kEvenPrints = 1e-4;
 }  // namespace
 
 void SeamOptions::validate() const {
     auto fail = [](const std::string& m) { throw InvalidOptionError(m); };
     if (!(spacing > 0.0 && spacing <= 0.1)) fail("seam spacing must be in (0, 0.1]");
     if (!(min_length >= 0.0 && min_length <= 0.1)) fail("seam min_length must be in [0, 0.1]");
-}
-
-std::vector<Vec3> SeamGraph::loop_points(int part, int loop) const {
-    std::vector<Vec3> out;
-    for (const SeamUse& use : outlines[part].loops[loop]) {
-        const std::vector<Vec3>& pts = seams[use.seam].points;
-        const size_t n = pts.size();
-        for (size_t k = 0; k < n; ++k) {
-            const Vec3& p = use.reversed ? pts[n - 1 - k] : pts[k];
-            if (k == 0 && !out.empty()) continue;  // shared with the previous seam's end
-            out.push_back(p);
-        }
-    }
-    if (!out.empty() && (out.front() - out.back()).norm() > 0.0) out.push_back(out.front());
-    return out;
 }
 
 namespace {
@@ -575,8 +566,10 @@ bool equalize_prints(const Conic& a, const Conic& b, std::vector<Vec3>& pts, boo
 }
 
 // Longest loop, as a fraction of its seam's length, cut out of a seam that crosses itself on
-// one of its surfaces (cut_small_loops).
-constexpr double kSmallLoop = 0.1;
+// one of its surfaces (cut_small_loops). Session 18, 20 shared kits: 0.1 → 0.3, seams whose
+// flat edges differ by over 0.1 % 109 → 102 (the unfolding had cut those loops off one part's
+// outline), Hausdorff and RMS unchanged; 0.5 and no bound: 101 and 98, Hausdorff +1 % and +7 %.
+constexpr double kSmallLoop = 0.3;
 
 // Where the two curves leaving branch point b along one part cross, developed on its surface
 // (both start at b). `in` and `out` are the curves' points from b outwards. The crossing
@@ -768,7 +761,7 @@ bool move_lens(SeamGraph& graph, const Segmentation& seg,
         if (m->part_b < 0) continue;  // along the border: printed once
         const Conic& A = seg.parts[m->part_a].conic;
         const Conic& B = seg.parts[m->part_b].conic;
-        equalize_prints(A, B, m->points, m->closed, 1e-4);
+        equalize_prints(A, B, m->points, m->closed, kEvenPrints);
     }
     const bool triple = largest_distance(seg, around, x->point) <= 0.25 * h;
     if (!triple && print_gap(seg, s_in) + print_gap(seg, s_out) + print_gap(seg, s3) > gap_cut) {
@@ -864,9 +857,117 @@ int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
     return moved_count;
 }
 
+std::optional<std::vector<Vec3>> reshaped_print(const Conic& conic, const std::vector<Vec3>& pts,
+                                                bool ring, double target) {
+    constexpr double kFarthestBlend = 8.0;  // the blend's farthest from the line, in prints
+    const size_t n = pts.size();
+    if (n < 3 || !(target > 0.0)) return std::nullopt;
+    const Development dev = centred_on(conic, pts.front());
+    std::vector<double> psi;
+    const std::vector<Vec2> flat = dev.develop_curve(pts, std::numbers::pi, &psi);
+    if (!std::all_of(psi.begin(), psi.end(), [&](double a) { return dev.rolls_back(a); }))
+        return std::nullopt;
+    const double length = polyline_length(flat);
+    if (!(length > 0.0)) return std::nullopt;
+    // What the print is blended with: each point's foot on the straight line through the
+    // ends (so the blend scales the print's offsets from that line); where the ends meet, the
+    // centroid of a ring, or the ends of any other curve.
+    std::vector<Vec2> line(n, flat.front());
+    const Vec2 chord = flat.back() - flat.front();
+    const bool closes = chord.norm() <= 1e-9 * length;
+    if (closes && ring) {
+        Vec2 c = Vec2::Zero();
+        for (size_t k = 1; k < n; ++k)
+            c += 0.5 * (flat[k] + flat[k - 1]) * (flat[k] - flat[k - 1]).norm();
+        std::fill(line.begin(), line.end(), c / length);
+    } else if (!closes) {
+        const Vec2 u = chord.normalized();
+        for (size_t k = 0; k < n; ++k) line[k] = flat.front() + (flat[k] - flat.front()).dot(u) * u;
+    }
+    auto blend = [&](double t) {
+        std::vector<Vec2> p(n);
+        for (size_t k = 0; k < n; ++k) p[k] = flat[k] + t * (line[k] - flat[k]);
+        return p;
+    };
+    auto length_at = [&](double t) { return polyline_length(blend(t)); };
+    // Every blend has the print's ends. Its length is convex in t and the same at t and 2 − t
+    // (the print mirrored in the line), so least at t = 1: it falls all the way to there.
+    double lo = 0.0, hi = 1.0;  // length_at(lo) ≥ target ≥ length_at(hi)
+    if (target > length) {
+        hi = 0.0;
+        for (lo = -1.0; length_at(lo) < target; lo *= 2.0)
+            if (lo < -kFarthestBlend) return std::nullopt;
+    } else if (length_at(1.0) > target) {
+        return std::nullopt;
+    }
+    for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (length_at(mid) >= target ? lo : hi) = mid;
+    }
+    const double t = std::abs(length_at(lo) - target) <= std::abs(length_at(hi) - target) ? lo : hi;
+    const std::vector<Vec2> p = blend(t);
+    if (find_crossing({p}, false)) return std::nullopt;
+    std::vector<Vec3> out;
+    out.reserve(n);
+    for (const Vec2& x : p) out.push_back(dev.roll(x));
+    if (closes) {
+        out.back() = out.front();
+    } else {
+        out.front() = pts.front();
+        out.back() = pts.back();
+    }
+    if (!(std::abs(print_length(conic, out) - target) <= 1e-6 * target)) return std::nullopt;
+    return out;
+}
+
 }  // namespace detail
 
 namespace {
+
+// Where a seam's curve prints to different lengths on its two parts' surfaces (it runs off one
+// or both, and equalize_prints found no place between them where both prints are equally long),
+// each part's print is reshaped on its own surface (detail::reshaped_print) to one length: the
+// curve's own where that lies between the two prints, else the nearer print; failing that, one
+// of the prints. The two parts' edges then differ in shape but not in length, so they glue
+// edge to edge; the paper model has each part's own edge (its distance from the input counts
+// it). A reshaped print that `crosses` (side, print) says crosses the part's other edges is not
+// taken. Returns the largest distance between a reshaped print and the print it replaces, both
+// ways (0 where none was).
+template <class Crosses>
+double even_out_prints(Seam& s, const Conic& a, const Conic& b, double tolerance,
+                       const Crosses& crosses) {
+    s.prints = {};
+    if (s.points.size() < 3) return 0.0;
+    const std::array<const Conic*, 2> surface = {&a, &b};
+    const std::array<double, 2> print = {print_length(a, s.points), print_length(b, s.points)};
+    const double longer = std::max(print[0], print[1]), shorter = std::min(print[0], print[1]);
+    if (!(shorter > 0.0) || longer - shorter <= tolerance * longer) return 0.0;
+    const double own = std::clamp(polyline_length(s.points), shorter, longer);
+    const double nearer = std::abs(own - shorter) <= std::abs(own - longer) ? shorter : longer;
+    for (const double target : {own, nearer, shorter + longer - nearer}) {
+        std::array<std::vector<Vec3>, 2> prints;
+        bool all = true;
+        for (int side = 0; side < 2 && all; ++side) {
+            if (std::abs(print[side] - target) <= 1e-6 * target) continue;
+            std::optional<std::vector<Vec3>> r =
+                detail::reshaped_print(*surface[side], s.points, s.closed, target);
+            all = r.has_value() && !crosses(side, *r);
+            if (all) prints[side] = std::move(*r);
+        }
+        if (!all) continue;
+        double moved = 0.0;
+        for (int side = 0; side < 2; ++side) {
+            if (prints[side].empty()) continue;
+            std::vector<Vec3> before;
+            for (const Vec3& x : s.points) before.push_back(surface[side]->project(x));
+            moved = std::max({moved, farthest_from(before, prints[side]),
+                              farthest_from(prints[side], before)});
+        }
+        s.prints = std::move(prints);
+        return moved;
+    }
+    return 0.0;
+}
 
 // Seams between two parts shorter than `min_length` (no tab fits on them, and nobody glues
 // them) become a point: their two branch points merge at the seam's middle point, and the seam
@@ -1275,7 +1376,7 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
                     pts = spine;
                     s.replaced = true;
                 }
-                equalize_prints(A, *B, pts, s.closed, 1e-4);
+                equalize_prints(A, *B, pts, s.closed, kEvenPrints);
             }
         }
         const size_t m = pts.size();
@@ -1311,7 +1412,33 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
                                             s.part_b >= 0 ? &seg.parts[s.part_b].conic : nullptr,
                                             s.points);
 
-    // 7. What each seam's points are: length, distance from its surfaces.
+    // 7. Prints evened out on each part's surface where they still differ (even_out_prints),
+    // where the reshaped print crosses none of the part's other edges on its print.
+    for (size_t si = 0; si < graph.seams.size(); ++si) {
+        Seam& s = graph.seams[si];
+        if (s.part_b < 0 || s.part_b == s.part_a) continue;
+        auto crosses = [&](int side, const std::vector<Vec3>& print) {
+            const int p = side == 0 ? s.part_a : s.part_b;
+            const Development dev = centred_on(seg.parts[p].conic, print.front());
+            const std::vector<Vec2> flat = dev.develop_curve(print, std::numbers::pi);
+            for (const std::vector<SeamUse>& loop : graph.outlines[p].loops)
+                for (const SeamUse& use : loop) {
+                    if (use.seam == static_cast<int>(si)) continue;
+                    const std::vector<Vec3>& other = graph.seams[use.seam].printed_by(p);
+                    const double psi = dev.angle_of(other.front()) - dev.options().angle_origin;
+                    const double start = psi - 2.0 * std::numbers::pi * std::floor(psi / (2.0 * std::numbers::pi));
+                    if (polylines_cross(flat, dev.develop_curve(other, start))) return true;
+                }
+            return false;
+        };
+        const double moved = even_out_prints(s, seg.parts[s.part_a].conic,
+                                             seg.parts[s.part_b].conic, kEvenPrints, crosses);
+        if (s.prints[0].empty() && s.prints[1].empty()) continue;
+        ++result.reshaped;
+        result.reshaped_max_move = std::max(result.reshaped_max_move, moved);
+    }
+
+    // 8. What each seam's points are: length, distance from its surfaces.
     for (Seam& s : graph.seams) {
         const Conic& A = seg.parts[s.part_a].conic;
         const Conic* B = s.part_b >= 0 ? &seg.parts[s.part_b].conic : nullptr;

@@ -102,6 +102,18 @@ struct Seam {
     /// The curve solved onto both surfaces folded back on itself (their intersection does not
     /// follow the mesh boundary here); the smoothed mesh boundary was taken instead.
     bool replaced = false;
+    /// Where `points` print to different lengths on the two surfaces (the curve lies off one
+    /// or both: they miss each other there, and no place between them prints equally long on
+    /// both), the curve part_a (prints[0]) or part_b (prints[1]) prints instead: its own print
+    /// reshaped on its own surface so that both print equally long. Same ends as `points`.
+    /// Empty: the part prints `points`.
+    std::array<std::vector<Vec3>, 2> prints;
+
+    /// The curve `part` (part_a or part_b) prints.
+    const std::vector<Vec3>& printed_by(int part) const {
+        const std::vector<Vec3>& own = prints[part == part_a ? 0 : 1];
+        return own.empty() ? points : own;
+    }
 };
 
 /// One seam of a loop, in the direction the loop runs (the part on the left, seen from the
@@ -121,9 +133,6 @@ struct SeamGraph {
     std::vector<BranchPoint> branches;
     std::vector<Seam> seams;
     std::vector<PartOutline> outlines;  ///< one per part
-
-    /// The 3D polyline of a loop, closed (last point = first), in loop direction.
-    std::vector<Vec3> loop_points(int part, int loop) const;
 };
 
 struct SeamResult {
@@ -140,6 +149,10 @@ struct SeamResult {
     int loops = 0;
     /// Seams shorter than SeamOptions::min_length contracted to a point.
     int contracted = 0;
+    /// Seams whose print on one or both parts was reshaped to even out the two (Seam::prints),
+    /// and the farthest a reshaped print moved from the print it replaces, absolute.
+    int reshaped = 0;
+    double reshaped_max_move = 0.0;
     double seconds = 0.0;
 };
 

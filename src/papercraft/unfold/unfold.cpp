@@ -129,14 +129,14 @@ int winding(const Development& dev, const std::vector<Vec3>& loop) {
     return static_cast<int>(std::lround(total / kTwoPi));
 }
 
-// The 3D pieces of one loop of a part, and its points (closed: no repeated last point).
-std::vector<Piece3> loop_pieces(const SeamGraph& graph, const std::vector<SeamUse>& loop) {
+// The 3D pieces of one loop of `part`, and its points (closed: no repeated last point).
+std::vector<Piece3> loop_pieces(const SeamGraph& graph, int part, const std::vector<SeamUse>& loop) {
     std::vector<Piece3> pieces;
     for (const SeamUse& use : loop) {
         Piece3 p;
         p.seam = use.seam;
         p.reversed = use.reversed;
-        p.points = graph.seams[use.seam].points;
+        p.points = graph.seams[use.seam].printed_by(part);
         if (use.reversed) std::reverse(p.points.begin(), p.points.end());
         pieces.push_back(std::move(p));
     }
@@ -706,7 +706,7 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
     const bool mirror = agree < 0.0;
 
     std::vector<std::vector<Piece3>> loops3;
-    for (const auto& loop : graph.outlines[p].loops) loops3.push_back(loop_pieces(graph, loop));
+    for (const auto& loop : graph.outlines[p].loops) loops3.push_back(loop_pieces(graph, p, loop));
 
     Development probe(part.conic);
     std::vector<int> windings;
@@ -1085,7 +1085,7 @@ UnfoldResult unfold(const TriMesh& mesh, const Segmentation& seg, const SeamGrap
         for (const std::vector<SeamUse>& loop : graph.outlines[p].loops) {
             key.shape.push_back(static_cast<int>(loop.size()));
             for (const SeamUse& use : loop) {
-                const std::vector<Vec3>& pts = graph.seams[use.seam].points;
+                const std::vector<Vec3>& pts = graph.seams[use.seam].printed_by(p);
                 key.shape.push_back(static_cast<int>(pts.size()));
                 key.shape.push_back(use.reversed ? 1 : 0);
                 for (const Vec3& x : pts) key.numbers.insert(key.numbers.end(), {x.x(), x.y(), x.z()});
