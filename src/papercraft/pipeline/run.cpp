@@ -181,7 +181,10 @@ nlohmann::json seams_json(const SeamGraph& graph, double L) {
         nlohmann::json reshaped = nlohmann::json::array();
         for (int side = 0; side < 2; ++side)
             if (!s.prints[side].empty()) reshaped.push_back(side == 0 ? s.part_a : s.part_b);
-        if (!reshaped.empty()) seams.back()["print_reshaped_on"] = reshaped;
+        if (!reshaped.empty()) {
+            seams.back()["print_reshaped_on"] = reshaped;
+            seams.back()["print_reshape_move"] = s.print_moved / L;
+        }
     }
     return seams;
 }

@@ -115,6 +115,7 @@ std::vector<int> mirror_seams(SeamGraph& graph, const SymmetryPlane& plane,
         c.residual_b = same_a ? a.residual_b : a.residual_a;
         c.prints[0] = reflected(a.prints[same_a ? 0 : 1]);
         c.prints[1] = reflected(a.prints[same_a ? 1 : 0]);
+        c.print_moved = a.print_moved;
     }
     for (Seam& s : graph.seams) {
         if (s.closed || s.points.size() < 2) continue;

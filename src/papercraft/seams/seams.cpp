@@ -639,13 +639,6 @@ double largest_distance(const Segmentation& seg, const std::vector<int>& parts, 
 // new small crossing beside it); ogre's seam stage 0.50 → 0.60 s.
 constexpr int kLensRounds = 10;
 
-// How much the two prints of a seam differ in length.
-double print_gap(const Segmentation& seg, const Seam& s) {
-    if (s.part_b < 0) return 0.0;  // along the border: printed once
-    return std::abs(print_length(seg.parts[s.part_a].conic, s.points) -
-                    print_length(seg.parts[s.part_b].conic, s.points));
-}
-
 // The corner of part p's outline where use u_in of a seam ends at branch point b and u_out
 // starts (remove_branch_lenses): whether b moved to where the two seams cross beside it.
 bool move_lens(SeamGraph& graph, const Segmentation& seg,
@@ -709,7 +702,6 @@ bool move_lens(SeamGraph& graph, const Segmentation& seg,
         key.numbers.insert(key.numbers.end(), {in_forward ? 1.0 : 0.0, out_forward ? 1.0 : 0.0,
                                                s3.start == b ? 1.0 : 0.0, reach, h, L, tol});
         if (const std::optional<LensMove> known = cache->find(key)) {
-            if (!known->moved) return false;
             s_in.points = known->points[0];
             s_out.points = known->points[1];
             s3.points = known->points[2];
@@ -723,15 +715,6 @@ bool move_lens(SeamGraph& graph, const Segmentation& seg,
     std::vector<Vec3> cut_out(out.begin(), out.begin() + static_cast<long>(x->j) + 1);
     cut_in.push_back(x->point);
     cut_out.push_back(x->point);
-    // The prints' differences with the loop cut off part p's print alone.
-    auto cut_gap = [&](const Seam& s, const std::vector<Vec3>& cut) {
-        const int other = s.part_a == p ? s.part_b : s.part_a;
-        if (other < 0) return 0.0;  // along the border: printed once
-        return std::abs(print_length(surface, s.points) - print_length(surface, cut) -
-                        print_length(seg.parts[other].conic, s.points));
-    };
-    const double gap_cut = cut_gap(s_in, cut_in) + cut_gap(s_out, cut_out) + print_gap(seg, s3);
-    const std::array<std::vector<Vec3>, 3> was = {s_in.points, s_out.points, s3.points};
     std::vector<Vec3> kept_in{x->point}, kept_out{x->point};
     kept_in.insert(kept_in.end(), in.begin() + static_cast<long>(x->i) + 1, in.end());
     kept_out.insert(kept_out.end(), out.begin() + static_cast<long>(x->j) + 1, out.end());
@@ -763,19 +746,10 @@ bool move_lens(SeamGraph& graph, const Segmentation& seg,
         const Conic& B = seg.parts[m->part_b].conic;
         equalize_prints(A, B, m->points, m->closed, kEvenPrints);
     }
-    const bool triple = largest_distance(seg, around, x->point) <= 0.25 * h;
-    if (!triple && print_gap(seg, s_in) + print_gap(seg, s_out) + print_gap(seg, s3) > gap_cut) {
-        s_in.points = was[0];
-        s_out.points = was[1];
-        s3.points = was[2];
-        if (cache) cache->insert(std::move(key), {});
-        return false;
-    }
     branch.position = x->point;
     branch.residual = largest_distance(seg, branch.parts, x->point);
     if (cache)
-        cache->insert(std::move(key), {.moved = true,
-                                       .points = {s_in.points, s_out.points, s3.points},
+        cache->insert(std::move(key), {.points = {s_in.points, s_out.points, s3.points},
                                        .position = x->point});
     return true;
 }
@@ -824,9 +798,12 @@ int cut_small_loops(const Conic& a, const Conic* b, std::vector<Vec3>& pts) {
 // branch point moves to the crossing instead: both seams end there, and the third seam of
 // the junction, between the two neighbours, is extended to it along their intersection; the
 // three seams' prints are then evened out (equalize_prints). Where the surfaces meet at a
-// second triple point there, that is where the junction is. Where they miss each other (the
-// crossing is off some of the three surfaces) the move is kept only if the three seams'
-// prints then differ less in all than with the loop cut off the one part. Junctions of three
+// second triple point there, that is where the junction is; where they miss each other, the
+// prints left apart are evened out on each part at the end (even_out_prints). (Until session
+// 18 such a move was kept only if the three seams' prints then differed less in all than with
+// the loop cut off the one part: without that, 20 kits, seams over 0.1 % apart 102 → 86 with
+// even_out_prints, Hausdorff Σ 1.0100 → 1.0092; 140 libcgal-demo kits 448 → 385, Hausdorff
+// Σ +0.14 %, lion.off's 0.0515 → 0.0580.) Junctions of three
 // parts, or of two and the mesh border, where the neighbour's border seam is the one extended
 // (on its surface); `vertex_parts`: the parts, and −1 for the border, round every mesh vertex.
 // Each corner once a round, kLensRounds rounds at most. Returns the branch points moved.
@@ -927,46 +904,49 @@ namespace {
 // Where a seam's curve prints to different lengths on its two parts' surfaces (it runs off one
 // or both, and equalize_prints found no place between them where both prints are equally long),
 // each part's print is reshaped on its own surface (detail::reshaped_print) to one length: the
-// curve's own where that lies between the two prints, else the nearer print; failing that, one
-// of the prints. The two parts' edges then differ in shape but not in length, so they glue
-// edge to edge; the paper model has each part's own edge (its distance from the input counts
-// it). A reshaped print that `crosses` (side, print) says crosses the part's other edges is not
-// taken. Returns the largest distance between a reshaped print and the print it replaces, both
-// ways (0 where none was).
+// curve's own where that lies between the two prints, else the nearer print; failing that, the
+// other print. The two parts' edges then differ in shape but not in length, so they glue edge
+// to edge; the paper model has each part's own edge (its distance from the input counts it).
+// A reshaped print is not taken where `crosses` (side, print) says it crosses the part's other
+// edges, or where it lies farther than `reach[side]` from the print it replaces anywhere (both
+// ways): the seam's reach on that part alone (its paper would otherwise reach past where its
+// surface holds the mesh). Sets s.prints and s.print_moved.
 template <class Crosses>
-double even_out_prints(Seam& s, const Conic& a, const Conic& b, double tolerance,
-                       const Crosses& crosses) {
+void even_out_prints(Seam& s, const Conic& a, const Conic& b, double tolerance,
+                     const std::array<double, 2>& reach, const Crosses& crosses) {
     s.prints = {};
-    if (s.points.size() < 3) return 0.0;
+    s.print_moved = 0.0;
+    if (s.points.size() < 3) return;
     const std::array<const Conic*, 2> surface = {&a, &b};
     const std::array<double, 2> print = {print_length(a, s.points), print_length(b, s.points)};
     const double longer = std::max(print[0], print[1]), shorter = std::min(print[0], print[1]);
-    if (!(shorter > 0.0) || longer - shorter <= tolerance * longer) return 0.0;
+    if (!(shorter > 0.0) || longer - shorter <= tolerance * longer) return;
     const double own = std::clamp(polyline_length(s.points), shorter, longer);
     const double nearer = std::abs(own - shorter) <= std::abs(own - longer) ? shorter : longer;
     for (const double target : {own, nearer, shorter + longer - nearer}) {
         std::array<std::vector<Vec3>, 2> prints;
+        double moved = 0.0;
         bool all = true;
         for (int side = 0; side < 2 && all; ++side) {
             if (std::abs(print[side] - target) <= 1e-6 * target) continue;
             std::optional<std::vector<Vec3>> r =
                 detail::reshaped_print(*surface[side], s.points, s.closed, target);
-            all = r.has_value() && !crosses(side, *r);
-            if (all) prints[side] = std::move(*r);
-        }
-        if (!all) continue;
-        double moved = 0.0;
-        for (int side = 0; side < 2; ++side) {
-            if (prints[side].empty()) continue;
+            if (!r || crosses(side, *r)) {
+                all = false;
+                break;
+            }
             std::vector<Vec3> before;
             for (const Vec3& x : s.points) before.push_back(surface[side]->project(x));
-            moved = std::max({moved, farthest_from(before, prints[side]),
-                              farthest_from(prints[side], before)});
+            const double d = std::max(farthest_from(before, *r), farthest_from(*r, before));
+            moved = std::max(moved, d);
+            all = d <= reach[side];
+            prints[side] = std::move(*r);
         }
+        if (!all) continue;
         s.prints = std::move(prints);
-        return moved;
+        s.print_moved = moved;
+        return;
     }
-    return 0.0;
 }
 
 // Seams between two parts shorter than `min_length` (no tab fits on them, and nobody glues
@@ -1431,11 +1411,13 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
                 }
             return false;
         };
-        const double moved = even_out_prints(s, seg.parts[s.part_a].conic,
-                                             seg.parts[s.part_b].conic, kEvenPrints, crosses);
+        const std::array<double, 2> reach = {kSeamReach * std::max(seg.parts[s.part_a].max_error, h),
+                                             kSeamReach * std::max(seg.parts[s.part_b].max_error, h)};
+        even_out_prints(s, seg.parts[s.part_a].conic, seg.parts[s.part_b].conic, kEvenPrints,
+                        reach, crosses);
         if (s.prints[0].empty() && s.prints[1].empty()) continue;
         ++result.reshaped;
-        result.reshaped_max_move = std::max(result.reshaped_max_move, moved);
+        result.reshaped_max_move = std::max(result.reshaped_max_move, s.print_moved);
     }
 
     // 8. What each seam's points are: length, distance from its surfaces.

@@ -32,13 +32,12 @@ struct SeamCurve {
 };
 /// What moving a branch point to where two of its seams cross reads (the three seams' points
 /// and directions, the three surfaces, reach, spacing, tolerance), and what it gives: the three
-/// seams' new points and the branch point's place, or nothing where the move was not made.
+/// seams' new points and the branch point's place.
 struct LensKey {
     std::vector<double> numbers;
     auto operator<=>(const LensKey&) const = default;
 };
 struct LensMove {
-    bool moved = false;
     std::array<std::vector<Vec3>, 3> points;  ///< the seams in, out and third
     Vec3 position = Vec3::Zero();
 };
@@ -108,6 +107,8 @@ struct Seam {
     /// reshaped on its own surface so that both print equally long. Same ends as `points`.
     /// Empty: the part prints `points`.
     std::array<std::vector<Vec3>, 2> prints;
+    /// The largest distance between a reshaped print and the print it replaces, absolute.
+    double print_moved = 0.0;
 
     /// The curve `part` (part_a or part_b) prints.
     const std::vector<Vec3>& printed_by(int part) const {
