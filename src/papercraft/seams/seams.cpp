@@ -836,7 +836,7 @@ int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
 
 std::optional<std::vector<Vec3>> reshaped_print(const Conic& conic, const std::vector<Vec3>& pts,
                                                 bool ring, double target) {
-    constexpr double kFarthestBlend = 8.0;  // the blend's farthest from the line, in prints
+    constexpr double kFarthestBlend = 8.0;  // offsets scaled up to 1 + this
     const size_t n = pts.size();
     if (n < 3 || !(target > 0.0)) return std::nullopt;
     const Development dev = centred_on(conic, pts.front());
@@ -873,7 +873,7 @@ std::optional<std::vector<Vec3>> reshaped_print(const Conic& conic, const std::v
     if (target > length) {
         hi = 0.0;
         for (lo = -1.0; length_at(lo) < target; lo *= 2.0)
-            if (lo < -kFarthestBlend) return std::nullopt;
+            if (lo <= -kFarthestBlend) return std::nullopt;
     } else if (length_at(1.0) > target) {
         return std::nullopt;
     }
