@@ -630,6 +630,15 @@ double largest_distance(const Segmentation& seg, const std::vector<int>& parts, 
     return d;
 }
 
+// How far a seam point (or a branch point, or a part's reshaped edge) may move from the mesh
+// boundary among `parts`: kSeamReach times the largest of their largest vertex errors, and
+// never under the point spacing h.
+double seam_reach(const Segmentation& seg, const std::vector<int>& parts, double h) {
+    double reach = h;
+    for (int q : parts) reach = std::max(reach, seg.parts[q].max_error);
+    return kSeamReach * reach;
+}
+
 // Rounds of remove_branch_lenses: moving a branch point and evening out the three seams'
 // prints can make two of them cross again beside it. Session 13, 22 kits, seams whose two
 // printed edges differ by more than 1 %: 339 moving only to triple points, 269 with one
@@ -662,9 +671,7 @@ bool move_lens(SeamGraph& graph, const Segmentation& seg,
     const bool in_forward = u_in.reversed, out_forward = !u_out.reversed;
     const std::vector<Vec3> in = outward(s_in.points, in_forward);
     const std::vector<Vec3> out = outward(s_out.points, out_forward);
-    double reach = h;
-    for (int o : around) reach = std::max(reach, seg.parts[o].max_error);
-    reach *= kSeamReach;
+    const double reach = seam_reach(seg, around, h);
     const Conic& surface = seg.parts[p].conic;
     // Crossings up to twice the seams' reach from b: session 13, 22 kits, seams over 1 mm
     // 166 → 164, without a tab 13 → 11 (the comparison of the prints below keeps the moves
@@ -695,8 +702,8 @@ bool move_lens(SeamGraph& graph, const Segmentation& seg,
             add_part(m->part_a);
             add_part(m->part_b);
             key.numbers.push_back(static_cast<double>(m->points.size()));
-            for (const Vec3& x : m->points)
-                key.numbers.insert(key.numbers.end(), {x.x(), x.y(), x.z()});
+            for (const Vec3& pt : m->points)
+                key.numbers.insert(key.numbers.end(), {pt.x(), pt.y(), pt.z()});
         }
         append_numbers(key.numbers, surface);
         key.numbers.insert(key.numbers.end(), {in_forward ? 1.0 : 0.0, out_forward ? 1.0 : 0.0,
@@ -1258,9 +1265,7 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
         for (int q : b.parts) surfaces.push_back(&seg.parts[q].conic);
         // As far from its mesh vertex as the seams that end there may go.
         const Vec3 v = mesh.V[b.mesh_vertex];
-        double reach = h;
-        for (int q : b.parts) reach = std::max(reach, seg.parts[q].max_error);
-        reach *= kSeamReach;
+        const double reach = seam_reach(seg, b.parts, h);
         Vec3 x = v;
         for (double mu = 1e-10; mu <= 1e2; mu *= 100.0) {
             x = solve_on_surfaces(surfaces, v, v, mu, tol);
@@ -1302,8 +1307,7 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
         } else {
             // Points stay within `reach` of the mesh boundary: where the two surfaces are nearly
             // tangent or miss each other there, the curve would otherwise run far from it.
-            const double reach = kSeamReach * std::max({seg.parts[s.part_a].max_error,
-                                                        seg.parts[s.part_b].max_error, h});
+            const double reach = seam_reach(seg, {s.part_a, s.part_b}, h);
             const double bending = std::pow(kBendingLength * L / h, 2);
             if (options.cache) {
                 for (const Conic* c : {&A, B}) append_numbers(key.numbers, *c);
@@ -1411,8 +1415,8 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
                 }
             return false;
         };
-        const std::array<double, 2> reach = {kSeamReach * std::max(seg.parts[s.part_a].max_error, h),
-                                             kSeamReach * std::max(seg.parts[s.part_b].max_error, h)};
+        const std::array<double, 2> reach = {seam_reach(seg, {s.part_a}, h),
+                                             seam_reach(seg, {s.part_b}, h)};
         even_out_prints(s, seg.parts[s.part_a].conic, seg.parts[s.part_b].conic, kEvenPrints,
                         reach, crosses);
         if (s.prints[0].empty() && s.prints[1].empty()) continue;
