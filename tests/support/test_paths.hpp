@@ -12,7 +12,7 @@ std::filesystem::path shared_meshes_dir();
 std::filesystem::path shared_mesh(const std::string& name);
 /// The papercraft program in this build tree.
 std::filesystem::path papercraft_binary();
-/// A fresh empty temporary folder for one test.
+/// A fresh empty temporary folder for one test, removed when the test ends unless it failed.
 std::filesystem::path temp_dir(const std::string& tag);
 
 }  // namespace papercraft::test
