@@ -341,6 +341,57 @@ TEST(Layout, RingCutGetsOneTabOnOneCopy) {
     }
 }
 
+// A cone's band rolled out: an annulus sector of 350° between radii 0.1 and 4, its two radial
+// edges the copies of the ring cut, each sampled at `cut_points` points; both rims on the mesh
+// border.
+LayoutInput cut_band(int cut_points) {
+    const double r0 = 0.1, r1 = 4.0, sector = 350.0 * std::numbers::pi / 180.0;
+    constexpr int kArc = 120;
+    auto at = [](double r, double a) { return Vec2(r * std::cos(a), r * std::sin(a)); };
+    LayoutInput in;
+    in.seams = {{0, 0, -1}, {1, 0, -1}};
+    FlatOutline band;
+    band.id = 0;
+    std::vector<Vec2> loop;
+    auto piece = [&](int seam, int count, int twin) {
+        band.pieces.push_back({.seam = seam, .loop = 0, .begin = static_cast<int>(loop.size()),
+                               .count = count, .neighbor = seam < 0 ? 0 : -1, .cut_twin = twin});
+    };
+    piece(0, kArc + 1, -1);  // the outer rim, counter-clockwise
+    for (int k = 0; k < kArc; ++k) loop.push_back(at(r1, sector * k / kArc));
+    piece(-1, cut_points, 3);  // the cut at the sector's end, inwards
+    for (int k = 0; k + 1 < cut_points; ++k)
+        loop.push_back(at(r1 + (r0 - r1) * k / (cut_points - 1), sector));
+    piece(1, kArc + 1, -1);  // the inner rim, back
+    for (int k = 0; k < kArc; ++k) loop.push_back(at(r0, sector * (kArc - k) / kArc));
+    piece(-1, cut_points, 1);  // the cut at angle 0, outwards
+    for (int k = 0; k + 1 < cut_points; ++k)
+        loop.push_back(at(r0 + (r1 - r0) * k / (cut_points - 1), 0.0));
+    band.loops = {loop};
+    in.parts.push_back(band);
+    return in;
+}
+
+TEST(Layout, ABlockedTabOnARingCutIsHalvedWhereTheCutHasPointsBetweenItsEnds) {
+    // The two copies of the cut are 10° apart: near the inner rim the gap between them is far
+    // too narrow for a tab, so a tab along the whole cut overlaps the part on either copy.
+    // With its two ends alone the cut gets none; with points between them (as the unfolding
+    // gives it) the tab is halved, and the outer halves find room.
+    const LayoutResult bare = lay_out(cut_band(2), options(15.0));
+    expect_valid(cut_band(2), bare);
+    EXPECT_EQ(bare.metrics.tabs, 0);
+    EXPECT_EQ(bare.metrics.tabs_dropped, 1);
+
+    const LayoutResult L = lay_out(cut_band(9), options(15.0));
+    expect_valid(cut_band(9), L);
+    EXPECT_EQ(L.metrics.tabs_dropped, 0);
+    ASSERT_GE(L.metrics.tabs, 1);
+    for (const Tab& t : L.parts[0].tabs) {
+        EXPECT_LT(t.seam, 0);
+        EXPECT_LT(t.hinge_points, 9);  // part of the cut, not all of it
+    }
+}
+
 TEST(Layout, RimTabsGoOnTheCurvedEdgeTheyCanFollow) {
     // The cylinder's rims print straight on its side and round on its caps. A tab folds onto
     // its partner's paper: one long trapezoid on the side could not lie flat on a cap, the row

@@ -219,6 +219,18 @@ TEST(Unfold, RingIsCutAtItsNarrowestGenerator) {
         if (piece.seam < 0 && piece.cut_twin >= 0) {
             ++cuts;
             EXPECT_NEAR(flat_piece_length(p, piece), 0.4, 2e-3);
+            // A straight line, with points between its ends, where the layout can halve a
+            // tab that is blocked along part of it; its twin has as many.
+            EXPECT_GE(piece.count, 5);
+            EXPECT_EQ(p.pieces[piece.cut_twin].count, piece.count);
+            const std::vector<Vec2>& loop = p.loops[piece.loop];
+            const Vec2 a = loop[piece.begin];
+            const Vec2 b = loop[(piece.begin + piece.count - 1) % loop.size()];
+            for (int k = 1; k + 1 < piece.count; ++k) {
+                const Vec2 x = loop[(piece.begin + k) % loop.size()];
+                EXPECT_NEAR(cross2(b - a, x - a) / (b - a).norm(), 0.0, 1e-12);
+                EXPECT_NEAR((x - a).norm(), (b - a).norm() * k / (piece.count - 1), 1e-12);
+            }
         }
     EXPECT_EQ(cuts, 2);
 }

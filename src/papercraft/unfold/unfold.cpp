@@ -805,9 +805,14 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
             flat.push_back(develop_pieces(dev, pieces, windings[l] > 0 ? 0.0 : kTwoPi));
         }
         if (ok) {
+            // A cut along a generator is straight; its points in between let the layout put
+            // a row of tabs on it, or halve a tab where something is in the way on the page
+            // (with its two ends alone, a tab blocked anywhere along it was left out).
             auto cut_piece = [&](const Vec2& a, const Vec2& b) {
+                constexpr int kCutSteps = 8;
                 Piece2 c;
-                c.points = {a, b};
+                for (int k = 0; k <= kCutSteps; ++k)
+                    c.points.push_back(k == kCutSteps ? b : a + (b - a) * (double(k) / kCutSteps));
                 return c;
             };
             std::vector<Piece2> all;
