@@ -705,7 +705,8 @@ std::vector<Vec3> dense_polyline(const std::vector<Vec3>& corners, double h) {
     for (size_t k = 1; k < corners.size(); ++k) {
         const int n = static_cast<int>(std::ceil((corners[k] - corners[k - 1]).norm() / h));
         for (int i = 1; i <= n; ++i)
-            out.push_back(corners[k - 1] + (corners[k] - corners[k - 1]) * (double(i) / n));
+            out.push_back(i == n ? corners[k]
+                                 : corners[k - 1] + (corners[k] - corners[k - 1]) * (double(i) / n));
     }
     return out;
 }
@@ -809,6 +810,85 @@ TEST(Seams, TwoSeamsCrossingBesideTheirBranchPointMoveItWhereTheSurfacesMiss) {
         return out;
     };
     EXPECT_FALSE(find_crossing({on_p(g.seams[0]), on_p(g.seams[1])}, false).has_value());
+}
+
+// A tip: on P (z = 0) seam A runs down the line y = −x to b1 = (0.02 t, −0.02 t), the short
+// seam M runs across to b2 = (−0.02 t, −0.02 t) and seam B runs up the line y = x; Q, M's
+// part and R are walls below P along them (x + y = 0, y = −0.02 t, x = y), and M's part meets
+// Q and R along the seams T1 and T2 from b1 and b2 down to z = −1. With t = 1 A and B cross at
+// the origin before they reach M: P's outline runs over itself round M (the unfolding would
+// cut that loop off P, and M with it). Both ends of M move to the crossing, A and B end there,
+// T1 and T2 start there, and M is left a point there. With t = −1 nothing crosses.
+SeamGraph tip_graph(double t, double h) {
+    const Vec3 b1(0.02 * t, -0.02 * t, 0), b2(-0.02 * t, -0.02 * t, 0);
+    const Vec3 c1(-1, 1, 0), c2(1, 1, 0), d1 = b1 - Vec3::UnitZ(), d2 = b2 - Vec3::UnitZ();
+    SeamGraph g;
+    g.branches = {{b1, {0, 1, 2}, 0, 0.0}, {b2, {0, 2, 3}, 1, 0.0}, {c1, {0, 1}, 2, 0.0},
+                  {c2, {0, 3}, 3, 0.0},    {d1, {1, 2}, 4, 0.0},    {d2, {2, 3}, 5, 0.0}};
+    auto seam = [&](int a, int c, int start, int end, const std::vector<Vec3>& corners) {
+        add_seam(g, a, c, start, end, corners, h);
+    };
+    seam(0, 1, 2, 0, {c1, b1});                            // 0: A, P–Q
+    seam(0, 2, 0, 1, {b1, b2});                            // 1: M, P–M's part
+    seam(0, 3, 1, 3, {b2, c2});                            // 2: B, P–R
+    seam(0, -1, 3, 2, {c2, c1});                           // 3: P's border
+    seam(1, 2, 4, 0, {d1, b1});                            // 4: T1, Q–M's part
+    seam(1, -1, 2, 4, {c1, c1 - Vec3::UnitZ(), d1});       // 5: Q's border
+    seam(2, 3, 5, 1, {d2, b2});                            // 6: T2, M's part–R
+    seam(2, -1, 4, 5, {d1, d2});                           // 7: M's part's border
+    seam(3, -1, 5, 3, {d2, c2 - Vec3::UnitZ(), c2});       // 8: R's border
+    g.outlines = {one_loop({{0, false}, {1, false}, {2, false}, {3, false}}),
+                  one_loop({{0, true}, {5, false}, {4, false}}),
+                  one_loop({{1, true}, {4, true}, {7, false}, {6, false}}),
+                  one_loop({{2, true}, {6, true}, {8, false}})};
+    return g;
+}
+
+TEST(Seams, ATipWhereAPartsOutlineRunsOverItselfRoundAShortSeamIsContracted) {
+    const double h = 0.005;
+    Segmentation seg;
+    seg.parts.resize(4);
+    const Vec3 normals[4] = {Vec3::UnitZ(), Vec3(1, 1, 0).normalized(), Vec3::UnitY(),
+                             Vec3(1, -1, 0).normalized()};
+    for (int p = 0; p < 4; ++p) {
+        seg.parts[p].conic = Conic::plane(normals[p], p == 2 ? Vec3(0, -0.02, 0) : Vec3::Zero());
+        seg.parts[p].kind = SurfaceKind::Plane;
+        seg.parts[p].max_error = 0.04;
+    }
+    const std::vector<std::vector<int>> vertex_parts = {{0, 1, 2}, {0, 2, 3}, {-1, 0, 1},
+                                                        {-1, 0, 3}, {-1, 1, 2}, {-1, 2, 3}};
+    SeamGraph g = tip_graph(1.0, h);
+    ASSERT_EQ(check_seam_graph(g, 4), "");
+    ASSERT_EQ(detail::move_tips(g, seg, vertex_parts, h), 1);
+    EXPECT_EQ(check_seam_graph(g, 4), "");
+    const Vec3 x = Vec3::Zero();  // where A and B cross
+    for (int b : {0, 1}) EXPECT_LT((g.branches[b].position - x).norm(), 1e-12) << "branch " << b;
+    EXPECT_EQ(g.seams[1].points, std::vector<Vec3>({g.branches[0].position, g.branches[0].position}));
+    EXPECT_EQ(g.seams[0].points.back(), g.branches[0].position);
+    EXPECT_EQ(g.seams[2].points.front(), g.branches[0].position);
+    EXPECT_EQ(g.seams[4].points.back(), g.branches[0].position);
+    EXPECT_EQ(g.seams[6].points.back(), g.branches[0].position);
+    // A now stops at the crossing and B starts there: P's outline no longer crosses itself.
+    for (const Vec3& p : g.seams[0].points) EXPECT_LE(p.x(), 1e-12);
+    for (const Vec3& p : g.seams[2].points) EXPECT_GE(p.x(), -1e-12);
+    auto on_p = [](const Seam& s) {
+        std::vector<Vec2> out;
+        for (const Vec3& q : s.points) out.emplace_back(q.x(), q.y());
+        return out;
+    };
+    EXPECT_FALSE(polylines_cross(on_p(g.seams[0]), on_p(g.seams[2])));
+    // The other seams are as they were.
+    const SeamGraph before = tip_graph(1.0, h);
+    for (int si : {3, 5, 7, 8}) EXPECT_EQ(g.seams[si].points, before.seams[si].points) << si;
+
+    // The same seams with M beyond the crossing: nothing crosses, nothing moves.
+    SeamGraph open = tip_graph(-1.0, h);
+    seg.parts[2].conic = Conic::plane(Vec3::UnitY(), Vec3(0, 0.02, 0));
+    ASSERT_EQ(check_seam_graph(open, 4), "");
+    EXPECT_EQ(detail::move_tips(open, seg, vertex_parts, h), 0);
+    const SeamGraph open_before = tip_graph(-1.0, h);
+    for (size_t si = 0; si < open.seams.size(); ++si)
+        EXPECT_EQ(open.seams[si].points, open_before.seams[si].points) << si;
 }
 
 // A seam between the planes z = 0 and x = 0 that loops over itself on z = 0 just past

@@ -843,6 +843,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
     report.metrics["branch_lenses_removed"] = seams.lenses;
     report.metrics["seam_loops_cut"] = seams.loops;
     report.metrics["seams_contracted"] = seams.contracted;
+    report.metrics["seam_tips_contracted"] = seams.tips;
     report.metrics["seams_prints_reshaped"] = seams.reshaped;
     report.metrics["seam_reshape_max"] = seams.reshaped_max_move / L;
     // The distance measure needs only the input and the paper model: it runs beside the

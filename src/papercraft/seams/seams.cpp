@@ -441,6 +441,13 @@ Development centred_on(const Conic& conic, const Vec3& x) {
     return Development(conic, {.angle_origin = Development(conic).angle_of(x) - std::numbers::pi});
 }
 
+// The angle ψ in [0, 2π) of x on `dev`: where a curve from x starts when developed with
+// continuous angles on it (Development::develop_curve), beside curves developed from elsewhere.
+double angle_on(const Development& dev, const Vec3& x) {
+    const double psi = dev.angle_of(x) - dev.options().angle_origin;
+    return psi - 2.0 * std::numbers::pi * std::floor(psi / (2.0 * std::numbers::pi));
+}
+
 // The points developed on `conic`, the first at the middle of the turn.
 std::vector<Vec2> developed(const Conic& conic, const std::vector<Vec3>& pts) {
     return centred_on(conic, pts.front()).develop_curve(pts, std::numbers::pi);
@@ -571,15 +578,18 @@ bool equalize_prints(const Conic& a, const Conic& b, std::vector<Vec3>& pts, boo
 // outline), Hausdorff and RMS unchanged; 0.5 and no bound: 101 and 98, Hausdorff +1 % and +7 %.
 constexpr double kSmallLoop = 0.3;
 
-// Where the two curves leaving branch point b along one part cross, developed on its surface
-// (both start at b). `in` and `out` are the curves' points from b outwards. The crossing
-// nearest b, as (segment of in, segment of out, the 3D point), if any among their first `reach`.
+// Where two curves leaving a corner of a part's outline cross, developed on its surface: `in`
+// and `out` are their points from the corner outwards, both from one branch point, or, with
+// `shared_start` false, from the two ends of a short seam between them. The crossing nearest
+// the corner, as (segment of in, segment of out, the 3D point), if any among their first
+// `reach` and within half of each.
 struct Crossing {
     size_t i = 0, j = 0;
     Vec3 point = Vec3::Zero();
 };
 std::optional<Crossing> crossing_near(const Conic& surface, const std::vector<Vec3>& in,
-                                      const std::vector<Vec3>& out, double reach) {
+                                      const std::vector<Vec3>& out, double reach,
+                                      bool shared_start = true) {
     // Half of each curve at most, and only as far from b as `reach`.
     auto window = [&](const std::vector<Vec3>& c) {
         size_t n = 1;
@@ -592,11 +602,12 @@ std::optional<Crossing> crossing_near(const Conic& surface, const std::vector<Ve
     const std::vector<Vec2> a =
         dev.develop_curve({in.begin(), in.begin() + static_cast<long>(ni)}, std::numbers::pi);
     const std::vector<Vec2> b =
-        dev.develop_curve({out.begin(), out.begin() + static_cast<long>(no)}, std::numbers::pi);
+        dev.develop_curve({out.begin(), out.begin() + static_cast<long>(no)},
+                          shared_start ? std::numbers::pi : angle_on(dev, out[0]));
     std::optional<Crossing> best;
     double best_rank = std::numeric_limits<double>::infinity();
     for (size_t i = 0; i + 1 < a.size(); ++i)
-        for (size_t j = (i == 0 ? 1 : 0); j + 1 < b.size(); ++j) {
+        for (size_t j = (i == 0 && shared_start ? 1 : 0); j + 1 < b.size(); ++j) {
             if (static_cast<double>(i + j) >= best_rank) break;
             if (!segments_cross(a[i], a[i + 1], b[j], b[j + 1])) continue;
             // The crossing's parameter on each segment.
@@ -648,15 +659,31 @@ double seam_reach(const Segmentation& seg, const std::vector<int>& parts, double
 // new small crossing beside it); ogre's seam stage 0.50 → 0.60 s.
 constexpr int kLensRounds = 10;
 
+// The seam between parts q and r (−1: the border) with one end at branch point b, or −1 where
+// there is none, or more than one end there.
+int seam_at(const SeamGraph& graph, int q, int r, int b) {
+    int found = -1, ends = 0;
+    for (size_t t = 0; t < graph.seams.size(); ++t) {
+        const Seam& c = graph.seams[t];
+        if (std::minmax(c.part_a, c.part_b) == std::minmax(q, r) && (c.start == b || c.end == b)) {
+            found = static_cast<int>(t);
+            ends += c.start == c.end ? 2 : 1;
+        }
+    }
+    return ends == 1 ? found : -1;
+}
+
+// A seam's points as they are (forward) or the other way round: from one of its ends outwards.
+std::vector<Vec3> outward(const std::vector<Vec3>& pts, bool forward) {
+    return forward ? pts : std::vector<Vec3>(pts.rbegin(), pts.rend());
+}
+
 // The corner of part p's outline where use u_in of a seam ends at branch point b and u_out
 // starts (remove_branch_lenses): whether b moved to where the two seams cross beside it.
 bool move_lens(SeamGraph& graph, const Segmentation& seg,
                const std::vector<std::vector<int>>& vertex_parts, int p, const SeamUse& u_in,
                const SeamUse& u_out, int b, double h, double L, double tol,
                SharedMap<LensKey, LensMove>* cache) {
-    auto outward = [](const std::vector<Vec3>& pts, bool forward) {
-        return forward ? pts : std::vector<Vec3>(pts.rbegin(), pts.rend());
-    };
     Seam& s_in = graph.seams[u_in.seam];
     Seam& s_out = graph.seams[u_out.seam];
     BranchPoint& branch = graph.branches[b];
@@ -678,16 +705,8 @@ bool move_lens(SeamGraph& graph, const Segmentation& seg,
     // that do not help out).
     const std::optional<Crossing> x = crossing_near(surface, in, out, 2.0 * reach);
     if (!x) return false;
-    // The third seam: the one between q and r at b (one end there, not both).
-    int third = -1, thirds = 0;
-    for (size_t t = 0; t < graph.seams.size(); ++t) {
-        const Seam& c = graph.seams[t];
-        if (std::minmax(c.part_a, c.part_b) == std::minmax(q, r) && (c.start == b || c.end == b)) {
-            third = static_cast<int>(t);
-            thirds += c.start == c.end ? 2 : 1;
-        }
-    }
-    if (thirds != 1) return false;
+    const int third = seam_at(graph, q, r, b);
+    if (third < 0) return false;
     Seam& s3 = graph.seams[third];
     // Everything the move below reads, for the cache.
     LensKey key;
@@ -761,9 +780,83 @@ bool move_lens(SeamGraph& graph, const Segmentation& seg,
     return true;
 }
 
+// A tip of part p's outline: uses u_a, u_m, u_b of three seams one after the other, where the
+// middle seam M is short and the other two, A and B, cross beside it on p's print, so that
+// the outline runs over itself round M. A and B end at the crossing X; M's two branch points
+// move there, the other seams at them (between M's other part and A's, and B's) start there
+// instead, and M is left a point at X, for contract_short_seams. Junctions of three parts,
+// four distinct parts round the tip. Returns whether it moved.
+bool move_tip(SeamGraph& graph, const Segmentation& seg,
+              const std::vector<std::vector<int>>& vertex_parts, int p, const SeamUse& u_a,
+              const SeamUse& u_m, const SeamUse& u_b, double h) {
+    auto other = [p](const Seam& s) { return s.part_a == p ? s.part_b : s.part_a; };
+    Seam& sa = graph.seams[u_a.seam];
+    Seam& sm = graph.seams[u_m.seam];
+    Seam& sb = graph.seams[u_b.seam];
+    const int b1 = branch_after(graph, u_a), b2 = branch_after(graph, u_m);
+    const int q = other(sa), m = other(sm), r = other(sb);
+    if (b1 < 0 || b2 < 0 || b1 == b2 || q < 0 || m < 0 || r < 0 || q == r || q == m || m == r)
+        return false;
+    if (vertex_parts[graph.branches[b1].mesh_vertex].size() != 3 ||
+        vertex_parts[graph.branches[b2].mesh_vertex].size() != 3)
+        return false;
+    const double reach = seam_reach(seg, {p, q, m, r}, h);
+    if (polyline_length(sm.points) > 2.0 * reach) return false;
+    const int t1 = seam_at(graph, q, m, b1), t2 = seam_at(graph, m, r, b2);
+    if (t1 < 0 || t2 < 0 || t1 == t2) return false;
+    for (const std::vector<SeamUse>& loop : graph.outlines[m].loops)  // m keeps two seams
+        for (const SeamUse& u : loop)
+            if (u.seam == u_m.seam && loop.size() < 3) return false;
+    // A from b1 and B from b2, outwards.
+    const bool a_forward = u_a.reversed, b_forward = !u_b.reversed;
+    const std::vector<Vec3> in = outward(sa.points, a_forward);
+    const std::vector<Vec3> out = outward(sb.points, b_forward);
+    const std::optional<Crossing> x =
+        crossing_near(seg.parts[p].conic, in, out, 2.0 * reach, /*shared_start=*/false);
+    if (!x) return false;
+    std::vector<Vec3> kept_a{x->point}, kept_b{x->point};
+    kept_a.insert(kept_a.end(), in.begin() + static_cast<long>(x->i) + 1, in.end());
+    kept_b.insert(kept_b.end(), out.begin() + static_cast<long>(x->j) + 1, out.end());
+    sa.points = outward(kept_a, a_forward);
+    sb.points = outward(kept_b, b_forward);
+    for (const auto& [t, b] : {std::pair{t1, b1}, std::pair{t2, b2}}) {
+        Seam& c = graph.seams[t];
+        (c.start == b ? c.points.front() : c.points.back()) = x->point;
+    }
+    sm.points = {x->point, x->point};
+    for (int b : {b1, b2}) {
+        graph.branches[b].position = x->point;
+        graph.branches[b].residual = largest_distance(seg, graph.branches[b].parts, x->point);
+    }
+    return true;
+}
+
 }  // namespace
 
 namespace detail {
+
+int move_tips(SeamGraph& graph, const Segmentation& seg,
+              const std::vector<std::vector<int>>& vertex_parts, double h) {
+    int moved = 0;
+    std::vector<bool> touched(graph.seams.size(), false);
+    for (int p = 0; p < static_cast<int>(seg.parts.size()); ++p)
+        for (const std::vector<SeamUse>& loop : graph.outlines[p].loops)
+            for (size_t k = 0; k < loop.size() && loop.size() >= 3; ++k) {
+                const SeamUse ua = loop[k], um = loop[(k + 1) % loop.size()],
+                              ub = loop[(k + 2) % loop.size()];
+                bool free = true;
+                for (const SeamUse& u : {ua, um, ub}) {
+                    const Seam& c = graph.seams[u.seam];
+                    free = free && !touched[u.seam] && !c.closed && c.start != c.end;
+                }
+                if (!free || ua.seam == um.seam || um.seam == ub.seam || ua.seam == ub.seam ||
+                    !move_tip(graph, seg, vertex_parts, p, ua, um, ub, h))
+                    continue;
+                ++moved;
+                for (const SeamUse& u : {ua, um, ub}) touched[u.seam] = true;
+            }
+    return moved;
+}
 
 // Where a seam's print on either of its surfaces crosses itself (a spike beside a branch point
 // where the curve runs out to it, a fold left by the steps after the solve), the loop between
@@ -1387,8 +1480,10 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
     // 5. Lenses at branch points (remove_branch_lenses).
     result.lenses = detail::remove_branch_lenses(graph, seg, vertex_parts, h, L, tol,
                                                  options.cache ? &options.cache->lenses : nullptr);
-    if (options.min_length > 0.0)
-        result.contracted = contract_short_seams(graph, seg, options.min_length * L);
+    result.tips = detail::move_tips(graph, seg, vertex_parts, h);
+    if (options.min_length > 0.0 || result.tips > 0)  // a tip's middle seam is a point now
+        result.contracted =
+            contract_short_seams(graph, seg, std::max(options.min_length, 1e-12) * L);
     // 6. Small loops cut out of seams that cross themselves on a surface (cut_small_loops).
     for (Seam& s : graph.seams)
         if (!s.closed)
@@ -1409,9 +1504,8 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
                 for (const SeamUse& use : loop) {
                     if (use.seam == static_cast<int>(si)) continue;
                     const std::vector<Vec3>& other = graph.seams[use.seam].printed_by(p);
-                    const double psi = dev.angle_of(other.front()) - dev.options().angle_origin;
-                    const double start = psi - 2.0 * std::numbers::pi * std::floor(psi / (2.0 * std::numbers::pi));
-                    if (polylines_cross(flat, dev.develop_curve(other, start))) return true;
+                    if (polylines_cross(flat, dev.develop_curve(other, angle_on(dev, other.front()))))
+                        return true;
                 }
             return false;
         };

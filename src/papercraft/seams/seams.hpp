@@ -146,6 +146,9 @@ struct SeamResult {
     /// triple point of the surfaces, or where they miss each other and the three seams' prints
     /// then agree better); the junction's third seam is extended.
     int lenses = 0;
+    /// Tips contracted: a short seam whose two neighbours on one part's outline crossed beside
+    /// it (the outline ran over itself round it), made a point where they cross.
+    int tips = 0;
     /// Small loops cut out of seams whose print crossed itself on one of their surfaces.
     int loops = 0;
     /// Seams shorter than SeamOptions::min_length contracted to a point.

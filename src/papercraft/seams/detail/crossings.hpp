@@ -18,6 +18,13 @@ int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
                          const std::vector<std::vector<int>>& vertex_parts, double h, double L,
                          double tol, SharedMap<LensKey, LensMove>* cache = nullptr);
 
+/// Where a part's outline runs over itself round a short seam, its neighbours on the outline
+/// crossing beside it: both end at the crossing, the short seam's two branch points move there
+/// and the short seam is left a point, for the contraction of short seams (see seams.cpp).
+/// Arguments as for remove_branch_lenses. Returns the tips moved.
+int move_tips(SeamGraph& graph, const Segmentation& seg,
+              const std::vector<std::vector<int>>& vertex_parts, double h);
+
 /// Where the seam's print on surface a or b (null for a border seam) crosses itself, cuts the
 /// loop between the two crossing edges out of the 3D curve, which then runs through the
 /// crossing point; loops of up to a tenth of the seam's length, the end points kept. Returns
