@@ -21,9 +21,11 @@
 //    fixed-point iteration of a problem like this one; they converge slowly on flat boundaries
 //    and, where the intersection runs far from the chain, fold the curve back on itself.)
 // 5. Where two seams leaving a branch point cross beside it on a part, the branch point moves
-//    to the crossing (remove_branch_lenses); short seams are contracted to a point; small
-//    loops where a seam's print crosses itself are cut out of the curve (cut_small_loops). All
-//    three change both parts' prints alike, where the unfolding would cut one outline only.
+//    to the crossing (remove_branch_lenses); where two seams on either side of a short one
+//    cross beside it, the short one becomes a point there (move_tips); short seams are
+//    contracted to a point; small loops where a seam's print crosses itself are cut out of the
+//    curve (cut_small_loops). All change both parts' prints alike, where the unfolding would
+//    cut one outline only.
 // 6. Where the curve still prints to different lengths on the two surfaces, each part prints
 //    its own edge instead, reshaped on its own surface to one length (even_out_prints).
 #include "papercraft/seams/seams.hpp"
@@ -1477,7 +1479,7 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
     }
     for (const Seam& s : graph.seams) result.replaced += s.replaced ? 1 : 0;
 
-    // 5. Lenses at branch points (remove_branch_lenses).
+    // 5. Lenses at branch points (remove_branch_lenses), tips (move_tips), short seams.
     result.lenses = detail::remove_branch_lenses(graph, seg, vertex_parts, h, L, tol,
                                                  options.cache ? &options.cache->lenses : nullptr);
     result.tips = detail::move_tips(graph, seg, vertex_parts, h);
