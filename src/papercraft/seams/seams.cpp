@@ -797,7 +797,8 @@ bool move_tip(SeamGraph& graph, const Segmentation& seg,
     Seam& sb = graph.seams[u_b.seam];
     const int b1 = branch_after(graph, u_a), b2 = branch_after(graph, u_m);
     const int q = other(sa), m = other(sm), r = other(sb);
-    if (b1 < 0 || b2 < 0 || b1 == b2 || q < 0 || m < 0 || r < 0 || q == r || q == m || m == r)
+    if (b1 < 0 || b2 < 0 || b1 == b2 || q < 0 || m < 0 || r < 0 || q == r || q == m || m == r ||
+        q == p || m == p || r == p)
         return false;
     if (vertex_parts[graph.branches[b1].mesh_vertex].size() != 3 ||
         vertex_parts[graph.branches[b2].mesh_vertex].size() != 3)
