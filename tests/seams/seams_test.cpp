@@ -630,6 +630,25 @@ TEST(Seams, AReshapedPrintHasTheLengthAskedOnItsSurface) {
     }
     EXPECT_FALSE(detail::reshaped_print(plane, arc, false, 1.9).has_value());
 
+    // A straight print has no offsets to scale: lengthened, it gets a bump, a half sine wave
+    // across the line, highest in the middle; shortened, it cannot be.
+    std::vector<Vec3> straight;
+    for (int k = 0; k <= 100; ++k) straight.emplace_back(k / 100.0, 0.0, 0.0);
+    const std::optional<std::vector<Vec3>> bumped =
+        detail::reshaped_print(plane, straight, false, 1.03);
+    ASSERT_TRUE(bumped.has_value());
+    EXPECT_NEAR(print_length(plane, *bumped), 1.03, 1e-6);
+    EXPECT_EQ(bumped->front(), straight.front());
+    EXPECT_EQ(bumped->back(), straight.back());
+    const double top = std::abs((*bumped)[50].y());
+    EXPECT_GT(top, 0.05);  // a half sine 1.03 long over 1 rises about 0.11
+    for (size_t k = 0; k < straight.size(); ++k) {
+        EXPECT_LT(std::abs((*bumped)[k].z()), 1e-12);
+        EXPECT_NEAR((*bumped)[k].x(), straight[k].x(), 1e-12);
+        EXPECT_NEAR(std::abs((*bumped)[k].y()), top * std::sin(M_PI * k / 100.0), 1e-9);
+    }
+    EXPECT_FALSE(detail::reshaped_print(plane, straight, false, 0.97).has_value());
+
     // A ring closed on the print is scaled about its centroid: the unit circle to radius 1/2.
     std::vector<Vec3> ring;
     for (int k = 0; k <= 120; ++k)

@@ -969,23 +969,54 @@ std::optional<std::vector<Vec3>> reshaped_print(const Conic& conic, const std::v
         for (size_t k = 0; k < n; ++k) p[k] = flat[k] + t * (line[k] - flat[k]);
         return p;
     };
+    // A print too straight to be lengthened so (its offsets would have to grow more than
+    // kFarthestBlend times) gets a bump instead: s times a half sine wave over its length,
+    // across the straight line through its ends, on the side its offsets lean to.
+    std::vector<double> along(n, 0.0);
+    for (size_t k = 1; k < n; ++k) along[k] = along[k - 1] + (flat[k] - flat[k - 1]).norm();
+    Vec2 across = Vec2::Zero();
+    if (!closes) {
+        const Vec2 u = chord.normalized();
+        double lean = 0.0;
+        for (size_t k = 0; k < n; ++k) lean += cross2(u, flat[k] - line[k]);
+        across = (lean < 0.0 ? -1.0 : 1.0) * Vec2(-u.y(), u.x());
+    }
+    auto bump = [&](double s) {
+        std::vector<Vec2> p(n);
+        for (size_t k = 0; k < n; ++k)
+            p[k] = flat[k] - s * std::sin(std::numbers::pi * along[k] / length) * across;
+        return p;
+    };
+    // The curves from `shape`, whose length is at least target at lo and at most at hi.
+    auto solve = [&](auto&& shape, double lo, double hi) {
+        auto length_at = [&](double t) { return polyline_length(shape(t)); };
+        for (int it = 0; it < 60; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            (length_at(mid) >= target ? lo : hi) = mid;
+        }
+        return shape(std::abs(length_at(lo) - target) <= std::abs(length_at(hi) - target) ? lo
+                                                                                           : hi);
+    };
     auto length_at = [&](double t) { return polyline_length(blend(t)); };
     // Every blend has the print's ends. Its length is convex in t and the same at t and 2 − t
     // (the print mirrored in the line), so least at t = 1: it falls all the way to there.
-    double lo = 0.0, hi = 1.0;  // length_at(lo) ≥ target ≥ length_at(hi)
+    std::vector<Vec2> p;
     if (target > length) {
-        hi = 0.0;
-        for (lo = -1.0; length_at(lo) < target; lo *= 2.0)
-            if (lo <= -kFarthestBlend) return std::nullopt;
-    } else if (length_at(1.0) > target) {
-        return std::nullopt;
+        double lo = -1.0;
+        while (length_at(lo) < target && lo > -kFarthestBlend) lo *= 2.0;
+        if (length_at(lo) >= target) {
+            p = solve(blend, lo, 0.0);
+        } else {
+            if (closes) return std::nullopt;
+            double s = -0.01 * chord.norm();  // a bump as high as half its chord at most
+            while (polyline_length(bump(s)) < target && s > -0.5 * chord.norm()) s *= 2.0;
+            if (polyline_length(bump(s)) < target) return std::nullopt;
+            p = solve(bump, s, 0.0);
+        }
+    } else {
+        if (length_at(1.0) > target) return std::nullopt;
+        p = solve(blend, 0.0, 1.0);
     }
-    for (int it = 0; it < 60; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        (length_at(mid) >= target ? lo : hi) = mid;
-    }
-    const double t = std::abs(length_at(lo) - target) <= std::abs(length_at(hi) - target) ? lo : hi;
-    const std::vector<Vec2> p = blend(t);
     if (find_crossing({p}, false)) return std::nullopt;
     std::vector<Vec3> out;
     out.reserve(n);

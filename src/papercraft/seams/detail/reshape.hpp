@@ -14,9 +14,11 @@ namespace papercraft::detail {
 /// long, rolled back onto the surface. Its print's offsets from the straight line through its
 /// printed ends are scaled: down, it shortens towards that line; up, it lengthens. A ring that
 /// closes on the print is scaled about its centroid instead (an open curve whose ends meet,
-/// about its ends). The ends of an open curve stay where they are. nullopt where no such
-/// scaling prints `target` (shorter than the straight line, or offsets over nine times the
-/// print's), where the reshaped print crosses itself, or where it does not roll back onto the
+/// about its ends). An open print too straight to be lengthened so (its offsets would have to
+/// grow over nine times) gets a bump instead: a half sine wave across the straight line, on the
+/// side its offsets lean to, up to half the line's length high. The ends of an open curve stay
+/// where they are. nullopt where no such shape prints `target` (shorter than the straight
+/// line), where the reshaped print crosses itself, or where it does not roll back onto the
 /// surface (round a cone's apex).
 std::optional<std::vector<Vec3>> reshaped_print(const Conic& conic, const std::vector<Vec3>& pts,
                                                 bool ring, double target);
