@@ -783,7 +783,9 @@ bool move_lens(SeamGraph& graph, const Segmentation& seg,
 }
 
 // A tip of part p's outline: uses u_a, u_m, u_b of three seams one after the other, where the
-// middle seam M is short and the other two, A and B, cross beside it on p's print, so that
+// middle seam M is short (three times the seams' reach at most: session 19, 140 libcgal-demo
+// kits, seams over 0.1 % apart 338 with twice, 336 with three or four times, the 20 shared
+// kits the same) and the other two, A and B, cross beside it on p's print (as far out), so that
 // the outline runs over itself round M. A and B end at the crossing X; M's two branch points
 // move there, the other seams at them (between M's other part and A's, and B's) start there
 // instead, and M is left a point at X, for contract_short_seams. Junctions of three parts,
@@ -804,7 +806,7 @@ bool move_tip(SeamGraph& graph, const Segmentation& seg,
         vertex_parts[graph.branches[b2].mesh_vertex].size() != 3)
         return false;
     const double reach = seam_reach(seg, {p, q, m, r}, h);
-    if (polyline_length(sm.points) > 2.0 * reach) return false;
+    if (polyline_length(sm.points) > 3.0 * reach) return false;
     const int t1 = seam_at(graph, q, m, b1), t2 = seam_at(graph, m, r, b2);
     if (t1 < 0 || t2 < 0 || t1 == t2) return false;
     for (const std::vector<SeamUse>& loop : graph.outlines[m].loops)  // m keeps two seams
@@ -815,7 +817,7 @@ bool move_tip(SeamGraph& graph, const Segmentation& seg,
     const std::vector<Vec3> in = outward(sa.points, a_forward);
     const std::vector<Vec3> out = outward(sb.points, b_forward);
     const std::optional<Crossing> x =
-        crossing_near(seg.parts[p].conic, in, out, 2.0 * reach, /*shared_start=*/false);
+        crossing_near(seg.parts[p].conic, in, out, 3.0 * reach, /*shared_start=*/false);
     if (!x) return false;
     std::vector<Vec3> kept_a{x->point}, kept_b{x->point};
     kept_a.insert(kept_a.end(), in.begin() + static_cast<long>(x->i) + 1, in.end());
