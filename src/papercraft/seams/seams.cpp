@@ -971,25 +971,8 @@ std::optional<std::vector<Vec3>> reshaped_print(const Conic& conic, const std::v
         for (size_t k = 0; k < n; ++k) p[k] = flat[k] + t * (line[k] - flat[k]);
         return p;
     };
-    // A print too straight to be lengthened so (its offsets would have to grow more than
-    // kFarthestBlend times) gets a bump instead: s times a half sine wave over its length,
-    // across the straight line through its ends, on the side its offsets lean to.
-    std::vector<double> along(n, 0.0);
-    for (size_t k = 1; k < n; ++k) along[k] = along[k - 1] + (flat[k] - flat[k - 1]).norm();
-    Vec2 across = Vec2::Zero();
-    if (!closes) {
-        const Vec2 u = chord.normalized();
-        double lean = 0.0;
-        for (size_t k = 0; k < n; ++k) lean += cross2(u, flat[k] - line[k]);
-        across = (lean < 0.0 ? -1.0 : 1.0) * Vec2(-u.y(), u.x());
-    }
-    auto bump = [&](double s) {
-        std::vector<Vec2> p(n);
-        for (size_t k = 0; k < n; ++k)
-            p[k] = flat[k] - s * std::sin(std::numbers::pi * along[k] / length) * across;
-        return p;
-    };
-    // The curves from `shape`, whose length is at least target at lo and at most at hi.
+    // The curve of `shape` (a family of curves whose length is at least target at lo and at
+    // most at hi) whose length is target.
     auto solve = [&](auto&& shape, double lo, double hi) {
         auto length_at = [&](double t) { return polyline_length(shape(t)); };
         for (int it = 0; it < 60; ++it) {
@@ -999,30 +982,48 @@ std::optional<std::vector<Vec3>> reshaped_print(const Conic& conic, const std::v
         return shape(std::abs(length_at(lo) - target) <= std::abs(length_at(hi) - target) ? lo
                                                                                            : hi);
     };
-    auto length_at = [&](double t) { return polyline_length(blend(t)); };
+    // Lengthened along `shape` (the print itself at 0, longer as t falls): t doubled from
+    // `first` until the curve is long enough, down to `last` at most.
+    auto lengthened = [&](auto&& shape, double first,
+                          double last) -> std::optional<std::vector<Vec2>> {
+        double t = first;
+        while (polyline_length(shape(t)) < target && t > last) t *= 2.0;
+        if (polyline_length(shape(t)) < target) return std::nullopt;
+        return solve(shape, t, 0.0);
+    };
     // Every blend has the print's ends. Its length is convex in t and the same at t and 2 − t
     // (the print mirrored in the line), so least at t = 1: it falls all the way to there.
-    std::vector<Vec2> p;
-    if (target > length) {
-        double lo = -1.0;
-        while (length_at(lo) < target && lo > -kFarthestBlend) lo *= 2.0;
-        if (length_at(lo) >= target) {
-            p = solve(blend, lo, 0.0);
-        } else {
-            if (closes) return std::nullopt;
-            double s = -0.01 * chord.norm();  // a bump as high as half its chord at most
-            while (polyline_length(bump(s)) < target && s > -0.5 * chord.norm()) s *= 2.0;
-            if (polyline_length(bump(s)) < target) return std::nullopt;
-            p = solve(bump, s, 0.0);
-        }
-    } else {
-        if (length_at(1.0) > target) return std::nullopt;
+    std::optional<std::vector<Vec2>> p;
+    if (target <= length) {
+        if (polyline_length(blend(1.0)) > target) return std::nullopt;
         p = solve(blend, 0.0, 1.0);
+    } else {
+        p = lengthened(blend, -1.0, -kFarthestBlend);
+        if (!p && !closes) {
+            // Too straight to be lengthened so (its offsets would have to grow more than
+            // 1 + kFarthestBlend times): a bump instead, s times a half sine wave over its length,
+            // across the straight line through its ends, on the side its offsets lean to, as
+            // high as half the line at most.
+            std::vector<double> along(n, 0.0);
+            for (size_t k = 1; k < n; ++k) along[k] = along[k - 1] + (flat[k] - flat[k - 1]).norm();
+            const Vec2 u = chord.normalized();
+            double lean = 0.0;
+            for (size_t k = 0; k < n; ++k) lean += cross2(u, flat[k] - line[k]);
+            const Vec2 across = (lean < 0.0 ? -1.0 : 1.0) * Vec2(-u.y(), u.x());
+            auto bump = [&](double s) {
+                std::vector<Vec2> q(n);
+                for (size_t k = 0; k < n; ++k)
+                    q[k] = flat[k] - s * std::sin(std::numbers::pi * along[k] / length) * across;
+                return q;
+            };
+            p = lengthened(bump, -0.01 * chord.norm(), -0.5 * chord.norm());
+        }
+        if (!p) return std::nullopt;
     }
-    if (find_crossing({p}, false)) return std::nullopt;
+    if (find_crossing({*p}, false)) return std::nullopt;
     std::vector<Vec3> out;
     out.reserve(n);
-    for (const Vec2& x : p) out.push_back(dev.roll(x));
+    for (const Vec2& x : *p) out.push_back(dev.roll(x));
     if (closes) {
         out.back() = out.front();
     } else {
@@ -1517,9 +1518,9 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
     result.lenses = detail::remove_branch_lenses(graph, seg, vertex_parts, h, L, tol,
                                                  options.cache ? &options.cache->lenses : nullptr);
     result.tips = detail::move_tips(graph, seg, vertex_parts, h);
-    if (options.min_length > 0.0 || result.tips > 0)  // a tip's middle seam is a point now
-        result.contracted =
-            contract_short_seams(graph, seg, std::max(options.min_length, 1e-12) * L);
+    // Seams of no length (a tip's middle seam is a point now) are contracted whatever
+    // min_length is.
+    result.contracted = contract_short_seams(graph, seg, std::max(options.min_length, 1e-12) * L);
     // 6. Small loops cut out of seams that cross themselves on a surface (cut_small_loops).
     for (Seam& s : graph.seams)
         if (!s.closed)

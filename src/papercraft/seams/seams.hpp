@@ -56,7 +56,8 @@ struct SeamOptions {
     double spacing = 1.0 / 400.0;
     ProgressCallback progress;
     /// Seams between two parts shorter than this, fraction of L, are contracted to a point
-    /// where two junctions can merge (SeamResult::contracted); 0 keeps them all. [0, 0.1]. The
+    /// where two junctions can merge (SeamResult::contracted); 0 keeps all but seams of no
+    /// length (a contracted tip's middle seam, SeamResult::tips). [0, 0.1]. The
     /// pipeline sets 1 mm on paper: no tab fits there, and nobody glues such an edge.
     double min_length = 0.0;
     /// A mirror symmetry of the mesh and its segmentation (preprocessing): of two seams whose
