@@ -831,6 +831,88 @@ TEST(Seams, TwoSeamsCrossingBesideTheirBranchPointMoveItWhereTheSurfacesMiss) {
     EXPECT_FALSE(find_crossing({on_p(g.seams[0]), on_p(g.seams[1])}, false).has_value());
 }
 
+// The corner of the test above at a junction of four parts: a chamfer S (x + y = −0.04)
+// between Q and R, which meet it along seams down from the branch point b. P's two seams cross
+// beside b as before. The junction is split in two: a new branch point for P, Q and R moves to
+// the crossing, where P's seams now start, and a new seam between Q and R runs from it to b,
+// which stays where it was, with Q, R and S; P's prints agree with Q's and R's within 0.2 %.
+TEST(Seams, TwoSeamsCrossingBesideAJunctionOfFourPartsSplitItAndMoveTheirOwnHalf) {
+    const double h = 0.005;
+    Segmentation seg;
+    seg.parts.resize(4);
+    const Vec3 normals[4] = {Vec3::UnitZ(), -Vec3::UnitX(), -Vec3::UnitY(),
+                             -Vec3(1, 1, 0).normalized()};
+    const Vec3 b(-0.02, -0.02, 0.0);
+    for (int p = 0; p < 4; ++p) {
+        seg.parts[p].conic = Conic::plane(normals[p], p == 3 ? b : Vec3::Zero());
+        seg.parts[p].kind = SurfaceKind::Plane;
+        seg.parts[p].max_error = 0.04;
+    }
+    const Vec3 qs(0, -0.04, -1), rs(-0.04, 0, -1);  // where S meets Q and R at the bottom
+    SeamGraph g;
+    g.branches = {{b, {0, 1, 2, 3}, 0, 0.0},
+                  {Vec3(1, 0, 0), {0, 2}, 1, 0.0},
+                  {Vec3(0, 1, 0), {0, 1}, 2, 0.0},
+                  {qs, {1, 3}, 3, 0.0},
+                  {rs, {2, 3}, 4, 0.0}};
+    auto seam = [&](int a, int c, int start, int end, const std::vector<Vec3>& corners) {
+        add_seam(g, a, c, start, end, corners, h);
+    };
+    seam(1, 0, 0, 2, {b, Vec3(0.01, 0.005, 0), Vec3(0, 0.03, 0), Vec3(0, 1, 0)});  // 0: Q–P
+    seam(0, 2, 0, 1, {b, Vec3(0.005, 0.01, 0), Vec3(0.03, 0, 0), Vec3(1, 0, 0)});  // 1: P–R
+    seam(3, 1, 0, 3, {b, Vec3(0, -0.04, -0.03), qs});                              // 2: S–Q
+    seam(2, 3, 0, 4, {b, Vec3(-0.04, 0, -0.03), rs});                              // 3: R–S
+    seam(0, -1, 1, 2, {Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)});               // borders
+    seam(1, -1, 2, 3, {Vec3(0, 1, 0), Vec3(0, 1, -1), qs});
+    seam(2, -1, 4, 1, {rs, Vec3(1, 0, -1), Vec3(1, 0, 0)});
+    seam(3, -1, 3, 4, {qs, rs});
+    g.outlines = {one_loop({{1, false}, {4, false}, {0, true}}),
+                  one_loop({{0, false}, {5, false}, {2, true}}),
+                  one_loop({{3, false}, {6, false}, {1, true}}),
+                  one_loop({{2, false}, {7, false}, {3, true}})};
+    ASSERT_EQ(check_seam_graph(g, 4), "");
+    const std::vector<std::vector<int>> vertex_parts = {
+        {0, 1, 2, 3}, {-1, 0, 2}, {-1, 0, 1}, {-1, 1, 3}, {-1, 2, 3}};
+    const SeamGraph before = g;
+
+    ASSERT_EQ(detail::remove_branch_lenses(g, seg, vertex_parts, h, 1.0, 1e-13), 1);
+    EXPECT_EQ(check_seam_graph(g, 4), "");
+    ASSERT_EQ(g.branches.size(), 6u);
+    ASSERT_EQ(g.seams.size(), 9u);
+    const BranchPoint& corner = g.branches[5];
+    EXPECT_EQ(corner.parts, std::vector<int>({0, 1, 2}));
+    EXPECT_EQ(g.branches[0].parts, std::vector<int>({1, 2, 3}));
+    EXPECT_EQ(g.branches[0].position, b);
+    const Vec3 crossing(0.06 / 7, 0.06 / 7, 0.0);
+    EXPECT_LT((corner.position - crossing).norm(), 1e-9);
+    for (int si : {0, 1}) {
+        EXPECT_EQ(g.seams[si].start, 5) << "seam " << si;
+        EXPECT_EQ(g.seams[si].points.front(), corner.position) << "seam " << si;
+    }
+    // The new seam, between Q and R, from b to the crossing; S's seams are as they were.
+    const Seam& t = g.seams[8];
+    EXPECT_EQ(std::minmax(t.part_a, t.part_b), std::minmax(1, 2));
+    EXPECT_EQ(std::minmax(t.start, t.end), std::minmax(0, 5));
+    EXPECT_EQ(t.start == 0 ? t.points.front() : t.points.back(), b);
+    EXPECT_EQ(t.start == 5 ? t.points.front() : t.points.back(), corner.position);
+    double length = 0.0;
+    for (size_t k = 1; k < t.points.size(); ++k) length += (t.points[k] - t.points[k - 1]).norm();
+    EXPECT_GE(length, (crossing - b).norm() * (1.0 - 1e-9));
+    for (int si : {2, 3}) EXPECT_EQ(g.seams[si].points, before.seams[si].points) << si;
+    auto print = [&](const Seam& s, int part) { return plane_print(seg.parts[part].conic, s); };
+    for (int si : {0, 1}) {
+        const Seam& s = g.seams[si];
+        const double a = print(s, s.part_a), c = print(s, s.part_b);
+        EXPECT_LT(std::abs(a - c), 2e-3 * std::max(a, c)) << "seam " << si << ": " << a << " " << c;
+    }
+    auto on_p = [](const Seam& s) {
+        std::vector<Vec2> out;
+        for (const Vec3& x : s.points) out.emplace_back(x.x(), x.y());
+        return out;
+    };
+    EXPECT_FALSE(find_crossing({on_p(g.seams[0]), on_p(g.seams[1])}, false).has_value());
+}
+
 // A tip: on P (z = 0) seam A runs down the line y = −x to b1 = (0.02 t, −0.02 t), the short
 // seam M runs across to b2 = (−0.02 t, −0.02 t) and seam B runs up the line y = x; Q, M's
 // part and R are walls below P along them (x + y = 0, y = −0.02 t, x = y), and M's part meets
@@ -908,6 +990,71 @@ TEST(Seams, ATipWhereAPartsOutlineRunsOverItselfRoundAShortSeamIsContracted) {
     const SeamGraph open_before = tip_graph(-1.0, h);
     for (size_t si = 0; si < open.seams.size(); ++si)
         EXPECT_EQ(open.seams[si].points, open_before.seams[si].points) << si;
+}
+
+// The tip above and its mirror image across x + y = 1 on one part P: seam B runs up the line
+// y = x from the first tip to the second, where a short seam M' (to the wall x = 1.02) and a
+// seam A' (along x + y = 2, to the wall Q') cross B at (1, 1) as A does at the origin. Both
+// tips are contracted, B taking part in both, one at each of its ends.
+TEST(Seams, ASeamTakesPartInTipsAtBothItsEnds) {
+    const double h = 0.005;
+    const Vec3 b1(0.02, -0.02, 0), b2(-0.02, -0.02, 0), b2m(1.02, 1.02, 0), b1m(1.02, 0.98, 0);
+    const Vec3 c1(-1, 1, 0), c1m(0, 2, 0), z = Vec3::UnitZ();
+    SeamGraph g;
+    g.branches = {{b1, {0, 1, 2}, 0, 0.0},      {b2, {0, 2, 3}, 1, 0.0},
+                  {c1, {0, 1}, 2, 0.0},         {b2m, {0, 3, 4}, 3, 0.0},
+                  {b1m, {0, 4, 5}, 4, 0.0},     {c1m, {0, 5}, 5, 0.0},
+                  {b1 - z, {1, 2}, 6, 0.0},     {b2 - z, {2, 3}, 7, 0.0},
+                  {b2m - z, {3, 4}, 8, 0.0},    {b1m - z, {4, 5}, 9, 0.0}};
+    auto seam = [&](int a, int c, int start, int end, const std::vector<Vec3>& corners) {
+        add_seam(g, a, c, start, end, corners, h);
+    };
+    seam(0, 1, 2, 0, {c1, b1});                      // 0: A, P–Q
+    seam(0, 2, 0, 1, {b1, b2});                      // 1: M, P–M's part
+    seam(0, 3, 1, 3, {b2, b2m});                     // 2: B, P–R
+    seam(0, 4, 3, 4, {b2m, b1m});                    // 3: M', P–M''s part
+    seam(0, 5, 4, 5, {b1m, c1m});                    // 4: A', P–Q'
+    seam(0, -1, 5, 2, {c1m, c1});                    // 5: P's border
+    seam(1, 2, 6, 0, {b1 - z, b1});                  // 6: T1
+    seam(1, -1, 2, 6, {c1, c1 - z, b1 - z});         // 7: Q's border
+    seam(2, 3, 7, 1, {b2 - z, b2});                  // 8: T2
+    seam(2, -1, 6, 7, {b1 - z, b2 - z});             // 9: M's part's border
+    seam(3, -1, 7, 8, {b2 - z, b2m - z});            // 10: R's border
+    seam(3, 4, 8, 3, {b2m - z, b2m});                // 11: T2'
+    seam(4, -1, 8, 9, {b2m - z, b1m - z});           // 12: M''s part's border
+    seam(4, 5, 9, 4, {b1m - z, b1m});                // 13: T1'
+    seam(5, -1, 9, 5, {b1m - z, c1m - z, c1m});      // 14: Q''s border
+    g.outlines = {one_loop({{0, false}, {1, false}, {2, false}, {3, false}, {4, false}, {5, false}}),
+                  one_loop({{0, true}, {7, false}, {6, false}}),
+                  one_loop({{1, true}, {6, true}, {9, false}, {8, false}}),
+                  one_loop({{2, true}, {8, true}, {10, false}, {11, false}}),
+                  one_loop({{3, true}, {11, true}, {12, false}, {13, false}}),
+                  one_loop({{4, true}, {13, true}, {14, false}})};
+    ASSERT_EQ(check_seam_graph(g, 6), "");
+    Segmentation seg;
+    seg.parts.resize(6);
+    const Vec3 diagonal = Vec3(1, 1, 0).normalized(), across = Vec3(1, -1, 0).normalized();
+    const std::pair<Vec3, Vec3> planes[6] = {{Vec3::UnitZ(), Vec3::Zero()}, {diagonal, Vec3::Zero()},
+                                             {Vec3::UnitY(), b2},            {across, Vec3::Zero()},
+                                             {Vec3::UnitX(), b2m},           {diagonal, Vec3(1, 1, 0)}};
+    for (int p = 0; p < 6; ++p) {
+        seg.parts[p].conic = Conic::plane(planes[p].first, planes[p].second);
+        seg.parts[p].kind = SurfaceKind::Plane;
+        seg.parts[p].max_error = 0.04;
+    }
+    const std::vector<std::vector<int>> vertex_parts = {
+        {0, 1, 2}, {0, 2, 3}, {-1, 0, 1}, {0, 3, 4}, {0, 4, 5},
+        {-1, 0, 5}, {-1, 1, 2}, {-1, 2, 3}, {-1, 3, 4}, {-1, 4, 5}};
+
+    ASSERT_EQ(detail::move_tips(g, seg, vertex_parts, h), 2);
+    EXPECT_EQ(check_seam_graph(g, 6), "");
+    const Vec3 first = Vec3::Zero(), second(1, 1, 0);  // where A and A' cross B
+    for (int b : {0, 1}) EXPECT_LT((g.branches[b].position - first).norm(), 1e-12) << "branch " << b;
+    for (int b : {3, 4}) EXPECT_LT((g.branches[b].position - second).norm(), 1e-12) << "branch " << b;
+    EXPECT_EQ(g.seams[2].points.front(), g.branches[1].position);
+    EXPECT_EQ(g.seams[2].points.back(), g.branches[3].position);
+    for (int si : {1, 3})
+        EXPECT_EQ(g.seams[si].points.front(), g.seams[si].points.back()) << "seam " << si;
 }
 
 // A seam between the planes z = 0 and x = 0 that loops over itself on z = 0 just past

@@ -462,6 +462,47 @@ FlatPart square_with_inverted_arc(double radius) {
     return fp;
 }
 
+// A strip 4 × 0.9 whose bottom edge is four seams, arcs 0.95 high that cross its top edge (the
+// seam of one neighbour) where they pass over it: its paper is what lies between the arcs and
+// the top edge, about a third of the strip, in five pieces. Taken where the caller allows so
+// little; kept as it was, over itself, where it asks for more paper than that.
+TEST(Unfold, AnOutlineWhoseCrossingsLeaveScrapsOfPaperStaysAsItIs) {
+    FlatPart fp;
+    std::vector<Vec2>& loop = fp.loops.emplace_back();
+    const int steps = 40;
+    for (int arc = 0; arc < 4; ++arc) {
+        fp.pieces.push_back({.seam = arc, .loop = 0, .begin = static_cast<int>(loop.size()),
+                             .count = steps + 1});
+        for (int k = 0; k < steps; ++k) {
+            const double t = static_cast<double>(k) / steps;
+            loop.push_back(Vec2(arc + t, 0.95 * std::sin(std::numbers::pi * t)));
+        }
+    }
+    const int right = static_cast<int>(loop.size());
+    loop.push_back(Vec2(4, 0));
+    loop.push_back(Vec2(4, 0.9));
+    const int top = static_cast<int>(loop.size()) - 1;
+    loop.push_back(Vec2(0, 0.9));
+    fp.pieces.push_back({.seam = 4, .loop = 0, .begin = right, .count = 2});
+    fp.pieces.push_back({.seam = 5, .loop = 0, .begin = top, .count = 2});
+    fp.pieces.push_back({.seam = 6, .loop = 0, .begin = top + 1, .count = 2});  // back to (0, 0)
+    ASSERT_TRUE(polygons_self_intersect(fp.loops));
+    const FlatPart before = fp;
+
+    FlatPart scraps = fp;
+    EXPECT_EQ(remove_local_crossings(scraps), 1);
+    EXPECT_FALSE(polygons_self_intersect(scraps.loops));
+    const double paper = total_signed_area(scraps.loops);
+    EXPECT_GT(paper, 1.0);
+    EXPECT_LT(paper, 1.3);
+    EXPECT_EQ(scraps.loops.size(), 5u);
+
+    EXPECT_EQ(remove_local_crossings(fp, 2.0), 0);
+    EXPECT_EQ(fp.loops, before.loops);
+    EXPECT_EQ(fp.pieces.size(), before.pieces.size());
+    EXPECT_TRUE(polygons_self_intersect(fp.loops));
+}
+
 TEST(Unfold, LongInvertedLoopBetweenCrossingSeamsIsCutOut) {
     // 21 of 26 points and 3 % of the area: no local loop, but no paper either.
     FlatPart fp = square_with_inverted_arc(0.2);

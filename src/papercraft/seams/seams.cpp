@@ -680,26 +680,99 @@ std::vector<Vec3> outward(const std::vector<Vec3>& pts, bool forward) {
     return forward ? pts : std::vector<Vec3>(pts.rbegin(), pts.rend());
 }
 
+// The use of `seam` in `loop`, or loop.size().
+size_t use_of(const std::vector<SeamUse>& loop, int seam) {
+    size_t k = 0;
+    while (k < loop.size() && loop[k].seam != seam) ++k;
+    return k;
+}
+
+// A junction of four parts at branch point b, where part p's loop ends use u_in of a seam
+// (with part q) and starts u_out (with part r), split into two junctions of three at b's place:
+// a new branch point for p, q and r, where the two seams now end, and b for q, r and the part
+// opposite p, joined by a new seam between q and r of no length yet (a single point, which
+// move_lens runs on to the crossing). Returns the new branch point, or −1, changing nothing,
+// where the loops of q and r do not run round b as a junction of four parts does.
+int split_junction(SeamGraph& graph, int p, const SeamUse& u_in, const SeamUse& u_out, int b) {
+    const Seam& s_in = graph.seams[u_in.seam];
+    const Seam& s_out = graph.seams[u_out.seam];
+    const int q = s_in.part_a == p ? s_in.part_b : s_in.part_a;
+    const int r = s_out.part_a == p ? s_out.part_b : s_out.part_a;
+    // q's loop runs round b (an edge with the opposite part) into u_in's seam; r's leaves
+    // u_out's seam at b (into an edge with the opposite part).
+    auto find = [&](int part, int seam) -> std::pair<std::vector<SeamUse>*, size_t> {
+        for (std::vector<SeamUse>& loop : graph.outlines[part].loops) {
+            const size_t k = use_of(loop, seam);
+            if (k < loop.size()) return {&loop, k};
+        }
+        return {nullptr, 0};
+    };
+    const auto [loop_q, kq] = find(q, u_in.seam);
+    const auto [loop_r, kr] = find(r, u_out.seam);
+    if (!loop_q || !loop_r || loop_q->size() < 2 || loop_r->size() < 2) return -1;
+    const SeamUse before_q = (*loop_q)[(kq + loop_q->size() - 1) % loop_q->size()];
+    const SeamUse after_r = (*loop_r)[(kr + 1) % loop_r->size()];
+    if (branch_before(graph, (*loop_q)[kq]) != b || branch_after(graph, before_q) != b ||
+        branch_after(graph, (*loop_r)[kr]) != b || branch_before(graph, after_r) != b)
+        return -1;
+    const int opposite_q = graph.seams[before_q.seam].part_a == q ? graph.seams[before_q.seam].part_b
+                                                                   : graph.seams[before_q.seam].part_a;
+    const int opposite_r = graph.seams[after_r.seam].part_a == r ? graph.seams[after_r.seam].part_b
+                                                                  : graph.seams[after_r.seam].part_a;
+    if (opposite_q != opposite_r || opposite_q < 0 || opposite_q == p) return -1;
+    const int nb = static_cast<int>(graph.branches.size());
+    BranchPoint corner = graph.branches[b];
+    corner.parts = {p, q, r};
+    std::sort(corner.parts.begin(), corner.parts.end());
+    BranchPoint& rest = graph.branches[b];
+    rest.parts = {q, r, opposite_q};
+    std::sort(rest.parts.begin(), rest.parts.end());
+    graph.branches.push_back(std::move(corner));
+    Seam& in = graph.seams[u_in.seam];
+    (u_in.reversed ? in.start : in.end) = nb;
+    Seam& out = graph.seams[u_out.seam];
+    (u_out.reversed ? out.end : out.start) = nb;
+    // The new seam runs from b to the new point in q's loop, the other way in r's.
+    Seam t;
+    t.part_a = std::min(q, r);
+    t.part_b = std::max(q, r);
+    t.start = t.part_a == q ? b : nb;
+    t.end = t.part_a == q ? nb : b;
+    t.points = {graph.branches[b].position};
+    const int ts = static_cast<int>(graph.seams.size());
+    graph.seams.push_back(std::move(t));
+    loop_q->insert(loop_q->begin() + static_cast<long>(kq), SeamUse{ts, q != std::min(q, r)});
+    loop_r->insert(loop_r->begin() + static_cast<long>(kr) + 1, SeamUse{ts, r != std::min(q, r)});
+    return nb;
+}
+
 // The corner of part p's outline where use u_in of a seam ends at branch point b and u_out
-// starts (remove_branch_lenses): whether b moved to where the two seams cross beside it.
+// starts (remove_branch_lenses): whether b moved to where the two seams cross beside it. A
+// junction of four parts is split in two first (split_junction), so that the corner's own
+// junction of three moves.
 bool move_lens(SeamGraph& graph, const Segmentation& seg,
                const std::vector<std::vector<int>>& vertex_parts, int p, const SeamUse& u_in,
                const SeamUse& u_out, int b, double h, double L, double tol,
                SharedMap<LensKey, LensMove>* cache) {
-    Seam& s_in = graph.seams[u_in.seam];
-    Seam& s_out = graph.seams[u_out.seam];
-    BranchPoint& branch = graph.branches[b];
-    const int q = s_in.part_a == p ? s_in.part_b : s_in.part_a;
-    const int r = s_out.part_a == p ? s_out.part_b : s_out.part_a;
-    // Three parts, or two and the border.
-    if ((q < 0 && r < 0) || q == r || vertex_parts[branch.mesh_vertex].size() != 3) return false;
+    const int q = graph.seams[u_in.seam].part_a == p ? graph.seams[u_in.seam].part_b
+                                                     : graph.seams[u_in.seam].part_a;
+    const int r = graph.seams[u_out.seam].part_a == p ? graph.seams[u_out.seam].part_b
+                                                      : graph.seams[u_out.seam].part_a;
+    // Three parts, or two and the border (the mesh vertex's, or one of the two a junction of
+    // four parts was split into); or four parts, not at the border.
+    const std::vector<int>& at_b = vertex_parts[graph.branches[b].mesh_vertex];
+    const size_t parts_at_b = graph.branches[b].parts.size();
+    const bool of_four = at_b.size() == 4 && at_b.front() >= 0;
+    const bool three = at_b.size() == 3 || (of_four && parts_at_b == 3);
+    const bool four = of_four && parts_at_b == 4;
+    if ((!three && !four) || (q < 0 && r < 0) || q == r) return false;
     std::vector<int> around = {p};  // the junction's parts
     for (int o : {q, r})
         if (o >= 0) around.push_back(o);
     // From b outwards: the loop ends u_in at b and starts u_out there.
     const bool in_forward = u_in.reversed, out_forward = !u_out.reversed;
-    const std::vector<Vec3> in = outward(s_in.points, in_forward);
-    const std::vector<Vec3> out = outward(s_out.points, out_forward);
+    const std::vector<Vec3> in = outward(graph.seams[u_in.seam].points, in_forward);
+    const std::vector<Vec3> out = outward(graph.seams[u_out.seam].points, out_forward);
     const double reach = seam_reach(seg, around, h);
     const Conic& surface = seg.parts[p].conic;
     // Crossings up to twice the seams' reach from b: session 13, 22 kits, seams over 1 mm
@@ -707,6 +780,10 @@ bool move_lens(SeamGraph& graph, const Segmentation& seg,
     // that do not help out).
     const std::optional<Crossing> x = crossing_near(surface, in, out, 2.0 * reach);
     if (!x) return false;
+    if (four && (b = split_junction(graph, p, u_in, u_out, b)) < 0) return false;
+    Seam& s_in = graph.seams[u_in.seam];
+    Seam& s_out = graph.seams[u_out.seam];
+    BranchPoint& branch = graph.branches[b];
     const int third = seam_at(graph, q, r, b);
     if (third < 0) return false;
     Seam& s3 = graph.seams[third];
@@ -843,7 +920,8 @@ namespace detail {
 int move_tips(SeamGraph& graph, const Segmentation& seg,
               const std::vector<std::vector<int>>& vertex_parts, double h) {
     int moved = 0;
-    std::vector<bool> touched(graph.seams.size(), false);
+    // Branch points moved by a tip: a seam may take part in a second tip at its other end.
+    std::vector<bool> moved_branch(graph.branches.size(), false);
     for (int p = 0; p < static_cast<int>(seg.parts.size()); ++p)
         for (const std::vector<SeamUse>& loop : graph.outlines[p].loops)
             for (size_t k = 0; k < loop.size() && loop.size() >= 3; ++k) {
@@ -852,13 +930,15 @@ int move_tips(SeamGraph& graph, const Segmentation& seg,
                 bool free = true;
                 for (const SeamUse& u : {ua, um, ub}) {
                     const Seam& c = graph.seams[u.seam];
-                    free = free && !touched[u.seam] && !c.closed && c.start != c.end;
+                    free = free && !c.closed && c.start != c.end;
                 }
-                if (!free || ua.seam == um.seam || um.seam == ub.seam || ua.seam == ub.seam ||
+                const int b1 = branch_after(graph, ua), b2 = branch_after(graph, um);
+                if (!free || moved_branch[b1] || moved_branch[b2] || ua.seam == um.seam ||
+                    um.seam == ub.seam || ua.seam == ub.seam ||
                     !move_tip(graph, seg, vertex_parts, p, ua, um, ub, h))
                     continue;
                 ++moved;
-                for (const SeamUse& u : {ua, um, ub}) touched[u.seam] = true;
+                moved_branch[b1] = moved_branch[b2] = true;
             }
     return moved;
 }

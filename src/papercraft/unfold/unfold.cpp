@@ -283,6 +283,16 @@ bool may_lose(const std::vector<Vec2>& loop, const FlatSeamPiece& piece) {
 // beside it and crossing it (elephant's part 19: 24 of them, 0.2 % in all).
 constexpr double kMinPaperPiece = 0.01;
 
+// Least paper, as a fraction of the part's area, remove_local_crossings may leave of an outline
+// crossing itself; with less, the outline stays as it is, over itself, and the pipeline splits
+// the part. Session 20: boeing.off's wing, a plane part whose
+// seams with four cylinders run across its seam with the fuselage on its print, kept 7 % of its
+// paper in five scraps (Hausdorff 0.040 → 0.106 L once a tip beside it moved). Over the 140
+// libcgal-demo kits a quarter changes boeing (back to 0.040), bones (one part more, its 2 seams
+// without a tab printed) and dino (a part over itself, 2 seams fewer apart); the 20 shared
+// kits not at all. A half changes ogre (79 → 81 parts, 13 → 17 seams apart).
+constexpr double kMinPaperKept = 0.25;
+
 // The boundary of a crossing outline's paper, with each point's source (loop, edge).
 struct PaperLoops {
     std::vector<std::vector<Vec2>> loops;
@@ -522,7 +532,9 @@ bool apply_paper(FlatPart& fp, const PaperLoops& paper, double max_inverted, boo
 
 }  // namespace
 
-int remove_local_crossings(FlatPart& fp) {
+namespace {
+
+int remove_crossings(FlatPart& fp) {
     // The paper's boundary first, without its slivers if their seam pieces may go, else with
     // them. Where it is refused (a region turned inside out too large for the whole outline,
     // loops that touch, a long piece lost), the local rules below cut out what they may, one
@@ -675,6 +687,19 @@ int remove_local_crossings(FlatPart& fp) {
         fp.pieces = std::move(left);
         loop = std::move(pts);
         ++removed;
+    }
+    return removed;
+}
+
+}  // namespace
+
+int remove_local_crossings(FlatPart& fp, double min_paper) {
+    if (!find_crossing(fp.loops, true)) return 0;
+    FlatPart before = fp;
+    const int removed = remove_crossings(fp);
+    if (removed > 0 && total_signed_area(fp.loops) < min_paper) {
+        fp = std::move(before);
+        return 0;
     }
     return removed;
 }
@@ -924,7 +949,8 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
         }
     }
     if (!fp.overlaps) {
-        fp.local_crossings_removed = remove_local_crossings(fp);
+        fp.local_crossings_removed =
+            remove_local_crossings(fp, kMinPaperKept * part.area);
         fp.overlaps = polygons_self_intersect(fp.loops);
         if (fp.overlaps) fp.overlap_reason = "its developed outline crosses itself";
     }

@@ -141,8 +141,10 @@ void tally_flat_parts(UnfoldResult& result, const SeamGraph& seams);
 /// point (where one piece ends and the next begins) with at most 5 % of it (the corner's tip
 /// over the part). The same rule for pieces left with no point. Where those cuts stop, the
 /// paper's boundary is tried again on what is left. Returns the crossings removed (the
-/// paper's boundary counts one).
-int remove_local_crossings(FlatPart& part);
+/// paper's boundary counts one). Where what is left has less paper than `min_paper` (absolute
+/// area), nothing is removed (0): an outline whose crossings would leave only scraps of paper
+/// stays as it is, over itself, for the pipeline to split the part.
+int remove_local_crossings(FlatPart& part, double min_paper = 0.0);
 
 /// True if any two non-adjacent edges of the polygons cross or touch.
 bool polygons_self_intersect(const std::vector<std::vector<Vec2>>& loops);
