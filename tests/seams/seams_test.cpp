@@ -874,6 +874,11 @@ TEST(Seams, TwoSeamsCrossingBesideAJunctionOfFourPartsSplitItAndMoveTheirOwnHalf
     const std::vector<std::vector<int>> vertex_parts = {
         {0, 1, 2, 3}, {-1, 0, 2}, {-1, 0, 1}, {-1, 1, 3}, {-1, 2, 3}};
     const SeamGraph before = g;
+    // Not where the junction may not be split (with a mirror): nothing moves.
+    SeamGraph kept = g;
+    EXPECT_EQ(detail::remove_branch_lenses(kept, seg, vertex_parts, h, 1.0, 1e-13, nullptr, false), 0);
+    EXPECT_EQ(kept.branches.size(), 5u);
+    EXPECT_EQ(kept.seams.size(), 8u);
 
     ASSERT_EQ(detail::remove_branch_lenses(g, seg, vertex_parts, h, 1.0, 1e-13), 1);
     EXPECT_EQ(check_seam_graph(g, 4), "");

@@ -753,7 +753,7 @@ int split_junction(SeamGraph& graph, int p, const SeamUse& u_in, const SeamUse& 
 bool move_lens(SeamGraph& graph, const Segmentation& seg,
                const std::vector<std::vector<int>>& vertex_parts, int p, const SeamUse& u_in,
                const SeamUse& u_out, int b, double h, double L, double tol,
-               SharedMap<LensKey, LensMove>* cache) {
+               SharedMap<LensKey, LensMove>* cache, bool split_junctions) {
     const int q = graph.seams[u_in.seam].part_a == p ? graph.seams[u_in.seam].part_b
                                                      : graph.seams[u_in.seam].part_a;
     const int r = graph.seams[u_out.seam].part_a == p ? graph.seams[u_out.seam].part_b
@@ -764,7 +764,7 @@ bool move_lens(SeamGraph& graph, const Segmentation& seg,
     const size_t parts_at_b = graph.branches[b].parts.size();
     const bool of_four = at_b.size() == 4 && at_b.front() >= 0;
     const bool three = at_b.size() == 3 || (of_four && parts_at_b == 3);
-    const bool four = of_four && parts_at_b == 4;
+    const bool four = split_junctions && of_four && parts_at_b == 4;
     if ((!three && !four) || (q < 0 && r < 0) || q == r) return false;
     std::vector<int> around = {p};  // the junction's parts
     for (int o : {q, r})
@@ -994,7 +994,7 @@ int cut_small_loops(const Conic& a, const Conic* b, std::vector<Vec3>& pts) {
 // Each corner once a round, kLensRounds rounds at most. Returns the branch points moved.
 int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
                          const std::vector<std::vector<int>>& vertex_parts, double h, double L,
-                         double tol, SharedMap<LensKey, LensMove>* cache) {
+                         double tol, SharedMap<LensKey, LensMove>* cache, bool split_junctions) {
     int moved_count = 0;
     for (int round = 0, before_round = -1; round < kLensRounds && moved_count != before_round;
          ++round) {
@@ -1011,7 +1011,8 @@ int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
                         s_out.start == s_out.end || !done.insert({b, p}).second)
                         continue;
                     moved_count +=
-                        move_lens(graph, seg, vertex_parts, p, u_in, u_out, b, h, L, tol, cache)
+                        move_lens(graph, seg, vertex_parts, p, u_in, u_out, b, h, L, tol, cache,
+                                  split_junctions)
                             ? 1
                             : 0;
                 }
@@ -1595,8 +1596,11 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
     for (const Seam& s : graph.seams) result.replaced += s.replaced ? 1 : 0;
 
     // 5. Lenses at branch points (remove_branch_lenses), tips (move_tips), short seams.
+    // Junctions of four parts are not split with a mirror: the halves' seams no longer paired
+    // (spot, ogre with --symmetry auto).
     result.lenses = detail::remove_branch_lenses(graph, seg, vertex_parts, h, L, tol,
-                                                 options.cache ? &options.cache->lenses : nullptr);
+                                                 options.cache ? &options.cache->lenses : nullptr,
+                                                 !options.mirror);
     result.tips = detail::move_tips(graph, seg, vertex_parts, h);
     // Seams of no length (a tip's middle seam is a point now) are contracted whatever
     // min_length is.

@@ -13,10 +13,12 @@ namespace papercraft::detail {
 /// three seams' prints (see seams.cpp). `vertex_parts`: the parts round every mesh vertex (−1
 /// for the border); `h` the point spacing, `L` the model's size, `tol` the solver's tolerance,
 /// all absolute. With `cache`, a corner whose move has exactly the inputs of one made before
-/// gets its result. Returns the branch points moved.
+/// gets its result. With `split_junctions`, a junction of four parts is split into two of
+/// three first, and the corner's own moves. Returns the branch points moved.
 int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
                          const std::vector<std::vector<int>>& vertex_parts, double h, double L,
-                         double tol, SharedMap<LensKey, LensMove>* cache = nullptr);
+                         double tol, SharedMap<LensKey, LensMove>* cache = nullptr,
+                         bool split_junctions = true);
 
 /// Where a part's outline runs over itself round a short seam, its neighbours on the outline
 /// crossing beside it: both end at the crossing, the short seam's two branch points move there
