@@ -862,7 +862,7 @@ TEST(Seams, TwoSeamsCrossingBesideAJunctionOfFourPartsSplitItAndMoveTheirOwnHalf
     seam(0, 2, 0, 1, {b, Vec3(0.005, 0.01, 0), Vec3(0.03, 0, 0), Vec3(1, 0, 0)});  // 1: P–R
     seam(3, 1, 0, 3, {b, Vec3(0, -0.04, -0.03), qs});                              // 2: S–Q
     seam(2, 3, 0, 4, {b, Vec3(-0.04, 0, -0.03), rs});                              // 3: R–S
-    seam(0, -1, 1, 2, {Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)});               // borders
+    seam(0, -1, 1, 2, {Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)});              // borders
     seam(1, -1, 2, 3, {Vec3(0, 1, 0), Vec3(0, 1, -1), qs});
     seam(2, -1, 4, 1, {rs, Vec3(1, 0, -1), Vec3(1, 0, 0)});
     seam(3, -1, 3, 4, {qs, rs});
@@ -876,7 +876,8 @@ TEST(Seams, TwoSeamsCrossingBesideAJunctionOfFourPartsSplitItAndMoveTheirOwnHalf
     const SeamGraph before = g;
     // Not where the junction may not be split (with a mirror): nothing moves.
     SeamGraph kept = g;
-    EXPECT_EQ(detail::remove_branch_lenses(kept, seg, vertex_parts, h, 1.0, 1e-13, nullptr, false), 0);
+    EXPECT_EQ(detail::remove_branch_lenses(kept, seg, vertex_parts, h, 1.0, 1e-13, nullptr, false),
+              0);
     EXPECT_EQ(kept.branches.size(), 5u);
     EXPECT_EQ(kept.seams.size(), 8u);
 
@@ -1006,56 +1007,58 @@ TEST(Seams, ASeamTakesPartInTipsAtBothItsEnds) {
     const Vec3 b1(0.02, -0.02, 0), b2(-0.02, -0.02, 0), b2m(1.02, 1.02, 0), b1m(1.02, 0.98, 0);
     const Vec3 c1(-1, 1, 0), c1m(0, 2, 0), z = Vec3::UnitZ();
     SeamGraph g;
-    g.branches = {{b1, {0, 1, 2}, 0, 0.0},      {b2, {0, 2, 3}, 1, 0.0},
-                  {c1, {0, 1}, 2, 0.0},         {b2m, {0, 3, 4}, 3, 0.0},
-                  {b1m, {0, 4, 5}, 4, 0.0},     {c1m, {0, 5}, 5, 0.0},
-                  {b1 - z, {1, 2}, 6, 0.0},     {b2 - z, {2, 3}, 7, 0.0},
-                  {b2m - z, {3, 4}, 8, 0.0},    {b1m - z, {4, 5}, 9, 0.0}};
+    g.branches = {{b1, {0, 1, 2}, 0, 0.0},  {b2, {0, 2, 3}, 1, 0.0},  {c1, {0, 1}, 2, 0.0},
+                  {b2m, {0, 3, 4}, 3, 0.0}, {b1m, {0, 4, 5}, 4, 0.0}, {c1m, {0, 5}, 5, 0.0},
+                  {b1 - z, {1, 2}, 6, 0.0}, {b2 - z, {2, 3}, 7, 0.0}, {b2m - z, {3, 4}, 8, 0.0},
+                  {b1m - z, {4, 5}, 9, 0.0}};
     auto seam = [&](int a, int c, int start, int end, const std::vector<Vec3>& corners) {
         add_seam(g, a, c, start, end, corners, h);
     };
-    seam(0, 1, 2, 0, {c1, b1});                      // 0: A, P–Q
-    seam(0, 2, 0, 1, {b1, b2});                      // 1: M, P–M's part
-    seam(0, 3, 1, 3, {b2, b2m});                     // 2: B, P–R
-    seam(0, 4, 3, 4, {b2m, b1m});                    // 3: M', P–M''s part
-    seam(0, 5, 4, 5, {b1m, c1m});                    // 4: A', P–Q'
-    seam(0, -1, 5, 2, {c1m, c1});                    // 5: P's border
-    seam(1, 2, 6, 0, {b1 - z, b1});                  // 6: T1
-    seam(1, -1, 2, 6, {c1, c1 - z, b1 - z});         // 7: Q's border
-    seam(2, 3, 7, 1, {b2 - z, b2});                  // 8: T2
-    seam(2, -1, 6, 7, {b1 - z, b2 - z});             // 9: M's part's border
-    seam(3, -1, 7, 8, {b2 - z, b2m - z});            // 10: R's border
-    seam(3, 4, 8, 3, {b2m - z, b2m});                // 11: T2'
-    seam(4, -1, 8, 9, {b2m - z, b1m - z});           // 12: M''s part's border
-    seam(4, 5, 9, 4, {b1m - z, b1m});                // 13: T1'
-    seam(5, -1, 9, 5, {b1m - z, c1m - z, c1m});      // 14: Q''s border
-    g.outlines = {one_loop({{0, false}, {1, false}, {2, false}, {3, false}, {4, false}, {5, false}}),
-                  one_loop({{0, true}, {7, false}, {6, false}}),
-                  one_loop({{1, true}, {6, true}, {9, false}, {8, false}}),
-                  one_loop({{2, true}, {8, true}, {10, false}, {11, false}}),
-                  one_loop({{3, true}, {11, true}, {12, false}, {13, false}}),
-                  one_loop({{4, true}, {13, true}, {14, false}})};
+    seam(0, 1, 2, 0, {c1, b1});                  // 0: A, P–Q
+    seam(0, 2, 0, 1, {b1, b2});                  // 1: M, P–M's part
+    seam(0, 3, 1, 3, {b2, b2m});                 // 2: B, P–R
+    seam(0, 4, 3, 4, {b2m, b1m});                // 3: M', P–M''s part
+    seam(0, 5, 4, 5, {b1m, c1m});                // 4: A', P–Q'
+    seam(0, -1, 5, 2, {c1m, c1});                // 5: P's border
+    seam(1, 2, 6, 0, {b1 - z, b1});              // 6: T1
+    seam(1, -1, 2, 6, {c1, c1 - z, b1 - z});     // 7: Q's border
+    seam(2, 3, 7, 1, {b2 - z, b2});              // 8: T2
+    seam(2, -1, 6, 7, {b1 - z, b2 - z});         // 9: M's part's border
+    seam(3, -1, 7, 8, {b2 - z, b2m - z});        // 10: R's border
+    seam(3, 4, 8, 3, {b2m - z, b2m});            // 11: T2'
+    seam(4, -1, 8, 9, {b2m - z, b1m - z});       // 12: M''s part's border
+    seam(4, 5, 9, 4, {b1m - z, b1m});            // 13: T1'
+    seam(5, -1, 9, 5, {b1m - z, c1m - z, c1m});  // 14: Q''s border
+    g.outlines = {
+        one_loop({{0, false}, {1, false}, {2, false}, {3, false}, {4, false}, {5, false}}),
+        one_loop({{0, true}, {7, false}, {6, false}}),
+        one_loop({{1, true}, {6, true}, {9, false}, {8, false}}),
+        one_loop({{2, true}, {8, true}, {10, false}, {11, false}}),
+        one_loop({{3, true}, {11, true}, {12, false}, {13, false}}),
+        one_loop({{4, true}, {13, true}, {14, false}})};
     ASSERT_EQ(check_seam_graph(g, 6), "");
     Segmentation seg;
     seg.parts.resize(6);
     const Vec3 diagonal = Vec3(1, 1, 0).normalized(), across = Vec3(1, -1, 0).normalized();
-    const std::pair<Vec3, Vec3> planes[6] = {{Vec3::UnitZ(), Vec3::Zero()}, {diagonal, Vec3::Zero()},
-                                             {Vec3::UnitY(), b2},            {across, Vec3::Zero()},
-                                             {Vec3::UnitX(), b2m},           {diagonal, Vec3(1, 1, 0)}};
+    const std::pair<Vec3, Vec3> planes[6] = {
+        {Vec3::UnitZ(), Vec3::Zero()}, {diagonal, Vec3::Zero()}, {Vec3::UnitY(), b2},
+        {across, Vec3::Zero()},        {Vec3::UnitX(), b2m},     {diagonal, Vec3(1, 1, 0)}};
     for (int p = 0; p < 6; ++p) {
         seg.parts[p].conic = Conic::plane(planes[p].first, planes[p].second);
         seg.parts[p].kind = SurfaceKind::Plane;
         seg.parts[p].max_error = 0.04;
     }
     const std::vector<std::vector<int>> vertex_parts = {
-        {0, 1, 2}, {0, 2, 3}, {-1, 0, 1}, {0, 3, 4}, {0, 4, 5},
+        {0, 1, 2},  {0, 2, 3},  {-1, 0, 1}, {0, 3, 4},  {0, 4, 5},
         {-1, 0, 5}, {-1, 1, 2}, {-1, 2, 3}, {-1, 3, 4}, {-1, 4, 5}};
 
     ASSERT_EQ(detail::move_tips(g, seg, vertex_parts, h), 2);
     EXPECT_EQ(check_seam_graph(g, 6), "");
     const Vec3 first = Vec3::Zero(), second(1, 1, 0);  // where A and A' cross B
-    for (int b : {0, 1}) EXPECT_LT((g.branches[b].position - first).norm(), 1e-12) << "branch " << b;
-    for (int b : {3, 4}) EXPECT_LT((g.branches[b].position - second).norm(), 1e-12) << "branch " << b;
+    for (int b : {0, 1})
+        EXPECT_LT((g.branches[b].position - first).norm(), 1e-12) << "branch " << b;
+    for (int b : {3, 4})
+        EXPECT_LT((g.branches[b].position - second).norm(), 1e-12) << "branch " << b;
     EXPECT_EQ(g.seams[2].points.front(), g.branches[1].position);
     EXPECT_EQ(g.seams[2].points.back(), g.branches[3].position);
     for (int si : {1, 3})

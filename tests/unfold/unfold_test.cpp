@@ -471,8 +471,8 @@ TEST(Unfold, AnOutlineWhoseCrossingsLeaveScrapsOfPaperStaysAsItIs) {
     std::vector<Vec2>& loop = fp.loops.emplace_back();
     const int steps = 40;
     for (int arc = 0; arc < 4; ++arc) {
-        fp.pieces.push_back({.seam = arc, .loop = 0, .begin = static_cast<int>(loop.size()),
-                             .count = steps + 1});
+        fp.pieces.push_back(
+            {.seam = arc, .loop = 0, .begin = static_cast<int>(loop.size()), .count = steps + 1});
         for (int k = 0; k < steps; ++k) {
             const double t = static_cast<double>(k) / steps;
             loop.push_back(Vec2(arc + t, 0.95 * std::sin(std::numbers::pi * t)));

@@ -715,10 +715,11 @@ int split_junction(SeamGraph& graph, int p, const SeamUse& u_in, const SeamUse& 
     if (branch_before(graph, (*loop_q)[kq]) != b || branch_after(graph, before_q) != b ||
         branch_after(graph, (*loop_r)[kr]) != b || branch_before(graph, after_r) != b)
         return -1;
-    const int opposite_q = graph.seams[before_q.seam].part_a == q ? graph.seams[before_q.seam].part_b
-                                                                   : graph.seams[before_q.seam].part_a;
+    const int opposite_q = graph.seams[before_q.seam].part_a == q
+                               ? graph.seams[before_q.seam].part_b
+                               : graph.seams[before_q.seam].part_a;
     const int opposite_r = graph.seams[after_r.seam].part_a == r ? graph.seams[after_r.seam].part_b
-                                                                  : graph.seams[after_r.seam].part_a;
+                                                                 : graph.seams[after_r.seam].part_a;
     if (opposite_q != opposite_r || opposite_q < 0 || opposite_q == p) return -1;
     const int nb = static_cast<int>(graph.branches.size());
     BranchPoint corner = graph.branches[b];
@@ -1010,11 +1011,10 @@ int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
                     if (u_in.seam == u_out.seam || b < 0 || s_in.start == s_in.end ||
                         s_out.start == s_out.end || !done.insert({b, p}).second)
                         continue;
-                    moved_count +=
-                        move_lens(graph, seg, vertex_parts, p, u_in, u_out, b, h, L, tol, cache,
-                                  split_junctions)
-                            ? 1
-                            : 0;
+                    moved_count += move_lens(graph, seg, vertex_parts, p, u_in, u_out, b, h, L, tol,
+                                             cache, split_junctions)
+                                       ? 1
+                                       : 0;
                 }
     }
     return moved_count;

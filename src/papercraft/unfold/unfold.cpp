@@ -285,12 +285,12 @@ constexpr double kMinPaperPiece = 0.01;
 
 // Least paper, as a fraction of the part's area, remove_local_crossings may leave of an outline
 // crossing itself; with less, the outline stays as it is, over itself, and the pipeline splits
-// the part. Session 20: boeing.off's wing, a plane part whose
-// seams with four cylinders run across its seam with the fuselage on its print, kept 7 % of its
-// paper in five scraps (Hausdorff 0.040 → 0.106 L once a tip beside it moved). Over the 140
-// libcgal-demo kits a quarter changes boeing (back to 0.040), bones (one part more, its 2 seams
-// without a tab printed) and dino (a part over itself, 2 seams fewer apart); the 20 shared
-// kits not at all. A half changes ogre (79 → 81 parts, 13 → 17 seams apart).
+// the part. Session 20: boeing.off's wing, a plane part whose seams with four cylinders run
+// across its seam with the fuselage on its print, kept 7 % of its paper in five scraps
+// (Hausdorff 0.040 → 0.106 L once a tip beside it moved); with the floor, 0.040. Over the 140
+// libcgal-demo kits seams apart 309 → 297, but parts over themselves 39 → 44 (cheese's tiny
+// parts, 2 → 5); the 20 shared kits unchanged. A half changes ogre (79 → 81 parts, 13 → 17
+// seams apart); a third is the same as a quarter on ogre and boeing.
 constexpr double kMinPaperKept = 0.25;
 
 // The boundary of a crossing outline's paper, with each point's source (loop, edge).
@@ -949,8 +949,7 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
         }
     }
     if (!fp.overlaps) {
-        fp.local_crossings_removed =
-            remove_local_crossings(fp, kMinPaperKept * part.area);
+        fp.local_crossings_removed = remove_local_crossings(fp, kMinPaperKept * part.area);
         fp.overlaps = polygons_self_intersect(fp.loops);
         if (fp.overlaps) fp.overlap_reason = "its developed outline crosses itself";
     }
