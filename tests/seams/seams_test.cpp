@@ -786,7 +786,6 @@ TEST(Seams, TwoSeamsCrossingBesideTheirBranchPointMoveItWhereTheSurfacesMiss) {
                   one_loop({{0, false}, {4, false}, {2, true}}),
                   one_loop({{2, false}, {5, false}, {1, true}})};
     ASSERT_EQ(check_seam_graph(g, 3), "");
-    const std::vector<std::vector<int>> vertex_parts = {{0, 1, 2}, {-1, 0, 2}, {-1, 0, 1}, {-1, 1, 2}};
 
     auto print = [&](const Seam& s, int part) { return plane_print(seg.parts[part].conic, s); };
     // Before: P's print of each of its two seams less the loop, against the neighbour's.
@@ -796,17 +795,17 @@ TEST(Seams, TwoSeamsCrossingBesideTheirBranchPointMoveItWhereTheSurfacesMiss) {
     // from the cache comes out bit for bit as it did.
     const SeamGraph before = g;
     SharedMap<LensKey, LensMove> cache;
-    ASSERT_EQ(detail::remove_branch_lenses(g, seg, vertex_parts, h, 1.0, 1e-13, &cache), 1);
+    ASSERT_EQ(detail::remove_branch_lenses(g, seg, h, 1.0, 1e-13, &cache), 1);
     const size_t kept = cache.size();
     EXPECT_GE(kept, 1u);
     SeamGraph again = before;
-    ASSERT_EQ(detail::remove_branch_lenses(again, seg, vertex_parts, h, 1.0, 1e-13, &cache), 1);
+    ASSERT_EQ(detail::remove_branch_lenses(again, seg, h, 1.0, 1e-13, &cache), 1);
     EXPECT_EQ(cache.size(), kept);  // the same corners, the same keys
     EXPECT_EQ(again.branches[0].position, g.branches[0].position);
     for (size_t si = 0; si < g.seams.size(); ++si)
         EXPECT_EQ(again.seams[si].points, g.seams[si].points) << "seam " << si;
     SeamGraph plain = before;
-    ASSERT_EQ(detail::remove_branch_lenses(plain, seg, vertex_parts, h, 1.0, 1e-13), 1);
+    ASSERT_EQ(detail::remove_branch_lenses(plain, seg, h, 1.0, 1e-13), 1);
     for (size_t si = 0; si < g.seams.size(); ++si)
         EXPECT_EQ(plain.seams[si].points, g.seams[si].points) << "seam " << si;
     EXPECT_EQ(check_seam_graph(g, 3), "");
@@ -871,17 +870,15 @@ TEST(Seams, TwoSeamsCrossingBesideAJunctionOfFourPartsSplitItAndMoveTheirOwnHalf
                   one_loop({{3, false}, {6, false}, {1, true}}),
                   one_loop({{2, false}, {7, false}, {3, true}})};
     ASSERT_EQ(check_seam_graph(g, 4), "");
-    const std::vector<std::vector<int>> vertex_parts = {
-        {0, 1, 2, 3}, {-1, 0, 2}, {-1, 0, 1}, {-1, 1, 3}, {-1, 2, 3}};
     const SeamGraph before = g;
     // Not where the junction may not be split (with a mirror): nothing moves.
     SeamGraph kept = g;
-    EXPECT_EQ(detail::remove_branch_lenses(kept, seg, vertex_parts, h, 1.0, 1e-13, nullptr, false),
+    EXPECT_EQ(detail::remove_branch_lenses(kept, seg, h, 1.0, 1e-13, nullptr, false),
               0);
     EXPECT_EQ(kept.branches.size(), 5u);
     EXPECT_EQ(kept.seams.size(), 8u);
 
-    ASSERT_EQ(detail::remove_branch_lenses(g, seg, vertex_parts, h, 1.0, 1e-13), 1);
+    ASSERT_EQ(detail::remove_branch_lenses(g, seg, h, 1.0, 1e-13), 1);
     EXPECT_EQ(check_seam_graph(g, 4), "");
     ASSERT_EQ(g.branches.size(), 6u);
     ASSERT_EQ(g.seams.size(), 9u);
@@ -917,6 +914,60 @@ TEST(Seams, TwoSeamsCrossingBesideAJunctionOfFourPartsSplitItAndMoveTheirOwnHalf
         return out;
     };
     EXPECT_FALSE(find_crossing({on_p(g.seams[0]), on_p(g.seams[1])}, false).has_value());
+}
+
+// The same corner where Q and R reach the mesh border at the branch point instead of meeting
+// a fourth part: a junction of three parts and the border, split as one of four.
+TEST(Seams, TwoSeamsCrossingBesideAJunctionOfThreePartsAndTheBorderSplitItToo) {
+    const double h = 0.005;
+    Segmentation seg;
+    seg.parts.resize(3);
+    const Vec3 normals[3] = {Vec3::UnitZ(), -Vec3::UnitX(), -Vec3::UnitY()};
+    for (int p = 0; p < 3; ++p) {
+        seg.parts[p].conic = Conic::plane(normals[p], Vec3::Zero());
+        seg.parts[p].kind = SurfaceKind::Plane;
+        seg.parts[p].max_error = 0.04;
+    }
+    const Vec3 b(-0.02, -0.02, 0.0), qs(0, -0.04, -1), rs(-0.04, 0, -1);
+    SeamGraph g;
+    g.branches = {{b, {0, 1, 2}, 0, 0.0},
+                  {Vec3(1, 0, 0), {0, 2}, 1, 0.0},
+                  {Vec3(0, 1, 0), {0, 1}, 2, 0.0},
+                  {qs, {1}, 3, 0.0},
+                  {rs, {2}, 4, 0.0}};
+    auto seam = [&](int a, int c, int start, int end, const std::vector<Vec3>& corners) {
+        add_seam(g, a, c, start, end, corners, h);
+    };
+    seam(1, 0, 0, 2, {b, Vec3(0.01, 0.005, 0), Vec3(0, 0.03, 0), Vec3(0, 1, 0)});  // 0: Q–P
+    seam(0, 2, 0, 1, {b, Vec3(0.005, 0.01, 0), Vec3(0.03, 0, 0), Vec3(1, 0, 0)});  // 1: P–R
+    seam(1, -1, 3, 0, {qs, Vec3(0, -0.04, -0.03), b});                             // 2: Q's border
+    seam(2, -1, 0, 4, {b, Vec3(-0.04, 0, -0.03), rs});                             // 3: R's border
+    seam(0, -1, 1, 2, {Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)});              // borders
+    seam(1, -1, 2, 3, {Vec3(0, 1, 0), Vec3(0, 1, -1), qs});
+    seam(2, -1, 4, 1, {rs, Vec3(1, 0, -1), Vec3(1, 0, 0)});
+    g.outlines = {one_loop({{1, false}, {4, false}, {0, true}}),
+                  one_loop({{0, false}, {5, false}, {2, false}}),
+                  one_loop({{3, false}, {6, false}, {1, true}})};
+    ASSERT_EQ(check_seam_graph(g, 3), "");
+
+    ASSERT_EQ(detail::remove_branch_lenses(g, seg, h, 1.0, 1e-13), 1);
+    EXPECT_EQ(check_seam_graph(g, 3), "");
+    ASSERT_EQ(g.branches.size(), 6u);
+    ASSERT_EQ(g.seams.size(), 8u);
+    EXPECT_EQ(g.branches[5].parts, std::vector<int>({0, 1, 2}));
+    EXPECT_EQ(g.branches[0].parts, std::vector<int>({1, 2}));
+    EXPECT_EQ(g.branches[0].position, b);
+    EXPECT_LT((g.branches[5].position - Vec3(0.06 / 7, 0.06 / 7, 0.0)).norm(), 1e-9);
+    const Seam& t = g.seams[7];
+    EXPECT_EQ(std::minmax(t.part_a, t.part_b), std::minmax(1, 2));
+    EXPECT_EQ(std::minmax(t.start, t.end), std::minmax(0, 5));
+    for (int si : {0, 1}) {
+        const Seam& s = g.seams[si];
+        EXPECT_EQ(s.points.front(), g.branches[5].position) << "seam " << si;
+        const double a = plane_print(seg.parts[s.part_a].conic, s),
+                     c = plane_print(seg.parts[s.part_b].conic, s);
+        EXPECT_LT(std::abs(a - c), 2e-3 * std::max(a, c)) << "seam " << si << ": " << a << " " << c;
+    }
 }
 
 // A tip: on P (z = 0) seam A runs down the line y = −x to b1 = (0.02 t, −0.02 t), the short
@@ -1117,11 +1168,10 @@ TEST(Seams, TwoSeamsCrossingBesideABranchPointOnTheBorderMoveItToo) {
     g.outlines = {one_loop({{1, false}, {3, false}, {0, true}}),
                   one_loop({{0, false}, {4, false}, {2, false}})};
     ASSERT_EQ(check_seam_graph(g, 2), "");
-    const std::vector<std::vector<int>> vertex_parts = {{-1, 0, 1}, {-1, 0}, {-1, 0, 1}, {-1, 1}};
     auto print = [&](const Seam& s, int part) { return plane_print(seg.parts[part].conic, s); };
     EXPECT_GT(std::abs(print(g.seams[0], 1) - (print(g.seams[0], 0) - 0.0429)), 0.025);
 
-    ASSERT_EQ(detail::remove_branch_lenses(g, seg, vertex_parts, h, 1.0, 1e-13), 1);
+    ASSERT_EQ(detail::remove_branch_lenses(g, seg, h, 1.0, 1e-13), 1);
     EXPECT_EQ(check_seam_graph(g, 2), "");
     const Vec3 crossing(0.06 / 7, 0.06 / 7, 0.0);
     EXPECT_LT((g.branches[0].position - crossing).norm(), 1e-9);

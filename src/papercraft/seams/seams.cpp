@@ -680,6 +680,15 @@ std::vector<Vec3> outward(const std::vector<Vec3>& pts, bool forward) {
     return forward ? pts : std::vector<Vec3>(pts.rbegin(), pts.rend());
 }
 
+// The parts at branch point b, and one more where it is on the mesh border (a border seam
+// ends there).
+size_t junction_degree(const SeamGraph& graph, int b) {
+    size_t degree = graph.branches[b].parts.size();
+    for (const Seam& s : graph.seams)
+        if (s.part_b < 0 && (s.start == b || s.end == b)) return degree + 1;
+    return degree;
+}
+
 // The use of `seam` in `loop`, or loop.size().
 size_t use_of(const std::vector<SeamUse>& loop, int seam) {
     size_t k = 0;
@@ -720,13 +729,14 @@ int split_junction(SeamGraph& graph, int p, const SeamUse& u_in, const SeamUse& 
                                : graph.seams[before_q.seam].part_a;
     const int opposite_r = graph.seams[after_r.seam].part_a == r ? graph.seams[after_r.seam].part_b
                                                                  : graph.seams[after_r.seam].part_a;
-    if (opposite_q != opposite_r || opposite_q < 0 || opposite_q == p) return -1;
+    if (opposite_q != opposite_r || opposite_q == p) return -1;
     const int nb = static_cast<int>(graph.branches.size());
     BranchPoint corner = graph.branches[b];
     corner.parts = {p, q, r};
     std::sort(corner.parts.begin(), corner.parts.end());
     BranchPoint& rest = graph.branches[b];
-    rest.parts = {q, r, opposite_q};
+    rest.parts = {q, r};
+    if (opposite_q >= 0) rest.parts.push_back(opposite_q);  // else the border
     std::sort(rest.parts.begin(), rest.parts.end());
     graph.branches.push_back(std::move(corner));
     Seam& in = graph.seams[u_in.seam];
@@ -751,21 +761,18 @@ int split_junction(SeamGraph& graph, int p, const SeamUse& u_in, const SeamUse& 
 // starts (remove_branch_lenses): whether b moved to where the two seams cross beside it. A
 // junction of four parts is split in two first (split_junction), so that the corner's own
 // junction of three moves.
-bool move_lens(SeamGraph& graph, const Segmentation& seg,
-               const std::vector<std::vector<int>>& vertex_parts, int p, const SeamUse& u_in,
+bool move_lens(SeamGraph& graph, const Segmentation& seg, int p, const SeamUse& u_in,
                const SeamUse& u_out, int b, double h, double L, double tol,
                SharedMap<LensKey, LensMove>* cache, bool split_junctions) {
     const int q = graph.seams[u_in.seam].part_a == p ? graph.seams[u_in.seam].part_b
                                                      : graph.seams[u_in.seam].part_a;
     const int r = graph.seams[u_out.seam].part_a == p ? graph.seams[u_out.seam].part_b
                                                       : graph.seams[u_out.seam].part_a;
-    // Three parts, or two and the border (the mesh vertex's, or one of the two a junction of
-    // four parts was split into); or four parts, not at the border.
-    const std::vector<int>& at_b = vertex_parts[graph.branches[b].mesh_vertex];
-    const size_t parts_at_b = graph.branches[b].parts.size();
-    const bool of_four = at_b.size() == 4 && at_b.front() >= 0;
-    const bool three = at_b.size() == 3 || (of_four && parts_at_b == 3);
-    const bool four = split_junctions && of_four && parts_at_b == 4;
+    // Three parts, or two and the border; or four (or three and the border), the corner's two
+    // seams with parts.
+    const size_t degree = junction_degree(graph, b);
+    const bool three = degree == 3;
+    const bool four = split_junctions && degree == 4 && q >= 0 && r >= 0;
     if ((!three && !four) || (q < 0 && r < 0) || q == r) return false;
     std::vector<int> around = {p};  // the junction's parts
     for (int o : {q, r})
@@ -993,8 +1000,7 @@ int cut_small_loops(const Conic& a, const Conic* b, std::vector<Vec3>& pts) {
 // parts, or of two and the mesh border, where the neighbour's border seam is the one extended
 // (on its surface); `vertex_parts`: the parts, and −1 for the border, round every mesh vertex.
 // Each corner once a round, kLensRounds rounds at most. Returns the branch points moved.
-int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
-                         const std::vector<std::vector<int>>& vertex_parts, double h, double L,
+int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg, double h, double L,
                          double tol, SharedMap<LensKey, LensMove>* cache, bool split_junctions) {
     int moved_count = 0;
     for (int round = 0, before_round = -1; round < kLensRounds && moved_count != before_round;
@@ -1011,8 +1017,8 @@ int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
                     if (u_in.seam == u_out.seam || b < 0 || s_in.start == s_in.end ||
                         s_out.start == s_out.end || !done.insert({b, p}).second)
                         continue;
-                    moved_count += move_lens(graph, seg, vertex_parts, p, u_in, u_out, b, h, L, tol,
-                                             cache, split_junctions)
+                    moved_count += move_lens(graph, seg, p, u_in, u_out, b, h, L, tol, cache,
+                                             split_junctions)
                                        ? 1
                                        : 0;
                 }
@@ -1598,7 +1604,7 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
     // 5. Lenses at branch points (remove_branch_lenses), tips (move_tips), short seams.
     // Junctions of four parts are not split with a mirror: the halves' seams no longer paired
     // (spot, ogre with --symmetry auto).
-    result.lenses = detail::remove_branch_lenses(graph, seg, vertex_parts, h, L, tol,
+    result.lenses = detail::remove_branch_lenses(graph, seg, h, L, tol,
                                                  options.cache ? &options.cache->lenses : nullptr,
                                                  !options.mirror);
     result.tips = detail::move_tips(graph, seg, vertex_parts, h);

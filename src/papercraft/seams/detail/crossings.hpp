@@ -10,20 +10,20 @@ namespace papercraft::detail {
 
 /// Where two seams leaving a branch point along one part cross just beside it, moves the
 /// branch point to the crossing, extends the junction's third seam to it and evens out the
-/// three seams' prints (see seams.cpp). `vertex_parts`: the parts round every mesh vertex (−1
-/// for the border); `h` the point spacing, `L` the model's size, `tol` the solver's tolerance,
-/// all absolute. With `cache`, a corner whose move has exactly the inputs of one made before
-/// gets its result. With `split_junctions`, a junction of four parts is split into two of
-/// three first, and the corner's own moves. Returns the branch points moved.
-int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg,
-                         const std::vector<std::vector<int>>& vertex_parts, double h, double L,
+/// three seams' prints (see seams.cpp). `h` the point spacing, `L` the model's size, `tol` the
+/// solver's tolerance, all absolute. With `cache`, a corner whose move has exactly the inputs
+/// of one made before gets its result. With `split_junctions`, a junction of four parts (or
+/// of three and the border) is split into two of three first, and the corner's own moves.
+/// Returns the branch points moved.
+int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg, double h, double L,
                          double tol, SharedMap<LensKey, LensMove>* cache = nullptr,
                          bool split_junctions = true);
 
 /// Where a part's outline runs over itself round a short seam, its neighbours on the outline
 /// crossing beside it: both end at the crossing, the short seam's two branch points move there
 /// and the short seam is left a point, for the contraction of short seams (see seams.cpp).
-/// Arguments as for remove_branch_lenses. Returns the tips moved.
+/// `vertex_parts`: the parts round every mesh vertex (−1 for the border); the others as for
+/// remove_branch_lenses. Returns the tips moved.
 int move_tips(SeamGraph& graph, const Segmentation& seg,
               const std::vector<std::vector<int>>& vertex_parts, double h);
 
