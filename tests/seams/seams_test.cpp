@@ -605,6 +605,44 @@ TEST(Seams, PrintsThatStillDifferAreReshapedOnTheirOwnSurfaces) {
     EXPECT_LT(r.reshaped_max_move, 0.01);
 }
 
+// A seam from (0, 0, 0) to (1, 0, 0) that waves 0.1 across the plane z = 0 and 0.2 across
+// y = 0: it prints shorter on the first. Where each part may move its print only a little
+// more than halfway (its reach), neither print can take the other's length, but both can
+// take the length halfway between.
+TEST(Seams, PrintsTooFarApartForEitherAreEvenedOutHalfwayBetween) {
+    const Conic a = Conic::plane(Vec3::UnitZ(), Vec3::Zero());
+    const Conic b = Conic::plane(Vec3::UnitY(), Vec3::Zero());
+    Seam s;
+    s.part_a = 0, s.part_b = 1;
+    for (int k = 0; k <= 60; ++k) {
+        const double x = k / 60.0, w = std::sin(std::numbers::pi * x);
+        s.points.push_back(Vec3(x, 0.1 * w, 0.2 * w));
+    }
+    const double on_a = print_length(a, s.points), on_b = print_length(b, s.points);
+    ASSERT_GT(on_b, on_a * 1.05);
+    const double half = 0.5 * (on_a + on_b);
+    // How far each print moves to reach the other's length, and halfway.
+    auto move = [&](const Conic& c, double target) {
+        const std::optional<std::vector<Vec3>> r = detail::reshaped_print(c, s.points, false, target);
+        EXPECT_TRUE(r.has_value());
+        double d = 0.0;
+        for (size_t k = 0; k < s.points.size(); ++k) d = std::max(d, ((*r)[k] - c.project(s.points[k])).norm());
+        return d;
+    };
+    const double reach = 1.01 * std::max(move(a, half), move(b, half));
+    ASSERT_LT(reach, std::min(move(a, on_b), move(b, on_a)));
+    const detail::PrintCrosses none = [](int, const std::vector<Vec3>&) { return false; };
+    detail::even_out_prints(s, a, b, 1e-4, {reach, reach}, none);
+    ASSERT_FALSE(s.prints[0].empty());
+    ASSERT_FALSE(s.prints[1].empty());
+    EXPECT_NEAR(print_length(a, s.prints[0]), half, 1e-6 * half);
+    EXPECT_NEAR(print_length(b, s.prints[1]), half, 1e-6 * half);
+    EXPECT_LE(s.print_moved, reach);
+    // With no reach, nothing is reshaped.
+    detail::even_out_prints(s, a, b, 1e-4, {1e-6, 1e-6}, none);
+    EXPECT_TRUE(s.prints[0].empty() && s.prints[1].empty());
+}
+
 // A half circle on the plane z = 0 between (−1, 0, 0) and (1, 0, 0) (print π) reshaped to a
 // given length: the offsets from the diameter scaled, the ends kept, every point on the plane.
 // It cannot get shorter than the diameter.

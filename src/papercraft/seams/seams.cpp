@@ -1123,21 +1123,22 @@ std::optional<std::vector<Vec3>> reshaped_print(const Conic& conic, const std::v
 
 }  // namespace detail
 
-namespace {
+namespace detail {
 
 // Where a seam's curve prints to different lengths on its two parts' surfaces (it runs off one
 // or both, and equalize_prints found no place between them where both prints are equally long),
 // each part's print is reshaped on its own surface (detail::reshaped_print) to one length: the
 // curve's own where that lies between the two prints, else the nearer print; failing that, the
-// other print. The two parts' edges then differ in shape but not in length, so they glue edge
+// other print, then half, a quarter and three quarters of the way from the shorter to the
+// longer (session 20: 20 kits, seams over 0.1 % apart 81 → 76; libcgal-demo 294 → 278; nothing
+// else changed). The two parts' edges then differ in shape but not in length, so they glue edge
 // to edge; the paper model has each part's own edge (its distance from the input counts it).
 // A reshaped print is not taken where `crosses` (side, print) says it crosses the part's other
 // edges, or where it lies farther than `reach[side]` from the print it replaces anywhere (both
 // ways): the seam's reach on that part alone (its paper would otherwise reach past where its
 // surface holds the mesh). Sets s.prints and s.print_moved.
-template <class Crosses>
 void even_out_prints(Seam& s, const Conic& a, const Conic& b, double tolerance,
-                     const std::array<double, 2>& reach, const Crosses& crosses) {
+                     const std::array<double, 2>& reach, const PrintCrosses& crosses) {
     s.prints = {};
     s.print_moved = 0.0;
     if (s.points.size() < 3) return;
@@ -1147,7 +1148,9 @@ void even_out_prints(Seam& s, const Conic& a, const Conic& b, double tolerance,
     if (!(shorter > 0.0) || longer - shorter <= tolerance * longer) return;
     const double own = std::clamp(polyline_length(s.points), shorter, longer);
     const double nearer = std::abs(own - shorter) <= std::abs(own - longer) ? shorter : longer;
-    for (const double target : {own, nearer, shorter + longer - nearer}) {
+    const double apart = longer - shorter;
+    for (const double target : {own, nearer, shorter + longer - nearer, shorter + 0.5 * apart,
+                                shorter + 0.25 * apart, shorter + 0.75 * apart}) {
         std::array<std::vector<Vec3>, 2> prints;
         double moved = 0.0;
         bool all = true;
@@ -1172,6 +1175,10 @@ void even_out_prints(Seam& s, const Conic& a, const Conic& b, double tolerance,
         return;
     }
 }
+
+}  // namespace detail
+
+namespace {
 
 // Seams between two parts shorter than `min_length` (no tab fits on them, and nobody glues
 // them) become a point: their two branch points merge at the seam's middle point, and the seam
@@ -1638,7 +1645,7 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
         };
         const std::array<double, 2> reach = {seam_reach(seg, {s.part_a}, h),
                                              seam_reach(seg, {s.part_b}, h)};
-        even_out_prints(s, seg.parts[s.part_a].conic, seg.parts[s.part_b].conic, kEvenPrints,
+        detail::even_out_prints(s, seg.parts[s.part_a].conic, seg.parts[s.part_b].conic, kEvenPrints,
                         reach, crosses);
         if (s.prints[0].empty() && s.prints[1].empty()) continue;
         ++result.reshaped;

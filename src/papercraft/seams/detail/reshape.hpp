@@ -1,11 +1,14 @@
 #pragma once
-/// A seam's print reshaped on one part's surface to a given length (seams.cpp,
-/// even_out_prints), for its tests: private to seams/.
+/// A seam's print reshaped on one part's surface to a given length, and the two prints of a
+/// seam evened out so (seams.cpp), for its tests: private to seams/.
 
+#include <array>
+#include <functional>
 #include <optional>
 #include <vector>
 
 #include "papercraft/core/mesh.hpp"
+#include "papercraft/seams/seams.hpp"
 #include "papercraft/surface/conic.hpp"
 
 namespace papercraft::detail {
@@ -22,5 +25,19 @@ namespace papercraft::detail {
 /// surface (round a cone's apex).
 std::optional<std::vector<Vec3>> reshaped_print(const Conic& conic, const std::vector<Vec3>& pts,
                                                 bool ring, double target);
+
+/// Whether a reshaped print of a seam on its side 0 (part_a) or 1 (part_b) crosses that part's
+/// other edges.
+using PrintCrosses = std::function<bool(int side, const std::vector<Vec3>& print)>;
+
+/// Where seam `s`'s curve prints more than `tolerance` (relative) longer on one of its
+/// surfaces `a`, `b` than on the other, both prints reshaped (reshaped_print) to one length:
+/// the first of the curve's own length (within the two prints), the nearer print's, the other
+/// print's, and a half, a quarter and three quarters of the way from the shorter to the longer,
+/// where neither reshaped print `crosses` its part's other edges nor lies farther than
+/// `reach[side]` from the print it replaces. Sets s.prints (empty: the side prints s.points)
+/// and s.print_moved; leaves both empty where no length does.
+void even_out_prints(Seam& s, const Conic& a, const Conic& b, double tolerance,
+                     const std::array<double, 2>& reach, const PrintCrosses& crosses);
 
 }  // namespace papercraft::detail
