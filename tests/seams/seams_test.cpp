@@ -789,6 +789,33 @@ double plane_print(const Conic& plane, const Seam& s) {
     return length;
 }
 
+// Parts on planes (normal, a point of it), each holding its mesh within 0.04.
+Segmentation plane_parts(const std::vector<std::pair<Vec3, Vec3>>& planes) {
+    Segmentation seg;
+    for (const auto& [normal, point] : planes) {
+        Part& part = seg.parts.emplace_back();
+        part.conic = Conic::plane(normal, point);
+        part.kind = SurfaceKind::Plane;
+        part.max_error = 0.04;
+    }
+    return seg;
+}
+
+// A seam's points seen along z: its print on the plane z = 0.
+std::vector<Vec2> on_xy(const Seam& s) {
+    std::vector<Vec2> out;
+    for (const Vec3& x : s.points) out.emplace_back(x.x(), x.y());
+    return out;
+}
+
+// The corner of the box-corner tests below: part P's (0) two seams that leave branch point 0
+// at b and cross on z = 0 beside it, seam 0 with Q (part 1, to branch point 2 at (0, 1, 0))
+// and seam 1 with part r (to branch point 1 at (1, 0, 0); r = −1: P's border).
+void add_crossing_corner(SeamGraph& g, const Vec3& b, int r, double h) {
+    add_seam(g, 1, 0, 0, 2, {b, Vec3(0.01, 0.005, 0), Vec3(0, 0.03, 0), Vec3(0, 1, 0)}, h);
+    add_seam(g, 0, r, 0, 1, {b, Vec3(0.005, 0.01, 0), Vec3(0.03, 0, 0), Vec3(1, 0, 0)}, h);
+}
+
 // Three planes of a box corner, P (z = 0), Q (x = 0) and R (y = 0), whose seams leave a
 // branch point beside the corner and cross on P before they reach their intersection lines:
 // the crossing is on P but 0.0086 off Q and R (no second triple point). Cut off P's outline
@@ -796,14 +823,8 @@ double plane_print(const Conic& plane, const Seam& s) {
 // moves to the crossing instead, and the three seams' prints agree within 0.2 %.
 TEST(Seams, TwoSeamsCrossingBesideTheirBranchPointMoveItWhereTheSurfacesMiss) {
     const double h = 0.005;
-    Segmentation seg;
-    seg.parts.resize(3);
-    const Vec3 normals[3] = {Vec3::UnitZ(), -Vec3::UnitX(), -Vec3::UnitY()};
-    for (int p = 0; p < 3; ++p) {
-        seg.parts[p].conic = Conic::plane(normals[p], Vec3::Zero());
-        seg.parts[p].kind = SurfaceKind::Plane;
-        seg.parts[p].max_error = 0.04;
-    }
+    const Segmentation seg = plane_parts(
+        {{Vec3::UnitZ(), Vec3::Zero()}, {-Vec3::UnitX(), Vec3::Zero()}, {-Vec3::UnitY(), Vec3::Zero()}});
     const Vec3 b(-0.02, -0.02, 0.0);
     SeamGraph g;
     g.branches = {{b, {0, 1, 2}, 0, 0.0},
@@ -814,8 +835,7 @@ TEST(Seams, TwoSeamsCrossingBesideTheirBranchPointMoveItWhereTheSurfacesMiss) {
         add_seam(g, a, c, start, end, corners, h);
     };
     // Each part uses its seams with part_a forward, part_b reversed.
-    seam(1, 0, 0, 2, {b, Vec3(0.01, 0.005, 0), Vec3(0, 0.03, 0), Vec3(0, 1, 0)});  // Q–P
-    seam(0, 2, 0, 1, {b, Vec3(0.005, 0.01, 0), Vec3(0.03, 0, 0), Vec3(1, 0, 0)});  // P–R
+    add_crossing_corner(g, b, 2, h);  // Q–P, P–R
     seam(2, 1, 0, 3, {b, Vec3(0, 0, -0.03), Vec3(0, 0, -1)});                      // R–Q
     seam(0, -1, 1, 2, {Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)});
     seam(1, -1, 2, 3, {Vec3(0, 1, 0), Vec3(0, 1, -1), Vec3(0, 0, -1)});
@@ -860,12 +880,7 @@ TEST(Seams, TwoSeamsCrossingBesideTheirBranchPointMoveItWhereTheSurfacesMiss) {
             << "seam " << si << ": " << a << " " << c;
     }
     // The two seams no longer cross on P.
-    auto on_p = [](const Seam& s) {
-        std::vector<Vec2> out;
-        for (const Vec3& x : s.points) out.emplace_back(x.x(), x.y());
-        return out;
-    };
-    EXPECT_FALSE(find_crossing({on_p(g.seams[0]), on_p(g.seams[1])}, false).has_value());
+    EXPECT_FALSE(find_crossing({on_xy(g.seams[0]), on_xy(g.seams[1])}, false).has_value());
 }
 
 // The corner of the test above at a junction of four parts: a chamfer S (x + y = −0.04)
@@ -875,16 +890,10 @@ TEST(Seams, TwoSeamsCrossingBesideTheirBranchPointMoveItWhereTheSurfacesMiss) {
 // which stays where it was, with Q, R and S; P's prints agree with Q's and R's within 0.2 %.
 TEST(Seams, TwoSeamsCrossingBesideAJunctionOfFourPartsSplitItAndMoveTheirOwnHalf) {
     const double h = 0.005;
-    Segmentation seg;
-    seg.parts.resize(4);
-    const Vec3 normals[4] = {Vec3::UnitZ(), -Vec3::UnitX(), -Vec3::UnitY(),
-                             -Vec3(1, 1, 0).normalized()};
     const Vec3 b(-0.02, -0.02, 0.0);
-    for (int p = 0; p < 4; ++p) {
-        seg.parts[p].conic = Conic::plane(normals[p], p == 3 ? b : Vec3::Zero());
-        seg.parts[p].kind = SurfaceKind::Plane;
-        seg.parts[p].max_error = 0.04;
-    }
+    const Segmentation seg =
+        plane_parts({{Vec3::UnitZ(), Vec3::Zero()}, {-Vec3::UnitX(), Vec3::Zero()},
+                     {-Vec3::UnitY(), Vec3::Zero()}, {-Vec3(1, 1, 0).normalized(), b}});
     const Vec3 qs(0, -0.04, -1), rs(-0.04, 0, -1);  // where S meets Q and R at the bottom
     SeamGraph g;
     g.branches = {{b, {0, 1, 2, 3}, 0, 0.0},
@@ -895,8 +904,7 @@ TEST(Seams, TwoSeamsCrossingBesideAJunctionOfFourPartsSplitItAndMoveTheirOwnHalf
     auto seam = [&](int a, int c, int start, int end, const std::vector<Vec3>& corners) {
         add_seam(g, a, c, start, end, corners, h);
     };
-    seam(1, 0, 0, 2, {b, Vec3(0.01, 0.005, 0), Vec3(0, 0.03, 0), Vec3(0, 1, 0)});  // 0: Q–P
-    seam(0, 2, 0, 1, {b, Vec3(0.005, 0.01, 0), Vec3(0.03, 0, 0), Vec3(1, 0, 0)});  // 1: P–R
+    add_crossing_corner(g, b, 2, h);                                               // 0: Q–P, 1: P–R
     seam(3, 1, 0, 3, {b, Vec3(0, -0.04, -0.03), qs});                              // 2: S–Q
     seam(2, 3, 0, 4, {b, Vec3(-0.04, 0, -0.03), rs});                              // 3: R–S
     seam(0, -1, 1, 2, {Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)});              // borders
@@ -946,26 +954,15 @@ TEST(Seams, TwoSeamsCrossingBesideAJunctionOfFourPartsSplitItAndMoveTheirOwnHalf
         const double a = print(s, s.part_a), c = print(s, s.part_b);
         EXPECT_LT(std::abs(a - c), 2e-3 * std::max(a, c)) << "seam " << si << ": " << a << " " << c;
     }
-    auto on_p = [](const Seam& s) {
-        std::vector<Vec2> out;
-        for (const Vec3& x : s.points) out.emplace_back(x.x(), x.y());
-        return out;
-    };
-    EXPECT_FALSE(find_crossing({on_p(g.seams[0]), on_p(g.seams[1])}, false).has_value());
+    EXPECT_FALSE(find_crossing({on_xy(g.seams[0]), on_xy(g.seams[1])}, false).has_value());
 }
 
 // The same corner where Q and R reach the mesh border at the branch point instead of meeting
 // a fourth part: a junction of three parts and the border, split as one of four.
 TEST(Seams, TwoSeamsCrossingBesideAJunctionOfThreePartsAndTheBorderSplitItToo) {
     const double h = 0.005;
-    Segmentation seg;
-    seg.parts.resize(3);
-    const Vec3 normals[3] = {Vec3::UnitZ(), -Vec3::UnitX(), -Vec3::UnitY()};
-    for (int p = 0; p < 3; ++p) {
-        seg.parts[p].conic = Conic::plane(normals[p], Vec3::Zero());
-        seg.parts[p].kind = SurfaceKind::Plane;
-        seg.parts[p].max_error = 0.04;
-    }
+    const Segmentation seg = plane_parts(
+        {{Vec3::UnitZ(), Vec3::Zero()}, {-Vec3::UnitX(), Vec3::Zero()}, {-Vec3::UnitY(), Vec3::Zero()}});
     const Vec3 b(-0.02, -0.02, 0.0), qs(0, -0.04, -1), rs(-0.04, 0, -1);
     SeamGraph g;
     g.branches = {{b, {0, 1, 2}, 0, 0.0},
@@ -976,8 +973,7 @@ TEST(Seams, TwoSeamsCrossingBesideAJunctionOfThreePartsAndTheBorderSplitItToo) {
     auto seam = [&](int a, int c, int start, int end, const std::vector<Vec3>& corners) {
         add_seam(g, a, c, start, end, corners, h);
     };
-    seam(1, 0, 0, 2, {b, Vec3(0.01, 0.005, 0), Vec3(0, 0.03, 0), Vec3(0, 1, 0)});  // 0: Q–P
-    seam(0, 2, 0, 1, {b, Vec3(0.005, 0.01, 0), Vec3(0.03, 0, 0), Vec3(1, 0, 0)});  // 1: P–R
+    add_crossing_corner(g, b, 2, h);                                               // 0: Q–P, 1: P–R
     seam(1, -1, 3, 0, {qs, Vec3(0, -0.04, -0.03), b});                             // 2: Q's border
     seam(2, -1, 0, 4, {b, Vec3(-0.04, 0, -0.03), rs});                             // 3: R's border
     seam(0, -1, 1, 2, {Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)});              // borders
@@ -1042,15 +1038,10 @@ SeamGraph tip_graph(double t, double h) {
 
 TEST(Seams, ATipWhereAPartsOutlineRunsOverItselfRoundAShortSeamIsContracted) {
     const double h = 0.005;
-    Segmentation seg;
-    seg.parts.resize(4);
-    const Vec3 normals[4] = {Vec3::UnitZ(), Vec3(1, 1, 0).normalized(), Vec3::UnitY(),
-                             Vec3(1, -1, 0).normalized()};
-    for (int p = 0; p < 4; ++p) {
-        seg.parts[p].conic = Conic::plane(normals[p], p == 2 ? Vec3(0, -0.02, 0) : Vec3::Zero());
-        seg.parts[p].kind = SurfaceKind::Plane;
-        seg.parts[p].max_error = 0.04;
-    }
+    Segmentation seg = plane_parts({{Vec3::UnitZ(), Vec3::Zero()},
+                                    {Vec3(1, 1, 0).normalized(), Vec3::Zero()},
+                                    {Vec3::UnitY(), Vec3(0, -0.02, 0)},
+                                    {Vec3(1, -1, 0).normalized(), Vec3::Zero()}});
     const std::vector<std::vector<int>> vertex_parts = {{0, 1, 2}, {0, 2, 3}, {-1, 0, 1},
                                                         {-1, 0, 3}, {-1, 1, 2}, {-1, 2, 3}};
     SeamGraph g = tip_graph(1.0, h);
@@ -1067,12 +1058,7 @@ TEST(Seams, ATipWhereAPartsOutlineRunsOverItselfRoundAShortSeamIsContracted) {
     // A now stops at the crossing and B starts there: P's outline no longer crosses itself.
     for (const Vec3& p : g.seams[0].points) EXPECT_LE(p.x(), 1e-12);
     for (const Vec3& p : g.seams[2].points) EXPECT_GE(p.x(), -1e-12);
-    auto on_p = [](const Seam& s) {
-        std::vector<Vec2> out;
-        for (const Vec3& q : s.points) out.emplace_back(q.x(), q.y());
-        return out;
-    };
-    EXPECT_FALSE(polylines_cross(on_p(g.seams[0]), on_p(g.seams[2])));
+    EXPECT_FALSE(polylines_cross(on_xy(g.seams[0]), on_xy(g.seams[2])));
     // The other seams are as they were.
     const SeamGraph before = tip_graph(1.0, h);
     for (int si : {3, 5, 7, 8}) EXPECT_EQ(g.seams[si].points, before.seams[si].points) << si;
@@ -1126,17 +1112,10 @@ TEST(Seams, ASeamTakesPartInTipsAtBothItsEnds) {
         one_loop({{3, true}, {11, true}, {12, false}, {13, false}}),
         one_loop({{4, true}, {13, true}, {14, false}})};
     ASSERT_EQ(check_seam_graph(g, 6), "");
-    Segmentation seg;
-    seg.parts.resize(6);
     const Vec3 diagonal = Vec3(1, 1, 0).normalized(), across = Vec3(1, -1, 0).normalized();
-    const std::pair<Vec3, Vec3> planes[6] = {
-        {Vec3::UnitZ(), Vec3::Zero()}, {diagonal, Vec3::Zero()}, {Vec3::UnitY(), b2},
-        {across, Vec3::Zero()},        {Vec3::UnitX(), b2m},     {diagonal, Vec3(1, 1, 0)}};
-    for (int p = 0; p < 6; ++p) {
-        seg.parts[p].conic = Conic::plane(planes[p].first, planes[p].second);
-        seg.parts[p].kind = SurfaceKind::Plane;
-        seg.parts[p].max_error = 0.04;
-    }
+    const Segmentation seg = plane_parts(
+        {{Vec3::UnitZ(), Vec3::Zero()}, {diagonal, Vec3::Zero()}, {Vec3::UnitY(), b2},
+         {across, Vec3::Zero()},        {Vec3::UnitX(), b2m},     {diagonal, Vec3(1, 1, 0)}});
     const std::vector<std::vector<int>> vertex_parts = {
         {0, 1, 2},  {0, 2, 3},  {-1, 0, 1}, {0, 3, 4},  {0, 4, 5},
         {-1, 0, 5}, {-1, 1, 2}, {-1, 2, 3}, {-1, 3, 4}, {-1, 4, 5}};
@@ -1184,11 +1163,8 @@ TEST(Seams, ASmallLoopIsCutOutOfASeamThatCrossesItself) {
 // seam agree within 0.2 % (2.6 % with the loop cut off P).
 TEST(Seams, TwoSeamsCrossingBesideABranchPointOnTheBorderMoveItToo) {
     const double h = 0.005;
-    Segmentation seg;
-    seg.parts.resize(2);
-    seg.parts[0].conic = Conic::plane(Vec3::UnitZ(), Vec3::Zero());
-    seg.parts[1].conic = Conic::plane(-Vec3::UnitX(), Vec3::Zero());
-    for (Part& part : seg.parts) part.kind = SurfaceKind::Plane, part.max_error = 0.04;
+    const Segmentation seg =
+        plane_parts({{Vec3::UnitZ(), Vec3::Zero()}, {-Vec3::UnitX(), Vec3::Zero()}});
     const Vec3 b(-0.02, -0.02, 0.0);
     SeamGraph g;
     g.branches = {{b, {0, 1}, 0, 0.0},
@@ -1198,8 +1174,7 @@ TEST(Seams, TwoSeamsCrossingBesideABranchPointOnTheBorderMoveItToo) {
     auto seam = [&](int a, int c, int start, int end, const std::vector<Vec3>& corners) {
         add_seam(g, a, c, start, end, corners, h);
     };
-    seam(1, 0, 0, 2, {b, Vec3(0.01, 0.005, 0), Vec3(0, 0.03, 0), Vec3(0, 1, 0)});   // Q–P
-    seam(0, -1, 0, 1, {b, Vec3(0.005, 0.01, 0), Vec3(0.03, 0, 0), Vec3(1, 0, 0)});  // P's border
+    add_crossing_corner(g, b, -1, h);                                                // Q–P, P's border
     seam(1, -1, 3, 0, {Vec3(0, 0, -1), Vec3(0, 0, -0.03), b});                      // Q's border
     seam(0, -1, 1, 2, {Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)});
     seam(1, -1, 2, 3, {Vec3(0, 1, 0), Vec3(0, 1, -1), Vec3(0, 0, -1)});
@@ -1224,12 +1199,7 @@ TEST(Seams, TwoSeamsCrossingBesideABranchPointOnTheBorderMoveItToo) {
     ASSERT_NE(old_end, border.end());
     ASSERT_GT(border.end() - old_end, 2);
     for (auto x = old_end + 1; x + 1 < border.end(); ++x) EXPECT_LT(std::abs(x->x()), 1e-12);
-    auto on_plane = [](const Seam& s) {
-        std::vector<Vec2> out;
-        for (const Vec3& x : s.points) out.emplace_back(x.x(), x.y());
-        return out;
-    };
-    EXPECT_FALSE(find_crossing({on_plane(g.seams[0]), on_plane(g.seams[1])}, false).has_value());
+    EXPECT_FALSE(find_crossing({on_xy(g.seams[0]), on_xy(g.seams[1])}, false).has_value());
 }
 
 }  // namespace

@@ -689,6 +689,9 @@ size_t junction_degree(const SeamGraph& graph, int b) {
     return degree;
 }
 
+// The part across seam `s` from part p (−1: the border).
+int other_part(const Seam& s, int p) { return s.part_a == p ? s.part_b : s.part_a; }
+
 // The use of `seam` in `loop`, or loop.size().
 size_t use_of(const std::vector<SeamUse>& loop, int seam) {
     size_t k = 0;
@@ -703,10 +706,8 @@ size_t use_of(const std::vector<SeamUse>& loop, int seam) {
 // move_lens runs on to the crossing). Returns the new branch point, or −1, changing nothing,
 // where the loops of q and r do not run round b as a junction of four parts does.
 int split_junction(SeamGraph& graph, int p, const SeamUse& u_in, const SeamUse& u_out, int b) {
-    const Seam& s_in = graph.seams[u_in.seam];
-    const Seam& s_out = graph.seams[u_out.seam];
-    const int q = s_in.part_a == p ? s_in.part_b : s_in.part_a;
-    const int r = s_out.part_a == p ? s_out.part_b : s_out.part_a;
+    const int q = other_part(graph.seams[u_in.seam], p);
+    const int r = other_part(graph.seams[u_out.seam], p);
     // q's loop runs round b (an edge with the opposite part) into u_in's seam; r's leaves
     // u_out's seam at b (into an edge with the opposite part).
     auto find = [&](int part, int seam) -> std::pair<std::vector<SeamUse>*, size_t> {
@@ -724,11 +725,8 @@ int split_junction(SeamGraph& graph, int p, const SeamUse& u_in, const SeamUse& 
     if (branch_before(graph, (*loop_q)[kq]) != b || branch_after(graph, before_q) != b ||
         branch_after(graph, (*loop_r)[kr]) != b || branch_before(graph, after_r) != b)
         return -1;
-    const int opposite_q = graph.seams[before_q.seam].part_a == q
-                               ? graph.seams[before_q.seam].part_b
-                               : graph.seams[before_q.seam].part_a;
-    const int opposite_r = graph.seams[after_r.seam].part_a == r ? graph.seams[after_r.seam].part_b
-                                                                 : graph.seams[after_r.seam].part_a;
+    const int opposite_q = other_part(graph.seams[before_q.seam], q);
+    const int opposite_r = other_part(graph.seams[after_r.seam], r);
     if (opposite_q != opposite_r || opposite_q == p) return -1;
     const int nb = static_cast<int>(graph.branches.size());
     BranchPoint corner = graph.branches[b];
@@ -743,17 +741,19 @@ int split_junction(SeamGraph& graph, int p, const SeamUse& u_in, const SeamUse& 
     (u_in.reversed ? in.start : in.end) = nb;
     Seam& out = graph.seams[u_out.seam];
     (u_out.reversed ? out.end : out.start) = nb;
-    // The new seam runs from b to the new point in q's loop, the other way in r's.
+    // The new seam runs from b to the new point in q's loop, the other way in r's (part_a, the
+    // lower of the two, runs it forward).
+    const bool q_first = q < r;
     Seam t;
-    t.part_a = std::min(q, r);
-    t.part_b = std::max(q, r);
-    t.start = t.part_a == q ? b : nb;
-    t.end = t.part_a == q ? nb : b;
+    t.part_a = q_first ? q : r;
+    t.part_b = q_first ? r : q;
+    t.start = q_first ? b : nb;
+    t.end = q_first ? nb : b;
     t.points = {graph.branches[b].position};
     const int ts = static_cast<int>(graph.seams.size());
     graph.seams.push_back(std::move(t));
-    loop_q->insert(loop_q->begin() + static_cast<long>(kq), SeamUse{ts, q != std::min(q, r)});
-    loop_r->insert(loop_r->begin() + static_cast<long>(kr) + 1, SeamUse{ts, r != std::min(q, r)});
+    loop_q->insert(loop_q->begin() + static_cast<long>(kq), SeamUse{ts, !q_first});
+    loop_r->insert(loop_r->begin() + static_cast<long>(kr) + 1, SeamUse{ts, q_first});
     return nb;
 }
 
@@ -764,10 +764,8 @@ int split_junction(SeamGraph& graph, int p, const SeamUse& u_in, const SeamUse& 
 bool move_lens(SeamGraph& graph, const Segmentation& seg, int p, const SeamUse& u_in,
                const SeamUse& u_out, int b, double h, double L, double tol,
                SharedMap<LensKey, LensMove>* cache, bool split_junctions) {
-    const int q = graph.seams[u_in.seam].part_a == p ? graph.seams[u_in.seam].part_b
-                                                     : graph.seams[u_in.seam].part_a;
-    const int r = graph.seams[u_out.seam].part_a == p ? graph.seams[u_out.seam].part_b
-                                                      : graph.seams[u_out.seam].part_a;
+    const int q = other_part(graph.seams[u_in.seam], p);
+    const int r = other_part(graph.seams[u_out.seam], p);
     // Three parts, or two and the border; or four (or three and the border), the corner's two
     // seams with parts.
     const size_t degree = junction_degree(graph, b);
@@ -878,12 +876,11 @@ bool move_lens(SeamGraph& graph, const Segmentation& seg, int p, const SeamUse& 
 bool move_tip(SeamGraph& graph, const Segmentation& seg,
               const std::vector<std::vector<int>>& vertex_parts, int p, const SeamUse& u_a,
               const SeamUse& u_m, const SeamUse& u_b, double h) {
-    auto other = [p](const Seam& s) { return s.part_a == p ? s.part_b : s.part_a; };
     Seam& sa = graph.seams[u_a.seam];
     Seam& sm = graph.seams[u_m.seam];
     Seam& sb = graph.seams[u_b.seam];
     const int b1 = branch_after(graph, u_a), b2 = branch_after(graph, u_m);
-    const int q = other(sa), m = other(sm), r = other(sb);
+    const int q = other_part(sa, p), m = other_part(sm, p), r = other_part(sb, p);
     if (b1 < 0 || b2 < 0 || b1 == b2 || q < 0 || m < 0 || r < 0 || q == r || q == m || m == r ||
         q == p || m == p || r == p)
         return false;

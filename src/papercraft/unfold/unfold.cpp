@@ -534,6 +534,7 @@ bool apply_paper(FlatPart& fp, const PaperLoops& paper, double max_inverted, boo
 
 namespace {
 
+// remove_local_crossings without its floor, on an outline known to cross itself.
 int remove_crossings(FlatPart& fp) {
     // The paper's boundary first, without its slivers if their seam pieces may go, else with
     // them. Where it is refused (a region turned inside out too large for the whole outline,
@@ -546,7 +547,7 @@ int remove_crossings(FlatPart& fp) {
         return paper && (apply_paper(fp, *paper, kInvertedLoopArea, true) ||
                          apply_paper(fp, *paper, kInvertedLoopArea, false));
     };
-    if (find_crossing(fp.loops, true) && paper_boundary()) return 1;
+    if (paper_boundary()) return 1;  // the caller found a crossing
     int removed = 0;
     for (int pass = 0; pass < 256; ++pass) {
         const std::optional<PolylineCrossing> c = find_crossing(fp.loops, true);
