@@ -36,6 +36,22 @@ TEST(FindCrossing, OpenAndClosedPolylines) {
     EXPECT_EQ(x->line_j, 1);
 }
 
+// Every pair of crossing edges between two open lines counted, none within either line, and
+// touching at a shared end point not.
+TEST(FindCrossing, CrossingsBetweenTwoLinesCounted) {
+    const std::vector<Vec2> axis = {{0, 0}, {4, 0}};
+    const std::vector<Vec2> zigzag = {{0.5, 1}, {1, -1}, {2, 1}, {3, -1}};
+    EXPECT_EQ(polyline_crossings(zigzag, axis), 3);
+    EXPECT_EQ(polyline_crossings(axis, zigzag), 3);
+    EXPECT_TRUE(polylines_cross(zigzag, axis));
+    // A zigzag that crosses itself crosses the axis as often.
+    const std::vector<Vec2> knot = {{0.5, 1}, {1, -1}, {2, 1}, {0.7, -1}};
+    ASSERT_TRUE(find_crossing({knot}, false));
+    EXPECT_EQ(polyline_crossings(knot, axis), 3);
+    EXPECT_EQ(polyline_crossings({{4, 0}, {4, 1}, {0, 1}}, axis), 0);
+    EXPECT_FALSE(polylines_cross({{4, 0}, {4, 1}, {0, 1}}, axis));
+}
+
 TEST(SimplifyPolyline, KeepsEveryPointWithinTheTolerance) {
     // A straight run sampled densely keeps only its ends; a circle of radius 10 sampled every
     // 0.1 keeps a point wherever the chord's sagitta would pass the tolerance, and every

@@ -631,7 +631,7 @@ TEST(Seams, PrintsTooFarApartForEitherAreEvenedOutHalfwayBetween) {
     };
     const double reach = 1.01 * std::max(move(a, half), move(b, half));
     ASSERT_LT(reach, std::min(move(a, on_b), move(b, on_a)));
-    const detail::PrintCrosses none = [](int, const std::vector<Vec3>&) { return false; };
+    const detail::PrintCrossings none = [](int, const std::vector<Vec3>&) { return std::vector<int>{}; };
     detail::even_out_prints(s, a, b, 1e-4, {reach, reach}, none);
     ASSERT_FALSE(s.prints[0].empty());
     ASSERT_FALSE(s.prints[1].empty());
@@ -641,6 +641,88 @@ TEST(Seams, PrintsTooFarApartForEitherAreEvenedOutHalfwayBetween) {
     // With no reach, nothing is reshaped.
     detail::even_out_prints(s, a, b, 1e-4, {1e-6, 1e-6}, none);
     EXPECT_TRUE(s.prints[0].empty() && s.prints[1].empty());
+}
+
+// The waving seam of the test above, from (0, 0, 0) to (1, 0, 0) over the planes z = 0 (its
+// side 0, printed on x, y) and y = 0 (side 1, printed on x, z).
+Seam waving_seam() {
+    Seam s;
+    s.part_a = 0, s.part_b = 1;
+    for (int k = 0; k <= 60; ++k) {
+        const double x = k / 60.0, w = std::sin(std::numbers::pi * x);
+        s.points.push_back(Vec3(x, 0.1 * w, 0.2 * w));
+    }
+    return s;
+}
+
+// Crossings of a print with each of `edges` on its side's plane (side 0: x, y; side 1: x, z).
+detail::PrintCrossings crossings_with(const std::array<std::vector<std::vector<Vec2>>, 2>& edges) {
+    return [edges](int side, const std::vector<Vec3>& print) {
+        std::vector<Vec2> flat;
+        for (const Vec3& x : print) flat.emplace_back(x.x(), side == 0 ? x.y() : x.z());
+        std::vector<int> n;
+        for (const std::vector<Vec2>& e : edges[side]) n.push_back(polyline_crossings(flat, e));
+        return n;
+    };
+}
+
+// Each part has an edge across the seam's print (x = 0.31 on part 0, x = 0.71 on part 1) that
+// every reshaped print crosses once, as the seam's own print does: that does not stop them.
+// Part 0 also has an edge just above the top of its print's wave, which lengthening it would
+// cross: the longer print is shortened instead.
+TEST(Seams, AReshapedPrintMayCrossAnEdgeAsOftenAsItsOwnPrintDoes) {
+    const Conic a = Conic::plane(Vec3::UnitZ(), Vec3::Zero());
+    const Conic b = Conic::plane(Vec3::UnitY(), Vec3::Zero());
+    Seam s = waving_seam();
+    const double on_a = print_length(a, s.points), on_b = print_length(b, s.points);
+    ASSERT_GT(on_b, on_a * 1.05);
+    const std::vector<Vec2> across_a = {{0.31, -1.0}, {0.31, 1.0}}, across_b = {{0.71, -1.0}, {0.71, 1.0}};
+    const std::vector<Vec2> above_a = {{0.51, 0.101}, {0.51, 0.5}};
+    const detail::PrintCrossings crossings = crossings_with({{{across_a, above_a}, {across_b}}});
+    ASSERT_EQ(crossings(0, s.points), (std::vector<int>{1, 0}));
+    ASSERT_EQ(crossings(1, s.points), (std::vector<int>{1}));
+    detail::even_out_prints(s, a, b, 1e-4, {1.0, 1.0}, crossings);
+    EXPECT_TRUE(s.prints[0].empty());
+    ASSERT_FALSE(s.prints[1].empty());
+    EXPECT_NEAR(print_length(b, s.prints[1]), on_a, 1e-6 * on_a);
+    EXPECT_EQ(crossings(1, s.prints[1]), (std::vector<int>{1}));
+    // Without the edge above, part 0's print is lengthened to part 1's (its curve's own length
+    // is longer than both).
+    detail::even_out_prints(s, a, b, 1e-4, {1.0, 1.0}, crossings_with({{{across_a}, {across_b}}}));
+    ASSERT_FALSE(s.prints[0].empty());
+    EXPECT_TRUE(s.prints[1].empty());
+    EXPECT_NEAR(print_length(a, s.prints[0]), on_b, 1e-6 * on_b);
+}
+
+// Where a reshaped print's first edge, turned by the reshaping, would cross a neighbouring edge
+// beside the branch point (a small edge placed across the way it turns, half as far out as
+// the seam's first point), the print is reshaped with its ends held: it leaves the branch point
+// almost as the seam does and crosses nothing.
+TEST(Seams, AReshapedPrintThatWouldCrossBesideItsEndHoldsItsEnds) {
+    const Conic a = Conic::plane(Vec3::UnitZ(), Vec3::Zero());
+    const Conic b = Conic::plane(Vec3::UnitY(), Vec3::Zero());
+    Seam s = waving_seam();
+    const double on_b = print_length(b, s.points);
+    const std::optional<std::vector<Vec3>> turned = detail::reshaped_print(a, s.points, false, on_b);
+    ASSERT_TRUE(turned.has_value());
+    auto angle = [](const std::vector<Vec3>& p) { return std::atan2(p[1].y() - p[0].y(), p[1].x() - p[0].x()); };
+    const double from = angle(s.points), to = angle(*turned), turn = to - from;
+    ASSERT_GT(turn, 0.1);
+    const double r = 0.5 * (s.points[1] - s.points[0]).norm();
+    auto at = [&](double phi) { return Vec2(r * std::cos(phi), r * std::sin(phi)); };
+    const std::vector<Vec2> beside = {at(from + 0.3 * turn), at(to + 0.5 * turn)};
+    const detail::PrintCrossings crossings = crossings_with({{{beside}, {}}});
+    ASSERT_EQ(crossings(0, s.points), (std::vector<int>{0}));
+    ASSERT_EQ(crossings(0, *turned), (std::vector<int>{1}));
+    // Part 1 may not move its print: part 0's is lengthened to it.
+    detail::even_out_prints(s, a, b, 1e-4, {1.0, 0.0}, crossings);
+    ASSERT_FALSE(s.prints[0].empty());
+    EXPECT_TRUE(s.prints[1].empty());
+    EXPECT_NEAR(print_length(a, s.prints[0]), on_b, 1e-6 * on_b);
+    EXPECT_EQ(crossings(0, s.prints[0]), (std::vector<int>{0}));
+    EXPECT_LT(std::abs(angle(s.prints[0]) - from), 0.3 * turn);
+    EXPECT_EQ(s.prints[0].front(), s.points.front());
+    EXPECT_EQ(s.prints[0].back(), s.points.back());
 }
 
 // A half circle on the plane z = 0 between (−1, 0, 0) and (1, 0, 0) (print π) reshaped to a

@@ -102,9 +102,11 @@ bool segments_cross(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& 
 
 namespace {
 
-// find_crossing's sweep; `within`: crossings between edges of one line count too.
+// find_crossing's sweep; `within`: crossings between edges of one line count too. `found` is
+// told of each crossing, the sweep going on while it returns true. Returns the last crossing.
+template <class Found>
 std::optional<PolylineCrossing> sweep_crossing(const std::vector<std::vector<Vec2>>& lines,
-                                               bool closed, bool within) {
+                                               bool closed, bool within, Found&& found) {
     struct Seg {
         Vec2 a, b;
         int line, index, n;
@@ -122,6 +124,7 @@ std::optional<PolylineCrossing> sweep_crossing(const std::vector<std::vector<Vec
         return std::min(segs[x].a.x(), segs[x].b.x()) < std::min(segs[y].a.x(), segs[y].b.x());
     });
     std::vector<int> active;
+    std::optional<PolylineCrossing> last;
     for (int i : order) {
         const Seg& s = segs[i];
         const double xmin = std::min(s.a.x(), s.b.x());
@@ -140,23 +143,30 @@ std::optional<PolylineCrossing> sweep_crossing(const std::vector<std::vector<Vec
                 const bool first = std::tie(s.line, s.index) < std::tie(t.line, t.index);
                 const Seg& u = first ? s : t;
                 const Seg& v = first ? t : s;
-                return PolylineCrossing{u.line, u.index, v.line, v.index};
+                last = PolylineCrossing{u.line, u.index, v.line, v.index};
+                if (!found()) return last;
             }
         }
         active.push_back(i);
     }
-    return std::nullopt;
+    return last;
 }
 
 }  // namespace
 
 std::optional<PolylineCrossing> find_crossing(const std::vector<std::vector<Vec2>>& lines,
                                               bool closed) {
-    return sweep_crossing(lines, closed, true);
+    return sweep_crossing(lines, closed, true, [] { return false; });
 }
 
 bool polylines_cross(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
-    return sweep_crossing({a, b}, false, false).has_value();
+    return sweep_crossing({a, b}, false, false, [] { return false; }).has_value();
+}
+
+int polyline_crossings(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
+    int n = 0;
+    sweep_crossing({a, b}, false, false, [&] { return ++n, true; });
+    return n;
 }
 
 namespace {

@@ -68,6 +68,9 @@ std::optional<PolylineCrossing> find_crossing(const std::vector<std::vector<Vec2
 /// Whether an edge of open polyline `a` crosses one of open polyline `b` (find_crossing's
 /// sweep, crossings within either line not counted).
 bool polylines_cross(const std::vector<Vec2>& a, const std::vector<Vec2>& b);
+/// How many pairs of edges, one of open polyline `a` and one of open polyline `b`, cross (the
+/// same sweep, to its end).
+int polyline_crossings(const std::vector<Vec2>& a, const std::vector<Vec2>& b);
 
 /// Douglas–Peucker: the points of `line` to keep so that every dropped point is within
 /// `tolerance` of the kept chain. An open line keeps both end points. A closed line (last

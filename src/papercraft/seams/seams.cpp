@@ -72,6 +72,12 @@ constexpr double kBendingLength = 0.01;
 // A seam's two prints differing by up to this fraction of the longer are left as they are
 // (equalize_prints, even_out_prints): a tenth of the kit's bound on its edges.
 constexpr double kEvenPrints = 1e-4;
+// Where a reshaped print crosses its part's other edges (even_out_prints), it is reshaped
+// again with its ends held: the change fades in over this fraction of its length from each
+// end, so it leaves its branch points as the curve does. Session 21: the Stanford bunny's
+// seams 20 and 23, whose first segment, turned by the reshaping, crossed the last of the
+// next seam's, which hooks into their branch point (0.1 mm).
+constexpr double kHeldEnds = 0.1;
 }  // namespace
 
 void SeamOptions::validate() const {
@@ -1024,7 +1030,7 @@ int remove_branch_lenses(SeamGraph& graph, const Segmentation& seg, double h, do
 }
 
 std::optional<std::vector<Vec3>> reshaped_print(const Conic& conic, const std::vector<Vec3>& pts,
-                                                bool ring, double target) {
+                                                bool ring, double target, double held) {
     constexpr double kFarthestBlend = 8.0;  // offsets scaled up to 1 + this
     const size_t n = pts.size();
     if (n < 3 || !(target > 0.0)) return std::nullopt;
@@ -1050,9 +1056,19 @@ std::optional<std::vector<Vec3>> reshaped_print(const Conic& conic, const std::v
         const Vec2 u = chord.normalized();
         for (size_t k = 0; k < n; ++k) line[k] = flat.front() + (flat[k] - flat.front()).dot(u) * u;
     }
+    // How much of the change each point takes: all of it, but within `held` of the length from
+    // an open curve's ends, where it fades in smoothly from none at the end.
+    std::vector<double> along(n, 0.0);
+    for (size_t k = 1; k < n; ++k) along[k] = along[k - 1] + (flat[k] - flat[k - 1]).norm();
+    std::vector<double> weight(n, 1.0);
+    if (held > 0.0 && !(closes && ring))
+        for (size_t k = 0; k < n; ++k) {
+            const double u = std::min(1.0, std::min(along[k], length - along[k]) / (held * length));
+            weight[k] = u * u * (3.0 - 2.0 * u);
+        }
     auto blend = [&](double t) {
         std::vector<Vec2> p(n);
-        for (size_t k = 0; k < n; ++k) p[k] = flat[k] + t * (line[k] - flat[k]);
+        for (size_t k = 0; k < n; ++k) p[k] = flat[k] + t * weight[k] * (line[k] - flat[k]);
         return p;
     };
     // The curve of `shape` (a family of curves whose length is at least target at lo and at
@@ -1075,8 +1091,9 @@ std::optional<std::vector<Vec3>> reshaped_print(const Conic& conic, const std::v
         if (polyline_length(shape(t)) < target) return std::nullopt;
         return solve(shape, t, 0.0);
     };
-    // Every blend has the print's ends. Its length is convex in t and the same at t and 2 − t
-    // (the print mirrored in the line), so least at t = 1: it falls all the way to there.
+    // Every blend has the print's ends. Its length is convex in t; with every point taking all
+    // of the change it is the same at t and 2 − t (the print mirrored in the line), so least at
+    // t = 1, and it falls all the way to there (with ends held, at least to near there).
     std::optional<std::vector<Vec2>> p;
     if (target <= length) {
         if (polyline_length(blend(1.0)) > target) return std::nullopt;
@@ -1088,8 +1105,6 @@ std::optional<std::vector<Vec3>> reshaped_print(const Conic& conic, const std::v
             // 1 + kFarthestBlend times): a bump instead, s times a half sine wave over its length,
             // across the straight line through its ends, on the side its offsets lean to, as
             // high as half the line at most.
-            std::vector<double> along(n, 0.0);
-            for (size_t k = 1; k < n; ++k) along[k] = along[k - 1] + (flat[k] - flat[k - 1]).norm();
             const Vec2 u = chord.normalized();
             double lean = 0.0;
             for (size_t k = 0; k < n; ++k) lean += cross2(u, flat[k] - line[k]);
@@ -1097,7 +1112,8 @@ std::optional<std::vector<Vec3>> reshaped_print(const Conic& conic, const std::v
             auto bump = [&](double s) {
                 std::vector<Vec2> q(n);
                 for (size_t k = 0; k < n; ++k)
-                    q[k] = flat[k] - s * std::sin(std::numbers::pi * along[k] / length) * across;
+                    q[k] = flat[k] -
+                           s * weight[k] * std::sin(std::numbers::pi * along[k] / length) * across;
                 return q;
             };
             p = lengthened(bump, -0.01 * chord.norm(), -0.5 * chord.norm());
@@ -1130,15 +1146,26 @@ namespace detail {
 // longer (session 20: 20 kits, seams over 0.1 % apart 81 → 76; libcgal-demo 294 → 278; nothing
 // else changed). The two parts' edges then differ in shape but not in length, so they glue edge
 // to edge; the paper model has each part's own edge (its distance from the input counts it).
-// A reshaped print is not taken where `crosses` (side, print) says it crosses the part's other
-// edges, or where it lies farther than `reach[side]` from the print it replaces anywhere (both
+// A reshaped print is not taken where it crosses one of the part's other edges more often than
+// the curve's own print does (`crossings`; until session 21 where it crossed one at all: most
+// prints cross a neighbouring edge beside a shared branch point, where each hooks into it, 34
+// of the Stanford bunny's 57 seams on one part or both, and the unfolding cuts such loops
+// out), or where it lies farther than `reach[side]` from the print it replaces anywhere (both
 // ways): the seam's reach on that part alone (its paper would otherwise reach past where its
 // surface holds the mesh). Sets s.prints and s.print_moved.
 void even_out_prints(Seam& s, const Conic& a, const Conic& b, double tolerance,
-                     const std::array<double, 2>& reach, const PrintCrosses& crosses) {
+                     const std::array<double, 2>& reach, const PrintCrossings& crossings) {
     s.prints = {};
     s.print_moved = 0.0;
     if (s.points.size() < 3) return;
+    std::array<std::optional<std::vector<int>>, 2> own_crossings;
+    auto crosses = [&](int side, const std::vector<Vec3>& print) {
+        if (!own_crossings[side]) own_crossings[side] = crossings(side, s.points);
+        const std::vector<int> now = crossings(side, print);
+        for (size_t k = 0; k < now.size(); ++k)
+            if (now[k] > own_crossings[side]->at(k)) return true;
+        return false;
+    };
     const std::array<const Conic*, 2> surface = {&a, &b};
     const std::array<double, 2> print = {print_length(a, s.points), print_length(b, s.points)};
     const double longer = std::max(print[0], print[1]), shorter = std::min(print[0], print[1]);
@@ -1155,6 +1182,8 @@ void even_out_prints(Seam& s, const Conic& a, const Conic& b, double tolerance,
             if (std::abs(print[side] - target) <= 1e-6 * target) continue;
             std::optional<std::vector<Vec3>> r =
                 detail::reshaped_print(*surface[side], s.points, s.closed, target);
+            if (!r || crosses(side, *r))
+                r = detail::reshaped_print(*surface[side], s.points, s.closed, target, kHeldEnds);
             if (!r || crosses(side, *r)) {
                 all = false;
                 break;
@@ -1623,27 +1652,29 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
                                             s.points);
 
     // 7. Prints evened out on each part's surface where they still differ (even_out_prints),
-    // where the reshaped print crosses none of the part's other edges on its print.
+    // where the reshaped print crosses none of the part's other edges on its print more often
+    // than the curve's own print does.
     for (size_t si = 0; si < graph.seams.size(); ++si) {
         Seam& s = graph.seams[si];
         if (s.part_b < 0 || s.part_b == s.part_a) continue;
-        auto crosses = [&](int side, const std::vector<Vec3>& print) {
+        auto crossings = [&](int side, const std::vector<Vec3>& print) {
             const int p = side == 0 ? s.part_a : s.part_b;
             const Development dev = centred_on(seg.parts[p].conic, print.front());
             const std::vector<Vec2> flat = dev.develop_curve(print, std::numbers::pi);
+            std::vector<int> n;
             for (const std::vector<SeamUse>& loop : graph.outlines[p].loops)
                 for (const SeamUse& use : loop) {
                     if (use.seam == static_cast<int>(si)) continue;
                     const std::vector<Vec3>& other = graph.seams[use.seam].printed_by(p);
-                    if (polylines_cross(flat, dev.develop_curve(other, angle_on(dev, other.front()))))
-                        return true;
+                    n.push_back(polyline_crossings(
+                        flat, dev.develop_curve(other, angle_on(dev, other.front()))));
                 }
-            return false;
+            return n;
         };
         const std::array<double, 2> reach = {seam_reach(seg, {s.part_a}, h),
                                              seam_reach(seg, {s.part_b}, h)};
         detail::even_out_prints(s, seg.parts[s.part_a].conic, seg.parts[s.part_b].conic, kEvenPrints,
-                        reach, crosses);
+                        reach, crossings);
         if (s.prints[0].empty() && s.prints[1].empty()) continue;
         ++result.reshaped;
         result.reshaped_max_move = std::max(result.reshaped_max_move, s.print_moved);
