@@ -104,7 +104,11 @@ class Packer {
 struct SheetSearchParams {
     int min_sheets = 1;  ///< stop there (the shapes' area at full use)
     int max_tries = 3000;
-    int patience = 500;   ///< stop after this many tries in a row without a better score
+    /// Stop after this many tries in a row without a better score. Session 21: 500 → 1500,
+    /// bunny.obj 4 sheets → 3 again (its seams' prints reshaped, chain 1 finds them at try
+    /// 2 483; of 16 seeds, 12 do within 3 000 tries, half of those within 850), libcgal-demo's
+    /// dragknob 2 → 1; layout +2.2 s on bunny.obj, the 140 libcgal-demo kits' runs +9 %.
+    int patience = 1500;
     size_t max_lift = 8;  ///< items of the receiving sheet placed again, at most
     /// No search when a sheet fewer would need the items' rasters (Packer::raster_area) to
     /// cover more than this fraction of those sheets' printable area. Measured on the 20 shared
