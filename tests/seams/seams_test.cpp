@@ -1239,6 +1239,29 @@ TEST(Seams, ASmallLoopIsCutOutOfASeamThatCrossesItself) {
     EXPECT_EQ(shorter, kept);
 }
 
+// A seam on z = 0 that runs out along x = 0 to y = 2 and back down beside itself, zigzagging
+// across its way out 200 times, then on to (3, 0, 0): every one of those small loops is cut
+// (until session 21, 64 at most), and the curve no longer crosses itself.
+TEST(Seams, EveryLoopIsCutOutOfASeamFoldedBackAlongItself) {
+    const Conic p = Conic::plane(Vec3::UnitZ(), Vec3::Zero());
+    const Conic q = Conic::plane(-Vec3::UnitX(), Vec3::Zero());
+    std::vector<Vec3> pts;
+    for (int k = 0; k <= 200; ++k) pts.emplace_back(0.0, 0.01 * k, 0.0);
+    for (int k = 0; k < 200; ++k) pts.emplace_back(k % 2 == 0 ? 0.001 : -0.001, 1.995 - 0.01 * k, 0.0);
+    pts.emplace_back(3.0, 0.0, 0.0);
+    auto on_plane = [](const std::vector<Vec3>& c) {
+        std::vector<Vec2> flat;
+        for (const Vec3& x : c) flat.emplace_back(x.x(), x.y());
+        return flat;
+    };
+    ASSERT_TRUE(find_crossing({on_plane(pts)}, false));
+    const Vec3 first = pts.front(), last = pts.back();
+    EXPECT_GT(detail::cut_small_loops(p, &q, pts), 64);
+    EXPECT_FALSE(find_crossing({on_plane(pts)}, false));
+    EXPECT_EQ(pts.front(), first);
+    EXPECT_EQ(pts.back(), last);
+}
+
 // The same corner at the mesh border: P (z = 0) and Q (x = 0) meet the border at the branch
 // point, and P's seam with Q and P's border seam cross on P beside it. The branch point moves
 // to the crossing, Q's border seam is extended to it on Q, and P's and Q's prints of their

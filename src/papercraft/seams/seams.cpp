@@ -959,11 +959,15 @@ int move_tips(SeamGraph& graph, const Segmentation& seg,
 // the two crossing edges is cut out of the 3D curve, which runs straight through the crossing
 // point: both parts then print the same curve without it, where the unfolding would cut it out
 // of one part's outline only. Loops of up to kSmallLoop of the seam's length; the ends stay.
-// Returns the loops cut.
+// Each cut takes two points at least out for one (the crossing edges are not neighbours), so
+// it ends. (Until session 21, 64 cuts at most: igea's seam 5 runs out and back along itself,
+// its two arms crossing 129 times on both prints, and each cut takes out one of those small
+// loops; 64 left it 0.0245·L long, where the unfolding cut 35 % and 65 % of it off its two
+// parts' outlines. It takes 192, and the seam is 0.0090·L long.) Returns the loops cut.
 int cut_small_loops(const Conic& a, const Conic* b, std::vector<Vec3>& pts) {
     int cut = 0;
-    for (int pass = 0; pass < 64 && pts.size() >= 4; ++pass) {
-        bool found = false;
+    for (bool found = true; found && pts.size() >= 4;) {
+        found = false;
         for (const Conic* surface : {&a, b}) {
             if (!surface) continue;
             const std::vector<Vec2> flat = developed(*surface, pts);
@@ -983,7 +987,6 @@ int cut_small_loops(const Conic& a, const Conic* b, std::vector<Vec3>& pts) {
             ++cut;
             break;
         }
-        if (!found) break;
     }
     return cut;
 }
@@ -1634,6 +1637,19 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
     }
     for (const Seam& s : graph.seams) result.replaced += s.replaced ? 1 : 0;
 
+    // Small loops cut out of seams that cross themselves on a surface (cut_small_loops): before
+    // the lens moves, whose crossings beside a branch point a seam folded back over itself
+    // hides (session 21: igea's seam 5, whose end, once it no longer folds, crosses its
+    // neighbours' beside their branch point on both its parts), and after the moves below.
+    auto cut_loops = [&] {
+        for (Seam& s : graph.seams)
+            if (!s.closed)
+                result.loops += detail::cut_small_loops(
+                    seg.parts[s.part_a].conic,
+                    s.part_b >= 0 ? &seg.parts[s.part_b].conic : nullptr, s.points);
+    };
+    cut_loops();
+
     // 5. Lenses at branch points (remove_branch_lenses), tips (move_tips), short seams.
     // Junctions of four parts are not split with a mirror: the halves' seams no longer paired
     // (spot, ogre with --symmetry auto).
@@ -1644,12 +1660,8 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
     // Seams of no length (a tip's middle seam is a point now) are contracted whatever
     // min_length is.
     result.contracted = contract_short_seams(graph, seg, std::max(options.min_length, 1e-12) * L);
-    // 6. Small loops cut out of seams that cross themselves on a surface (cut_small_loops).
-    for (Seam& s : graph.seams)
-        if (!s.closed)
-            result.loops += detail::cut_small_loops(seg.parts[s.part_a].conic,
-                                            s.part_b >= 0 ? &seg.parts[s.part_b].conic : nullptr,
-                                            s.points);
+    // 6. Small loops cut out of seams that cross themselves on a surface, again.
+    cut_loops();
 
     // 7. Prints evened out on each part's surface where they still differ (even_out_prints),
     // where the reshaped print crosses none of the part's other edges on its print more often

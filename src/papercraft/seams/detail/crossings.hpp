@@ -29,8 +29,8 @@ int move_tips(SeamGraph& graph, const Segmentation& seg,
 
 /// Where the seam's print on surface a or b (null for a border seam) crosses itself, cuts the
 /// loop between the two crossing edges out of the 3D curve, which then runs through the
-/// crossing point; loops of up to a tenth of the seam's length, the end points kept. Returns
-/// the loops cut.
+/// crossing point, until it crosses itself no more: loops of up to 0.3 of the seam's length
+/// (kSmallLoop), the end points kept. Returns the loops cut.
 int cut_small_loops(const Conic& a, const Conic* b, std::vector<Vec3>& pts);
 
 }  // namespace papercraft::detail
