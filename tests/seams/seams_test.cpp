@@ -965,6 +965,52 @@ TEST(Seams, TwoSeamsCrossingBesideTheirBranchPointMoveItWhereTheSurfacesMiss) {
     EXPECT_FALSE(find_crossing({on_xy(g.seams[0]), on_xy(g.seams[1])}, false).has_value());
 }
 
+// The corner of the test above, but P's seam with Q wanders before it crosses the other: down
+// and along below it, then up across it at (0.068, 0, 0), within twice the seams' reach (0.06)
+// of the branch point but 0.22 along the seam, more than kLensCut (3) times the reach. That is
+// no lens beside the branch point: nothing moves.
+TEST(Seams, TwoSeamsThatCrossFarAlongOneOfThemDoNotMoveTheirBranchPoint) {
+    const double h = 0.005;
+    const Segmentation seg = plane_parts(
+        {{Vec3::UnitZ(), Vec3::Zero()}, {-Vec3::UnitX(), Vec3::Zero()}, {-Vec3::UnitY(), Vec3::Zero()}});
+    const Vec3 b(-0.02, -0.02, 0.0);
+    SeamGraph g;
+    g.branches = {{b, {0, 1, 2}, 0, 0.0},
+                  {Vec3(1, 0, 0), {0, 2}, 1, 0.0},
+                  {Vec3(0, 1, 0), {0, 1}, 2, 0.0},
+                  {Vec3(0, 0, -1), {1, 2}, 3, 0.0}};
+    auto seam = [&](int a, int c, int start, int end, const std::vector<Vec3>& corners) {
+        add_seam(g, a, c, start, end, corners, h);
+    };
+    seam(1, 0, 0, 2, {b, Vec3(0, -0.09, 0), Vec3(0.06, -0.09, 0), Vec3(0.07, 0.03, 0), Vec3(0, 1, 0)});
+    seam(0, 2, 0, 1, {b, Vec3(0.005, 0.01, 0), Vec3(0.03, 0, 0), Vec3(1, 0, 0)});
+    seam(2, 1, 0, 3, {b, Vec3(0, 0, -0.03), Vec3(0, 0, -1)});
+    seam(0, -1, 1, 2, {Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)});
+    seam(1, -1, 2, 3, {Vec3(0, 1, 0), Vec3(0, 1, -1), Vec3(0, 0, -1)});
+    seam(2, -1, 3, 1, {Vec3(0, 0, -1), Vec3(1, 0, -1), Vec3(1, 0, 0)});
+    g.outlines = {one_loop({{1, false}, {3, false}, {0, true}}),
+                  one_loop({{0, false}, {4, false}, {2, true}}),
+                  one_loop({{2, false}, {5, false}, {1, true}})};
+    ASSERT_EQ(check_seam_graph(g, 3), "");
+    // The crossing, and how far it is from b in space and along the wandering seam.
+    const std::vector<Vec2> wander = on_xy(g.seams[0]), other = on_xy(g.seams[1]);
+    ASSERT_TRUE(polylines_cross(wander, other));
+    double along = 0.0, from_b = 0.0;  // to the start of the crossing edge
+    for (size_t k = 0; k + 1 < wander.size(); ++k) {
+        from_b = std::max(from_b, (wander[k] - Vec2(b.x(), b.y())).norm());
+        if (polylines_cross({wander[k], wander[k + 1]}, other)) break;
+        along += (wander[k + 1] - wander[k]).norm();
+    }
+    const double reach = 1.5 * 0.04;  // kSeamReach times the parts' largest error
+    ASSERT_LT(from_b, 2.0 * reach);
+    ASSERT_GT(along, 3.0 * reach);
+    const SeamGraph before = g;
+    EXPECT_EQ(detail::remove_branch_lenses(g, seg, h, 1.0, 1e-13, nullptr), 0);
+    EXPECT_EQ(g.branches[0].position, before.branches[0].position);
+    for (size_t si = 0; si < g.seams.size(); ++si)
+        EXPECT_EQ(g.seams[si].points, before.seams[si].points) << "seam " << si;
+}
+
 // The corner of the test above at a junction of four parts: a chamfer S (x + y = −0.04)
 // between Q and R, which meet it along seams down from the branch point b. P's two seams cross
 // beside b as before. The junction is split in two: a new branch point for P, Q and R moves to

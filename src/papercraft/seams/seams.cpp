@@ -586,6 +586,14 @@ bool equalize_prints(const Conic& a, const Conic& b, std::vector<Vec3>& pts, boo
 // outline), Hausdorff and RMS unchanged; 0.5 and no bound: 101 and 98, Hausdorff +1 % and +7 %.
 constexpr double kSmallLoop = 0.3;
 
+// Longest piece of a seam, as a multiple of the seams' reach, a lens move cuts off between the
+// branch point and the crossing (which lies within twice the reach of it, but the curve may
+// wander on the way). Session 21: amo's part 4, whose two seams from a branch point met again
+// 0.15·L away, along 0.16 and 0.32·L of them, and its neighbours' paper then ran out 0.11·L
+// from the mesh (Hausdorff 0.070 → 0.109); 20 kits, seams over 0.1 % apart 61 with 3, 65
+// with 2 (and one without a tab), and 61 but amo's Hausdorff 0.109 with 4.
+constexpr double kLensCut = 3.0;
+
 // Where two curves leaving a corner of a part's outline cross, developed on its surface: `in`
 // and `out` are their points from the corner outwards, both from one branch point, or, with
 // `shared_start` false, from the two ends of a short seam between them. The crossing nearest
@@ -792,6 +800,13 @@ bool move_lens(SeamGraph& graph, const Segmentation& seg, int p, const SeamUse& 
     // that do not help out).
     const std::optional<Crossing> x = crossing_near(surface, in, out, 2.0 * reach);
     if (!x) return false;
+    // The lengths of the pieces cut off, from b to the crossing.
+    auto cut_length = [&](const std::vector<Vec3>& c, size_t i) {
+        double len = (x->point - c[i]).norm();
+        for (size_t k = 0; k < i; ++k) len += (c[k + 1] - c[k]).norm();
+        return len;
+    };
+    if (std::max(cut_length(in, x->i), cut_length(out, x->j)) > kLensCut * reach) return false;
     if (four && (b = split_junction(graph, p, u_in, u_out, b)) < 0) return false;
     Seam& s_in = graph.seams[u_in.seam];
     Seam& s_out = graph.seams[u_out.seam];
@@ -1650,18 +1665,24 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
     };
     cut_loops();
 
-    // 5. Lenses at branch points (remove_branch_lenses), tips (move_tips), short seams.
+    // 5. Lenses at branch points (remove_branch_lenses), tips (move_tips), short seams, and
+    // 6. small loops cut again. Twice: the second time for the lenses the first one's tips,
+    // contractions and cut loops made (session 21: hand_closed's junction of four parts where
+    // a contracted seam's two branch points merged, whose corner on part 7 the unfolding had
+    // cut; 20 kits, seams over 0.1 % apart 67 → 61, 140 libcgal-demo kits 223 → 196).
     // Junctions of four parts are not split with a mirror: the halves' seams no longer paired
     // (spot, ogre with --symmetry auto).
-    result.lenses = detail::remove_branch_lenses(graph, seg, h, L, tol,
-                                                 options.cache ? &options.cache->lenses : nullptr,
-                                                 !options.mirror);
-    result.tips = detail::move_tips(graph, seg, vertex_parts, h);
-    // Seams of no length (a tip's middle seam is a point now) are contracted whatever
-    // min_length is.
-    result.contracted = contract_short_seams(graph, seg, std::max(options.min_length, 1e-12) * L);
-    // 6. Small loops cut out of seams that cross themselves on a surface, again.
-    cut_loops();
+    for (int round = 0; round < 2; ++round) {
+        result.lenses += detail::remove_branch_lenses(
+            graph, seg, h, L, tol, options.cache ? &options.cache->lenses : nullptr,
+            !options.mirror);
+        result.tips += detail::move_tips(graph, seg, vertex_parts, h);
+        // Seams of no length (a tip's middle seam is a point now) are contracted whatever
+        // min_length is.
+        result.contracted +=
+            contract_short_seams(graph, seg, std::max(options.min_length, 1e-12) * L);
+        cut_loops();
+    }
 
     // 7. Prints evened out on each part's surface where they still differ (even_out_prints),
     // where the reshaped print crosses none of the part's other edges on its print more often
