@@ -24,8 +24,9 @@
 //    to the crossing (remove_branch_lenses); where two seams on either side of a short one
 //    cross beside it, the short one becomes a point there (move_tips); short seams are
 //    contracted to a point; small loops where a seam's print crosses itself are cut out of the
-//    curve (cut_small_loops). All change both parts' prints alike, where the unfolding would
-//    cut one outline only.
+//    curve (cut_small_loops; also once before the rest). All twice, the second time for what
+//    the first one made. All change both parts' prints alike, where the unfolding would cut
+//    one outline only.
 // 6. Where the curve still prints to different lengths on the two surfaces, each part prints
 //    its own edge instead, reshaped on its own surface to one length (even_out_prints).
 #include "papercraft/seams/seams.hpp"
