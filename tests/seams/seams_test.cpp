@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <optional>
 
@@ -13,8 +14,8 @@
 #include "papercraft/seams/detail/crossings.hpp"
 #include "papercraft/seams/detail/reshape.hpp"
 #include "papercraft/seams/refine.hpp"
-#include "papercraft/surface/development.hpp"
 #include "papercraft/segment/constrained.hpp"
+#include "papercraft/surface/development.hpp"
 #include "support/shapes.hpp"
 
 namespace papercraft {
@@ -631,7 +632,9 @@ TEST(Seams, PrintsTooFarApartForEitherAreEvenedOutHalfwayBetween) {
     };
     const double reach = 1.01 * std::max(move(a, half), move(b, half));
     ASSERT_LT(reach, std::min(move(a, on_b), move(b, on_a)));
-    const detail::PrintCrossings none = [](int, const std::vector<Vec3>&) { return std::vector<int>{}; };
+    const detail::PrintCrossings none = [](int, const std::vector<Vec3>&) {
+        return std::vector<int>{};
+    };
     detail::even_out_prints(s, a, b, 1e-4, {reach, reach}, none);
     ASSERT_FALSE(s.prints[0].empty());
     ASSERT_FALSE(s.prints[1].empty());
@@ -676,7 +679,8 @@ TEST(Seams, AReshapedPrintMayCrossAnEdgeAsOftenAsItsOwnPrintDoes) {
     Seam s = waving_seam();
     const double on_a = print_length(a, s.points), on_b = print_length(b, s.points);
     ASSERT_GT(on_b, on_a * 1.05);
-    const std::vector<Vec2> across_a = {{0.31, -1.0}, {0.31, 1.0}}, across_b = {{0.71, -1.0}, {0.71, 1.0}};
+    const std::vector<Vec2> across_a = {{0.31, -1.0}, {0.31, 1.0}},
+                            across_b = {{0.71, -1.0}, {0.71, 1.0}};
     const std::vector<Vec2> above_a = {{0.51, 0.101}, {0.51, 0.5}};
     const detail::PrintCrossings crossings = crossings_with({{{across_a, above_a}, {across_b}}});
     ASSERT_EQ(crossings(0, s.points), (std::vector<int>{1, 0}));
@@ -703,9 +707,12 @@ TEST(Seams, AReshapedPrintThatWouldCrossBesideItsEndHoldsItsEnds) {
     const Conic b = Conic::plane(Vec3::UnitY(), Vec3::Zero());
     Seam s = waving_seam();
     const double on_b = print_length(b, s.points);
-    const std::optional<std::vector<Vec3>> turned = detail::reshaped_print(a, s.points, false, on_b);
+    const std::optional<std::vector<Vec3>> turned =
+        detail::reshaped_print(a, s.points, false, on_b);
     ASSERT_TRUE(turned.has_value());
-    auto angle = [](const std::vector<Vec3>& p) { return std::atan2(p[1].y() - p[0].y(), p[1].x() - p[0].x()); };
+    auto angle = [](const std::vector<Vec3>& p) {
+        return std::atan2(p[1].y() - p[0].y(), p[1].x() - p[0].x());
+    };
     const double from = angle(s.points), to = angle(*turned), turn = to - from;
     ASSERT_GT(turn, 0.1);
     const double r = 0.5 * (s.points[1] - s.points[0]).norm();
@@ -898,6 +905,34 @@ void add_crossing_corner(SeamGraph& g, const Vec3& b, int r, double h) {
     add_seam(g, 0, r, 0, 1, {b, Vec3(0.005, 0.01, 0), Vec3(0.03, 0, 0), Vec3(1, 0, 0)}, h);
 }
 
+// The three planes of the box-corner tests below: P (z = 0), Q (x = 0) and R (y = 0).
+Segmentation box_corner_parts() {
+    return plane_parts({{Vec3::UnitZ(), Vec3::Zero()},
+                        {-Vec3::UnitX(), Vec3::Zero()},
+                        {-Vec3::UnitY(), Vec3::Zero()}});
+}
+
+// The box corner's seam graph round branch point 0 at b: `corner` adds P's two seams from b,
+// seam 0 with Q (to branch point 2 at (0, 1, 0)) and seam 1 with R (to branch point 1 at
+// (1, 0, 0)); then the R–Q seam down from b and the three border seams, and the parts'
+// loops (each part uses its seams with part_a forward, part_b reversed).
+SeamGraph box_corner(const Vec3& b, double h, const std::function<void(SeamGraph&)>& corner) {
+    SeamGraph g;
+    g.branches = {{b, {0, 1, 2}, 0, 0.0},
+                  {Vec3(1, 0, 0), {0, 2}, 1, 0.0},
+                  {Vec3(0, 1, 0), {0, 1}, 2, 0.0},
+                  {Vec3(0, 0, -1), {1, 2}, 3, 0.0}};
+    corner(g);
+    add_seam(g, 2, 1, 0, 3, {b, Vec3(0, 0, -0.03), Vec3(0, 0, -1)}, h);  // R–Q
+    add_seam(g, 0, -1, 1, 2, {Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)}, h);
+    add_seam(g, 1, -1, 2, 3, {Vec3(0, 1, 0), Vec3(0, 1, -1), Vec3(0, 0, -1)}, h);
+    add_seam(g, 2, -1, 3, 1, {Vec3(0, 0, -1), Vec3(1, 0, -1), Vec3(1, 0, 0)}, h);
+    g.outlines = {one_loop({{1, false}, {3, false}, {0, true}}),
+                  one_loop({{0, false}, {4, false}, {2, true}}),
+                  one_loop({{2, false}, {5, false}, {1, true}})};
+    return g;
+}
+
 // Three planes of a box corner, P (z = 0), Q (x = 0) and R (y = 0), whose seams leave a
 // branch point beside the corner and cross on P before they reach their intersection lines:
 // the crossing is on P but 0.0086 off Q and R (no second triple point). Cut off P's outline
@@ -905,26 +940,9 @@ void add_crossing_corner(SeamGraph& g, const Vec3& b, int r, double h) {
 // moves to the crossing instead, and the three seams' prints agree within 0.2 %.
 TEST(Seams, TwoSeamsCrossingBesideTheirBranchPointMoveItWhereTheSurfacesMiss) {
     const double h = 0.005;
-    const Segmentation seg = plane_parts(
-        {{Vec3::UnitZ(), Vec3::Zero()}, {-Vec3::UnitX(), Vec3::Zero()}, {-Vec3::UnitY(), Vec3::Zero()}});
+    const Segmentation seg = box_corner_parts();
     const Vec3 b(-0.02, -0.02, 0.0);
-    SeamGraph g;
-    g.branches = {{b, {0, 1, 2}, 0, 0.0},
-                  {Vec3(1, 0, 0), {0, 2}, 1, 0.0},
-                  {Vec3(0, 1, 0), {0, 1}, 2, 0.0},
-                  {Vec3(0, 0, -1), {1, 2}, 3, 0.0}};
-    auto seam = [&](int a, int c, int start, int end, const std::vector<Vec3>& corners) {
-        add_seam(g, a, c, start, end, corners, h);
-    };
-    // Each part uses its seams with part_a forward, part_b reversed.
-    add_crossing_corner(g, b, 2, h);  // Q–P, P–R
-    seam(2, 1, 0, 3, {b, Vec3(0, 0, -0.03), Vec3(0, 0, -1)});                      // R–Q
-    seam(0, -1, 1, 2, {Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)});
-    seam(1, -1, 2, 3, {Vec3(0, 1, 0), Vec3(0, 1, -1), Vec3(0, 0, -1)});
-    seam(2, -1, 3, 1, {Vec3(0, 0, -1), Vec3(1, 0, -1), Vec3(1, 0, 0)});
-    g.outlines = {one_loop({{1, false}, {3, false}, {0, true}}),
-                  one_loop({{0, false}, {4, false}, {2, true}}),
-                  one_loop({{2, false}, {5, false}, {1, true}})};
+    SeamGraph g = box_corner(b, h, [&](SeamGraph& c) { add_crossing_corner(c, b, 2, h); });
     ASSERT_EQ(check_seam_graph(g, 3), "");
 
     auto print = [&](const Seam& s, int part) { return plane_print(seg.parts[part].conic, s); };
@@ -971,26 +989,14 @@ TEST(Seams, TwoSeamsCrossingBesideTheirBranchPointMoveItWhereTheSurfacesMiss) {
 // no lens beside the branch point: nothing moves.
 TEST(Seams, TwoSeamsThatCrossFarAlongOneOfThemDoNotMoveTheirBranchPoint) {
     const double h = 0.005;
-    const Segmentation seg = plane_parts(
-        {{Vec3::UnitZ(), Vec3::Zero()}, {-Vec3::UnitX(), Vec3::Zero()}, {-Vec3::UnitY(), Vec3::Zero()}});
+    const Segmentation seg = box_corner_parts();
     const Vec3 b(-0.02, -0.02, 0.0);
-    SeamGraph g;
-    g.branches = {{b, {0, 1, 2}, 0, 0.0},
-                  {Vec3(1, 0, 0), {0, 2}, 1, 0.0},
-                  {Vec3(0, 1, 0), {0, 1}, 2, 0.0},
-                  {Vec3(0, 0, -1), {1, 2}, 3, 0.0}};
-    auto seam = [&](int a, int c, int start, int end, const std::vector<Vec3>& corners) {
-        add_seam(g, a, c, start, end, corners, h);
-    };
-    seam(1, 0, 0, 2, {b, Vec3(0, -0.09, 0), Vec3(0.06, -0.09, 0), Vec3(0.07, 0.03, 0), Vec3(0, 1, 0)});
-    seam(0, 2, 0, 1, {b, Vec3(0.005, 0.01, 0), Vec3(0.03, 0, 0), Vec3(1, 0, 0)});
-    seam(2, 1, 0, 3, {b, Vec3(0, 0, -0.03), Vec3(0, 0, -1)});
-    seam(0, -1, 1, 2, {Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)});
-    seam(1, -1, 2, 3, {Vec3(0, 1, 0), Vec3(0, 1, -1), Vec3(0, 0, -1)});
-    seam(2, -1, 3, 1, {Vec3(0, 0, -1), Vec3(1, 0, -1), Vec3(1, 0, 0)});
-    g.outlines = {one_loop({{1, false}, {3, false}, {0, true}}),
-                  one_loop({{0, false}, {4, false}, {2, true}}),
-                  one_loop({{2, false}, {5, false}, {1, true}})};
+    SeamGraph g = box_corner(b, h, [&](SeamGraph& c) {
+        add_seam(c, 1, 0, 0, 2,
+                 {b, Vec3(0, -0.09, 0), Vec3(0.06, -0.09, 0), Vec3(0.07, 0.03, 0), Vec3(0, 1, 0)},
+                 h);
+        add_seam(c, 0, 2, 0, 1, {b, Vec3(0.005, 0.01, 0), Vec3(0.03, 0, 0), Vec3(1, 0, 0)}, h);
+    });
     ASSERT_EQ(check_seam_graph(g, 3), "");
     // The crossing, and how far it is from b in space and along the wandering seam.
     const std::vector<Vec2> wander = on_xy(g.seams[0]), other = on_xy(g.seams[1]);
@@ -1293,7 +1299,8 @@ TEST(Seams, EveryLoopIsCutOutOfASeamFoldedBackAlongItself) {
     const Conic q = Conic::plane(-Vec3::UnitX(), Vec3::Zero());
     std::vector<Vec3> pts;
     for (int k = 0; k <= 200; ++k) pts.emplace_back(0.0, 0.01 * k, 0.0);
-    for (int k = 0; k < 200; ++k) pts.emplace_back(k % 2 == 0 ? 0.001 : -0.001, 1.995 - 0.01 * k, 0.0);
+    for (int k = 0; k < 200; ++k)
+        pts.emplace_back(k % 2 == 0 ? 0.001 : -0.001, 1.995 - 0.01 * k, 0.0);
     pts.emplace_back(3.0, 0.0, 0.0);
     auto on_plane = [](const std::vector<Vec3>& c) {
         std::vector<Vec2> flat;

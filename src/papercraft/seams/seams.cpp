@@ -801,13 +801,13 @@ bool move_lens(SeamGraph& graph, const Segmentation& seg, int p, const SeamUse& 
     // that do not help out).
     const std::optional<Crossing> x = crossing_near(surface, in, out, 2.0 * reach);
     if (!x) return false;
-    // The lengths of the pieces cut off, from b to the crossing.
-    auto cut_length = [&](const std::vector<Vec3>& c, size_t i) {
-        double len = (x->point - c[i]).norm();
-        for (size_t k = 0; k < i; ++k) len += (c[k + 1] - c[k]).norm();
-        return len;
-    };
-    if (std::max(cut_length(in, x->i), cut_length(out, x->j)) > kLensCut * reach) return false;
+    // The pieces of the two seams cut off, from b to the crossing.
+    std::vector<Vec3> cut_in(in.begin(), in.begin() + static_cast<long>(x->i) + 1);
+    std::vector<Vec3> cut_out(out.begin(), out.begin() + static_cast<long>(x->j) + 1);
+    cut_in.push_back(x->point);
+    cut_out.push_back(x->point);
+    if (std::max(polyline_length(cut_in), polyline_length(cut_out)) > kLensCut * reach)
+        return false;
     if (four && (b = split_junction(graph, p, u_in, u_out, b)) < 0) return false;
     Seam& s_in = graph.seams[u_in.seam];
     Seam& s_out = graph.seams[u_out.seam];
@@ -843,11 +843,7 @@ bool move_lens(SeamGraph& graph, const Segmentation& seg, int p, const SeamUse& 
             return true;
         }
     }
-    // The two seams from the crossing on; the pieces cut off, from b to it.
-    std::vector<Vec3> cut_in(in.begin(), in.begin() + static_cast<long>(x->i) + 1);
-    std::vector<Vec3> cut_out(out.begin(), out.begin() + static_cast<long>(x->j) + 1);
-    cut_in.push_back(x->point);
-    cut_out.push_back(x->point);
+    // The two seams from the crossing on.
     std::vector<Vec3> kept_in{x->point}, kept_out{x->point};
     kept_in.insert(kept_in.end(), in.begin() + static_cast<long>(x->i) + 1, in.end());
     kept_out.insert(kept_out.end(), out.begin() + static_cast<long>(x->j) + 1, out.end());
@@ -1661,8 +1657,8 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
         for (Seam& s : graph.seams)
             if (!s.closed)
                 result.loops += detail::cut_small_loops(
-                    seg.parts[s.part_a].conic,
-                    s.part_b >= 0 ? &seg.parts[s.part_b].conic : nullptr, s.points);
+                    seg.parts[s.part_a].conic, s.part_b >= 0 ? &seg.parts[s.part_b].conic : nullptr,
+                    s.points);
     };
     cut_loops();
 
@@ -1707,8 +1703,8 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
         };
         const std::array<double, 2> reach = {seam_reach(seg, {s.part_a}, h),
                                              seam_reach(seg, {s.part_b}, h)};
-        detail::even_out_prints(s, seg.parts[s.part_a].conic, seg.parts[s.part_b].conic, kEvenPrints,
-                        reach, crossings);
+        detail::even_out_prints(s, seg.parts[s.part_a].conic, seg.parts[s.part_b].conic,
+                                kEvenPrints, reach, crossings);
         if (s.prints[0].empty() && s.prints[1].empty()) continue;
         ++result.reshaped;
         result.reshaped_max_move = std::max(result.reshaped_max_move, s.print_moved);
