@@ -1315,6 +1315,25 @@ TEST(Seams, EveryLoopIsCutOutOfASeamFoldedBackAlongItself) {
     EXPECT_EQ(pts.back(), last);
 }
 
+// A curve from (0, 0, 0) to (1, 0, 0) at spacing 0.1 that hooks into its ends: two points
+// within 0.01 of its start and one within 0.02 of its end. Those go, the ends and the rest
+// stay; a curve of three points is left as it is.
+TEST(Seams, ASeamsEndsAreStraightenedIntoItsBranchPoints) {
+    std::vector<Vec3> pts = {Vec3(0, 0, 0), Vec3(0.004, -0.003, 0), Vec3(0.002, 0.006, 0)};
+    for (int k = 1; k <= 9; ++k) pts.emplace_back(0.1 * k, 0.01 * std::sin(k), 0.0);
+    pts.emplace_back(0.99, 0.015, 0.0);
+    pts.emplace_back(1.0, 0.0, 0.0);
+    std::vector<Vec3> expected = {pts.front()};
+    expected.insert(expected.end(), pts.begin() + 3, pts.begin() + 12);
+    expected.push_back(pts.back());
+    EXPECT_EQ(detail::straighten_ends(pts, 0.05), 3);
+    EXPECT_EQ(pts, expected);
+    EXPECT_EQ(detail::straighten_ends(pts, 0.05), 0);
+    std::vector<Vec3> three = {Vec3(0, 0, 0), Vec3(0.001, 0, 0), Vec3(1, 0, 0)};
+    EXPECT_EQ(detail::straighten_ends(three, 0.05), 0);
+    EXPECT_EQ(three.size(), 3u);
+}
+
 // The same corner at the mesh border: P (z = 0) and Q (x = 0) meet the border at the branch
 // point, and P's seam with Q and P's border seam cross on P beside it. The branch point moves
 // to the crossing, Q's border seam is extended to it on Q, and P's and Q's prints of their

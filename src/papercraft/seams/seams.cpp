@@ -1003,6 +1003,20 @@ int cut_small_loops(const Conic& a, const Conic* b, std::vector<Vec3>& pts) {
     return cut;
 }
 
+// The solved curve hooks into its branch points: the ends are held there while the next points
+// settle on the surfaces' intersection, a fraction of the point spacing away, and most prints
+// then cross their neighbour's within a fraction of a millimetre of the shared point, where the
+// unfolding cuts such loops off one outline only. Interior points nearer an end than
+// `min_gap` are dropped: the curve runs straight into its branch point. Returns the points
+// dropped.
+int straighten_ends(std::vector<Vec3>& pts, double min_gap) {
+    const size_t before = pts.size();
+    while (pts.size() > 3 && (pts[1] - pts[0]).norm() < min_gap) pts.erase(pts.begin() + 1);
+    while (pts.size() > 3 && (pts[pts.size() - 2] - pts.back()).norm() < min_gap)
+        pts.erase(pts.end() - 2);
+    return static_cast<int>(before - pts.size());
+}
+
 // Lenses at branch points. Where two seams leaving a branch point along one part cross just
 // beside it, that part's outline loops back over itself; the unfolding would cut the loop off
 // that part only, and the two neighbours' edges would be longer than the part's by it. The
@@ -1680,6 +1694,13 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
             contract_short_seams(graph, seg, std::max(options.min_length, 1e-12) * L);
         cut_loops();
     }
+
+    // Seams' ends straightened into their branch points (straighten_ends): points nearer an end
+    // than half the point spacing go. Session 21: 20 kits, seams over 0.1 % apart 61 → 55 (ogre
+    // 13 → 9, armadillo 5 → 3), parts 502 → 497 (fewer split for crossing themselves), the
+    // same with the whole spacing; libcgal-demo 195 → 196, seams without a tab 14 → 13.
+    for (Seam& s : graph.seams)
+        if (!s.closed) detail::straighten_ends(s.points, 0.5 * h);
 
     // 7. Prints evened out on each part's surface where they still differ (even_out_prints),
     // where the reshaped print crosses none of the part's other edges on its print more often

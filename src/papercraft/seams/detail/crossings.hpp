@@ -33,4 +33,9 @@ int move_tips(SeamGraph& graph, const Segmentation& seg,
 /// (kSmallLoop), the end points kept. Returns the loops cut.
 int cut_small_loops(const Conic& a, const Conic* b, std::vector<Vec3>& pts);
 
+/// Drops the interior points of an open curve nearer one of its ends than `min_gap` (where a
+/// solved seam hooks into its branch point), keeping three points at least. Returns the
+/// points dropped.
+int straighten_ends(std::vector<Vec3>& pts, double min_gap);
+
 }  // namespace papercraft::detail
