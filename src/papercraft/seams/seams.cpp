@@ -73,11 +73,11 @@ constexpr double kBendingLength = 0.01;
 // A seam's two prints differing by up to this fraction of the longer are left as they are
 // (equalize_prints, even_out_prints): a tenth of the kit's bound on its edges.
 constexpr double kEvenPrints = 1e-4;
-// Where a reshaped print crosses its part's other edges (even_out_prints), it is reshaped
-// again with its ends held: the change fades in over this fraction of its length from each
-// end, so it leaves its branch points as the curve does. Session 21: the Stanford bunny's
-// seams 20 and 23, whose first segment, turned by the reshaping, crossed the last of the
-// next seam's, which hooks into their branch point (0.1 mm).
+// Where a reshaped print crosses one of its part's other edges more often than the seam's
+// curve does (even_out_prints), it is reshaped again with its ends held: the change fades in over
+// this fraction of its length from each end, so it leaves its branch points as the curve does.
+// Session 21: the Stanford bunny's seams 20 and 23, whose first segment, turned by the reshaping,
+// crossed the last of the next seam's, which hooks into their branch point (0.1 mm).
 constexpr double kHeldEnds = 0.1;
 }  // namespace
 
@@ -1211,7 +1211,7 @@ void even_out_prints(Seam& s, const Conic& a, const Conic& b, double tolerance,
             if (std::abs(print[side] - target) <= 1e-6 * target) continue;
             std::optional<std::vector<Vec3>> r =
                 detail::reshaped_print(*surface[side], s.points, s.closed, target);
-            if (!r || crosses(side, *r))
+            if (r && crosses(side, *r))
                 r = detail::reshaped_print(*surface[side], s.points, s.closed, target, kHeldEnds);
             if (!r || crosses(side, *r)) {
                 all = false;
@@ -1708,18 +1708,31 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
     for (size_t si = 0; si < graph.seams.size(); ++si) {
         Seam& s = graph.seams[si];
         if (s.part_b < 0 || s.part_b == s.part_a) continue;
+        // Each side's part developed once, centred on the seam's start, with its other edges.
+        struct Side {
+            Development dev;
+            std::vector<std::vector<Vec2>> others;
+        };
+        std::array<std::optional<Side>, 2> sides;
         auto crossings = [&](int side, const std::vector<Vec3>& print) {
-            const int p = side == 0 ? s.part_a : s.part_b;
-            const Development dev = centred_on(seg.parts[p].conic, print.front());
-            const std::vector<Vec2> flat = dev.develop_curve(print, std::numbers::pi);
+            if (!sides[side]) {
+                const int p = side == 0 ? s.part_a : s.part_b;
+                Side d{centred_on(seg.parts[p].conic, s.points.front()), {}};
+                for (const std::vector<SeamUse>& loop : graph.outlines[p].loops)
+                    for (const SeamUse& use : loop) {
+                        if (use.seam == static_cast<int>(si)) continue;
+                        const std::vector<Vec3>& other = graph.seams[use.seam].printed_by(p);
+                        d.others.push_back(
+                            d.dev.develop_curve(other, angle_on(d.dev, other.front())));
+                    }
+                sides[side] = std::move(d);
+            }
+            const Side& d = *sides[side];
+            const std::vector<Vec2> flat =
+                d.dev.develop_curve(print, angle_on(d.dev, print.front()));
             std::vector<int> n;
-            for (const std::vector<SeamUse>& loop : graph.outlines[p].loops)
-                for (const SeamUse& use : loop) {
-                    if (use.seam == static_cast<int>(si)) continue;
-                    const std::vector<Vec3>& other = graph.seams[use.seam].printed_by(p);
-                    n.push_back(polyline_crossings(
-                        flat, dev.develop_curve(other, angle_on(dev, other.front()))));
-                }
+            for (const std::vector<Vec2>& other : d.others)
+                n.push_back(polyline_crossings(flat, other));
             return n;
         };
         const std::array<double, 2> reach = {seam_reach(seg, {s.part_a}, h),
