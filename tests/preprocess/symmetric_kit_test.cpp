@@ -6,6 +6,8 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <numeric>
+#include <optional>
 
 #include "papercraft/core/error.hpp"
 #include "papercraft/core/geometry.hpp"
@@ -15,6 +17,7 @@
 #include "papercraft/seams/refine.hpp"
 #include "papercraft/seams/seams.hpp"
 #include "papercraft/segment/constrained.hpp"
+#include "papercraft/surface/fit.hpp"
 #include "papercraft/unfold/mirror.hpp"
 #include "papercraft/unfold/unfold.hpp"
 #include "support/shapes.hpp"
@@ -312,6 +315,43 @@ TEST(SymmetricKit, DevelopingOneHalfGivesTheSameKit) {
     EXPECT_EQ(k.half.overlapping_parts, k.mirrored.overlapping_parts);
     EXPECT_EQ(k.half.ring_cuts, k.mirrored.ring_cuts);
     EXPECT_EQ(k.half.empty_parts, 0);
+}
+
+
+TEST(SymmetricKit, APartAcrossThePlaneThatAPlaneFitsButDoesNotDevelopGetsItsCylinder) {
+    // A thin trough across the plane x = 0: 240° of a cylinder of radius 0.03 round the y axis,
+    // 3 long. A plane is within the bound of 0.03 from every vertex (0.0225), but the trough's
+    // sides fold over it, so the part does not develop on it; the cylinder fits exactly.
+    test::CylinderPatch o;
+    o.radius = 0.03;
+    o.length = 3.0;
+    o.angle_begin = -2.1;
+    o.angle_end = 2.1;
+    o.n_around = 48;
+    o.n_along = 16;
+    o.frame.axis = Vec3(0, 1, 0);
+    o.frame.reference = Vec3(0, 0, -1);
+    const MirroredMesh mm = mirror_half(test::cylinder_patch(o).mesh, {Vec3(1, 0, 0), 0.0});
+    std::vector<int> faces(mm.mesh.num_faces());
+    std::iota(faces.begin(), faces.end(), 0);
+    const double bound = 0.01 * bounding_box(mm.mesh).longest_side();
+    std::vector<int> half(mm.half_faces);
+    std::iota(half.begin(), half.end(), 0);
+    const Conic half_plane = fit_surface(mm.mesh, half, {.allow_conic = false}).conic;
+    // What the union's own fit within the bound gives, and the half's plane made symmetric:
+    // planes within the bound on which the trough does not develop.
+    const FitResult fit = fit_surface(mm.mesh, faces, {.lambda = 5, .accept_error = bound});
+    for (const Conic& c : {fit.conic, symmetric_conic(half_plane, mm.plane)}) {
+        EXPECT_EQ(c.kind(), SurfaceKind::Plane);
+        EXPECT_LE(vertex_error(c, mm.mesh, faces).max, bound);
+        EXPECT_FALSE(has_development(c, mm.mesh, faces));
+    }
+
+    const std::optional<Conic> c = symmetric_surface(mm.mesh, faces, half_plane, mm.plane, 5.0, bound);
+    ASSERT_TRUE(c.has_value());
+    EXPECT_EQ(c->kind(), SurfaceKind::Cylinder);
+    EXPECT_LE(vertex_error(*c, mm.mesh, faces).max, 1e-6);
+    EXPECT_TRUE(has_development(*c, mm.mesh, faces));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstring>
 #include <iostream>
@@ -629,6 +630,37 @@ TEST(FitSurface, NeverReturnsASurfaceThePartDoesNotDevelopOn) {
     if (r.kind != SurfaceKind::Plane) {
         EXPECT_TRUE(has_development(r.conic, can.mesh, faces)) << r.message;
     }
+}
+
+TEST(SolveSurface, PolishesAStartNearACylinderOrConeOntoIt) {
+    // From a start 3° and 2 % off, one solve of the start's kind reaches the exact surface.
+    test::ConePatch co;
+    co.angle_end = 2.0;
+    test::CylinderPatch cy;
+    cy.angle_end = 2.0;
+    const test::Shape cone = test::cone_patch(co), cylinder = test::cylinder_patch(cy);
+    const Vec3 tilted = Eigen::AngleAxisd(0.05, Vec3(1, 0, 0)) * Vec3(0, 0, 1);
+    const std::vector<std::pair<const test::Shape*, Conic>> cases{
+        {&cone, Conic::cone(tilted, Vec3(0.02, 0, 0), std::numbers::pi / 6 * 1.02)},
+        {&cylinder, Conic::cylinder(tilted, Vec3(0.02, 0, 0), 1.02)}};
+    for (const auto& [shape, start] : cases) {
+        const std::vector<int> faces = shape->all_faces();
+        const FitCandidate c = solve_surface(shape->mesh, faces, start);
+        EXPECT_NE(c.status, FitStatus::Failed);
+        EXPECT_EQ(c.kind, start.kind());
+        EXPECT_EQ(c.conic.kind(), start.kind());
+        EXPECT_GT(vertex_error(start, shape->mesh, faces).max, 0.01);
+        EXPECT_LT(c.max_vertex_error, 1e-6);
+        EXPECT_DOUBLE_EQ(c.max_vertex_error, vertex_error(c.conic, shape->mesh, faces).max);
+    }
+}
+
+TEST(SolveSurface, BadInput) {
+    const test::Shape s = test::cylinder_patch({});
+    const std::vector<int> bad{0, s.mesh.num_faces()};
+    EXPECT_THROW(solve_surface(s.mesh, bad, s.parts[0]), InvalidInputError);
+    const FitCandidate none = solve_surface(s.mesh, std::vector<int>{}, s.parts[0]);
+    EXPECT_EQ(none.status, FitStatus::Degenerate);
 }
 
 }  // namespace

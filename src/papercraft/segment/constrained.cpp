@@ -19,7 +19,9 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <queue>
+#include <span>
 #include <utility>
 
 #include "papercraft/core/error.hpp"
@@ -438,6 +440,32 @@ int half_initial_segments(const MirroredMesh& mm, const SegmentOptions& options)
     return segmenter.num_parts();
 }
 
+std::optional<Conic> symmetric_surface(const TriMesh& mesh, std::span<const int> faces,
+                                       const Conic& guess, const SymmetryPlane& plane,
+                                       double lambda, double bound) {
+    FitOptions fo{.lambda = lambda, .warm_start = &guess, .accept_error = bound};
+    std::vector<Conic> starts{symmetric_conic(guess, plane),
+                              symmetric_conic(fit_surface(mesh, faces, fo).conic, plane)};
+    const DevelopmentCheck develops(mesh, faces);
+    double best = std::numeric_limits<double>::infinity();
+    std::optional<Conic> chosen;
+    auto consider = [&](const Conic& c) {
+        const double e = vertex_error(c, mesh, faces).max;
+        if (e < best && e <= bound && develops(c)) best = e, chosen = c;
+    };
+    for (const Conic& c : starts) consider(c);
+    if (chosen) return chosen;
+    // Every kind's fit, not only the simplest within the bound.
+    fo.accept_error = 0.0;
+    for (const FitCandidate& c : fit_surface(mesh, faces, fo).candidates)
+        starts.push_back(symmetric_conic(c.conic, plane));
+    for (Conic c : starts) {
+        for (int k = 0; k < 3; ++k) c = symmetric_conic(solve_surface(mesh, faces, c, fo).conic, plane);
+        consider(c);
+    }
+    return chosen;
+}
+
 MirrorSegmentation segment_mirrored(const MirroredMesh& mm, const MeshTopology& topology,
                                     const std::vector<int>* half_labels, int num_labels,
                                     const SegmentOptions& options) {
@@ -499,15 +527,10 @@ MirrorSegmentation segment_mirrored(const MirroredMesh& mm, const MeshTopology& 
             const int comp = topology.face_component()[u.faces.front()];
             bool ok = !(comp_closed[comp] && static_cast<int>(u.faces.size()) == comp_faces[comp]);
             if (ok) {
-                FitOptions fo{.lambda = options.lambda, .warm_start = &hp.conic, .accept_error = bound};
-                const FitResult fit = fit_surface(mesh, u.faces, fo);
-                double best = std::numeric_limits<double>::infinity();
-                for (const Conic& cand : {symmetric_conic(hp.conic, mm.plane),
-                                          symmetric_conic(fit.conic, mm.plane)}) {
-                    const double e = vertex_error(cand, mesh, u.faces).max;
-                    if (e < best && has_development(cand, mesh, u.faces)) best = e, u.conic = cand;
-                }
-                ok = best <= bound;
+                const std::optional<Conic> c =
+                    symmetric_surface(mesh, u.faces, hp.conic, mm.plane, options.lambda, bound);
+                ok = c.has_value();
+                if (ok) u.conic = *c;
             }
             if (ok) {
                 u.kind = u.conic.kind();

@@ -4,6 +4,7 @@
 /// mirrored onto the other).
 
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "papercraft/preprocess/symmetry.hpp"
@@ -78,6 +79,17 @@ Conic reflect(const Conic& conic, const SymmetryPlane& plane);
 /// plane, or onto its normal for a cylinder that is nearly orthogonal to it, and the centre
 /// moved onto the plane.
 Conic symmetric_conic(const Conic& conic, const SymmetryPlane& plane);
+
+/// For a part across the plane: a surface that is its own mirror image under `plane`, within
+/// `bound` (absolute) of every vertex of `faces` (a set that is its own mirror image) and that
+/// develops on them; the candidate of lowest largest vertex error, or none. The candidates are
+/// symmetric_conic() of `guess` (the half part's conic) and of the faces' own fit; when neither
+/// is within the bound, also of every kind's fit, each solved again on the faces from its
+/// projection and projected back, three times (the projection of an unconstrained optimum can
+/// be far from the best symmetric surface: a cone tilted out of the plane).
+std::optional<Conic> symmetric_surface(const TriMesh& mesh, std::span<const int> faces,
+                                       const Conic& guess, const SymmetryPlane& plane,
+                                       double lambda, double bound);
 
 /// A segmentation of a MirroredMesh that is its own mirror image.
 struct MirrorSegmentation {

@@ -132,6 +132,52 @@ struct Prepared {
     Vec3 plane_normal{0, 0, 1};
 };
 
+/// Throws InvalidInputError unless every face index is in range, refers to existing vertices
+/// and those are finite.
+void check_faces(const TriMesh& mesh, std::span<const int> faces, const char* caller) {
+    const int nv = mesh.num_vertices();
+    for (int f : faces) {
+        if (f < 0 || f >= mesh.num_faces())
+            throw InvalidInputError(std::string(caller) + ": face index " + std::to_string(f) +
+                                    " out of range");
+        for (int v : mesh.F[f]) {
+            if (v < 0 || v >= nv)
+                throw InvalidInputError(std::string(caller) + ": face " + std::to_string(f) +
+                                        " refers to missing vertex " + std::to_string(v));
+            if (!mesh.V[v].allFinite())
+                throw InvalidInputError(std::string(caller) + ": vertex " + std::to_string(v) +
+                                        " is not finite");
+        }
+    }
+}
+
+/// The size, moments and normalised data of `faces` (not empty, checked). `data` is left empty
+/// when the faces have no area (or no finite size): then `g` is where a plane through them goes.
+Prepared prepare(const TriMesh& mesh, std::span<const int> faces) {
+    Prepared p;
+    const Vec3 origin = mesh.V[mesh.F[faces[0]][0]];
+    PlaneMoments moments(origin);
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+    Vec3 hi = -lo;
+    for (int f : faces) {
+        moments.add(mesh, f);
+        for (int v : mesh.F[f]) {
+            lo = lo.cwiseMin(mesh.V[v]);
+            hi = hi.cwiseMax(mesh.V[v]);
+        }
+    }
+    p.L = (hi - lo).norm();
+    p.area = moments.area();
+    p.g = moments.centroid();
+    p.plane_normal = moments.fit().normal;
+    if (!(p.L > 0.0) || !(p.area > 1e-24 * p.L * p.L) || !std::isfinite(p.L)) {
+        if (!(p.area > 1e-24 * p.L * p.L)) p.g = 0.5 * (lo + hi);
+        return p;
+    }
+    p.data = detail::make_fit_data(mesh, faces, p.g, p.L, p.area);
+    return p;
+}
+
 /// A deterministic plane through points that do not determine one (zero area).
 Conic degenerate_plane(const TriMesh& mesh, std::span<const int> faces, const Vec3& g) {
     Vec3 mean = Vec3::Zero();
@@ -477,20 +523,7 @@ bool has_development(const Conic& conic, const TriMesh& mesh, std::span<const in
 FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces, const FitOptions& options) {
     const auto start_time = std::chrono::steady_clock::now();
     options.validate();
-    const int nv = mesh.num_vertices();
-    for (int f : faces) {
-        if (f < 0 || f >= mesh.num_faces())
-            throw InvalidInputError("fit_surface: face index " + std::to_string(f) +
-                                    " out of range");
-        for (int v : mesh.F[f]) {
-            if (v < 0 || v >= nv)
-                throw InvalidInputError("fit_surface: face " + std::to_string(f) +
-                                        " refers to missing vertex " + std::to_string(v));
-            if (!mesh.V[v].allFinite())
-                throw InvalidInputError("fit_surface: vertex " + std::to_string(v) +
-                                        " is not finite");
-        }
-    }
+    check_faces(mesh, faces, "fit_surface");
 
     FitResult result;
     auto finish = [&](FitResult& r) {
@@ -516,41 +549,21 @@ FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces, const Fit
     }
 
     // Size, moments, normalised data.
-    Prepared p;
-    {
-        const Vec3 origin = mesh.V[mesh.F[faces[0]][0]];
-        PlaneMoments moments(origin);
-        Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
-        Vec3 hi = -lo;
-        for (int f : faces) {
-            moments.add(mesh, f);
-            for (int v : mesh.F[f]) {
-                lo = lo.cwiseMin(mesh.V[v]);
-                hi = hi.cwiseMax(mesh.V[v]);
-            }
-        }
-        p.L = (hi - lo).norm();
-        p.area = moments.area();
-        p.g = moments.centroid();
-        const PlaneFit pf = moments.fit();
-        p.plane_normal = pf.normal;
-        if (!(p.L > 0.0) || !(p.area > 1e-24 * p.L * p.L) || !std::isfinite(p.L)) {
-            if (!(p.area > 1e-24 * p.L * p.L)) p.g = 0.5 * (lo + hi);
-            result.conic = degenerate_plane(mesh, faces, p.g);
-            result.kind = SurfaceKind::Plane;
-            result.status = FitStatus::Degenerate;
-            result.size = std::isfinite(p.L) ? p.L : 0.0;
-            result.message = "the faces have no area: a plane through them";
-            FitCandidate c;
-            c.conic = result.conic;
-            c.status = FitStatus::Degenerate;
-            result.candidates.push_back(c);
-            finish(result);
-            result.candidates[0].max_vertex_error = result.max_vertex_error;
-            result.candidates[0].rms_vertex_error = result.rms_vertex_error;
-            return result;
-        }
-        p.data = detail::make_fit_data(mesh, faces, p.g, p.L, p.area);
+    const Prepared p = prepare(mesh, faces);
+    if (p.data.F.empty()) {
+        result.conic = degenerate_plane(mesh, faces, p.g);
+        result.kind = SurfaceKind::Plane;
+        result.status = FitStatus::Degenerate;
+        result.size = std::isfinite(p.L) ? p.L : 0.0;
+        result.message = "the faces have no area: a plane through them";
+        FitCandidate c;
+        c.conic = result.conic;
+        c.status = FitStatus::Degenerate;
+        result.candidates.push_back(c);
+        finish(result);
+        result.candidates[0].max_vertex_error = result.max_vertex_error;
+        result.candidates[0].rms_vertex_error = result.rms_vertex_error;
+        return result;
     }
     result.size = p.L;
     const double tol = options.exact_tolerance;  // normalised units
@@ -805,6 +818,38 @@ FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces, const Fit
         if (!gave_up[i] && select(i, 1.2).index == i) polish(work[i]);
     const Choice choice = select(std::nullopt, 1.0);
     return choose(choice.index, choice.why);
+}
+
+}  // namespace papercraft
+
+namespace papercraft {
+
+FitCandidate solve_surface(const TriMesh& mesh, std::span<const int> faces, const Conic& init,
+                           const FitOptions& options) {
+    options.validate();
+    check_faces(mesh, faces, "solve_surface");
+    FitCandidate c;
+    c.kind = init.kind();
+    c.conic = init;
+    c.status = FitStatus::Degenerate;
+    const Prepared p = faces.empty() ? Prepared{} : prepare(mesh, faces);
+    if (!p.data.F.empty()) {
+        const detail::Smoothing eps = detail::smoothing_for(
+            options.axis_smoothing, options.normal_smoothing, p.area, p.data.num_faces(), p.L);
+        Conic start = init;
+        start.canonicalize();
+        start = detail::to_frame(start, p.g, p.L);
+        start.fix_gauge(Vec3::Zero());
+        const Solved s = detail::solve(p.data, start, c.kind, options, eps);
+        c.status = s.status;
+        c.iterations = s.iterations;
+        if (s.status != FitStatus::Failed) c.conic = to_absolute(s, c.kind, p).conic;
+    }
+    const VertexError e = vertex_error(c.conic, mesh, faces);
+    c.max_vertex_error = e.max;
+    c.rms_vertex_error = e.rms;
+    c.cost = faces.empty() ? 0.0 : surface_cost(c.conic, mesh, faces, options.lambda);
+    return c;
 }
 
 }  // namespace papercraft

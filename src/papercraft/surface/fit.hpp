@@ -189,4 +189,13 @@ struct FitResult {
 FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces,
                       const FitOptions& options = {});
 
+/// One Levenberg–Marquardt solve of eq. 6 on all of `faces` from `init`, keeping its kind
+/// (no other starting guess, no subsample, no choice of kind): the local optimum near `init`,
+/// e.g. to polish a surface a caller has constrained (and projects back onto its constraint).
+/// Status Failed (and `init` returned) when the solve fails,
+/// Degenerate when the faces have no area; the errors are those of the conic returned.
+/// Throws as fit_surface() does.
+FitCandidate solve_surface(const TriMesh& mesh, std::span<const int> faces, const Conic& init,
+                           const FitOptions& options = {});
+
 }  // namespace papercraft
