@@ -317,7 +317,6 @@ TEST(SymmetricKit, DevelopingOneHalfGivesTheSameKit) {
     EXPECT_EQ(k.half.empty_parts, 0);
 }
 
-
 TEST(SymmetricKit, APartAcrossThePlaneThatAPlaneFitsButDoesNotDevelopGetsItsCylinder) {
     // A thin trough across the plane x = 0: 240° of a cylinder of radius 0.03 round the y axis,
     // 3 long. A plane is within the bound of 0.03 from every vertex (0.0225), but the trough's
@@ -347,7 +346,8 @@ TEST(SymmetricKit, APartAcrossThePlaneThatAPlaneFitsButDoesNotDevelopGetsItsCyli
         EXPECT_FALSE(has_development(c, mm.mesh, faces));
     }
 
-    const std::optional<Conic> c = symmetric_surface(mm.mesh, faces, half_plane, mm.plane, 5.0, bound);
+    const std::optional<Conic> c =
+        symmetric_surface(mm.mesh, faces, half_plane, mm.plane, 5.0, bound);
     ASSERT_TRUE(c.has_value());
     EXPECT_EQ(c->kind(), SurfaceKind::Cylinder);
     EXPECT_LE(vertex_error(*c, mm.mesh, faces).max, 1e-6);

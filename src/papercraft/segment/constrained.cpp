@@ -14,6 +14,8 @@
 // not made (it could not be unrolled).
 #include "papercraft/segment/constrained.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -460,7 +462,8 @@ std::optional<Conic> symmetric_surface(const TriMesh& mesh, std::span<const int>
     for (const FitCandidate& c : fit_surface(mesh, faces, fo).candidates)
         starts.push_back(symmetric_conic(c.conic, plane));
     for (Conic c : starts) {
-        for (int k = 0; k < 3; ++k) c = symmetric_conic(solve_surface(mesh, faces, c, fo).conic, plane);
+        for (int k = 0; k < 3; ++k)
+            c = symmetric_conic(solve_surface(mesh, faces, c, fo).conic, plane);
         consider(c);
     }
     return chosen;
@@ -514,33 +517,39 @@ MirrorSegmentation segment_mirrored(const MirroredMesh& mm, const MeshTopology& 
 
     std::vector<Part> parts;
     std::vector<int> mirror_of;  // index into parts
-    for (const Part& hp : hr.segmentation.parts) {
-        // A neighbour across the plane edge of f is f's own mirror.
-        bool touches = false;
+    // A half part meeting the plane (a neighbour across the plane edge of f is f's own mirror)
+    // is joined with its mirror image where a symmetric surface fits the union (in parallel:
+    // each is fitted on its own).
+    const std::vector<Part>& half_parts = hr.segmentation.parts;
+    std::vector<char> touches(half_parts.size(), 0);
+    std::vector<std::optional<Part>> whole(half_parts.size());
+    tbb::parallel_for(size_t{0}, half_parts.size(), [&](size_t i) {
+        const Part& hp = half_parts[i];
         for (int f : hp.faces)
-            for (int g : topology.neighbors(f)) touches |= g >= mm.half_faces;
-        if (touches) {
-            Part u;
-            u.faces = hp.faces;
-            for (int f : hp.faces) u.faces.push_back(mm.mirror_face(f));
-            std::sort(u.faces.begin(), u.faces.end());
-            const int comp = topology.face_component()[u.faces.front()];
-            bool ok = !(comp_closed[comp] && static_cast<int>(u.faces.size()) == comp_faces[comp]);
-            if (ok) {
-                const std::optional<Conic> c =
-                    symmetric_surface(mesh, u.faces, hp.conic, mm.plane, options.lambda, bound);
-                ok = c.has_value();
-                if (ok) u.conic = *c;
-            }
-            if (ok) {
-                u.kind = u.conic.kind();
-                parts.push_back(std::move(u));
-                mirror_of.push_back(static_cast<int>(parts.size()) - 1);
-                ++out.crossing_whole;
-                continue;
-            }
-            ++out.crossing_split;
+            for (int g : topology.neighbors(f)) touches[i] |= g >= mm.half_faces;
+        if (!touches[i]) return;
+        Part u;
+        u.faces = hp.faces;
+        for (int f : hp.faces) u.faces.push_back(mm.mirror_face(f));
+        std::sort(u.faces.begin(), u.faces.end());
+        const int comp = topology.face_component()[u.faces.front()];
+        if (comp_closed[comp] && static_cast<int>(u.faces.size()) == comp_faces[comp]) return;
+        const std::optional<Conic> c =
+            symmetric_surface(mesh, u.faces, hp.conic, mm.plane, options.lambda, bound);
+        if (!c) return;
+        u.conic = *c;
+        u.kind = c->kind();
+        whole[i] = std::move(u);
+    });
+    for (size_t k = 0; k < half_parts.size(); ++k) {
+        const Part& hp = half_parts[k];
+        if (whole[k]) {
+            parts.push_back(std::move(*whole[k]));
+            mirror_of.push_back(static_cast<int>(parts.size()) - 1);
+            ++out.crossing_whole;
+            continue;
         }
+        if (touches[k]) ++out.crossing_split;
         Part m = hp;
         for (int& f : m.faces) f = mm.mirror_face(f);
         m.conic = reflect(hp.conic, mm.plane);
