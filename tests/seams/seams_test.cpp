@@ -669,6 +669,24 @@ detail::PrintCrossings crossings_with(const std::array<std::vector<std::vector<V
     };
 }
 
+// The Hausdorff distance between two polylines (every point of each to the other's edges).
+double hausdorff(const std::vector<Vec3>& p, const std::vector<Vec3>& q) {
+    auto one_way = [](const std::vector<Vec3>& from, const std::vector<Vec3>& to) {
+        double d = 0.0;
+        for (const Vec3& x : from) {
+            double best = std::numeric_limits<double>::infinity();
+            for (size_t i = 0; i + 1 < to.size(); ++i) {
+                const Vec3 e = to[i + 1] - to[i];
+                const double t = std::clamp((x - to[i]).dot(e) / e.squaredNorm(), 0.0, 1.0);
+                best = std::min(best, (to[i] + t * e - x).norm());
+            }
+            d = std::max(d, best);
+        }
+        return d;
+    };
+    return std::max(one_way(p, q), one_way(q, p));
+}
+
 // Each part has an edge across the seam's print (x = 0.31 on part 0, x = 0.71 on part 1) that
 // every reshaped print crosses once, as the seam's own print does: that does not stop them.
 // Part 0 also has an edge just above the top of its print's wave, which lengthening it would
@@ -690,12 +708,19 @@ TEST(Seams, AReshapedPrintMayCrossAnEdgeAsOftenAsItsOwnPrintDoes) {
     ASSERT_FALSE(s.prints[1].empty());
     EXPECT_NEAR(print_length(b, s.prints[1]), on_a, 1e-6 * on_a);
     EXPECT_EQ(crossings(1, s.prints[1]), (std::vector<int>{1}));
-    // Without the edge above, part 0's print is lengthened to part 1's (its curve's own length
-    // is longer than both).
+    // Without the edge above, every length tried may be taken; the one that moves the prints
+    // least is. Lengthening part 0's print to part 1's (the curve's own length is longer than
+    // both, so it comes first) moves it more than that.
     detail::even_out_prints(s, a, b, 1e-4, {1.0, 1.0}, crossings_with({{{across_a}, {across_b}}}));
-    ASSERT_FALSE(s.prints[0].empty());
-    EXPECT_TRUE(s.prints[1].empty());
-    EXPECT_NEAR(print_length(a, s.prints[0]), on_b, 1e-6 * on_b);
+    const std::array<std::vector<Vec3>, 2> printed = {s.prints[0].empty() ? s.points : s.prints[0],
+                                                      s.prints[1].empty() ? s.points : s.prints[1]};
+    EXPECT_NEAR(print_length(a, printed[0]), print_length(b, printed[1]), 1e-6 * on_b);
+    const std::optional<std::vector<Vec3>> lengthened =
+        detail::reshaped_print(a, s.points, false, on_b);
+    ASSERT_TRUE(lengthened.has_value());
+    std::vector<Vec3> on_plane;
+    for (const Vec3& x : s.points) on_plane.push_back(a.project(x));
+    EXPECT_LT(s.print_moved, hausdorff(*lengthened, on_plane));
 }
 
 // Where a reshaped print's first edge, turned by the reshaping, would cross a neighbouring edge

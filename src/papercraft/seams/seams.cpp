@@ -1170,12 +1170,16 @@ namespace detail {
 // Where a seam's curve prints to different lengths on its two parts' surfaces (it runs off one
 // or both, and equalize_prints found no place between them where both prints are equally long),
 // each part's print is reshaped on its own surface (detail::reshaped_print) to one length: the
-// curve's own where that lies between the two prints, else the nearer print; failing that, the
-// other print, then half, a quarter and three quarters of the way from the shorter to the
-// longer (session 20: 20 kits, seams over 0.1 % apart 81 → 76; libcgal-demo 294 → 278; nothing
-// else changed). The two parts' edges then differ in shape but not in length, so they glue edge
-// to edge; the paper model has each part's own edge (its distance from the input counts it).
-// A reshaped print is not taken where it crosses one of the part's other edges more often than
+// curve's own where that lies between the two prints, the nearer print, the other print, half,
+// a quarter and three quarters of the way from the shorter to the longer (session 20: 20 kits,
+// seams over 0.1 % apart 81 → 76; libcgal-demo 294 → 278). Of those that may be taken, the one
+// that moves the prints least (`print_moved`); until session 22 the first in that order, which
+// could bulge a part's paper out by nearly its reach where the other part's print moved less
+// (libcgal-demo's knot1.off: seam 19 lengthened on part 5 by 0.046, the paper 0.075·L off the
+// mesh, where shortening it on part 17 moves it 0.031; 20 kits 55 → 52 seams apart,
+// libcgal-demo 196 → 191). The two parts' edges then differ in shape but not in length, so they
+// glue edge to edge; the paper model has each part's own edge (its distance from the input counts
+// it). A reshaped print is not taken where it crosses one of the part's other edges more often than
 // the curve's own print does (`crossings`; until session 21 where it crossed one at all: most
 // prints cross a neighbouring edge beside a shared branch point, where each hooks into it, 34
 // of the Stanford bunny's 57 seams on one part or both, and the unfolding cuts such loops
@@ -1202,8 +1206,15 @@ void even_out_prints(Seam& s, const Conic& a, const Conic& b, double tolerance,
     const double own = std::clamp(polyline_length(s.points), shorter, longer);
     const double nearer = std::abs(own - shorter) <= std::abs(own - longer) ? shorter : longer;
     const double apart = longer - shorter;
-    for (const double target : {own, nearer, shorter + longer - nearer, shorter + 0.5 * apart,
-                                shorter + 0.25 * apart, shorter + 0.75 * apart}) {
+    bool chosen = false;
+    std::vector<double> targets;
+    for (const double t : {own, nearer, shorter + longer - nearer, shorter + 0.5 * apart,
+                           shorter + 0.25 * apart, shorter + 0.75 * apart})
+        if (std::find(targets.begin(), targets.end(), t) == targets.end()) targets.push_back(t);
+    std::array<std::vector<Vec3>, 2> before;  // the prints as they are, on each surface
+    for (int side = 0; side < 2; ++side)
+        for (const Vec3& x : s.points) before[side].push_back(surface[side]->project(x));
+    for (const double target : targets) {
         std::array<std::vector<Vec3>, 2> prints;
         double moved = 0.0;
         bool all = true;
@@ -1217,17 +1228,17 @@ void even_out_prints(Seam& s, const Conic& a, const Conic& b, double tolerance,
                 all = false;
                 break;
             }
-            std::vector<Vec3> before;
-            for (const Vec3& x : s.points) before.push_back(surface[side]->project(x));
-            const double d = std::max(farthest_from(before, *r), farthest_from(*r, before));
+            const double d =
+                std::max(farthest_from(before[side], *r), farthest_from(*r, before[side]));
             moved = std::max(moved, d);
-            all = d <= reach[side];
+            // Too far, or no nearer than the reshape already chosen.
+            all = d <= reach[side] && !(chosen && moved >= s.print_moved);
             prints[side] = std::move(*r);
         }
         if (!all) continue;
         s.prints = std::move(prints);
         s.print_moved = moved;
-        return;
+        chosen = true;
     }
 }
 
@@ -1728,8 +1739,13 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
                 sides[side] = std::move(d);
             }
             const Side& d = *sides[side];
-            const std::vector<Vec2> flat =
-                d.dev.develop_curve(print, angle_on(d.dev, print.front()));
+            std::vector<Vec2> flat = d.dev.develop_curve(print, angle_on(d.dev, print.front()));
+            // An end shared with another edge (a branch point) is made the same 2D point, so
+            // that the two edges from it touch there rather than cross by rounding.
+            for (Vec2* end : {&flat.front(), &flat.back()})
+                for (const std::vector<Vec2>& other : d.others)
+                    for (const Vec2& q : {other.front(), other.back()})
+                        if ((*end - q).norm() <= 1e-9 * h) *end = q;
             std::vector<int> n;
             for (const std::vector<Vec2>& other : d.others)
                 n.push_back(polyline_crossings(flat, other));

@@ -33,12 +33,14 @@ using PrintCrossings = std::function<std::vector<int>(int side, const std::vecto
 
 /// Where seam `s`'s curve prints more than `tolerance` (relative) longer on one of its
 /// surfaces `a`, `b` than on the other, both prints reshaped (reshaped_print) to one length:
-/// the first of the curve's own length (within the two prints), the nearer print's, the other
-/// print's, and a half, a quarter and three quarters of the way from the shorter to the longer,
-/// where neither reshaped print crosses one of its part's other edges more often than the
-/// seam's curve does (`crossings`; where one does, it is reshaped again with its ends held)
-/// nor lies farther than `reach[side]` from the print it replaces. Sets s.prints (empty: the
-/// side prints s.points) and s.print_moved; leaves both empty where no length does.
+/// of the curve's own length (within the two prints), the nearer print's, the other print's,
+/// and a half, a quarter and three quarters of the way from the shorter to the longer, the one
+/// that moves the prints least (the largest distance between a reshaped print and the one it
+/// replaces; the first on ties), among those where neither reshaped print crosses one of its part's
+/// other edges more often than the seam's curve does (`crossings`; where one does, it is reshaped
+/// again with its ends held) nor lies farther than `reach[side]` from the print it replaces. Sets
+/// s.prints (empty: the side prints s.points) and s.print_moved; leaves both empty where no length
+/// does.
 void even_out_prints(Seam& s, const Conic& a, const Conic& b, double tolerance,
                      const std::array<double, 2>& reach, const PrintCrossings& crossings);
 
