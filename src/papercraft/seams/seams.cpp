@@ -217,18 +217,43 @@ std::vector<Vec3> smoothed(std::vector<Vec3> p, bool ring, int rounds) {
 
 // For every point of `x`, the nearest point of the polyline `chain`.
 std::vector<Vec3> nearest_on(const std::vector<Vec3>& chain, const std::vector<Vec3>& x) {
+    // The point of segment i (from chain[i - 1] to chain[i]) nearest p.
+    auto on_segment = [&](const Vec3& p, size_t i) {
+        const Vec3 a = chain[i - 1], d = chain[i] - a;
+        const double len2 = d.squaredNorm();
+        const double t = len2 > 0.0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+        return Vec3(a + t * d);
+    };
+    // Runs of segments in boxes: a run whose box is farther from p than a distance already
+    // reached (near the last point's nearest segment: x runs along the chain) holds no nearer
+    // point, so the scan below, in order, finds what scanning every segment finds.
+    constexpr size_t kRun = 16;
+    struct Run {
+        Eigen::AlignedBox3d box;
+        size_t begin, end;
+    };
+    std::vector<Run> runs;
+    for (size_t i = 1; i < chain.size(); i += kRun) {
+        Run r{Eigen::AlignedBox3d(chain[i - 1]), i, std::min(i + kRun, chain.size())};
+        for (size_t j = i; j < r.end; ++j) r.box.extend(chain[j]);
+        runs.push_back(r);
+    }
     std::vector<Vec3> out;
     out.reserve(x.size());
+    size_t hint = 1;
     for (const Vec3& p : x) {
         Vec3 best = chain.front();
         double best_d = (p - best).squaredNorm();
-        for (size_t i = 1; i < chain.size(); ++i) {
-            const Vec3 a = chain[i - 1], d = chain[i] - a;
-            const double len2 = d.squaredNorm();
-            const double t = len2 > 0.0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
-            const Vec3 q = a + t * d;
-            const double dq = (p - q).squaredNorm();
-            if (dq < best_d) best_d = dq, best = q;
+        double reached = best_d;
+        for (size_t i = hint > 2 ? hint - 2 : 1; i < std::min(hint + 3, chain.size()); ++i)
+            reached = std::min(reached, (p - on_segment(p, i)).squaredNorm());
+        for (const Run& r : runs) {
+            if (r.box.squaredExteriorDistance(p) > reached) continue;
+            for (size_t i = r.begin; i < r.end; ++i) {
+                const Vec3 q = on_segment(p, i);
+                const double dq = (p - q).squaredNorm();
+                if (dq < best_d) best_d = dq, best = q, hint = i;
+            }
         }
         out.push_back(best);
     }
