@@ -820,10 +820,6 @@ FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces, const Fit
     return choose(choice.index, choice.why);
 }
 
-}  // namespace papercraft
-
-namespace papercraft {
-
 FitCandidate solve_surface(const TriMesh& mesh, std::span<const int> faces, const Conic& init,
                            const FitOptions& options) {
     options.validate();
