@@ -687,6 +687,20 @@ double hausdorff(const std::vector<Vec3>& p, const std::vector<Vec3>& q) {
     return std::max(one_way(p, q), one_way(q, p));
 }
 
+// A print that leaves a branch point 1e-17 beside where a neighbouring edge ends there, and runs
+// up across that edge's line: by rounding its first edge crosses the neighbour's first edge;
+// with its end moved onto the neighbour's they only touch.
+TEST(Seams, APrintAndAnEdgeFromOneBranchPointTouchThereRatherThanCrossByRounding) {
+    const std::vector<Vec2> print = {{1e-17, -1e-17}, {0.5, 1.0}, {1.0, 1.5}};
+    const std::vector<std::vector<Vec2>> others = {{{0.0, 0.0}, {1.0, 0.0}, {2.0, 0.0}},
+                                                   {{5.0, 5.0}, {6.0, 6.0}}};
+    ASSERT_EQ(polyline_crossings(print, others[0]), 1);
+    EXPECT_EQ(detail::crossings_with_shared_ends(print, others, 1e-9), (std::vector<int>{0, 0}));
+    // An end farther than the tolerance stays where it is, and its crossing counts.
+    const std::vector<Vec2> off = {{0.01, -0.01}, {0.5, 1.0}};
+    EXPECT_EQ(detail::crossings_with_shared_ends(off, others, 1e-9), (std::vector<int>{1, 0}));
+}
+
 // Each part has an edge across the seam's print (x = 0.31 on part 0, x = 0.71 on part 1) that
 // every reshaped print crosses once, as the seam's own print does: that does not stop them.
 // Part 0 also has an edge just above the top of its print's wave, which lengthening it would

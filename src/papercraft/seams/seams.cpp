@@ -1267,6 +1267,18 @@ void even_out_prints(Seam& s, const Conic& a, const Conic& b, double tolerance,
     }
 }
 
+std::vector<int> crossings_with_shared_ends(std::vector<Vec2> flat,
+                                            const std::vector<std::vector<Vec2>>& others,
+                                            double tolerance) {
+    for (Vec2* end : {&flat.front(), &flat.back()})
+        for (const std::vector<Vec2>& other : others)
+            for (const Vec2& q : {other.front(), other.back()})
+                if ((*end - q).norm() <= tolerance) *end = q;
+    std::vector<int> n;
+    for (const std::vector<Vec2>& other : others) n.push_back(polyline_crossings(flat, other));
+    return n;
+}
+
 }  // namespace detail
 
 namespace {
@@ -1764,17 +1776,8 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
                 sides[side] = std::move(d);
             }
             const Side& d = *sides[side];
-            std::vector<Vec2> flat = d.dev.develop_curve(print, angle_on(d.dev, print.front()));
-            // An end shared with another edge (a branch point) is made the same 2D point, so
-            // that the two edges from it touch there rather than cross by rounding.
-            for (Vec2* end : {&flat.front(), &flat.back()})
-                for (const std::vector<Vec2>& other : d.others)
-                    for (const Vec2& q : {other.front(), other.back()})
-                        if ((*end - q).norm() <= 1e-9 * h) *end = q;
-            std::vector<int> n;
-            for (const std::vector<Vec2>& other : d.others)
-                n.push_back(polyline_crossings(flat, other));
-            return n;
+            return detail::crossings_with_shared_ends(
+                d.dev.develop_curve(print, angle_on(d.dev, print.front())), d.others, 1e-9 * h);
         };
         const std::array<double, 2> reach = {seam_reach(seg, {s.part_a}, h),
                                              seam_reach(seg, {s.part_b}, h)};

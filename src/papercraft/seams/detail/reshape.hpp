@@ -31,6 +31,14 @@ std::optional<std::vector<Vec3>> reshaped_print(const Conic& conic, const std::v
 /// part's other edges, in one order for one side.
 using PrintCrossings = std::function<std::vector<int>(int side, const std::vector<Vec3>& print)>;
 
+/// How many times the developed print `flat` (open) crosses each of `others` (its part's other
+/// edges, developed on the same chart, open), with its ends moved onto an end of another edge
+/// within `tolerance` first: two edges from a shared branch point then touch there (not a
+/// crossing) instead of crossing or not by rounding.
+std::vector<int> crossings_with_shared_ends(std::vector<Vec2> flat,
+                                            const std::vector<std::vector<Vec2>>& others,
+                                            double tolerance);
+
 /// Where seam `s`'s curve prints more than `tolerance` (relative) longer on one of its
 /// surfaces `a`, `b` than on the other, both prints reshaped (reshaped_print) to one length:
 /// of the curve's own length (within the two prints), the nearer print's, the other print's,
