@@ -340,6 +340,7 @@ TEST(Pipeline, APartOverItselfIsSplitUntilNoPieceIs) {
     ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
     const nlohmann::json& m = r.report.metrics;
     EXPECT_EQ(m["overlaps_in_parts"].get<int>(), 0);
+    EXPECT_EQ(m["parts_inside_out"].get<int>(), 0);
     EXPECT_GE(m["parts_split"].get<int>(), 1);
     EXPECT_EQ(m["parts"].get<size_t>(), r.report.parts.size());
     EXPECT_EQ(m["parts"].get<int>(),

@@ -402,6 +402,30 @@ void expect_tiled(const FlatPart& fp) {
     }
 }
 
+// An outline that does not cross itself but runs clockwise is turned inside out, and counted
+// apart from outlines over themselves and empty ones.
+TEST(Unfold, AnOutlineRunningClockwiseIsInsideOut) {
+    FlatPart ccw;
+    ccw.loops = {{Vec2(0, 0), Vec2(1, 0), Vec2(1, 1), Vec2(0, 1)}};
+    ccw.area = 1.0;
+    FlatPart cw = ccw;
+    std::reverse(cw.loops[0].begin(), cw.loops[0].end());
+    cw.area = -1.0;
+    FlatPart over = cw;
+    over.overlaps = true;
+    const FlatPart empty;
+    EXPECT_FALSE(ccw.inside_out());
+    EXPECT_TRUE(cw.inside_out());
+    EXPECT_FALSE(over.inside_out());  // counted as over itself
+    EXPECT_FALSE(empty.inside_out());
+    UnfoldResult r;
+    r.parts = {ccw, cw, over, empty};
+    tally_flat_parts(r, SeamGraph{});
+    EXPECT_EQ(r.inside_out_parts, 1);
+    EXPECT_EQ(r.overlapping_parts, 1);
+    EXPECT_EQ(r.empty_parts, 1);
+}
+
 // A unit square whose two seam pieces meet at a corner with a small overshoot: the end of the
 // first piece runs past the corner and the second starts behind it, so the outline crosses
 // itself in a tiny loop there (what a branch point a little off the seams' curves gives).

@@ -686,12 +686,8 @@ RunResult run_pipeline(const PipelineOptions& options) {
         size_t squeezed = 0;  // parts squeezed off the paper
         bool fits = true;     // every part fits the page
     };
-    // Over itself, or turned inside out as a whole: its outline runs clockwise (a part that
-    // wraps a nearly closed surface, such as a tyre with one small hole, whose only loop is
-    // that hole).
-    auto cannot_print = [](const FlatPart& fp) {
-        return fp.overlaps || (!fp.loops.empty() && fp.area < 0.0);
-    };
+    // Over itself, or turned inside out as a whole (FlatPart::inside_out).
+    auto cannot_print = [](const FlatPart& fp) { return fp.overlaps || fp.inside_out(); };
     std::optional<Round> best;
     for (int round = 0;;) {  // a round of merges does not count: `round` counts splits
         if (pre.mirrored) seam_options.mirror->part = pre.mirror.part_mirror;
@@ -898,6 +894,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
     }
     report.metrics["parts_in_pieces"] = in_pieces.size();
     report.metrics["overlaps_in_parts"] = unfolded.overlapping_parts;
+    report.metrics["parts_inside_out"] = unfolded.inside_out_parts;
     report.metrics["ring_cuts"] = unfolded.ring_cuts;
     report.metrics["unprinted_parts"] = unfolded.empty_parts;
     report.metrics["model_edge_change_max"] = unfolded.model.max_edge_change;
@@ -1020,6 +1017,16 @@ RunResult run_pipeline(const PipelineOptions& options) {
                           " part(s) unroll onto themselves (parts " + first_few(named, 8) +
                           "; metrics.overlaps_in_parts, parts[].overlap_reason); their printed "
                           "outline overlaps. ";
+    }
+    if (unfolded.inside_out_parts > 0) {
+        std::vector<std::string> named;
+        for (const FlatPart& fp : unfolded.parts)
+            if (fp.inside_out()) named.push_back(std::to_string(fp.part));
+        report.message += std::to_string(unfolded.inside_out_parts) +
+                          " part(s) unroll turned inside out (parts " + first_few(named, 8) +
+                          "; metrics.parts_inside_out, parts[].paper_area_abs < 0): their "
+                          "outline runs the wrong way round as a whole, and the paper it "
+                          "bounds is not the part's. ";
     }
     if (!in_pieces.empty()) {
         std::ostringstream m;

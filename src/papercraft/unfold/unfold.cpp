@@ -1062,12 +1062,13 @@ PartUnfolding unfold_part(const TriMesh& mesh, const Segmentation& seg, const Se
 void tally_flat_parts(UnfoldResult& result, const SeamGraph& graph) {
     result.seam_lengths.assign(graph.seams.size(), {0.0, 0.0});
     result.seam_mismatch_max = 0.0;
-    result.overlapping_parts = result.local_crossings_removed = result.empty_parts =
-        result.ring_cuts = 0;
+    result.overlapping_parts = result.inside_out_parts = result.local_crossings_removed =
+        result.empty_parts = result.ring_cuts = 0;
     for (const FlatPart& fp : result.parts) {
         result.ring_cuts += fp.ring_cut ? 1 : 0;
         result.empty_parts += fp.loops.empty() ? 1 : 0;
         result.overlapping_parts += fp.overlaps ? 1 : 0;
+        result.inside_out_parts += fp.inside_out() ? 1 : 0;
         result.local_crossings_removed += fp.local_crossings_removed;
         for (const FlatSeamPiece& piece : fp.pieces) {
             if (piece.seam < 0) continue;

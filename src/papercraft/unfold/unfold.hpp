@@ -38,6 +38,12 @@ struct FlatPart {
     std::string overlap_reason;  ///< why `overlaps`, for the report (empty when it does not)
     double area = 0.0;           ///< flat area, absolute
     int local_crossings_removed = 0;  ///< see remove_local_crossings()
+
+    /// An outline that does not cross itself but runs clockwise as a whole (negative area): the
+    /// paper it bounds is not the part's (a part wrapping a nearly closed surface, such as a
+    /// tyre with one small hole, whose only loop is that hole; a mirrored half whose two ring
+    /// seams print as two loops side by side).
+    bool inside_out() const { return !overlaps && !loops.empty() && area < 0.0; }
 };
 
 /// The 3D paper model: one triangle mesh per part (vertices not shared across parts).
@@ -110,6 +116,7 @@ struct UnfoldResult {
     std::vector<std::array<double, 2>> seam_lengths;
     double seam_mismatch_max = 0.0;  ///< largest |l_a − l_b| / max(l_a, l_b)
     int overlapping_parts = 0;
+    int inside_out_parts = 0;  ///< FlatPart::inside_out()
     /// Small loops cut out of flat outlines where they crossed themselves locally (at branch
     /// points, short zigzags of a seam); see unfold.cpp.
     int local_crossings_removed = 0;
