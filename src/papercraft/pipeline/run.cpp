@@ -1009,25 +1009,21 @@ RunResult run_pipeline(const PipelineOptions& options) {
                           "surfaces, unprinted parts, or seams that cut a part down; "
                           "subdividing the mesh can help). ";
     }
-    if (unfolded.overlapping_parts > 0) {
+    // The flat parts `bad` holds, counted and named in the message.
+    auto tell_parts = [&](auto bad, const std::string& what, const std::string& where) {
         std::vector<std::string> named;
         for (const FlatPart& fp : unfolded.parts)
-            if (fp.overlaps) named.push_back(std::to_string(fp.part));
-        report.message += std::to_string(unfolded.overlapping_parts) +
-                          " part(s) unroll onto themselves (parts " + first_few(named, 8) +
-                          "; metrics.overlaps_in_parts, parts[].overlap_reason); their printed "
-                          "outline overlaps. ";
-    }
-    if (unfolded.inside_out_parts > 0) {
-        std::vector<std::string> named;
-        for (const FlatPart& fp : unfolded.parts)
-            if (fp.inside_out()) named.push_back(std::to_string(fp.part));
-        report.message += std::to_string(unfolded.inside_out_parts) +
-                          " part(s) unroll turned inside out (parts " + first_few(named, 8) +
-                          "; metrics.parts_inside_out, parts[].paper_area_abs < 0): their "
-                          "outline runs the wrong way round as a whole, and the paper it "
-                          "bounds is not the part's. ";
-    }
+            if (bad(fp)) named.push_back(std::to_string(fp.part));
+        if (!named.empty())
+            report.message += std::to_string(named.size()) + " part(s) " + what + " (parts " +
+                              first_few(named, 8) + "; " + where + ". ";
+    };
+    tell_parts([](const FlatPart& fp) { return fp.overlaps; }, "unroll onto themselves",
+               "metrics.overlaps_in_parts, parts[].overlap_reason); their printed outline "
+               "overlaps");
+    tell_parts([](const FlatPart& fp) { return fp.inside_out(); }, "unroll turned inside out",
+               "metrics.parts_inside_out, parts[].paper_area_abs < 0): their outline runs the "
+               "wrong way round as a whole, and the paper it bounds is not the part's");
     if (!in_pieces.empty()) {
         std::ostringstream m;
         m << in_pieces.size() << " part(s) print in several pieces (parts "

@@ -1231,7 +1231,6 @@ void even_out_prints(Seam& s, const Conic& a, const Conic& b, double tolerance,
     const double own = std::clamp(polyline_length(s.points), shorter, longer);
     const double nearer = std::abs(own - shorter) <= std::abs(own - longer) ? shorter : longer;
     const double apart = longer - shorter;
-    bool chosen = false;
     std::vector<double> targets;
     for (const double t : {own, nearer, shorter + longer - nearer, shorter + 0.5 * apart,
                            shorter + 0.25 * apart, shorter + 0.75 * apart})
@@ -1239,6 +1238,7 @@ void even_out_prints(Seam& s, const Conic& a, const Conic& b, double tolerance,
     std::array<std::vector<Vec3>, 2> before;  // the prints as they are, on each surface
     for (int side = 0; side < 2; ++side)
         for (const Vec3& x : s.points) before[side].push_back(surface[side]->project(x));
+    double least = std::numeric_limits<double>::infinity();  // the move of the reshape chosen
     for (const double target : targets) {
         std::array<std::vector<Vec3>, 2> prints;
         double moved = 0.0;
@@ -1257,13 +1257,12 @@ void even_out_prints(Seam& s, const Conic& a, const Conic& b, double tolerance,
                 std::max(farthest_from(before[side], *r), farthest_from(*r, before[side]));
             moved = std::max(moved, d);
             // Too far, or no nearer than the reshape already chosen.
-            all = d <= reach[side] && !(chosen && moved >= s.print_moved);
+            all = d <= reach[side] && moved < least;
             prints[side] = std::move(*r);
         }
         if (!all) continue;
         s.prints = std::move(prints);
-        s.print_moved = moved;
-        chosen = true;
+        s.print_moved = least = moved;
     }
 }
 

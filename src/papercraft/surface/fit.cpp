@@ -218,6 +218,25 @@ FitCandidate to_absolute(const Solved& s, SurfaceKind kind, const Prepared& p) {
     return c;
 }
 
+/// The inverse of to_absolute: a conic in mesh units (any finite one) in the normalised frame
+/// of `p`, canonical and gauge-fixed at the centroid; nullopt if it is not finite.
+std::optional<Conic> to_normalised(Conic k, const Prepared& p) {
+    if (!(k.axis.allFinite() && k.center.allFinite() && std::isfinite(k.offset) &&
+          std::isfinite(k.angle) && k.axis.norm() > 0.0))
+        return std::nullopt;
+    k.canonicalize();
+    k = detail::to_frame(k, p.g, p.L);
+    k.fix_gauge(Vec3::Zero());
+    return k;
+}
+
+/// The solves' smoothing lengths for the data of `p` (normalised): ε as given, ε_N in units of
+/// the typical edge length (that of an equilateral triangle of the mean face area).
+detail::Smoothing smoothing_of(const FitOptions& options, const Prepared& p) {
+    return detail::smoothing_for(options.axis_smoothing, options.normal_smoothing, p.area,
+                                 p.data.num_faces(), p.L);
+}
+
 /// RMS distance of the sample points, projected onto the conic, to their least-squares plane:
 /// how far from planar the conic is over the segment.
 double nonplanarity(const Conic& k, const detail::Sample& sample) {
@@ -568,10 +587,7 @@ FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces, const Fit
     result.size = p.L;
     const double tol = options.exact_tolerance;  // normalised units
     const int nf = p.data.num_faces();
-    // Smoothing lengths (normalised): ε as given, ε_N in units of the typical edge length
-    // (that of an equilateral triangle of the mean face area).
-    const detail::Smoothing eps = detail::smoothing_for(
-        options.axis_smoothing, options.normal_smoothing, p.area, nf, p.L);
+    const detail::Smoothing eps = smoothing_of(options, p);
 
     // Large segments are solved on a subsample first, then polished on all faces.
     const bool subsampled = options.subsample_faces > 0 && nf > options.subsample_faces;
@@ -668,17 +684,11 @@ FitResult fit_surface(const TriMesh& mesh, std::span<const int> faces, const Fit
     const detail::Sample sample = detail::make_sample(p.data, kSampleFaces);
     std::vector<Vec3> axes = detail::candidate_axes(p.data, options.axis_candidates);
     std::vector<Conic> extra;
-    if (options.warm_start) {
-        Conic w = *options.warm_start;
-        if (w.axis.allFinite() && w.center.allFinite() && std::isfinite(w.offset) &&
-            std::isfinite(w.angle) && w.axis.norm() > 0.0) {
-            w.canonicalize();
-            w = detail::to_frame(w, p.g, p.L);
-            w.fix_gauge(Vec3::Zero());
-            axes.push_back(w.axis);
-            extra.push_back(w);
+    if (options.warm_start)
+        if (const std::optional<Conic> w = to_normalised(*options.warm_start, p)) {
+            axes.push_back(w->axis);
+            extra.push_back(*w);
         }
-    }
     detail::Guess best_cone, best_cyl;
     for (const Vec3& n : axes) {
         detail::Guess g = detail::cone_given_axis(n, sample);
@@ -830,13 +840,10 @@ FitCandidate solve_surface(const TriMesh& mesh, std::span<const int> faces, cons
     c.status = FitStatus::Degenerate;
     const Prepared p = faces.empty() ? Prepared{} : prepare(mesh, faces);
     if (!p.data.F.empty()) {
-        const detail::Smoothing eps = detail::smoothing_for(
-            options.axis_smoothing, options.normal_smoothing, p.area, p.data.num_faces(), p.L);
-        Conic start = init;
-        start.canonicalize();
-        start = detail::to_frame(start, p.g, p.L);
-        start.fix_gauge(Vec3::Zero());
-        const Solved s = detail::solve(p.data, start, c.kind, options, eps);
+        const std::optional<Conic> start = to_normalised(init, p);
+        const Solved s =
+            start ? detail::solve(p.data, *start, c.kind, options, smoothing_of(options, p))
+                  : Solved{};  // not finite: Failed
         c.status = s.status;
         c.iterations = s.iterations;
         if (s.status != FitStatus::Failed) c.conic = to_absolute(s, c.kind, p).conic;
