@@ -1056,6 +1056,51 @@ TEST(Seams, TwoSeamsThatCrossFarAlongOneOfThemDoNotMoveTheirBranchPoint) {
         EXPECT_EQ(g.seams[si].points, before.seams[si].points) << "seam " << si;
 }
 
+// Three planes whose seams meet at a branch point b beside their triple point X = (0.655, 0, 0):
+// P (z = 0), R (y = 0) and Q (upright, through X, meeting P along y = 0.03 (x − 0.655)). P's
+// seams with R and with Q leave b along their intersection lines, the second below the first,
+// cross at X and end at x = 1: P is the thin wedge beyond X, and before it its outline runs
+// over itself as a long thin lens. The parts hold their mesh within 0.3 (the seams' reach
+// 0.45), so X is within twice the reach of b and the pieces cut off within kLensCut times it;
+// but X is at 65 % of both seams, beyond the half of each that was looked at until session 23
+// (amo's part 1, whose seams 12 and 13 crossed at 51 % of the first). The branch point moves
+// to X, and P's two seams no longer cross.
+TEST(Seams, TwoSeamsThatCrossBeyondHalfOfThemMoveTheirBranchPoint) {
+    const double h = 0.005;
+    const Vec3 x(0.655, 0.0, 0.0), b(0.0, -0.03 * 0.655, 0.0), end_q(1.0, 0.03 * 0.345, 0.0);
+    Segmentation seg = plane_parts({{Vec3::UnitZ(), Vec3::Zero()},
+                                    {Vec3(0.03, -1.0, 0.0), x},
+                                    {-Vec3::UnitY(), Vec3::Zero()}});
+    for (Part& part : seg.parts) part.max_error = 0.3;
+    SeamGraph g;
+    g.branches = {{b, {0, 1, 2}, 0, 0.0},
+                  {Vec3(1, 0, 0), {0, 2}, 1, 0.0},
+                  {end_q, {0, 1}, 2, 0.0},
+                  {Vec3(0.655, 0, -1), {1, 2}, 3, 0.0}};
+    add_seam(g, 1, 0, 0, 2, {b, end_q}, h);                            // Q–P
+    add_seam(g, 0, 2, 0, 1, {b, Vec3(0.02, 0, 0), Vec3(1, 0, 0)}, h);  // P–R
+    add_seam(g, 2, 1, 0, 3, {b, Vec3(0.655, 0, -1)}, h);               // R–Q
+    add_seam(g, 0, -1, 1, 2, {Vec3(1, 0, 0), end_q}, h);
+    add_seam(g, 1, -1, 2, 3, {end_q, Vec3(1, end_q.y(), -1), Vec3(0.655, 0, -1)}, h);
+    add_seam(g, 2, -1, 3, 1, {Vec3(0.655, 0, -1), Vec3(1, 0, -1), Vec3(1, 0, 0)}, h);
+    g.outlines = {one_loop({{1, false}, {3, false}, {0, true}}),
+                  one_loop({{0, false}, {4, false}, {2, true}}),
+                  one_loop({{2, false}, {5, false}, {1, true}})};
+    ASSERT_EQ(check_seam_graph(g, 3), "");
+    for (int si : {0, 1}) {  // X beyond half of each seam, not beyond three quarters
+        const std::vector<Vec3>& pts = g.seams[si].points;
+        size_t at = 0;
+        while (pts[at].x() < x.x()) ++at;
+        ASSERT_GT(at, pts.size() / 2) << "seam " << si;
+        ASSERT_LT(at, 3 * pts.size() / 4) << "seam " << si;
+    }
+    ASSERT_TRUE(polylines_cross(on_xy(g.seams[0]), on_xy(g.seams[1])));
+    ASSERT_GE(detail::remove_branch_lenses(g, seg, h, 1.0, 1e-13), 1);
+    EXPECT_EQ(check_seam_graph(g, 3), "");
+    EXPECT_LT((g.branches[0].position - x).norm(), 1e-9);
+    EXPECT_FALSE(find_crossing({on_xy(g.seams[0]), on_xy(g.seams[1])}, false).has_value());
+}
+
 // The corner of the test above at a junction of four parts: a chamfer S (x + y = −0.04)
 // between Q and R, which meet it along seams down from the branch point b. P's two seams cross
 // beside b as before. The junction is split in two: a new branch point for P, Q and R moves to
@@ -1352,6 +1397,29 @@ TEST(Seams, EveryLoopIsCutOutOfASeamFoldedBackAlongItself) {
     EXPECT_FALSE(find_crossing({on_plane(pts)}, false));
     EXPECT_EQ(pts.front(), first);
     EXPECT_EQ(pts.back(), last);
+}
+
+// A curve at spacing 0.1 that runs from (0, 0, 0) out to (0, 1, 0), back down beside itself
+// to (0.05, 0, 0), 0.05 from its start, and on to (6, 0, 0): the spike (2.0 of the curve's
+// 8.0) goes, the curve runs from its start straight to where it came back. At its other end
+// it comes back nowhere, and a spike longer than 0.3 of the curve stays.
+TEST(Seams, ASpikeWhereASeamRunsOutFromItsEndAndBackIsCut) {
+    const double h = 0.1;
+    std::vector<Vec3> pts;
+    for (int k = 0; k <= 10; ++k) pts.emplace_back(0.0, 0.1 * k, 0.0);
+    for (int k = 9; k >= 0; --k) pts.emplace_back(0.05, 0.1 * k, 0.0);
+    for (int k = 1; k <= 60; ++k) pts.emplace_back(0.05 + 0.1 * k - 0.05 * (k == 60), 0.0, 0.0);
+    std::vector<Vec3> expected = {pts.front()};
+    expected.insert(expected.end(), pts.begin() + 20, pts.end());
+    std::vector<Vec3> cut = pts;
+    EXPECT_EQ(detail::cut_end_spikes(cut, h), 1);
+    EXPECT_EQ(cut, expected);
+    EXPECT_EQ(detail::cut_end_spikes(cut, h), 0);
+    // The same spike on a curve that runs on to (3.05, 0, 0) only (5.0 in all) is over 0.3 of it.
+    std::vector<Vec3> short_tail(pts.begin(), pts.begin() + 51);
+    const std::vector<Vec3> kept = short_tail;
+    EXPECT_EQ(detail::cut_end_spikes(short_tail, h), 0);
+    EXPECT_EQ(short_tail, kept);
 }
 
 // A curve from (0, 0, 0) to (1, 0, 0) at spacing 0.1 that hooks into its ends: two points

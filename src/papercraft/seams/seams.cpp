@@ -24,7 +24,8 @@
 //    to the crossing (remove_branch_lenses); where two seams on either side of a short one
 //    cross beside it, the short one becomes a point there (move_tips); short seams are
 //    contracted to a point; small loops where a seam's print crosses itself are cut out of the
-//    curve (cut_small_loops; also once before the rest). All twice, the second time for what
+//    curve (cut_small_loops), and spikes where it runs out from an end and back beside it
+//    (cut_end_spikes; both also once before the rest). All twice, the second time for what
 //    the first one made. All change both parts' prints alike, where the unfolding would cut
 //    one outline only.
 // 6. Where the curve still prints to different lengths on the two surfaces, each part prints
@@ -632,10 +633,14 @@ struct Crossing {
 std::optional<Crossing> crossing_near(const Conic& surface, const std::vector<Vec3>& in,
                                       const std::vector<Vec3>& out, double reach,
                                       bool shared_start = true) {
-    // Half of each curve at most, and only as far from b as `reach`.
+    // Three quarters of each curve at most, and only as far from b as `reach`. (Half until
+    // session 23: amo's part 1, whose seams 12 and 13 left their branch point side by side and
+    // crossed at 51 % of the first. 20 kits, seams over 0.1 % apart 50 → 39, Σ Hausdorff
+    // 1.0099 → 0.9473 (armadillo 0.131 → 0.064), parts 497 → 493; two thirds 39, 1.0144; the
+    // whole curve 42, 0.9477. 140 libcgal-demo kits 191 → 178 with the end spikes below.)
     auto window = [&](const std::vector<Vec3>& c) {
         size_t n = 1;
-        while (n < (c.size() + 1) / 2 && (c[n] - c[0]).norm() <= reach) ++n;
+        while (n < (3 * c.size() + 3) / 4 && (c[n] - c[0]).norm() <= reach) ++n;
         return n + 1 <= c.size() ? n + 1 : c.size();
     };
     const size_t ni = window(in), no = window(out);
@@ -1024,6 +1029,40 @@ int cut_small_loops(const Conic& a, const Conic* b, std::vector<Vec3>& pts) {
             ++cut;
             break;
         }
+    }
+    return cut;
+}
+
+// Where a seam runs out from one of its ends and comes back to within the point spacing `h` of
+// it (a spike: the curve folded back beside itself without crossing itself, so cut_small_loops
+// does not see it), the points between the end and the return are cut out of the 3D curve,
+// which runs from its end straight to where it came back: both parts then print it without
+// the spike. Session 23: amo's seam 8 ran 3.8 out from its branch point and came back 0.07
+// beside it (29 % of its length); the unfolding cut the lens that followed off part 1's
+// outline only, and the seam's two edges differed by 55 %. The return must lie within
+// kSmallLoop of the seam's length from the end, the curve between must have gone more than
+// twice `h` away, and the last such return is taken (the whole spike goes). Returns the
+// spikes cut (0, 1 or 2).
+int cut_end_spikes(std::vector<Vec3>& pts, double h) {
+    int cut = 0;
+    for (int end = 0; end < 2; ++end) {
+        if (pts.size() >= 4) {
+            const double total = polyline_length(pts);
+            double along = 0.0, farthest = 0.0;
+            size_t back = 0;  // the last return to the end
+            for (size_t k = 1; k + 1 < pts.size(); ++k) {
+                along += (pts[k] - pts[k - 1]).norm();
+                if (along > kSmallLoop * total) break;
+                const double d = (pts[k] - pts.front()).norm();
+                if (d < h && farthest > 2.0 * h) back = k;
+                farthest = std::max(farthest, d);
+            }
+            if (back > 1) {
+                pts.erase(pts.begin() + 1, pts.begin() + static_cast<long>(back));
+                ++cut;
+            }
+        }
+        std::reverse(pts.begin(), pts.end());
     }
     return cut;
 }
@@ -1716,10 +1755,12 @@ SeamResult extract_seams(const TriMesh& mesh, const MeshTopology& topo, const Se
     // neighbours' beside their branch point on both its parts), and after the moves below.
     auto cut_loops = [&] {
         for (Seam& s : graph.seams)
-            if (!s.closed)
+            if (!s.closed) {
+                result.loops += detail::cut_end_spikes(s.points, h);
                 result.loops += detail::cut_small_loops(
                     seg.parts[s.part_a].conic, s.part_b >= 0 ? &seg.parts[s.part_b].conic : nullptr,
                     s.points);
+            }
     };
     cut_loops();
 

@@ -150,7 +150,8 @@ struct SeamResult {
     /// Tips contracted: a short seam whose two neighbours on one part's outline crossed beside
     /// it (the outline ran over itself round it), made a point where they cross.
     int tips = 0;
-    /// Small loops cut out of seams whose print crossed itself on one of their surfaces.
+    /// Small loops cut out of seams whose print crossed itself on one of their surfaces, and
+    /// spikes cut off seams that ran out from an end and back beside it.
     int loops = 0;
     /// Seams shorter than SeamOptions::min_length contracted to a point.
     int contracted = 0;

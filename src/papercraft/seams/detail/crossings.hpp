@@ -33,6 +33,12 @@ int move_tips(SeamGraph& graph, const Segmentation& seg,
 /// (kSmallLoop), the end points kept. Returns the loops cut.
 int cut_small_loops(const Conic& a, const Conic* b, std::vector<Vec3>& pts);
 
+/// Where an open curve runs out from one of its ends and back to within `h` of it without
+/// crossing itself (a spike), cuts the points between the end and its last such return (within
+/// 0.3 of the curve's length from the end, after going more than 2·h away): the curve runs
+/// from its end straight to the return. Returns the spikes cut (0, 1 or 2).
+int cut_end_spikes(std::vector<Vec3>& pts, double h);
+
 /// Drops the interior points of an open curve nearer one of its ends than `min_gap` (where a
 /// solved seam hooks into its branch point), keeping three points at least. Returns the
 /// points dropped.
