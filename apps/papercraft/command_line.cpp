@@ -59,6 +59,7 @@ Command parse_command_line(int argc, const char* const* argv, std::ostream& out,
     Command c;
     PipelineOptions& o = c.options;
     std::string input, output, size = "200mm", paper = "a4", margin = "10mm", tab = "6mm";
+    std::string gap = "1mm";
     std::string min_component = "3mm";
     std::string instructions = "front", symmetry = "off", components = "off";
     std::string formats = "pdf,svg,obj,ply";
@@ -76,6 +77,8 @@ Command parse_command_line(int argc, const char* const* argv, std::ostream& out,
     app.add_option("--paper", paper, "Page size: a4, letter, a3 or WxH in mm, e.g. 210x297 (default a4)");
     app.add_option("--margin", margin, "Page margin, a length (default 10mm)");
     app.add_option("--tab-width", tab, "Width of glue tabs, a length (default 6mm)");
+    app.add_option("--gap", gap,
+                   "Space left between parts (with their tabs) on a page, a length (default 1mm)");
     app.add_option("--min-component", min_component,
                    "Leave out pieces of the mesh (connected components) that print smaller than "
                    "this, a length; 0 keeps all (default 3mm)");
@@ -118,6 +121,7 @@ Command parse_command_line(int argc, const char* const* argv, std::ostream& out,
     o.paper = parse_paper(paper);
     o.margin_mm = parse_length_mm(margin, "--margin");
     o.tab_width_mm = parse_length_mm(tab, "--tab-width");
+    o.gap_mm = parse_length_mm(gap, "--gap");
     o.min_component_mm = parse_length_mm(min_component, "--min-component");
     o.instructions = instructions == "back" ? Instructions::Back : Instructions::Front;
     o.symmetry = symmetry == "auto" ? SymmetryMode::Auto : SymmetryMode::Off;

@@ -109,7 +109,8 @@ TEST(Cli, UsageErrorsExitTwo) {
           mesh.string() + " --paper a9x", mesh.string() + " --formats pdf,docx",
           mesh.string() + " --instructions sideways", mesh.string() + " --components -3",
           mesh.string() + " --threads -1", mesh.string() + " --min-component -1mm",
-          mesh.string() + " --min-component 2m"}) {
+          mesh.string() + " --min-component 2m", mesh.string() + " --gap 3cm",
+          mesh.string() + " --gap -1mm"}) {
         const CliRun r = run(args + " -o " + (dir / "out").string());
         EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.out;
         EXPECT_FALSE(fs::exists(dir / "out" / "report.json")) << args;
@@ -175,7 +176,7 @@ TEST(Cli, RunWritesReportWithDocumentedKeysAndNoTemporaries) {
     const fs::path mesh = write_file(dir, "t.obj", kTetraObj);
     const fs::path out = dir / "kit";
     const CliRun r = run(mesh.string() + " -o " + out.string() +
-                         " --quiet --size 15cm --paper letter --split-large --min-component 0.5cm");
+                         " --quiet --size 15cm --paper letter --split-large --min-component 0.5cm --gap 3mm");
     ASSERT_EQ(r.exit_code, 0) << r.out;
     EXPECT_TRUE(r.out.empty()) << r.out;
     std::ifstream in(out / "report.json");
@@ -191,6 +192,7 @@ TEST(Cli, RunWritesReportWithDocumentedKeysAndNoTemporaries) {
     EXPECT_EQ(j["options"]["paper"]["name"], "letter");
     EXPECT_EQ(j["options"]["split_large"], true);
     EXPECT_DOUBLE_EQ(j["options"]["min_component_mm"].get<double>(), 5.0);
+    EXPECT_DOUBLE_EQ(j["options"]["gap_mm"].get<double>(), 3.0);
     EXPECT_EQ(j["metrics"]["components_left_out"], 0);  // one piece: it stays
     EXPECT_TRUE(j["timings_s"].contains("load"));
     EXPECT_TRUE(j["timings_s"].contains("total"));

@@ -96,7 +96,7 @@ struct LayoutOptions {
     /// folds like a straight line, mm, (0, 2].
     double tab_max_sagitta_mm = 0.25;
     /// Clearance between the shapes (part plus tabs) of different parts on a page, mm, [0, 20].
-    double gap_mm = 2.0;
+    double gap_mm = 1.0;
     /// Nominal and smallest font size (cap height ≈ 0.73 × size) of the seam labels, mm,
     /// 0 < min ≤ nominal ≤ 20.
     double seam_label_mm = 2.8;

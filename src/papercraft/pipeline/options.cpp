@@ -113,6 +113,7 @@ void PipelineOptions::validate() const {
     if (!(margin_mm >= 0.0 && 2.0 * margin_mm < std::min(paper.width_mm, paper.height_mm) - 20.0))
         fail("--margin must be ≥ 0 and leave at least 20 mm of printable page");
     if (!(tab_width_mm > 0.0 && tab_width_mm <= 50.0)) fail("--tab-width must be in (0, 50] mm");
+    if (!(gap_mm >= 0.0 && gap_mm <= 20.0)) fail("--gap must be in [0, 20] mm");
     if (!(min_component_mm >= 0.0 && min_component_mm <= 1000.0))
         fail("--min-component must be in [0, 1000] mm");
     if (symmetry_tolerance && !(*symmetry_tolerance > 0.0 && *symmetry_tolerance <= 1.0))

@@ -38,6 +38,10 @@ struct PipelineOptions {
     PaperSize paper;          ///< page size
     double margin_mm = 10.0;     ///< page margin, mm, ≥ 0 and < half the shorter page side
     double tab_width_mm = 6.0;   ///< glue tab width, mm, (0, 50]
+    /// Clearance between parts (with their tabs) on a page, mm, [0, 20]. 1 mm leaves a strip
+    /// to cut through between two cut lines; the default was 2 mm until session 23, when the
+    /// 20 shared kits took 58 sheets instead of 56 (stanford-bunny and truck one more each).
+    double gap_mm = 1.0;
     /// Connected components of the mesh whose bounding box's longest side prints shorter than
     /// this, mm, are left out of the kit (counted in the report): nobody builds a paper part
     /// that small. 0 keeps every component. [0, 1000]. Never all of them: the largest stays.

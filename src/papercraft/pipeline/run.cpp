@@ -378,6 +378,7 @@ nlohmann::json options_to_json(const PipelineOptions& o) {
           {"height_mm", o.paper.height_mm}}},
         {"margin_mm", o.margin_mm},
         {"tab_width_mm", o.tab_width_mm},
+        {"gap_mm", o.gap_mm},
         {"min_component_mm", o.min_component_mm},
         {"split_large", o.split_large},
         {"instructions", o.instructions == Instructions::Front ? "front" : "back"},
@@ -654,6 +655,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
                                        .page_height_mm = options.paper.height_mm,
                                        .margin_mm = options.margin_mm,
                                        .tab_width_mm = options.tab_width_mm,
+                                       .gap_mm = options.gap_mm,
                                        .instructions = options.instructions == Instructions::Back
                                                            ? InstructionSide::Back
                                                            : InstructionSide::Front,
