@@ -57,7 +57,8 @@ def run(path, extra, timeout_s):
         with open(report) as f:
             m = json.load(f)["metrics"]
         rec.update({k: m.get(k) for k in ("parts", "pages", "overlaps", "outside_margins",
-                                          "overlaps_in_parts", "seams_without_tab", "seams",
+                                          "overlaps_in_parts", "parts_inside_out",
+                                          "seams_without_tab", "seams",
                                           "hausdorff", "components_left_out", "unprinted_parts")})
         rec["seams_mismatched"] = (m.get("seams_mismatched") or {}).get("total")
     elif r["exit_code"] != 0 and os.path.isdir(out) and os.listdir(out):
@@ -96,11 +97,12 @@ def main():
     kits = [r for r in records if r["exit_code"] == 0]
     total = lambda k: sum(r.get(k) or 0 for r in kits)  # noqa: E731
     print("%d kits: parts %d, sheets %d, layout overlaps %d, outside the margins %d, parts over "
-          "themselves %d (in %d kits), seams without a tab %d (in %d kits), seams more than 0.1 %% "
+          "themselves %d (in %d kits), turned inside out %d, seams without a tab %d (in %d kits), seams more than 0.1 %% "
           "apart %d of %d (%d kits with none), pieces left out %d, unprinted parts %d" % (
               len(kits), total("parts"), total("pages"), total("overlaps"),
               total("outside_margins"), total("overlaps_in_parts"),
-              sum(1 for r in kits if r.get("overlaps_in_parts")), total("seams_without_tab"),
+              sum(1 for r in kits if r.get("overlaps_in_parts")), total("parts_inside_out"),
+              total("seams_without_tab"),
               sum(1 for r in kits if r.get("seams_without_tab")), total("seams_mismatched"),
               total("seams"), sum(1 for r in kits if not r.get("seams_mismatched")),
               total("components_left_out"), total("unprinted_parts")))

@@ -5,8 +5,10 @@ and the assembly order's check of issue 11, one row per mesh, from report.json a
 
   overlaps (parts/tabs/labels, exact test), items outside the margins, largest relative
   difference between a seam's two printed edges (oracle: <= 0.001), seams between two printed
-  parts without a tab, pages against ceil(area of parts and tabs / (0.6 * page area)), and
-  steps that glue to no earlier part (must be 0 but for the first of each piece).
+  parts without a tab, pages against ceil(area of parts and tabs / (0.6 * page area)), steps
+  that glue to no earlier part (must be 0 but for the first of each piece), and parts whose
+  paper is not theirs: over themselves (metrics.overlaps_in_parts) / turned inside out as a
+  whole (metrics.parts_inside_out).
 
   "60 % bound" counts the whole sheet (paper_used's denominator); "60 % of printable" counts the
   area inside the margins above the legend strip.
@@ -28,8 +30,8 @@ a = ap.parse_args()
 names = a.names or sorted(n for n in os.listdir(a.meshes)
                           if n.lower().endswith((".obj", ".off", ".ply", ".stl")))
 print("| mesh | size mm | parts | pages | 60 % bound | 60 % of printable | paper used | overlaps | "
-      "outside | seam print mismatch | seams without tab | unglued steps | s |")
-print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+      "outside | seam print mismatch | seams without tab | unglued steps | over / inside out | s |")
+print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
 for n in names:
     out = os.path.join(a.out, os.path.splitext(n)[0])
     args = [a.bin, os.path.join(a.meshes, n), "-o", out, "--quiet"]
@@ -49,7 +51,7 @@ for n in names:
             r = subprocess.run(args + ["--size", f"{size}mm"], capture_output=True, text=True)
     dt = time.time() - t
     if r.returncode != 0:
-        print(f"| {n} | {size} | exit {r.returncode}: {r.stderr.strip()[:80]} |||||||||")
+        print(f"| {n} | {size} | exit {r.returncode}: {r.stderr.strip()[:80]} ||||||||||")
         continue
     rep = json.load(open(os.path.join(out, "report.json")))
     lay = json.load(open(os.path.join(out, "layout.json")))
@@ -68,5 +70,7 @@ for n in names:
     print(f"| {n} | {size} | {m['parts']} | {m['pages']} | {bound} | {bound_printable} | "
           f"{m['paper_used']:.2f} | {m['overlaps']} | "
           f"{m['outside_margins']} | {m['seam_print_mismatch_max']:.3g} | "
-          f"{m['seams_without_tab']} | {unglued} | {'' if a.no_run else f'{dt:.0f}'} |")
+          f"{m['seams_without_tab']} | {unglued} | "
+          f"{m['overlaps_in_parts']} / {m.get('parts_inside_out', 0)} | "
+          f"{'' if a.no_run else f'{dt:.0f}'} |")
     sys.stdout.flush()

@@ -160,7 +160,7 @@ def run_one(binary, path, stem, extra, timeout_s):
             rep = json.load(f)
         m = rep.get("metrics", {})
         rec.update({k: m.get(k) for k in ("parts", "pages", "overlaps", "overlaps_in_parts",
-                                          "seam_mismatch_max", "unprinted_parts", "rms_error",
+                                          "parts_inside_out", "seam_mismatch_max", "unprinted_parts", "rms_error",
                                           "tabs_dropped", "outside_margins", "hausdorff")})
         # Parts whose faces are farther from the paper model than twice the default error bound.
         rec["parts_far"] = sum(1 for p in rep.get("parts", [])
@@ -186,15 +186,15 @@ def fmt(v, digits=2):
 
 
 def table(rows):
-    lines = ["| input | faces | exit | parts | pages | overlaps (layout / in parts) | "
+    lines = ["| input | faces | exit | parts | pages | overlaps (layout / in parts / inside out) | "
              "seam mismatch (largest, fraction) | seams > 0.1 % apart (surfaces apart / cut) | "
              "unprinted | parts > 0.1 L off | Hausdorff (L) | wall s | message |",
              "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
     for row in rows:
         for k, rec in enumerate(row["runs"]):
             name = row["id"] if k == 0 else "↳ " + " ".join(rec["options"])
-            ov = "–" if rec.get("overlaps") is None else "%d / %d" % (rec["overlaps"],
-                                                                      rec["overlaps_in_parts"])
+            ov = "–" if rec.get("overlaps") is None else "%d / %d / %d" % (
+                rec["overlaps"], rec["overlaps_in_parts"], rec.get("parts_inside_out") or 0)
             msg = rec["message"].replace("|", "\\|") if rec["exit_code"] != 0 else ""
             if rec.get("leftovers"):
                 msg += " **left files: %s**" % ", ".join(rec["leftovers"])
