@@ -574,19 +574,34 @@ int sheets_of(const std::vector<Placement>& pl) {
     return n;
 }
 
+// The packer's first n items, one per sheet.
+std::vector<Placement> one_per_sheet(const Packer& packer, int n) {
+    std::vector<Placement> spread(static_cast<size_t>(n));
+    for (int k = 0; k < n; ++k) spread = *packer.refill(spread, k, {k}, PlaceRule::BottomEdge);
+    return spread;
+}
+
 TEST(Pack, SheetSearchGathersItemsOntoFewerSheets) {
-    // Four 38 mm squares, one per sheet to start with; an 80 × 80 printable area holds them all.
-    std::vector<PackItem> items;
-    for (int k = 0; k < 4; ++k) items.push_back({{rect(0, 0, 38, 38)}, {0.0}});
+    // Four 30 mm squares, one per sheet to start with; an 80 × 80 printable area holds them
+    // all, and their rasters would cover 59 % of it: the search gathers them onto one sheet.
     const PackParams p = small_page();
+    std::vector<PackItem> small(4, PackItem{{rect(0, 0, 30, 30)}, {0.0}});
+    const Packer four_small(small, p);
+    const SheetSearch one = fewer_sheets(four_small, one_per_sheet(four_small, 4), {.min_sheets = 1});
+    EXPECT_EQ(sheets_of(one.placements), 1);
+    EXPECT_GT(one.tries, 0);
+    EXPECT_LT(one.tries, 1500);  // it stops at min_sheets
+    // Four 38 mm squares would fit one sheet too, but their rasters would cover 94 % of it,
+    // more than max_fill (0.73): the search stops at two sheets, as soon as it has them
+    // (before session 23 it went on for its patience, and found the one sheet here).
+    std::vector<PackItem> items(4, PackItem{{rect(0, 0, 38, 38)}, {0.0}});
     const Packer packer(items, p);
-    std::vector<Placement> spread(items.size());
-    for (int k = 0; k < 4; ++k) spread = *packer.refill(spread, k, {k}, PlaceRule::BottomEdge);
+    const std::vector<Placement> spread = one_per_sheet(packer, 4);
     ASSERT_EQ(sheets_of(spread), 4);
     const SheetSearch a = fewer_sheets(packer, spread, {.min_sheets = 1});
-    EXPECT_EQ(sheets_of(a.placements), 1);
+    EXPECT_EQ(sheets_of(a.placements), 2);
     EXPECT_GT(a.tries, 0);
-    EXPECT_LT(a.tries, 3000);  // it stops at min_sheets
+    EXPECT_LT(a.tries, 1500);  // stopped by the rule, not by its patience
     expect_disjoint_inside(items, a.placements, p);
     // The same seed, the same search.
     const SheetSearch b = fewer_sheets(packer, spread, {.min_sheets = 1});

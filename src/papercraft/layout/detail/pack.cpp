@@ -571,8 +571,10 @@ SheetSearch fewer_sheets(const Packer& packer, std::vector<Placement> placements
     std::mt19937 rng(params.seed);
     for (int since = 0; search && out.tries < params.max_tries && since < params.patience;
          ++out.tries) {
+        // Once a sheet is saved, the next one may be out of reach: the search stops then (it
+        // would only fill the sheets left fuller, for as long as its patience lasts).
         const int sheets = sheets_used(placements);
-        if (sheets <= params.min_sheets || sheets < 2) break;
+        if (!sheet_search_may_help(packer, sheets, params)) break;
         ++since;
         if (params.progress && out.tries % 64 == 0)
             params.progress(static_cast<double>(out.tries) / params.max_tries);

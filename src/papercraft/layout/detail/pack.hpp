@@ -143,8 +143,9 @@ bool sheet_search_may_help(const Packer& packer, int sheets, const SheetSearchPa
 /// from.
 /// A try is kept when the sum of the squares of the sheets' shape areas does not drop: full
 /// sheets fill up and the emptiest empties (an empty sheet is dropped, the later ones move up).
-/// No search where a sheet fewer is out of reach (sheet_search_may_help); else it stops at
-/// params.min_sheets, after max_tries, or after `patience` tries without a higher score.
+/// No search where a sheet fewer is out of reach (sheet_search_may_help), and it stops where the
+/// next sheet fewer is (at params.min_sheets at the latest), after max_tries, or after
+/// `patience` tries without a higher score.
 /// Deterministic for a seed.
 SheetSearch fewer_sheets(const Packer& packer, std::vector<Placement> placements,
                          const SheetSearchParams& params);
