@@ -175,8 +175,9 @@ TEST(Cli, RunWritesReportWithDocumentedKeysAndNoTemporaries) {
     const fs::path dir = test::temp_dir("cli-run");
     const fs::path mesh = write_file(dir, "t.obj", kTetraObj);
     const fs::path out = dir / "kit";
-    const CliRun r = run(mesh.string() + " -o " + out.string() +
-                         " --quiet --size 15cm --paper letter --split-large --min-component 0.5cm --gap 3mm");
+    const CliRun r =
+        run(mesh.string() + " -o " + out.string() +
+            " --quiet --size 15cm --paper letter --split-large --min-component 0.5cm --gap 3mm");
     ASSERT_EQ(r.exit_code, 0) << r.out;
     EXPECT_TRUE(r.out.empty()) << r.out;
     std::ifstream in(out / "report.json");

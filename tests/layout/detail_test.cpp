@@ -587,7 +587,8 @@ TEST(Pack, SheetSearchGathersItemsOntoFewerSheets) {
     const PackParams p = small_page();
     std::vector<PackItem> small(4, PackItem{{rect(0, 0, 30, 30)}, {0.0}});
     const Packer four_small(small, p);
-    const SheetSearch one = fewer_sheets(four_small, one_per_sheet(four_small, 4), {.min_sheets = 1});
+    const SheetSearch one =
+        fewer_sheets(four_small, one_per_sheet(four_small, 4), {.min_sheets = 1});
     EXPECT_EQ(sheets_of(one.placements), 1);
     EXPECT_GT(one.tries, 0);
     EXPECT_LT(one.tries, 1500);  // it stops at min_sheets

@@ -10,15 +10,15 @@
 //    Gauss–Newton from the mesh vertex (a small pull towards the vertex fixes the free
 //    directions and keeps nearly tangent surfaces from sending the point away).
 // 4. Seam curves: a spine (the chain's vertices smoothed, a spline drawn through them,
-//    resampled at the requested spacing) and one sparse least-squares problem per seam: every point moves in the plane normal to the
-//    spine at its place, onto both surfaces, held smooth by a bending term and within reach of
-//    the mesh boundary (solve_seam_curve). Solved twice, the second time along the first
-//    solution, then finished with a Newton step onto s_a = s_b = 0 in each point's plane, so
-//    that the points lie on both surfaces wherever the surfaces meet within reach. Where they
-//    miss each other (a flat boundary with a gap) the curve runs smoothly between them; such
-//    points are counted, and the curve is moved across the gap to where both parts print it
-//    equally long (equalize_prints). (The paper's alternating projections and averaging, §5, are the
-//    fixed-point iteration of a problem like this one; they converge slowly on flat boundaries
+//    resampled at the requested spacing) and one sparse least-squares problem per seam: every point
+//    moves in the plane normal to the spine at its place, onto both surfaces, held smooth by a
+//    bending term and within reach of the mesh boundary (solve_seam_curve). Solved twice, the
+//    second time along the first solution, then finished with a Newton step onto s_a = s_b = 0 in
+//    each point's plane, so that the points lie on both surfaces wherever the surfaces meet within
+//    reach. Where they miss each other (a flat boundary with a gap) the curve runs smoothly between
+//    them; such points are counted, and the curve is moved across the gap to where both parts print
+//    it equally long (equalize_prints). (The paper's alternating projections and averaging, §5, are
+//    the fixed-point iteration of a problem like this one; they converge slowly on flat boundaries
 //    and, where the intersection runs far from the chain, fold the curve back on itself.)
 // 5. Where two seams leaving a branch point cross beside it on a part, the branch point moves
 //    to the crossing (remove_branch_lenses); where two seams on either side of a short one
@@ -625,7 +625,7 @@ constexpr double kLensCut = 3.0;
 // and `out` are their points from the corner outwards, both from one branch point, or, with
 // `shared_start` false, from the two ends of a short seam between them. The crossing nearest
 // the corner, as (segment of in, segment of out, the 3D point), if any among their first
-// `reach` and within half of each.
+// `reach` and within three quarters of each.
 struct Crossing {
     size_t i = 0, j = 0;
     Vec3 point = Vec3::Zero();
