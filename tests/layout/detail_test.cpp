@@ -603,6 +603,15 @@ TEST(Pack, SheetSearchGathersItemsOntoFewerSheets) {
     EXPECT_EQ(sheets_of(a.placements), 2);
     EXPECT_GT(a.tries, 0);
     EXPECT_LT(a.tries, 1500);  // stopped by the rule, not by its patience
+    EXPECT_TRUE(a.as_few);
+    EXPECT_TRUE(one.as_few);
+    // Told to give up after one try (the layout's other chain got there first), it is not as
+    // few: one try moves one or two squares, three sheets at least are left.
+    const SheetSearch given_up =
+        fewer_sheets(packer, spread, {.min_sheets = 1, .give_up = [](int tries) { return tries >= 1; }});
+    EXPECT_EQ(given_up.tries, 1);
+    EXPECT_FALSE(given_up.as_few);
+    EXPECT_GE(sheets_of(given_up.placements), 3);
     expect_disjoint_inside(items, a.placements, p);
     // The same seed, the same search.
     const SheetSearch b = fewer_sheets(packer, spread, {.min_sheets = 1});

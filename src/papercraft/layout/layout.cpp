@@ -25,6 +25,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -606,9 +607,11 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
     // Then, while that still leaves more sheets than full use, a local search that moves parts
     // between sheets (fewer_sheets), where a sheet fewer is within its reach, with the search
     // rotations too (a second Packer: the first one's rasters again, the same placements, and
-    // the others after them): two chains side by side, seeds 1 and 2; the packing with the
-    // fewest sheets, then the highest score, the first chain on ties (the same whatever the
-    // threads).
+    // the others after them): two chains side by side, seeds 1 and 2. A chain that gets to as
+    // few sheets as the search may reach (SheetSearch::as_few) wins, the one that took fewer
+    // tries if both do, the first on ties; else the packing with the fewest sheets, then the
+    // highest score, the first chain on ties. The same whatever the threads: a chain that
+    // stops early (give_up) is one that cannot win.
     const SheetSearchParams search{.min_sheets = full_use, .max_tries = o.sheet_search_tries};
     if (o.sheet_search_tries > 0 && sheet_search_may_help(packer, sheets_used(places), search)) {
         std::vector<PackItem> turned = items;
@@ -623,9 +626,15 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         std::mutex progress_lock;
         double shown = 0.0;
         std::array<SheetSearch, 2> chains;
+        // A chain that saves as many sheets as may be saved wins over one that does not, and
+        // of two that do, the one that took fewer tries (the first on ties): once the other
+        // has done so in fewer tries than this one has made, this one stops.
+        std::array<std::atomic<int>, 2> as_few_after = {std::numeric_limits<int>::max(),
+                                                        std::numeric_limits<int>::max()};
         tbb::parallel_for(0, 2, [&](int c) {
             SheetSearchParams chain = search;
             chain.seed = static_cast<unsigned>(c + 1);
+            chain.give_up = [&, c](int tries) { return as_few_after[1 - c].load() <= tries; };
             if (o.progress)
                 chain.progress = [&](double fraction) {
                     const std::lock_guard<std::mutex> hold(progress_lock);
@@ -633,12 +642,17 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
                     report_progress(o.progress, "layout", 0.4 + 0.4 * shown);
                 };
             chains[c] = fewer_sheets(searching, places, chain);
+            if (chains[c].as_few) as_few_after[c] = chains[c].tries;
         });
         const SheetSearch* best_chain = &chains[0];
-        if (sheets_used(chains[1].placements) < sheets_used(chains[0].placements) ||
-            (sheets_used(chains[1].placements) == sheets_used(chains[0].placements) &&
-             chains[1].score > chains[0].score))
+        if (chains[0].as_few || chains[1].as_few) {
+            if (!chains[0].as_few || (chains[1].as_few && chains[1].tries < chains[0].tries))
+                best_chain = &chains[1];
+        } else if (sheets_used(chains[1].placements) < sheets_used(chains[0].placements) ||
+                   (sheets_used(chains[1].placements) == sheets_used(chains[0].placements) &&
+                    chains[1].score > chains[0].score)) {
             best_chain = &chains[1];
+        }
         if (sheets_used(best_chain->placements) < sheets_used(places))
             places = best_chain->placements;
     }

@@ -575,6 +575,7 @@ SheetSearch fewer_sheets(const Packer& packer, std::vector<Placement> placements
         // would only fill the sheets left fuller, for as long as its patience lasts).
         const int sheets = sheets_used(placements);
         if (!sheet_search_may_help(packer, sheets, params)) break;
+        if (params.give_up && params.give_up(out.tries)) break;
         ++since;
         if (params.progress && out.tries % 64 == 0)
             params.progress(static_cast<double>(out.tries) / params.max_tries);
@@ -628,6 +629,7 @@ SheetSearch fewer_sheets(const Packer& packer, std::vector<Placement> placements
         placements = std::move(*r);
         out.score = s;
     }
+    out.as_few = search && !sheet_search_may_help(packer, sheets_used(placements), params);
     out.placements = std::move(placements);
     return out;
 }

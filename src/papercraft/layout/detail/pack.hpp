@@ -119,12 +119,17 @@ struct SheetSearchParams {
     /// Called every 64 tries with the fraction of max_tries done; it may throw to stop the
     /// search (the layout's progress report, which throws CancelledError when asked to stop).
     std::function<void(double)> progress = {};
+    /// Called before every try with the tries made; true stops the search (the layout's other
+    /// chain, which saved as many sheets as may be saved in fewer tries: this one cannot win).
+    std::function<bool(int)> give_up = {};
 };
 
 struct SheetSearch {
     std::vector<Placement> placements;
     double score = 0.0;  ///< Σ (shapes' area on a sheet)², mm⁴
     int tries = 0;
+    /// It searched and stopped because a sheet fewer is out of reach: no search saves more.
+    bool as_few = false;
 };
 
 /// The number of sheets `placements` use (the highest page, plus one).
