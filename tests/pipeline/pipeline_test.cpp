@@ -508,6 +508,31 @@ TEST(Pipeline, SaysSoWhenThePaperModelMissesTheInput) {
     }
 }
 
+TEST(Pipeline, TheSheetSearchGivesTheSameKitWithOneAndTwoThreads) {
+    // bunny.obj at 200 mm: the greedy packings fill 4 sheets and the search between sheets 3
+    // (docs/pipeline.md, packing). Its two chains run side by side; the first to get as far as
+    // the search may go wins (the other stops once it has made as many tries), so the kit must
+    // not depend on which chain the threads finish first: with 2 threads (chain 1 gets there
+    // at try 19, chain 2 gives up) and with 1.
+    PAPERCRAFT_REQUIRE_SHARED_MESHES();
+    const fs::path dir = test::temp_dir("pipeline-sheet-search");
+    std::vector<std::map<std::string, std::string>> runs;
+    for (int threads : {1, 2}) {
+        PipelineOptions o =
+            options_for(test::shared_mesh("bunny.obj"), dir / std::to_string(threads), threads);
+        o.size_mm = 200.0;
+        o.formats = {"pdf"};
+        const RunResult r = run_pipeline(o);
+        ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
+        EXPECT_EQ(r.report.metrics["pages"].get<int>(), 3);
+        runs.push_back(files_in(dir / std::to_string(threads)));
+    }
+    for (const char* name : {"bunny.pdf", "layout.json"}) {
+        ASSERT_TRUE(runs[0].count(name) && runs[1].count(name)) << name;
+        EXPECT_TRUE(runs[0].at(name) == runs[1].at(name)) << name << " differs";
+    }
+}
+
 TEST(Pipeline, SeamEdgesMatchOnTheBunny) {
     // The two printed edges of a seam have the lengths of one 3D curve developed on each of its
     // two surfaces: equal where the curve lies on both. On bunny.obj most seams do (measured:
