@@ -607,11 +607,12 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
     // Then, while that still leaves more sheets than full use, a local search that moves parts
     // between sheets (fewer_sheets), where a sheet fewer is within its reach, with the search
     // rotations too (a second Packer: the first one's rasters again, the same placements, and
-    // the others after them): two chains side by side, seeds 1 and 2. A chain that gets to as
-    // few sheets as the search may reach (SheetSearch::as_few) wins, the one that took fewer
-    // tries if both do, the first on ties; else the packing with the fewest sheets, then the
-    // highest score, the first chain on ties. The same whatever the threads: a chain that
-    // stops early (give_up) is one that cannot win.
+    // the others after them): two chains side by side, seeds 1 and 2. The packing with the
+    // fewest sheets wins; on a tie, where both got as few as the search may reach
+    // (SheetSearch::as_few) the one with fewer tries, else the one with the higher score; the
+    // first chain on ties. The same whatever the threads: a chain that stops early (give_up)
+    // is one that cannot win, and fewer tries, unlike the score, does not depend on whether
+    // the other chain stopped.
     const SheetSearchParams search{.min_sheets = full_use, .max_tries = o.sheet_search_tries};
     if (o.sheet_search_tries > 0 && sheet_search_may_help(packer, sheets_used(places), search)) {
         std::vector<PackItem> turned = items;
@@ -626,9 +627,9 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
         std::mutex progress_lock;
         double shown = 0.0;
         std::array<SheetSearch, 2> chains;
-        // A chain that saves as many sheets as may be saved wins over one that does not, and
-        // of two that do, the one that took fewer tries (the first on ties): once the other
-        // has done so in fewer tries than this one has made, this one stops.
+        // Of two chains that save as many sheets as may be saved, the one that took fewer tries
+        // wins (the first on ties): once the other has done so in fewer tries than this one has
+        // made, this one cannot win, and stops.
         std::array<std::atomic<int>, 2> as_few_after = {std::numeric_limits<int>::max(),
                                                         std::numeric_limits<int>::max()};
         tbb::parallel_for(0, 2, [&](int c) {
@@ -644,15 +645,12 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
             chains[c] = fewer_sheets(searching, places, chain);
             if (chains[c].as_few) as_few_after[c] = chains[c].tries;
         });
+        // Equal sheets mean both as few or neither (as_few is that sheet count).
+        const int s0 = sheets_used(chains[0].placements), s1 = sheets_used(chains[1].placements);
         const SheetSearch* best_chain = &chains[0];
-        if (chains[0].as_few || chains[1].as_few) {
-            if (!chains[0].as_few || (chains[1].as_few && chains[1].tries < chains[0].tries))
-                best_chain = &chains[1];
-        } else if (sheets_used(chains[1].placements) < sheets_used(chains[0].placements) ||
-                   (sheets_used(chains[1].placements) == sheets_used(chains[0].placements) &&
-                    chains[1].score > chains[0].score)) {
+        if (s1 < s0 || (s1 == s0 && (chains[0].as_few ? chains[1].tries < chains[0].tries
+                                                      : chains[1].score > chains[0].score)))
             best_chain = &chains[1];
-        }
         if (sheets_used(best_chain->placements) < sheets_used(places))
             places = best_chain->placements;
     }
