@@ -1291,6 +1291,48 @@ TEST(Seams, ATipWhereAPartsOutlineRunsOverItselfRoundAShortSeamIsContracted) {
         EXPECT_EQ(open.seams[si].points, open_before.seams[si].points) << si;
 }
 
+// The tip above where A and B both go to the same part Q, which meets M's part along one seam
+// T from b2 round below to b1 (decimated-knight's parts 1, 3 and 5, armadillo's 11, 18 and
+// 24): M's part is left touching P at the crossing, T running from there round and back.
+TEST(Seams, ATipBetweenTwoSeamsWithTheSamePartIsContractedToo) {
+    const double h = 0.005;
+    const Vec3 b1(0.02, -0.02, 0), b2(-0.02, -0.02, 0), c1(-1, 1, 0), c2(1, 1, 0);
+    const Vec3 z = Vec3::UnitZ();
+    SeamGraph g;
+    g.branches = {{b1, {0, 1, 2}, 0, 0.0},
+                  {b2, {0, 1, 2}, 1, 0.0},
+                  {c1, {0, 1}, 2, 0.0},
+                  {c2, {0, 1}, 3, 0.0}};
+    auto seam = [&](int a, int c, int start, int end, const std::vector<Vec3>& corners) {
+        add_seam(g, a, c, start, end, corners, h);
+    };
+    seam(0, 1, 2, 0, {c1, b1});                   // 0: A, P–Q
+    seam(0, 2, 0, 1, {b1, b2});                   // 1: M, P–M's part
+    seam(0, 1, 1, 3, {b2, c2});                   // 2: B, P–Q
+    seam(0, -1, 3, 2, {c2, c1});                  // 3: P's border
+    seam(1, 2, 1, 0, {b2, b2 - z, b1 - z, b1});   // 4: T, Q–M's part
+    seam(1, -1, 2, 3, {c1, c1 - z, c2 - z, c2});  // 5: Q's border
+    g.outlines = {one_loop({{0, false}, {1, false}, {2, false}, {3, false}}),
+                  one_loop({{0, true}, {5, false}, {2, true}, {4, false}}),
+                  one_loop({{1, true}, {4, true}})};
+    ASSERT_EQ(check_seam_graph(g, 3), "");
+    const Segmentation seg = plane_parts({{Vec3::UnitZ(), Vec3::Zero()},
+                                          {Vec3(1, 1, 0).normalized(), Vec3::Zero()},
+                                          {Vec3::UnitY(), b2}});
+    const std::vector<std::vector<int>> vertex_parts = {
+        {0, 1, 2}, {0, 1, 2}, {-1, 0, 1}, {-1, 0, 1}};
+    ASSERT_EQ(detail::move_tips(g, seg, vertex_parts, h), 1);
+    EXPECT_EQ(check_seam_graph(g, 3), "");
+    for (int b : {0, 1}) EXPECT_LT(g.branches[b].position.norm(), 1e-12) << "branch " << b;
+    EXPECT_EQ(g.seams[1].points,
+              std::vector<Vec3>({g.branches[0].position, g.branches[0].position}));
+    EXPECT_EQ(g.seams[0].points.back(), g.branches[0].position);
+    EXPECT_EQ(g.seams[2].points.front(), g.branches[0].position);
+    EXPECT_EQ(g.seams[4].points.front(), g.branches[0].position);
+    EXPECT_EQ(g.seams[4].points.back(), g.branches[0].position);
+    EXPECT_FALSE(polylines_cross(on_xy(g.seams[0]), on_xy(g.seams[2])));
+}
+
 // The tip above and its mirror image across x + y = 1 on one part P: seam B runs up the line
 // y = x from the first tip to the second, where a short seam M' (to the wall x = 1.02) and a
 // seam A' (along x + y = 2, to the wall Q') cross B at (1, 1) as A does at the origin. Both

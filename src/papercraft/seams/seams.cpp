@@ -920,7 +920,9 @@ bool move_lens(SeamGraph& graph, const Segmentation& seg, int p, const SeamUse& 
 // the outline runs over itself round M. A and B end at the crossing X; M's two branch points
 // move there, the other seams at them (between M's other part and A's, and B's) start there
 // instead, and M is left a point at X, for contract_short_seams. Junctions of three parts,
-// four distinct parts round the tip. Returns whether it moved.
+// four distinct parts round the tip, or three where A and B both go to one part that meets M's
+// part along a single seam, whose two ends then both move to X (session 24: 20 kits, seams over
+// 0.1 % apart 39 → 38; 140 libcgal-demo kits 181 → 175). Returns whether it moved.
 bool move_tip(SeamGraph& graph, const Segmentation& seg,
               const std::vector<std::vector<int>>& vertex_parts, int p, const SeamUse& u_a,
               const SeamUse& u_m, const SeamUse& u_b, double h) {
@@ -929,8 +931,8 @@ bool move_tip(SeamGraph& graph, const Segmentation& seg,
     Seam& sb = graph.seams[u_b.seam];
     const int b1 = branch_after(graph, u_a), b2 = branch_after(graph, u_m);
     const int q = other_part(sa, p), m = other_part(sm, p), r = other_part(sb, p);
-    if (b1 < 0 || b2 < 0 || b1 == b2 || q < 0 || m < 0 || r < 0 || q == r || q == m || m == r ||
-        q == p || m == p || r == p)
+    if (b1 < 0 || b2 < 0 || b1 == b2 || q < 0 || m < 0 || r < 0 || q == m || m == r || q == p ||
+        m == p || r == p)
         return false;
     if (vertex_parts[graph.branches[b1].mesh_vertex].size() != 3 ||
         vertex_parts[graph.branches[b2].mesh_vertex].size() != 3)
@@ -938,10 +940,10 @@ bool move_tip(SeamGraph& graph, const Segmentation& seg,
     const double reach = seam_reach(seg, {p, q, m, r}, h);
     if (polyline_length(sm.points) > 3.0 * reach) return false;
     const int t1 = seam_at(graph, q, m, b1), t2 = seam_at(graph, m, r, b2);
-    if (t1 < 0 || t2 < 0 || t1 == t2) return false;
+    if (t1 < 0 || t2 < 0 || (t1 == t2) != (q == r)) return false;
     for (const std::vector<SeamUse>& loop : graph.outlines[m].loops)  // m keeps two seams
         for (const SeamUse& u : loop)
-            if (u.seam == u_m.seam && loop.size() < 3) return false;
+            if (u.seam == u_m.seam && loop.size() < (q == r ? 2u : 3u)) return false;
     // A from b1 and B from b2, outwards.
     const bool a_forward = u_a.reversed, b_forward = !u_b.reversed;
     const std::vector<Vec3> in = outward(sa.points, a_forward);
