@@ -1528,5 +1528,49 @@ TEST(Seams, TwoSeamsCrossingBesideABranchPointOnTheBorderMoveItToo) {
     EXPECT_FALSE(find_crossing({on_xy(g.seams[0]), on_xy(g.seams[1])}, false).has_value());
 }
 
+// The corner above where P's border seam is one straight segment (two points: a straight
+// edge of the mesh border, as truck.obj's parts 73 and 79 have) and P's seam with Q dips
+// below it beside the branch point and crosses it. That is a lens like the others; until
+// session 24 a seam of fewer than three points within reach was not looked along, and the
+// unfolding cut the lens off P alone (truck's seams 228 and 240, 8 % apart).
+TEST(Seams, ASeamCrossingAStraightBorderSeamBesideTheirBranchPointMovesItToo) {
+    const double h = 0.005;
+    const Segmentation seg =
+        plane_parts({{Vec3::UnitZ(), Vec3::Zero()}, {-Vec3::UnitX(), Vec3::Zero()}});
+    const Vec3 b(-0.02, -0.02, 0.0), end(1, 0, 0);
+    SeamGraph g;
+    g.branches = {{b, {0, 1}, 0, 0.0},
+                  {end, {0}, 1, 0.0},
+                  {Vec3(0, 1, 0), {0, 1}, 2, 0.0},
+                  {Vec3(0, 0, -1), {1}, 3, 0.0}};
+    auto seam = [&](int a, int c, int start, int stop, const std::vector<Vec3>& corners) {
+        add_seam(g, a, c, start, stop, corners, h);
+    };
+    seam(1, 0, 0, 2, {b, Vec3(0.01, -0.03, 0), Vec3(0, 0.03, 0), Vec3(0, 1, 0)});  // 0: Q–P
+    Seam border;  // 1: P's border, straight from b
+    border.part_a = 0, border.part_b = -1, border.start = 0, border.end = 1;
+    border.points = {b, end};
+    g.seams.push_back(border);
+    seam(1, -1, 3, 0, {Vec3(0, 0, -1), Vec3(0, 0, -0.03), b});  // 2: Q's border
+    seam(0, -1, 1, 2, {end, Vec3(1, 1, 0), Vec3(0, 1, 0)});
+    seam(1, -1, 2, 3, {Vec3(0, 1, 0), Vec3(0, 1, -1), Vec3(0, 0, -1)});
+    g.outlines = {one_loop({{1, false}, {3, false}, {0, true}}),
+                  one_loop({{0, false}, {4, false}, {2, false}})};
+    ASSERT_EQ(check_seam_graph(g, 2), "");
+    ASSERT_TRUE(polylines_cross(on_xy(g.seams[0]), on_xy(g.seams[1])));
+
+    ASSERT_EQ(detail::remove_branch_lenses(g, seg, h, 1.0, 1e-13), 1);
+    EXPECT_EQ(check_seam_graph(g, 2), "");
+    // The branch point is where the two crossed: on the border line, and on the seam's leg
+    // from (0.01, −0.03) up to (0, 0.03).
+    const Vec2 x(g.branches[0].position.x(), g.branches[0].position.y());
+    EXPECT_LT(std::abs(cross2(Vec2(1.02, 0.02), x - Vec2(-0.02, -0.02))), 1e-9);
+    EXPECT_LT(std::abs(cross2(Vec2(-0.01, 0.06), x - Vec2(0.01, -0.03))), 1e-9);
+    EXPECT_EQ(g.seams[0].points.front(), g.branches[0].position);
+    EXPECT_EQ(g.seams[1].points.front(), g.branches[0].position);
+    EXPECT_EQ(g.seams[2].points.back(), g.branches[0].position);
+    EXPECT_FALSE(find_crossing({on_xy(g.seams[0]), on_xy(g.seams[1])}, false).has_value());
+}
+
 }  // namespace
 }  // namespace papercraft

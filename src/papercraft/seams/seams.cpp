@@ -644,7 +644,11 @@ std::optional<Crossing> crossing_near(const Conic& surface, const std::vector<Ve
         return n + 1 <= c.size() ? n + 1 : c.size();
     };
     const size_t ni = window(in), no = window(out);
-    if (ni < 3 || no < 3) return std::nullopt;
+    // At least the first segment of each, however long: a straight edge of the mesh border is
+    // a seam of two points (until session 24 three were needed, and truck's seams 228 and 240,
+    // crossing such a border seam beside their branch point, were cut by the unfolding: 20
+    // kits, seams over 0.1 % apart 38 → 33; 140 libcgal-demo kits 175 → 173).
+    if (ni < 2 || no < 2) return std::nullopt;
     const Development dev = centred_on(surface, in[0]);
     const std::vector<Vec2> a =
         dev.develop_curve({in.begin(), in.begin() + static_cast<long>(ni)}, std::numbers::pi);
