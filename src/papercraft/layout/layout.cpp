@@ -549,17 +549,19 @@ LayoutResult lay_out(const LayoutInput& in, const LayoutOptions& o) {
     report_progress(o.progress, "layout", 0.4);
 
     // 4. Packing.
-    // First fit decreasing; then, while that leaves more sheets than the shapes' area needs at
-    // full use, up to three repacks that place the parts of the last sheet first (the hardest
-    // to fit, as it turned out) before the rest by area. All of it once with each placement
-    // rule (the highest bottom edge, then the highest centroid: neither packs tighter on every
-    // mesh), keeping the packing with the fewest sheets (the first on ties). A fixed sequence:
-    // deterministic.
-    // Every shape is rasterised once, in all its rotations; the repacks reuse the rasters.
+    // First fit decreasing; then, while that leaves more sheets than the shapes' rasters need at
+    // full use (no packing has fewer: the rasters do not overlap), up to three repacks that place
+    // the parts of the last sheet first (the hardest to fit, as it turned out) before the rest by
+    // area. All of it once with each placement rule (the highest bottom edge, then the highest
+    // centroid: neither packs tighter on every mesh), keeping the packing with the fewest sheets
+    // (the first on ties). A fixed sequence: deterministic. Every shape is rasterised once, in all
+    // its rotations; the repacks reuse the rasters.
     const Packer packer(items, pp);
-    double shapes_area = 0.0;
-    for (int i = 0; i < np; ++i) shapes_area += packer.area(i);
-    const int full_use = std::max(1, static_cast<int>(std::ceil(shapes_area / (pw * ph) - 1e-9)));
+    // The rasters, each in its rotation with the fewest cells, and not the shapes' own area:
+    // ogre's symmetric kit, whose shapes fill 0.99 of a sheet and rasters 1.14, was shuffled
+    // 64 times for the one sheet it could not get (layout 0.53 → 0.97 s). The same packings.
+    const int full_use = std::max(
+        1, static_cast<int>(std::ceil(packer.raster_area() / packer.printable_area() - 1e-9)));
     std::vector<Placement> places;
     for (const PlaceRule rule : {PlaceRule::BottomEdge, PlaceRule::Centroid}) {
         if (!places.empty() && sheets_used(places) <= full_use) break;

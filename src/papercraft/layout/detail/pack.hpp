@@ -102,7 +102,7 @@ class Packer {
 };
 
 struct SheetSearchParams {
-    int min_sheets = 1;  ///< stop there (the shapes' area at full use)
+    int min_sheets = 1;  ///< stop there (the rasters' area at full use: none fewer)
     int max_tries = 3000;
     /// Stop after this many tries in a row without a better score. Session 21: 500 → 1500,
     /// bunny.obj 4 sheets → 3 again (its seams' prints reshaped, chain 1 finds them at try
