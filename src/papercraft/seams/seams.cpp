@@ -945,7 +945,8 @@ bool move_tip(SeamGraph& graph, const Segmentation& seg,
     if (polyline_length(sm.points) > 3.0 * reach) return false;
     const int t1 = seam_at(graph, q, m, b1), t2 = seam_at(graph, m, r, b2);
     if (t1 < 0 || t2 < 0 || (t1 == t2) != (q == r)) return false;
-    for (const std::vector<SeamUse>& loop : graph.outlines[m].loops)  // m keeps two seams
+    // m keeps two seams besides M (where q is r, one: its seam with q, from X round to X)
+    for (const std::vector<SeamUse>& loop : graph.outlines[m].loops)
         for (const SeamUse& u : loop)
             if (u.seam == u_m.seam && loop.size() < (q == r ? 2u : 3u)) return false;
     // A from b1 and B from b2, outwards.
