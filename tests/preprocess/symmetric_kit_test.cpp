@@ -354,5 +354,32 @@ TEST(SymmetricKit, APartAcrossThePlaneThatAPlaneFitsButDoesNotDevelopGetsItsCyli
     EXPECT_TRUE(has_development(*c, mm.mesh, faces));
 }
 
+// Going on from the half's stage 1 (HalfStart, which chose the half) gives the segmentation
+// stage 1 run again would: the same parts, faces and surfaces, and the same segment count.
+TEST(SymmetricKit, GoingOnFromTheHalfsStageOneIsSegmentingTheHalf) {
+    test::Shape s = test::stadium_prism(1.0, 0.6, 2.5, 0.5);
+    test::add_noise(s, {.amplitude = 0.002});
+    const SymmetryResult sym = find_symmetry(s.mesh);
+    ASSERT_TRUE(sym.found) << sym.message;
+    const MirroredMesh mm = mirror_half(s.mesh, sym.plane);
+    const MeshTopology topo(mm.mesh);
+    const SegmentOptions options{.max_error = 0.01};
+    const MirrorSegmentation plain = segment_mirrored(mm, topo, nullptr, 1, options);
+    HalfStart start(mm, options);
+    EXPECT_EQ(start.initial_segments(), plain.result.initial_segments);
+    const MirrorSegmentation went_on = segment_mirrored(mm, topo, nullptr, 1, options, &start);
+    EXPECT_EQ(went_on.result.initial_segments, plain.result.initial_segments);
+    ASSERT_EQ(went_on.result.segmentation.parts.size(), plain.result.segmentation.parts.size());
+    ASSERT_GT(plain.result.segmentation.parts.size(), 2u);
+    for (size_t i = 0; i < plain.result.segmentation.parts.size(); ++i) {
+        const Part& a = plain.result.segmentation.parts[i];
+        const Part& b = went_on.result.segmentation.parts[i];
+        EXPECT_EQ(a.faces, b.faces) << "part " << i;
+        EXPECT_EQ(a.kind, b.kind) << "part " << i;
+        EXPECT_EQ(a.max_error, b.max_error) << "part " << i;
+    }
+    EXPECT_EQ(went_on.part_mirror, plain.part_mirror);
+}
+
 }  // namespace
 }  // namespace papercraft

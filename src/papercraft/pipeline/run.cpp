@@ -466,7 +466,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
             // Either half can be segmented and mirrored; their segmentations need not need as
             // many parts (beetle: its plain segmentation has 11 parts on one side of the plane
             // and 22 on the other). The half whose stage 1 leaves fewer segments is segmented
-            // (half_initial_segments: that predicts the half with fewer parts); on a tie both
+            // (HalfStart: that predicts the half with fewer parts); on a tie both
             // are, side by side, and the one with fewer parts is kept (the first on a tie).
             // Each segmentation is the same for any number of threads; progress reports are
             // taken one at a time.
@@ -476,6 +476,8 @@ RunResult run_pipeline(const PipelineOptions& options) {
                 std::optional<MeshTopology> topology;
                 std::optional<ComponentsResult> comps;
                 MirrorSegmentation ms;
+                std::unique_ptr<HalfStart>
+                    start;                 // its stage 1, which the segmentation goes on from
                 int initial_segments = 0;  // stage 1 of the half alone
             };
             std::vector<std::unique_ptr<Half>> halves;
@@ -495,17 +497,7 @@ RunResult run_pipeline(const PipelineOptions& options) {
                 h->comps = components_of(h->mm.half());
                 halves.push_back(std::move(h));
             }
-            if (halves.size() == 2) {
-                tbb::parallel_for(0, 2, [&](int i) {
-                    halves[i]->initial_segments = half_initial_segments(halves[i]->mm, seg_options);
-                });
-                const int a = halves[0]->initial_segments, b = halves[1]->initial_segments;
-                if (a != b) {
-                    const int dropped = a < b ? 1 : 0;
-                    halves_tried.push_back({halves[dropped]->side, halves[dropped]->initial_segments, -1});
-                    halves.erase(halves.begin() + dropped);
-                }
-            }
+            // Progress reports from the halves side by side are taken one at a time.
             std::mutex progress_lock;
             SegmentOptions half_options = seg_options;
             if (seg_options.progress)
@@ -513,13 +505,32 @@ RunResult run_pipeline(const PipelineOptions& options) {
                     const std::lock_guard<std::mutex> hold(progress_lock);
                     return seg_options.progress(stage, fraction);
                 };
+            // Stage 1 of each half, to choose between two, and for the segmentation to go on
+            // from where it has no fixed cuts (those run stage 1 within each component).
+            tbb::parallel_for(0, static_cast<int>(halves.size()), [&](int i) {
+                Half& h = *halves[i];
+                if (halves.size() == 2 || !has_cuts(h.comps)) {
+                    h.start = std::make_unique<HalfStart>(h.mm, half_options);
+                    h.initial_segments = h.start->initial_segments();
+                    if (has_cuts(h.comps)) h.start.reset();
+                }
+            });
+            if (halves.size() == 2) {
+                const int a = halves[0]->initial_segments, b = halves[1]->initial_segments;
+                if (a != b) {
+                    const int dropped = a < b ? 1 : 0;
+                    halves_tried.push_back({halves[dropped]->side, halves[dropped]->initial_segments, -1});
+                    halves.erase(halves.begin() + dropped);
+                }
+            }
             tbb::task_group segmenting;
             for (const auto& h : halves)
                 segmenting.run([&h, &half_options, &has_cuts] {
                     const bool cuts = has_cuts(h->comps);
-                    h->ms = segment_mirrored(h->mm, *h->topology,
-                                             cuts ? &h->comps->face_component : nullptr,
-                                             cuts ? h->comps->num_components : 1, half_options);
+                    h->ms = segment_mirrored(
+                        h->mm, *h->topology, cuts ? &h->comps->face_component : nullptr,
+                        cuts ? h->comps->num_components : 1, half_options, h->start.get());
+                    h->start.reset();
                 });
             segmenting.wait();
             for (const auto& h : halves) {

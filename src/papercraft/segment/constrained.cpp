@@ -433,14 +433,30 @@ SegmentOptions half_options(const MirroredMesh& mm, const TriMesh& half, const S
 
 }  // namespace
 
-int half_initial_segments(const MirroredMesh& mm, const SegmentOptions& options) {
+// The half, its topology and a segmenter of it (which refers to both: declared after them).
+struct HalfStart::Impl {
+    const MirroredMesh* mirrored;
+    TriMesh half;
+    MeshTopology topology;
+    Segmenter segmenter;
+    int initial_segments = 0;
+    Impl(const MirroredMesh& mm, const SegmentOptions& o)
+        : mirrored(&mm),
+          half(mm.half()),
+          topology(half),
+          segmenter(half, topology, half_options(mm, half, o)) {}
+};
+
+HalfStart::HalfStart(const MirroredMesh& mirrored, const SegmentOptions& options) {
     options.validate();
-    const TriMesh half = mm.half();
-    const MeshTopology half_topo(half);
-    Segmenter segmenter(half, half_topo, half_options(mm, half, options));
-    segmenter.initial();
-    return segmenter.num_parts();
+    impl_ = std::make_unique<Impl>(mirrored, options);
+    impl_->segmenter.initial();
+    impl_->initial_segments = impl_->segmenter.num_parts();
 }
+
+HalfStart::~HalfStart() = default;
+
+int HalfStart::initial_segments() const { return impl_->initial_segments; }
 
 std::optional<Conic> symmetric_surface(const TriMesh& mesh, std::span<const int> faces,
                                        const Conic& guess, const SymmetryPlane& plane,
@@ -471,20 +487,23 @@ std::optional<Conic> symmetric_surface(const TriMesh& mesh, std::span<const int>
 
 MirrorSegmentation segment_mirrored(const MirroredMesh& mm, const MeshTopology& topology,
                                     const std::vector<int>* half_labels, int num_labels,
-                                    const SegmentOptions& options) {
+                                    const SegmentOptions& options, HalfStart* start) {
     options.validate();
     const TriMesh& mesh = mm.mesh;
     const double L = bounding_box(mesh).longest_side();
     const double bound = options.max_error * L;
-    const TriMesh half = mm.half();
-    const MeshTopology half_topo(half);
-
+    PAPERCRAFT_ASSERT(!start || (!half_labels && start->impl_->mirrored == &mm),
+                      "segment_mirrored: a start from another half, or with fixed cuts");
     SegmentResult hr;
-    if (half_labels) {
-        // segment_within rescales by its own L: pass the bound relative to the half.
-        hr = segment_within(half, half_topo, *half_labels, num_labels, half_options(mm, half, options));
+    if (start) {
+        hr = start->impl_->segmenter.run();
     } else {
-        hr = segment(half, half_topo, half_options(mm, half, options));
+        const TriMesh half = mm.half();
+        const MeshTopology half_topo(half);
+        // segment_within rescales by its own L: pass the bound relative to the half.
+        hr = half_labels ? segment_within(half, half_topo, *half_labels, num_labels,
+                                          half_options(mm, half, options))
+                         : segment(half, half_topo, half_options(mm, half, options));
     }
 
     MirrorSegmentation out;

@@ -3,6 +3,7 @@
 /// cuts between meaningful components, and mirror symmetry (one half segmented, the result
 /// mirrored onto the other).
 
+#include <memory>
 #include <optional>
 #include <span>
 #include <vector>
@@ -108,15 +109,33 @@ struct MirrorSegmentation {
 /// that touches the plane along an edge is joined with its mirror into one symmetric part when
 /// a symmetric surface fits the union within the bound. The bound of `options` is relative to
 /// the whole mirrored mesh. Throws InvalidOptionError.
+/// With `start` (stage 1 already run on the same half with the same options, and no
+/// half_labels), the segmentation goes on from it instead of running stage 1 again.
+class HalfStart;
 MirrorSegmentation segment_mirrored(const MirroredMesh& mirrored, const MeshTopology& topology,
                                     const std::vector<int>* half_labels, int num_labels,
-                                    const SegmentOptions& options = {});
+                                    const SegmentOptions& options = {}, HalfStart* start = nullptr);
 
-/// Stage 1 alone on the half of `mirrored`, with the options segment_mirrored() gives it: the
-/// number of segments it leaves. Fewer predicts the half with fewer parts (beetle 47 against
-/// 58 segments, 28 against 50 parts; spot 40 / 41, 17 / 23; ogre 440 / 441, 67 / 70 half
-/// parts), at a tenth of the cost of segmenting it.
-int half_initial_segments(const MirroredMesh& mirrored, const SegmentOptions& options = {});
+/// Stage 1 alone on the half of `mirrored`, with the options segment_mirrored() gives it, kept
+/// for segment_mirrored() to go on from. `initial_segments()`: the number of segments it
+/// leaves. Fewer predicts the half with fewer parts (beetle 47 against 58 segments, 28 against
+/// 50 parts; spot 40 / 41, 17 / 23; ogre 440 / 441, 67 / 70 half parts), at a tenth of the
+/// cost of segmenting it. `mirrored` must outlive it.
+class HalfStart {
+  public:
+    HalfStart(const MirroredMesh& mirrored, const SegmentOptions& options = {});
+    ~HalfStart();
+    HalfStart(const HalfStart&) = delete;
+    HalfStart& operator=(const HalfStart&) = delete;
+    int initial_segments() const;
+
+  private:
+    friend MirrorSegmentation segment_mirrored(const MirroredMesh&, const MeshTopology&,
+                                               const std::vector<int>*, int, const SegmentOptions&,
+                                               HalfStart*);
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
 
 /// For every part, the part its surface comes from: itself for a part of the half and for a
 /// part across the plane, its twin (part_mirror) for a part of the other half.

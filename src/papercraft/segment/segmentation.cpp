@@ -150,6 +150,7 @@ struct Segmenter::State {
     std::vector<int> face_part;
     std::vector<Seg> segs;
     int initial_segments = 0;
+    bool initialized = false;  // initial() ran
     int levels = 0;
     int merges = 0;
     int rejected_rounds = 0;
@@ -502,6 +503,7 @@ void Segmenter::initial() {
     tbb::parallel_for(size_t{0}, st.segs.size(), [&](size_t i) { st.refresh_errors(st.segs[i]); });
     st.initial_segments = static_cast<int>(st.segs.size());
     st.initial_seconds = clock.seconds();
+    st.initialized = true;
     report_progress(st.opt.progress, "initial", 1.0);
 }
 
@@ -744,7 +746,7 @@ void Segmenter::step(double bound) {
 SegmentResult Segmenter::run() {
     State& st = *state_;
     SegmentResult result;
-    initial();
+    if (!st.initialized) initial();
     const Stopwatch clock;
     const double eps0 = st.initial_error();
     std::vector<double> levels;

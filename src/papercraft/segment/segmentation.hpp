@@ -116,7 +116,8 @@ public:
     bool round(double bound);
     /// One error level: assign/fit rounds (undone if they break the bound), then merge.
     void step(double bound);
-    /// Stage 1 then every level up to max_error; returns the result.
+    /// Stage 1 (unless initial() ran already) then every level up to max_error; returns the
+    /// result.
     SegmentResult run();
 
     /// Current state.
