@@ -136,18 +136,23 @@ TEST(SymmetricKit, NoMorePartsThanWithoutSymmetry) {
     EXPECT_LE(k.ms.result.segmentation.parts.size(), plain.segmentation.parts.size());
 }
 
+// The prism with noise, mirrored across the plane found (mirror_half makes the mesh exactly
+// symmetric again).
+MirroredMesh noisy_mirrored_prism() {
+    test::Shape s = test::stadium_prism(1.0, 0.6, 2.5, 0.5);
+    test::add_noise(s, {.amplitude = 0.002});
+    const SymmetryResult sym = find_symmetry(s.mesh);
+    EXPECT_TRUE(sym.found) << sym.message;
+    return mirror_half(s.mesh, sym.plane);
+}
+
 TEST(SymmetricKit, RefiningWithTheMirrorIsRefiningTheWhole) {
     // The other half's parts held to their twins' reflections, and each pair of mirror-image
     // terms counted once, twice weighted: the optimum of the whole problem over symmetric kits,
     // with about half the terms. The whole problem's optimum is symmetric too, so the two agree;
     // and the other half's surfaces are exact reflections without enforce_symmetry.
-    // The prism with noise (mirror_half makes the mesh exactly symmetric again), so that the
-    // surfaces have somewhere to move.
-    test::Shape s = test::stadium_prism(1.0, 0.6, 2.5, 0.5);
-    test::add_noise(s, {.amplitude = 0.002});
-    const SymmetryResult sym = find_symmetry(s.mesh);
-    ASSERT_TRUE(sym.found) << sym.message;
-    const MirroredMesh mm = mirror_half(s.mesh, sym.plane);
+    // The prism with noise, so that the surfaces have somewhere to move.
+    const MirroredMesh mm = noisy_mirrored_prism();
     const double L = bounding_box(mm.mesh).longest_side();
     const MeshTopology topo(mm.mesh);
     const MirrorSegmentation ms = segment_mirrored(mm, topo, nullptr, 1, {.max_error = 0.01});
@@ -357,11 +362,7 @@ TEST(SymmetricKit, APartAcrossThePlaneThatAPlaneFitsButDoesNotDevelopGetsItsCyli
 // Going on from the half's stage 1 (HalfStart, which chose the half) gives the segmentation
 // stage 1 run again would: the same parts, faces and surfaces, and the same segment count.
 TEST(SymmetricKit, GoingOnFromTheHalfsStageOneIsSegmentingTheHalf) {
-    test::Shape s = test::stadium_prism(1.0, 0.6, 2.5, 0.5);
-    test::add_noise(s, {.amplitude = 0.002});
-    const SymmetryResult sym = find_symmetry(s.mesh);
-    ASSERT_TRUE(sym.found) << sym.message;
-    const MirroredMesh mm = mirror_half(s.mesh, sym.plane);
+    const MirroredMesh mm = noisy_mirrored_prism();
     const MeshTopology topo(mm.mesh);
     const SegmentOptions options{.max_error = 0.01};
     const MirrorSegmentation plain = segment_mirrored(mm, topo, nullptr, 1, options);
