@@ -103,19 +103,6 @@ struct MirrorSegmentation {
                                    ///< not fit one surface within the bound: left as a pair
 };
 
-/// Segments the half of `mirrored` (faces [0, half_faces)), optionally within fixed cuts
-/// (`half_labels`, one per half face, in [0, num_labels); null for none), and mirrors the
-/// result: a half part and its mirror become a pair with reflected conics, except that a part
-/// that touches the plane along an edge is joined with its mirror into one symmetric part when
-/// a symmetric surface fits the union within the bound. The bound of `options` is relative to
-/// the whole mirrored mesh. Throws InvalidOptionError.
-/// With `start` (stage 1 already run on the same half with the same options, and no
-/// half_labels), the segmentation goes on from it instead of running stage 1 again.
-class HalfStart;
-MirrorSegmentation segment_mirrored(const MirroredMesh& mirrored, const MeshTopology& topology,
-                                    const std::vector<int>* half_labels, int num_labels,
-                                    const SegmentOptions& options = {}, HalfStart* start = nullptr);
-
 /// Stage 1 alone on the half of `mirrored`, with the options segment_mirrored() gives it, kept
 /// for segment_mirrored() to go on from. `initial_segments()`: the number of segments it
 /// leaves. Fewer predicts the half with fewer parts (beetle 47 against 58 segments, 28 against
@@ -136,6 +123,18 @@ class HalfStart {
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };
+
+/// Segments the half of `mirrored` (faces [0, half_faces)), optionally within fixed cuts
+/// (`half_labels`, one per half face, in [0, num_labels); null for none), and mirrors the
+/// result: a half part and its mirror become a pair with reflected conics, except that a part
+/// that touches the plane along an edge is joined with its mirror into one symmetric part when
+/// a symmetric surface fits the union within the bound. The bound of `options` is relative to
+/// the whole mirrored mesh. Throws InvalidOptionError.
+/// With `start` (a HalfStart of the same `mirrored` and options, and no half_labels), the
+/// segmentation goes on from its stage 1 instead of running it again; it is used up.
+MirrorSegmentation segment_mirrored(const MirroredMesh& mirrored, const MeshTopology& topology,
+                                    const std::vector<int>* half_labels, int num_labels,
+                                    const SegmentOptions& options = {}, HalfStart* start = nullptr);
 
 /// For every part, the part its surface comes from: itself for a part of the half and for a
 /// part across the plane, its twin (part_mirror) for a part of the other half.
